@@ -1,0 +1,50 @@
+//! `ftauv gains`: the lower bounds of Theorems 1, 2, 4 from a scenario's structural parameters and
+//! initial observer error, beside the paper's Table I.
+
+use clap::Args;
+
+use super::Failure;
+use crate::control::gains::{Bounds, ObserverErrorBound};
+use crate::report;
+use crate::scenario::Scenario;
+use crate::vehicle::VehicleParams;
+
+/// Arguments of `gains`.
+#[derive(Args, Debug)]
+pub struct GainsArgs {
+    /// Scenario whose gains and initial conditions are used.
+    #[arg(long, default_value = "paper")]
+    pub scenario: String,
+    /// Use this bound on the observer error instead of the one from the initial conditions
+    /// (the initial error needs the unmeasured v(0); in practice one has a bound).
+    #[arg(long)]
+    pub phi1: Option<f64>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The observer-error bound of a scenario: `z~1(0) = r(0) - r^(0)`,
+/// `z~2(0) = R(q0) M1 (v(0) - v^(0))`.
+pub fn initial_error(sc: &Scenario, nominal: &VehicleParams) -> ObserverErrorBound {
+    let x0 = sc.initial_state();
+    let o = sc.observer_init();
+    ObserverErrorBound::Initial { z1_tilde0: x0.r - o.r_hat, z2_tilde0: x0.q.rot() * nominal.m1.component_mul(&(x0.v - o.v_hat)) }
+}
+
+/// Print the bounds.
+pub fn gains(a: &GainsArgs) -> Result<(), Failure> {
+    let sc = Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
+    let nominal = VehicleParams::kambara();
+    let err = match a.phi1 {
+        Some(p) => ObserverErrorBound::Phi1(p),
+        None => initial_error(&sc, &nominal),
+    };
+    let b = Bounds::compute(&sc.gains, &nominal.m1, &err).map_err(|e| Failure::Usage(e.into()))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&b).map_err(|e| Failure::Runtime(e.into()))?);
+    } else {
+        print!("{}", report::print_gains(&sc.gains, &b));
+    }
+    Ok(())
+}

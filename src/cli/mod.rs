@@ -1,0 +1,80 @@
+//! The command-line interface (clap). `main.rs` only calls [`main`].
+//!
+//! Exit codes: 0 success; 2 a bad argument, scenario, gain or model file (anything the user can
+//! fix in the invocation); 1 a run that failed (divergence, I/O).
+
+mod gains;
+mod overrides;
+mod run;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub use overrides::Overrides;
+
+/// Finite-time output-feedback tracking of the Kambara AUV (analytic and MuJoCo plants).
+#[derive(Parser, Debug)]
+#[command(name = "ftauv", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one scenario with one scheme on one plant; write timeseries.csv and summary.json.
+    Run(run::RunArgs),
+    /// Lower bounds of Theorems 1, 2 and 4 beside the paper's Table I.
+    Gains(gains::GainsArgs),
+    /// Print a scenario (preset or file) as a complete TOML file.
+    Scenario {
+        /// `paper`, `paper-disturbed`, or a .toml path.
+        #[arg(default_value = "paper")]
+        scenario: String,
+    },
+}
+
+/// A failure with the exit code it maps to.
+#[derive(Debug)]
+pub enum Failure {
+    /// Something the user can fix in the invocation (exit 2).
+    Usage(anyhow::Error),
+    /// A run that failed (exit 1).
+    Runtime(anyhow::Error),
+}
+
+impl Failure {
+    fn code(&self) -> u8 {
+        match self {
+            Failure::Usage(_) => 2,
+            Failure::Runtime(_) => 1,
+        }
+    }
+}
+
+/// Parse the command line, run, and map the outcome to an exit code.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Run(a)) => run::run(&a),
+        Some(Command::Gains(a)) => gains::gains(&a),
+        Some(Command::Scenario { scenario }) => match crate::scenario::Scenario::load(&scenario) {
+            Ok(s) => {
+                print!("{}", s.to_toml());
+                Ok(())
+            }
+            Err(e) => Err(Failure::Usage(e.into())),
+        },
+        None => Err(Failure::Usage(anyhow::anyhow!("no command given; see `ftauv --help`"))),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            let code = f.code();
+            let (Failure::Usage(e) | Failure::Runtime(e)) = f;
+            eprintln!("error: {e:#}");
+            ExitCode::from(code)
+        }
+    }
+}

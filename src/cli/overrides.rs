@@ -1,0 +1,135 @@
+//! Command-line overrides of a scenario's fields.
+
+use clap::Args;
+
+use crate::control::SaturationMode;
+use crate::scenario::{ControlTiming, Scenario};
+use crate::vehicle::UncertaintyMode;
+
+/// A limit from the command line: a positive number, or `none` for unlimited.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LimitArg(pub Option<f64>);
+
+/// `--limit-force 1000` or `--limit-force none`.
+fn parse_limit(s: &str) -> Result<LimitArg, String> {
+    if s == "none" {
+        return Ok(LimitArg(None));
+    }
+    let v: f64 = s.parse().map_err(|_| format!("`{s}` is not a number (or `none`)"))?;
+    if v.is_finite() && v > 0.0 { Ok(LimitArg(Some(v))) } else { Err(format!("limit {s} must be positive")) }
+}
+
+/// `--control-rate continuous` or `--control-rate 1000` (Hz).
+fn parse_rate(s: &str) -> Result<ControlTiming, String> {
+    if s == "continuous" {
+        return Ok(ControlTiming::Continuous);
+    }
+    let v: f64 = s.parse().map_err(|_| format!("`{s}` is neither `continuous` nor a rate in Hz"))?;
+    if v.is_finite() && v > 0.0 { Ok(ControlTiming::Sampled { rate_hz: v }) } else { Err(format!("rate {s} must be positive")) }
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("{s} must be positive")) }
+}
+
+fn parse_fraction(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
+    if (0.0..=0.5).contains(&v) { Ok(v) } else { Err(format!("{s} must lie in [0, 0.5] (0.03 = 3 %)")) }
+}
+
+/// On or off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum OnOff {
+    /// Enabled.
+    On,
+    /// Disabled.
+    Off,
+}
+
+/// How to draw the uncertainty.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum UncertaintyDraw {
+    /// Every parameter `+delta`.
+    AllPositive,
+    /// Uniform in `[-delta, delta]`, seeded by `--seed`.
+    Random,
+}
+
+/// Scenario fields settable from the command line.
+#[derive(Args, Debug, Clone, Default)]
+pub struct Overrides {
+    /// Plant step (s).
+    #[arg(long, value_parser = parse_positive)]
+    pub dt: Option<f64>,
+    /// Simulated time (s).
+    #[arg(long, value_parser = parse_positive)]
+    pub duration: Option<f64>,
+    /// `continuous` (evaluated at every integrator stage) or a control rate in Hz (zero-order hold).
+    #[arg(long, value_parser = parse_rate)]
+    pub control_rate: Option<ControlTiming>,
+    /// Force limit (N), or `none`.
+    #[arg(long, value_parser = parse_limit, allow_hyphen_values = true)]
+    pub limit_force: Option<LimitArg>,
+    /// Moment limit (N m), or `none`.
+    #[arg(long, value_parser = parse_limit, allow_hyphen_values = true)]
+    pub limit_moment: Option<LimitArg>,
+    /// Limit per body axis or on the vector norm.
+    #[arg(long, value_enum)]
+    pub limit_mode: Option<SaturationMode>,
+    /// Relative parameter uncertainty of the true plant (0.03 = 3 %; 0 = exact model).
+    #[arg(long, value_parser = parse_fraction)]
+    pub uncertainty: Option<f64>,
+    /// How the uncertainty is spread over the parameters.
+    #[arg(long, value_enum)]
+    pub uncertainty_mode: Option<UncertaintyDraw>,
+    /// Seed of the random uncertainty draw (implies `--uncertainty-mode random`).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Sec. V-B disturbances on or off.
+    #[arg(long, value_enum)]
+    pub disturbance: Option<OnOff>,
+    /// Write every n-th sample to timeseries.csv.
+    #[arg(long)]
+    pub decimation: Option<usize>,
+}
+
+impl Overrides {
+    /// Apply to a scenario (validate afterwards).
+    pub fn apply(&self, s: &mut Scenario) {
+        if let Some(dt) = self.dt {
+            s.dt_s = dt;
+        }
+        if let Some(d) = self.duration {
+            s.duration_s = d;
+        }
+        if let Some(c) = self.control_rate {
+            s.control = c;
+        }
+        if let Some(l) = self.limit_force {
+            s.limits.force_n = l.0;
+        }
+        if let Some(l) = self.limit_moment {
+            s.limits.moment_nm = l.0;
+        }
+        if let Some(m) = self.limit_mode {
+            s.limits.mode = m;
+        }
+        if let Some(u) = self.uncertainty {
+            s.uncertainty.delta = u;
+        }
+        match (self.uncertainty_mode, self.seed) {
+            (Some(UncertaintyDraw::AllPositive), _) => s.uncertainty.mode = UncertaintyMode::AllPositive,
+            (Some(UncertaintyDraw::Random), seed) | (None, seed @ Some(_)) => {
+                s.uncertainty.mode = UncertaintyMode::Random { seed: seed.unwrap_or(0) }
+            }
+            (None, None) => {}
+        }
+        if let Some(d) = self.disturbance {
+            s.disturbance.enabled = d == OnOff::On;
+        }
+        if let Some(n) = self.decimation {
+            s.output.decimation = n;
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! `ftauv run`: one scheme, one plant, one scenario.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{Failure, Overrides};
+use crate::experiment::{self, ExperimentError, PlantKind, RunSpec};
+use crate::report;
+use crate::scenario::Scenario;
+use crate::scheme::SchemeKind;
+use crate::vehicle::VehicleParams;
+
+/// Arguments of `run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Plant to simulate.
+    #[arg(long, value_enum, default_value = "analytic")]
+    pub plant: PlantKind,
+    /// Control scheme.
+    #[arg(long, value_enum, default_value = "ft-output")]
+    pub scheme: SchemeKind,
+    /// `paper`, `paper-disturbed`, or a scenario .toml file.
+    #[arg(long, default_value = "paper")]
+    pub scenario: String,
+    /// Output directory (default: results/<scenario>-<plant>-<scheme>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Scenario overrides.
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Load, override and validate a scenario.
+pub fn scenario(spec: &str, o: &Overrides) -> Result<Scenario, Failure> {
+    let mut s = Scenario::load(spec).map_err(|e| Failure::Usage(e.into()))?;
+    o.apply(&mut s);
+    s.validate().map_err(|e| Failure::Usage(e.into()))?;
+    Ok(s)
+}
+
+/// Map an experiment error to a failure: set-up errors are the user's, run errors are runtime.
+pub fn failure(e: ExperimentError) -> Failure {
+    match e {
+        ExperimentError::Run { .. } => Failure::Runtime(e.into()),
+        _ => Failure::Usage(e.into()),
+    }
+}
+
+/// Run it.
+pub fn run(a: &RunArgs) -> Result<(), Failure> {
+    let sc = scenario(&a.scenario, &a.overrides)?;
+    let out =
+        a.out.clone().unwrap_or_else(|| PathBuf::from(format!("results/{}-{}-{}", sc.name, a.plant.name(), a.scheme.name())));
+    let spec = RunSpec { plant: a.plant, scheme: a.scheme, scenario: sc, nominal: VehicleParams::kambara() };
+    let outcome = experiment::run(&spec).map_err(failure)?;
+    report::write_run(&outcome, &out).map_err(Failure::Runtime)?;
+    print!("{}", report::summary_table(&[&outcome]));
+    println!("{}", report::feasibility_line(&outcome));
+    println!("wrote {}/{{timeseries.csv, summary.json, scenario.toml}}", out.display());
+    Ok(())
+}

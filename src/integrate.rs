@@ -1,0 +1,166 @@
+//! Explicit Runge-Kutta integration over typed states.
+//!
+//! The dynamics are plain functions `f(t, x) -> x_dot`; the integrator is separate. A
+//! [`Tableau`] describes the method (classical RK4, forward Euler), and [`StageCombiner`] keeps
+//! the stage bookkeeping so that a second state (the observer and controller) can be integrated
+//! *with the same stages* as a plant whose stage loop we do not own (MuJoCo's `mj_RungeKutta`).
+
+/// A state that can be integrated: `x + h k` for a rate `k` of the same type.
+pub trait OdeState: Copy {
+    /// `self + h k`.
+    fn add_scaled(&self, k: &Self, h: f64) -> Self;
+}
+
+impl OdeState for () {
+    fn add_scaled(&self, _: &Self, _: f64) -> Self {}
+}
+
+impl<A: OdeState, B: OdeState> OdeState for (A, B) {
+    #[inline]
+    fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        (self.0.add_scaled(&k.0, h), self.1.add_scaled(&k.1, h))
+    }
+}
+
+impl<const N: usize> OdeState for [f64; N] {
+    #[inline]
+    fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        let mut out = *self;
+        for (o, ki) in out.iter_mut().zip(k) {
+            *o += h * ki;
+        }
+        out
+    }
+}
+
+/// Butcher tableau of an explicit method with at most 4 stages.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tableau {
+    /// Name for reports.
+    pub name: &'static str,
+    /// Number of stages.
+    pub stages: usize,
+    /// Stage coefficients `a[i][j]`, `j < i`.
+    pub a: [[f64; 4]; 4],
+    /// Weights.
+    pub b: [f64; 4],
+    /// Nodes (stage times `t + c_i h`).
+    pub c: [f64; 4],
+}
+
+/// The classical fourth-order Runge-Kutta method (also MuJoCo's `mjINT_RK4`).
+pub const RK4: Tableau = Tableau {
+    name: "rk4",
+    stages: 4,
+    a: [[0.0; 4], [0.5, 0.0, 0.0, 0.0], [0.0, 0.5, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]],
+    b: [1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0],
+    c: [0.0, 0.5, 0.5, 1.0],
+};
+
+/// Forward Euler (one stage).
+pub const EULER: Tableau = Tableau { name: "euler", stages: 1, a: [[0.0; 4]; 4], b: [1.0, 0.0, 0.0, 0.0], c: [0.0; 4] };
+
+/// Stage bookkeeping of one explicit step of `tableau` from `x0` with step `h`.
+///
+/// Call [`StageCombiner::stage_state`] for stage `i`, evaluate the rate there, [`StageCombiner::push`]
+/// it, and after the last stage [`StageCombiner::finish`] gives the new state.
+#[derive(Clone, Copy, Debug)]
+pub struct StageCombiner<S: OdeState> {
+    tableau: &'static Tableau,
+    x0: S,
+    h: f64,
+    k: [S; 4],
+    n: usize,
+}
+
+impl<S: OdeState> StageCombiner<S> {
+    /// Start a step.
+    pub fn new(tableau: &'static Tableau, x0: S, h: f64) -> Self {
+        StageCombiner { tableau, x0, h, k: [x0; 4], n: 0 }
+    }
+
+    /// Number of rates pushed so far (the index of the next stage).
+    pub fn next_stage(&self) -> usize {
+        self.n
+    }
+
+    /// The state at the next stage: `x0 + h sum_j a[i][j] k_j`.
+    #[inline]
+    pub fn stage_state(&self) -> S {
+        let i = self.n;
+        let mut x = self.x0;
+        for j in 0..i {
+            let a = self.tableau.a[i][j];
+            if a != 0.0 {
+                x = x.add_scaled(&self.k[j], self.h * a);
+            }
+        }
+        x
+    }
+
+    /// Record the rate evaluated at the current stage.
+    #[inline]
+    pub fn push(&mut self, k: S) {
+        debug_assert!(self.n < self.tableau.stages, "more stages than the tableau has");
+        self.k[self.n] = k;
+        self.n += 1;
+    }
+
+    /// Whether every stage has been evaluated.
+    pub fn is_complete(&self) -> bool {
+        self.n == self.tableau.stages
+    }
+
+    /// `x0 + h sum_i b_i k_i`. Call only when [`StageCombiner::is_complete`].
+    #[inline]
+    pub fn finish(&self) -> S {
+        debug_assert!(self.is_complete(), "step finished before all stages were evaluated");
+        let mut x = self.x0;
+        for i in 0..self.tableau.stages {
+            x = x.add_scaled(&self.k[i], self.h * self.tableau.b[i]);
+        }
+        x
+    }
+}
+
+/// One explicit step of `tableau`: `f(stage, t, x)` returns the rate at stage time `t`.
+#[inline]
+pub fn step<S: OdeState>(tableau: &'static Tableau, t: f64, x: &S, h: f64, mut f: impl FnMut(usize, f64, &S) -> S) -> S {
+    let mut c = StageCombiner::new(tableau, *x, h);
+    for i in 0..tableau.stages {
+        let xs = c.stage_state();
+        c.push(f(i, t + tableau.c[i] * h, &xs));
+    }
+    c.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rk4_is_fourth_order_on_exp() {
+        // x' = x, x(0) = 1 over [0, 1].
+        let err = |n: usize| {
+            let h = 1.0 / n as f64;
+            let mut x = [1.0];
+            for k in 0..n {
+                x = step(&RK4, k as f64 * h, &x, h, |_, _, x| *x);
+            }
+            (x[0] - 1f64.exp()).abs()
+        };
+        let order = (err(20) / err(40)).log2();
+        assert!((order - 4.0).abs() < 0.1, "order {order}");
+    }
+
+    #[test]
+    fn stage_times_match_nodes() {
+        let mut seen = vec![];
+        step(&RK4, 2.0, &[0.0], 0.1, |i, t, _| {
+            seen.push((i, t));
+            [1.0]
+        });
+        assert_eq!(seen.len(), 4);
+        assert!((seen[1].1 - 2.05).abs() < 1e-15 && (seen[3].1 - 2.1).abs() < 1e-15);
+    }
+}

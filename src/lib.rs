@@ -1,0 +1,43 @@
+//! # ftauv — finite-time output-feedback tracking of AUVs
+//!
+//! A reference implementation of *Finite-Time Output Feedback Tracking Control for Autonomous
+//! Underwater Vehicles* on the Kambara AUV: the 6-DOF plant (24)-(25) with quaternion attitude and
+//! restoring forces (19), the finite-time controllers (35), (39), the finite-time observer
+//! (42)-(44), the output-feedback scheme (46)-(47), the gain conditions of Theorems 1, 2, 4, and
+//! the Sec. V simulations.
+//!
+//! ## Frames and units
+//! - Inertial frame I: North-East-Down (z down). Body frame B: origin at the centre of gravity,
+//!   x forward, z down. SI units throughout (m, s, kg, N, N m, rad).
+//! - `r`: position of the B origin in I. `q = [eta, eps]` (scalar first): attitude, B -> I.
+//!   `v`, `omega`: body-frame velocities. `tau = [tau1; tau2]`: body-frame force and moment.
+//!
+//! ## One step of the closed loop ([`runner`])
+//! sense (`r, q, omega`; [`sensing`]) -> observe ([`observer`]) -> reference ([`reference`]) ->
+//! control ([`control`], [`scheme`]) -> saturate ([`control::saturation`]) -> disturb
+//! ([`disturbance`]) -> plant step ([`plant`]) -> log ([`log`]); then [`metrics`] and
+//! [`report`] read the log.
+#![warn(missing_docs)]
+// `!(x <= limit)` is used on purpose: a NaN must fail every check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod cli;
+pub mod control;
+pub mod disturbance;
+pub mod experiment;
+pub mod feasibility;
+pub mod integrate;
+pub mod log;
+pub mod math;
+pub mod metrics;
+pub mod observer;
+pub mod plant;
+pub mod provenance;
+pub mod reference;
+pub mod report;
+pub mod runner;
+pub mod scenario;
+pub mod scheme;
+pub mod sensing;
+pub mod vehicle;
+pub mod wrench;

@@ -1,0 +1,101 @@
+//! The finite-time convergent observer (42)-(44) for the translational subsystem (33).
+//!
+//! In the coordinates `z1 = r`, `z2 = R(q) M1 v` (32) the Coriolis term cancels (33), and with
+//! `z~1 = r - z^1` (the text's `f_i(z^_1)` is a typo for `f_i(z~_1)`):
+//! ```text
+//! z^1_dot = R M1^-1 R^T z^2 + l1 sig^alpha1(z~1)                                 (42), (43)
+//! z^2_dot = R [tau1 - D1(v^) v^ - g1(q)] + l2 R M1^-1 R^T sig^alpha2(z~1)         (42), (44)
+//! v^ = M1^-1 R^T z^2,   r^ = z^1,   alpha2 = 2 alpha1 - 1
+//! ```
+//! `tau1` is the *applied* (saturated) force. Inputs: `r` (m, inertial), `q` (body -> inertial);
+//! nominal parameters throughout. Theorem 3: with the exact model and `tau_d1 = 0` the error
+//! `(z~1, z~2)` reaches zero in finite time; `V_ob` of (C.1) is non-increasing along it.
+
+use nalgebra::Vector3;
+
+use crate::control::FiniteTimeGains;
+use crate::integrate::OdeState;
+use crate::math::{Quat, sum_abs_pow};
+use crate::vehicle::{VehicleParams, damping, restoring};
+
+/// Observer state `(z^1, z^2)`: `z^1` (m) and `z^2` (N s), inertial frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObserverState {
+    /// `z^1 = r^` (m).
+    pub z1: Vector3<f64>,
+    /// `z^2 = R M1 v^` (N s).
+    pub z2: Vector3<f64>,
+}
+
+impl OdeState for ObserverState {
+    #[inline]
+    fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        ObserverState { z1: self.z1 + k.z1 * h, z2: self.z2 + k.z2 * h }
+    }
+}
+
+/// `(sig^a1(x), sig^a2(x))` with `a2 = 2 a1 - 1`, from one power per component:
+/// `|x|^a2 = (|x|^a1)^2 / |x|`.
+#[inline]
+fn sig_pair(x: &Vector3<f64>, a1: f64) -> (Vector3<f64>, Vector3<f64>) {
+    let mut s1 = Vector3::zeros();
+    let mut s2 = Vector3::zeros();
+    for i in 0..3 {
+        let a = x[i].abs();
+        if a > 0.0 {
+            let p = a.powf(a1);
+            s1[i] = x[i].signum() * p;
+            s2[i] = x[i].signum() * (p * p / a);
+        }
+    }
+    (s1, s2)
+}
+
+/// The observer (42)-(44) with its gains and the nominal model.
+#[derive(Clone, Debug)]
+pub struct FtObserver {
+    nominal: VehicleParams,
+    l1: f64,
+    l2: f64,
+    a1: f64,
+    a2: f64,
+}
+
+impl FtObserver {
+    /// From validated gains (`l1`, `l2`, `alpha1`) and the nominal parameters.
+    pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
+        debug_assert!((g.alpha2() - (2.0 * g.alpha1.value() - 1.0)).abs() < 1e-15);
+        FtObserver { nominal: nominal.clone(), l1: g.l1, l2: g.l2, a1: g.alpha1.value(), a2: g.alpha2() }
+    }
+
+    /// Initial state from `r^(0)` and `v^(0)`: `z^1 = r^(0)`, `z^2 = R(q0) M1 v^(0)`.
+    pub fn initial(&self, q0: &Quat, r_hat0: &Vector3<f64>, v_hat0: &Vector3<f64>) -> ObserverState {
+        ObserverState { z1: *r_hat0, z2: q0.rot() * self.nominal.m1.component_mul(v_hat0) }
+    }
+
+    /// `v^ = M1^-1 R^T z^2` (m/s, body).
+    #[inline]
+    pub fn v_hat(&self, q: &Quat, x: &ObserverState) -> Vector3<f64> {
+        (q.rot().transpose() * x.z2).component_div(&self.nominal.m1)
+    }
+
+    /// `(z^1_dot, z^2_dot)` of (42) for measured `r`, `q` and applied `tau1` (N, body).
+    #[inline]
+    pub fn rate(&self, r: &Vector3<f64>, q: &Quat, x: &ObserverState, tau1: &Vector3<f64>) -> ObserverState {
+        let p = &self.nominal;
+        let rot = q.rot();
+        let rt = rot.transpose();
+        let z1t = r - x.z1;
+        let v_hat = (rt * x.z2).component_div(&p.m1);
+        // R M1^-1 R^T applied to a vector
+        let rmr = |a: Vector3<f64>| rot * (rt * a).component_div(&p.m1);
+        let force = tau1 - damping(p, &v_hat, &Vector3::zeros()).force - restoring(p, q).force;
+        let (s1, s2) = sig_pair(&z1t, self.a1);
+        ObserverState { z1: rmr(x.z2) + s1 * self.l1, z2: rot * force + rmr(s2) * self.l2 }
+    }
+
+    /// `V_ob = l2/(1+alpha2) sum_i |z~1i|^(1+alpha2) + 1/2 z~2^T z~2` (C.1).
+    pub fn lyapunov(&self, z1_tilde: &Vector3<f64>, z2_tilde: &Vector3<f64>) -> f64 {
+        self.l2 / (1.0 + self.a2) * sum_abs_pow(z1_tilde, 1.0 + self.a2) + 0.5 * z2_tilde.norm_squared()
+    }
+}

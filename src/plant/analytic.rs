@@ -1,0 +1,96 @@
+//! The analytic plant: (24)-(25) with the restoring forces (19), integrated by classical RK4 at
+//! a fixed step, the quaternion renormalised after every step.
+//!
+//! ```text
+//!   r_dot = R(q) v                 q_dot = 1/2 U(q) omega                       (9), (10)
+//!   M1 v_dot = (M1 v) x omega - D1(v) v - g1(q) + tau1 + tau_d1                    (24)
+//!   M2 omega_dot = (M1 v) x v + (M2 omega) x omega - D2(omega) omega - g2(q) + tau2 + tau_d2  (25)
+//! ```
+//! The forces are asked for at each of the four RK4 stages (stage time and stage state).
+
+use crate::integrate::{self, RK4, Tableau};
+use crate::vehicle::{VehicleParams, accelerations};
+use crate::wrench::Wrench;
+
+use super::{Plant, PlantError, PlantState, StageInput, check_state};
+
+/// Pure-Rust RK4 integration of (24)-(25).
+#[derive(Clone, Debug)]
+pub struct AnalyticPlant {
+    params: VehicleParams,
+    dt: f64,
+    t: f64,
+    x: PlantState,
+}
+
+/// `x_dot` of (9), (10), (24), (25) for the total generalized force `tau + tau_d` (B frame).
+#[inline]
+pub fn state_rate(p: &VehicleParams, x: &PlantState, tau_total: &Wrench) -> PlantState {
+    let (v_dot, w_dot) = accelerations(p, &x.q, &x.v, &x.w, tau_total);
+    PlantState { r: x.q.rot() * x.v, q: x.q.rate(&x.w), v: v_dot, w: w_dot }
+}
+
+impl AnalyticPlant {
+    /// A plant with parameters `params`, step `dt` (s), at time `t0` in state `x0`.
+    pub fn new(params: VehicleParams, dt: f64, t0: f64, x0: PlantState) -> Result<Self, PlantError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(PlantError::InvalidState(format!("step dt = {dt} s must be positive")));
+        }
+        params.validate().map_err(|e| PlantError::InvalidState(e.to_string()))?;
+        let mut p = AnalyticPlant { params, dt, t: t0, x: x0 };
+        p.set_state(t0, &x0)?;
+        Ok(p)
+    }
+}
+
+impl Plant for AnalyticPlant {
+    fn name(&self) -> &'static str {
+        "analytic"
+    }
+
+    fn time(&self) -> f64 {
+        self.t
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn state(&self) -> PlantState {
+        self.x
+    }
+
+    fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+
+    fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
+        if (x.q.norm() - 1.0).abs() > 1e-6 {
+            return Err(PlantError::InvalidState(format!("|q| = {} is not 1", x.q.norm())));
+        }
+        check_state(t, x)?;
+        self.t = t;
+        self.x = *x;
+        Ok(())
+    }
+
+    fn stage_tableau(&self) -> Option<&'static Tableau> {
+        Some(&RK4)
+    }
+
+    #[inline]
+    fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
+        let p = &self.params;
+        let mut x = integrate::step(&RK4, self.t, &self.x, self.dt, |stage, t, xs| {
+            let f = input.forces(stage, t, xs);
+            state_rate(p, xs, &(f.control + f.disturbance))
+        });
+        x.q = x.q.normalized();
+        // Time as k dt would drift less, but t0 may be arbitrary; the step count is small.
+        let t = self.t + self.dt;
+        check_state(t, &x)?;
+        self.t = t;
+        self.x = x;
+        Ok(())
+    }
+}

@@ -1,0 +1,144 @@
+//! Plants: what the controller closes the loop against.
+//!
+//! A [`Plant`] holds the vehicle's state in the paper's frames ([`PlantState`]) and advances it by
+//! one step of length `dt`. The generalized forces (control and disturbance, B frame) are asked
+//! for through [`StageInput`] at every stage the plant evaluates its dynamics, with the stage time
+//! and stage state; [`Plant::stage_tableau`] says which explicit method those stages belong to, so
+//! that the caller can integrate its own state (observer, controller integrators) along the same
+//! stages. A plant that only takes one wrench per step and holds it (MuJoCo's `xfrc_applied`)
+//! returns `None` there.
+//!
+//! Plants:
+//! - [`AnalyticPlant`]: (24)-(25) integrated by classical RK4 (pure Rust);
+//! - `MujocoPlant` (feature `mujoco`): MuJoCo 2.2's rigid-body step plus the Rust hydrodynamics.
+
+mod analytic;
+
+pub use analytic::AnalyticPlant;
+
+use nalgebra::Vector3;
+
+use crate::integrate::{OdeState, Tableau};
+use crate::math::Quat;
+use crate::vehicle::VehicleParams;
+use crate::wrench::Wrench;
+
+/// The vehicle state of (24)-(25).
+///
+/// `r` (m): position of the B origin in the inertial NED frame I; `q`: attitude, body -> inertial
+/// (scalar first); `v` (m/s), `w` (rad/s): translational and angular velocity in the body frame B.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantState {
+    /// Position in I (NED), m.
+    pub r: Vector3<f64>,
+    /// Attitude quaternion `[eta, eps]`, body -> inertial.
+    pub q: Quat,
+    /// Translational velocity in B, m/s.
+    pub v: Vector3<f64>,
+    /// Angular velocity in B, rad/s.
+    pub w: Vector3<f64>,
+}
+
+impl OdeState for PlantState {
+    #[inline]
+    fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        PlantState { r: self.r + k.r * h, q: self.q.add_scaled(&k.q, h), v: self.v + k.v * h, w: self.w + k.w * h }
+    }
+}
+
+/// The generalized forces a plant is given at one stage, B frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageForces {
+    /// Applied (already saturated) control `tau`.
+    pub control: Wrench,
+    /// External disturbance `tau_d`.
+    pub disturbance: Wrench,
+}
+
+/// Supplies the generalized forces at each stage of a plant step.
+pub trait StageInput {
+    /// Forces at stage `stage` (0-based) of the current step, at time `t`, plant stage state `x`.
+    fn forces(&mut self, stage: usize, t: f64, x: &PlantState) -> StageForces;
+}
+
+/// Holds one wrench for a whole step (zero-order hold).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HeldForces(pub StageForces);
+
+impl StageInput for HeldForces {
+    fn forces(&mut self, _: usize, _: f64, _: &PlantState) -> StageForces {
+        self.0
+    }
+}
+
+/// A failed plant step.
+#[derive(Debug, thiserror::Error)]
+pub enum PlantError {
+    /// The state left the physically plausible region or became non-finite.
+    #[error("the run diverged at t = {t:.4} s: {quantity} = {value:.4e} (limit {limit:.1e})")]
+    Diverged {
+        /// Time of the failed check (s).
+        t: f64,
+        /// Which quantity.
+        quantity: &'static str,
+        /// Its value (norm).
+        value: f64,
+        /// The bound it crossed.
+        limit: f64,
+    },
+    /// MuJoCo reported a problem during the step.
+    #[error("MuJoCo step failed at t = {t:.4} s: {message}")]
+    Engine {
+        /// Time (s).
+        t: f64,
+        /// What MuJoCo said.
+        message: String,
+    },
+    /// A state that cannot be set.
+    #[error("invalid plant state: {0}")]
+    InvalidState(String),
+}
+
+/// Bounds beyond which a run is declared diverged (far outside anything an AUV does).
+pub const MAX_POSITION_M: f64 = 1.0e5;
+/// Translational speed bound (m/s).
+pub const MAX_SPEED: f64 = 1.0e3;
+/// Angular rate bound (rad/s).
+pub const MAX_RATE: f64 = 1.0e4;
+
+/// Check a state after a step: finite and inside the plausible region.
+pub fn check_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
+    let checks = [
+        ("|r| (m)", x.r.norm(), MAX_POSITION_M),
+        ("|v| (m/s)", x.v.norm(), MAX_SPEED),
+        ("|omega| (rad/s)", x.w.norm(), MAX_RATE),
+        ("|q| - 1", (x.q.norm() - 1.0).abs(), 1e-3),
+    ];
+    for (quantity, value, limit) in checks {
+        if !(value <= limit) {
+            return Err(PlantError::Diverged { t, quantity, value, limit });
+        }
+    }
+    Ok(())
+}
+
+/// A vehicle simulator the closed loop can drive.
+pub trait Plant {
+    /// Short name used in outputs: `"analytic"` or `"mujoco"`.
+    fn name(&self) -> &'static str;
+    /// Current time (s).
+    fn time(&self) -> f64;
+    /// Step length (s).
+    fn dt(&self) -> f64;
+    /// Current state in the paper's frames.
+    fn state(&self) -> PlantState;
+    /// The parameters of the simulated ("true") vehicle.
+    fn params(&self) -> &VehicleParams;
+    /// Overwrite time and state (for replay and comparisons). The quaternion must be unit.
+    fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError>;
+    /// The explicit method whose stages [`StageInput::forces`] is called at, or `None` if it is
+    /// called once per step and its value held over the step.
+    fn stage_tableau(&self) -> Option<&'static Tableau>;
+    /// Advance by one step of [`Plant::dt`].
+    fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError>;
+}

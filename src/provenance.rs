@@ -1,0 +1,43 @@
+//! What produced an output: toolkit version, git commit (recorded at build time, `-dirty` when
+//! the tree had uncommitted changes), the SHA-256 of the complete run configuration (scenario,
+//! plant, scheme, model parameters), and the random seed, if any.
+
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+
+/// Provenance block of `summary.json` and reports.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Provenance {
+    /// Crate version.
+    pub version: &'static str,
+    /// Git commit at build time.
+    pub git: &'static str,
+    /// SHA-256 (hex) of the canonical JSON of the configuration.
+    pub config_sha256: String,
+    /// Seed of the uncertainty draw, if random.
+    pub seed: Option<u64>,
+    /// The command line that produced the output.
+    pub command: String,
+}
+
+/// Git description baked in by `build.rs`.
+pub const GIT: &str = env!("FTAUV_GIT");
+
+impl Provenance {
+    /// For a configuration value (serialised to JSON, then hashed).
+    pub fn new<T: Serialize>(config: &T, seed: Option<u64>) -> Self {
+        let json = serde_json::to_vec(config).expect("configurations serialise");
+        Provenance {
+            version: env!("CARGO_PKG_VERSION"),
+            git: GIT,
+            config_sha256: sha256_hex(&json),
+            seed,
+            command: std::env::args().collect::<Vec<_>>().join(" "),
+        }
+    }
+}
+
+/// Hex SHA-256 of bytes.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}

@@ -1,0 +1,146 @@
+//! The desired motion: position `r_d(t)` and attitude `q_d(t)` in the inertial frame, and the
+//! body-frame quantities derived from them with the *measured* attitude (Sec. III-D, IV-A).
+//!
+//! - Spiral reference (51): `r_d = [R sin(a t), y0 + R cos(a t), z0 + c t]` with `R = 20 m`,
+//!   `a = 0.1 rad/s`, `y0 = 6 m`, `z0 = -5 m`, `c = -0.05 m/s` (an ascent in NED), and a constant
+//!   `q_d` (principal angle pi/9), normalised.
+//! - (26): `v_d = R^T(q) r_d_dot` with the actual `q`; `omega_d = R^T(e_q) w_dd`, where
+//!   `w_dd = 2 U^T(q_d) q_d_dot` is the desired frame's angular velocity in that frame.
+//! - (31): `v_d_dot = R^T r_d_ddot - S(omega) v_d`,
+//!   `omega_d_dot = R^T(e_q) w_dd_dot - S(e_omega) R^T(e_q) w_dd`.
+//! - (32): `z_1d = r_d`, `z_2d = R M1 v_d = R M1 R^T r_d_dot`, and
+//!   `z_2d_dot = R [S(omega) M1 - M1 S(omega)] R^T r_d_dot + R M1 R^T r_d_ddot`.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::math::Quat;
+
+/// The desired motion at one instant (inertial frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RefSample {
+    /// `r_d` (m).
+    pub r_d: Vector3<f64>,
+    /// `r_d_dot` (m/s).
+    pub r_d_dot: Vector3<f64>,
+    /// `r_d_ddot` (m/s^2).
+    pub r_d_ddot: Vector3<f64>,
+    /// `q_d`, unit.
+    pub q_d: Quat,
+    /// Angular velocity of the desired frame, in the desired frame (rad/s): `2 U^T(q_d) q_d_dot`.
+    pub w_dd: Vector3<f64>,
+    /// Its time derivative (rad/s^2).
+    pub w_dd_dot: Vector3<f64>,
+}
+
+/// A desired trajectory.
+pub trait Reference: Send + Sync {
+    /// The desired motion at time `t` (s).
+    fn at(&self, t: f64) -> RefSample;
+}
+
+/// The spiral trajectory (51) with a constant desired attitude.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spiral {
+    /// Circle radius (m); 20 in (51).
+    pub radius_m: f64,
+    /// Angular rate of the circle (rad/s); 0.1 in (51).
+    pub rate_rad_s: f64,
+    /// Centre of the circle `[x, y]` in I (m); `[0, 6]` in (51).
+    pub center_m: [f64; 2],
+    /// Depth at t = 0 (m, NED z); -5 in (51).
+    pub z0_m: f64,
+    /// Vertical rate (m/s, NED z); -0.05 in (51).
+    pub climb_m_s: f64,
+    /// Constant desired attitude `[eta, eps]` (normalised on use).
+    pub q_d: [f64; 4],
+}
+
+impl Spiral {
+    /// The reference of (51).
+    pub fn paper() -> Self {
+        Spiral {
+            radius_m: 20.0,
+            rate_rad_s: 0.1,
+            center_m: [0.0, 6.0],
+            z0_m: -5.0,
+            climb_m_s: -0.05,
+            q_d: [0.9848, 0.1042, 0.0868, 0.1084],
+        }
+    }
+}
+
+impl Reference for Spiral {
+    #[inline]
+    fn at(&self, t: f64) -> RefSample {
+        let (a, rr) = (self.rate_rad_s, self.radius_m);
+        let (s, c) = (a * t).sin_cos();
+        RefSample {
+            r_d: Vector3::new(self.center_m[0] + rr * s, self.center_m[1] + rr * c, self.z0_m + self.climb_m_s * t),
+            r_d_dot: Vector3::new(rr * a * c, -rr * a * s, self.climb_m_s),
+            r_d_ddot: Vector3::new(-rr * a * a * s, -rr * a * a * c, 0.0),
+            q_d: Quat::from_wxyz(self.q_d).normalized(),
+            w_dd: Vector3::zeros(),
+            w_dd_dot: Vector3::zeros(),
+        }
+    }
+}
+
+/// The body-frame desired quantities and errors that depend on the measured attitude and rate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Desired {
+    /// Attitude error `e_q = q_d_bar (x) q` (28).
+    pub e_q: Quat,
+    /// `v_d = R^T(q) r_d_dot` (26), m/s, B frame.
+    pub v_d: Vector3<f64>,
+    /// `omega_d = R^T(e_q) w_dd` (26), rad/s, B frame.
+    pub omega_d: Vector3<f64>,
+    /// `omega_d_dot` (31), rad/s^2, B frame.
+    pub omega_d_dot: Vector3<f64>,
+    /// `z_2d = R M1 v_d` (32), N s, I frame.
+    pub z2d: Vector3<f64>,
+    /// `z_2d_dot` (N), I frame.
+    pub z2d_dot: Vector3<f64>,
+}
+
+impl Desired {
+    /// Evaluate with the measured attitude `q` and angular rate `w` and the nominal `diag(M1)`.
+    #[inline]
+    pub fn new(rs: &RefSample, m1: &Vector3<f64>, q: &Quat, w: &Vector3<f64>) -> Self {
+        let rot = q.rot();
+        let rt = rot.transpose();
+        let e_q = rs.q_d.conj().mul(q);
+        let (omega_d, omega_d_dot) = if rs.w_dd == Vector3::zeros() && rs.w_dd_dot == Vector3::zeros() {
+            (Vector3::zeros(), Vector3::zeros())
+        } else {
+            let re_t = e_q.rot().transpose();
+            let omega_d = re_t * rs.w_dd;
+            let e_w = w - omega_d;
+            (omega_d, re_t * rs.w_dd_dot - e_w.cross(&omega_d))
+        };
+        let v_d = rt * rs.r_d_dot;
+        let m1vd = m1.component_mul(&v_d);
+        let z2d = rot * m1vd;
+        // [S(w) M1 - M1 S(w)] v_d = w x (M1 v_d) - M1 (w x v_d)
+        let z2d_dot = rot * (w.cross(&m1vd) - m1.component_mul(&w.cross(&v_d)) + m1.component_mul(&(rt * rs.r_d_ddot)));
+        Desired { e_q, v_d, omega_d, omega_d_dot, z2d, z2d_dot }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn spiral_derivatives_match_finite_differences() {
+        let s = Spiral::paper();
+        let (t, h) = (3.7, 1e-5);
+        let d = (s.at(t + h).r_d - s.at(t - h).r_d) / (2.0 * h);
+        assert_relative_eq!(d, s.at(t).r_d_dot, epsilon = 1e-8);
+        let dd = (s.at(t + h).r_d_dot - s.at(t - h).r_d_dot) / (2.0 * h);
+        assert_relative_eq!(dd, s.at(t).r_d_ddot, epsilon = 1e-8);
+        assert_relative_eq!(s.at(0.0).r_d, Vector3::new(0.0, 26.0, -5.0));
+    }
+}

@@ -1,0 +1,98 @@
+//! `summary.json`: the metrics of a run, the feasibility of its limits, its configuration and its
+//! provenance. Times in s, distances in m, forces in N, moments in N m; `null` = never reached or
+//! not applicable (no observer).
+
+use serde::Serialize;
+
+use crate::control::Saturation;
+use crate::disturbance::Disturbance;
+use crate::experiment::Outcome;
+use crate::feasibility::Feasibility;
+use crate::metrics::{Peak, SaturatedFraction, SettleTimes, TailStats};
+use crate::provenance::Provenance;
+use crate::scenario::ControlTiming;
+use crate::vehicle::{Uncertainty, VehicleParams};
+
+/// The run's configuration, repeated for a reader of the summary alone.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunInfo {
+    /// Plant step (s).
+    pub dt_s: f64,
+    /// Duration (s).
+    pub duration_s: f64,
+    /// Control timing.
+    pub control: ControlTiming,
+    /// Limits.
+    pub limits: Saturation,
+    /// Uncertainty.
+    pub uncertainty: Uncertainty,
+    /// Disturbance.
+    pub disturbance: Disturbance,
+    /// `e_eta(0)`; its sign selects the equilibrium `e_q = [sgn(e_eta(0)), 0]` (Remark 1).
+    pub initial_e_eta: f64,
+    /// The true plant's parameters.
+    pub true_params: VehicleParams,
+}
+
+/// The content of `summary.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    /// Plant name.
+    pub plant: String,
+    /// Scheme name.
+    pub scheme: String,
+    /// Scenario name.
+    pub scenario: String,
+    /// Settle times.
+    pub settle_s: SettleTimes,
+    /// Tail means (last 20 s).
+    pub tail20_mean: TailStats,
+    /// Tail maxima (last 20 s).
+    pub tail20_max: TailStats,
+    /// Peak commanded.
+    pub peak_commanded: Peak,
+    /// Peak applied.
+    pub peak_applied: Peak,
+    /// Saturation share.
+    pub saturated_fraction: SaturatedFraction,
+    /// Final `e_eta`.
+    pub final_e_eta: f64,
+    /// Feasibility.
+    pub feasibility: Feasibility,
+    /// Configuration.
+    pub run: RunInfo,
+    /// Provenance.
+    pub provenance: Provenance,
+}
+
+impl Summary {
+    /// The summary of an outcome.
+    pub fn of(o: &Outcome) -> Self {
+        let m = o.metrics.clone();
+        let sc = &o.spec.scenario;
+        Summary {
+            plant: o.spec.plant.name().into(),
+            scheme: o.spec.scheme.name().into(),
+            scenario: sc.name.clone(),
+            settle_s: m.settle_s,
+            tail20_mean: m.tail20_mean,
+            tail20_max: m.tail20_max,
+            peak_commanded: m.peak_commanded,
+            peak_applied: m.peak_applied,
+            saturated_fraction: m.saturated_fraction,
+            final_e_eta: m.final_e_eta,
+            feasibility: o.feasibility.clone(),
+            run: RunInfo {
+                dt_s: sc.dt_s,
+                duration_s: sc.duration_s,
+                control: sc.control,
+                limits: sc.limits,
+                uncertainty: sc.uncertainty.clone(),
+                disturbance: sc.disturbance,
+                initial_e_eta: o.log.samples.first().map_or(f64::NAN, |s| s.e_q.eta),
+                true_params: o.true_params.clone(),
+            },
+            provenance: o.provenance.clone(),
+        }
+    }
+}

@@ -1,0 +1,142 @@
+//! Console tables: a run summary (one row per run) and the gain bounds beside Table I.
+
+use std::fmt::Write;
+
+use crate::control::FiniteTimeGains;
+use crate::control::gains::Bounds;
+use crate::experiment::Outcome;
+
+fn opt(x: Option<f64>, digits: usize) -> String {
+    match x {
+        Some(v) if v.is_finite() => format!("{v:.digits$}"),
+        _ => "never".into(),
+    }
+}
+
+fn sci(x: Option<f64>) -> String {
+    match x {
+        Some(v) if v.is_finite() => format!("{v:.2e}"),
+        _ => "-".into(),
+    }
+}
+
+fn limit(l: Option<f64>) -> String {
+    l.map_or("none".into(), |v| format!("{v:.0}"))
+}
+
+/// A table with one row per outcome.
+pub fn summary_table(outcomes: &[&Outcome]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<9} {:<13} {:<16} {:>11} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>6} {:>6}",
+        "plant",
+        "scheme",
+        "scenario",
+        "limit N/Nm",
+        "er<.05 s",
+        "er<.01 s",
+        "tail er",
+        "max er",
+        "tail eeps",
+        "tail r~",
+        "tail v~",
+        "peak cmd N",
+        "sat F",
+        "e_eta"
+    );
+    for o in outcomes {
+        let m = &o.metrics;
+        let l = &o.spec.scenario.limits;
+        let _ = writeln!(
+            s,
+            "{:<9} {:<13} {:<16} {:>11} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10.3e} {:>5.1}% {:>+6.3}",
+            o.spec.plant.name(),
+            o.spec.scheme.name(),
+            o.spec.scenario.name,
+            format!("{}/{}", limit(l.force_n), limit(l.moment_nm)),
+            opt(m.settle_s.e_r_005, 2),
+            opt(m.settle_s.e_r_001, 2),
+            sci(Some(m.tail20_mean.e_r)),
+            sci(Some(m.tail20_max.e_r)),
+            sci(Some(m.tail20_mean.e_eps)),
+            sci(m.tail20_mean.r_tilde),
+            sci(m.tail20_mean.v_tilde),
+            m.peak_commanded.force_n,
+            100.0 * m.saturated_fraction.force,
+            m.final_e_eta,
+        );
+    }
+    s
+}
+
+/// One paragraph on feasibility of an outcome's limits.
+pub fn feasibility_line(o: &Outcome) -> String {
+    let f = &o.feasibility;
+    format!(
+        "steady tracking needs |tau1| up to [{:.0}, {:.0}, {:.0}] N and |tau2| up to [{:.0}, {:.0}, {:.0}] N m per body axis (nominal model); limits {} N / {} N m ({:?}): {}",
+        f.required_force_n[0],
+        f.required_force_n[1],
+        f.required_force_n[2],
+        f.required_moment_nm[0],
+        f.required_moment_nm[1],
+        f.required_moment_nm[2],
+        limit(f.limit_force_n),
+        limit(f.limit_moment_nm),
+        f.limit_mode,
+        if f.feasible { "feasible" } else { "NOT feasible: the reference cannot be tracked exactly everywhere" }
+    )
+}
+
+/// The gain bounds beside Table I.
+pub fn print_gains(g: &FiniteTimeGains, b: &Bounds) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "structural parameters: p1 = {}, c1 = {}, p2 = {}, c2 = {}, l1 = {}, l2 = {}, alpha1 = {} (alpha2 = {:.6})",
+        g.p1,
+        g.c1,
+        g.p2,
+        g.c2,
+        g.l1,
+        g.l2,
+        g.alpha1,
+        g.alpha2()
+    );
+    let _ = writeln!(s, "observer-error bound phi1 = {:.4} (Theorem 4, D.16), b1 = ||M1^-2|| = {:.6e}", b.phi1, b.b1);
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{:<6} {:>14} {:>14} {:>14} {:>12} {:>8}",
+        "gain", "Thm 1 (state)", "Thm 4 (output)", "Thm 2 (rot.)", "chosen", "ratio"
+    );
+    let row = |s: &mut String, name: &str, t1: Option<f64>, t4: Option<f64>, t2: Option<f64>, chosen: f64, bound: f64| {
+        let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.4}"));
+        let _ = writeln!(s, "{:<6} {:>14} {:>14} {:>14} {:>12.4} {:>8.4}", name, f(t1), f(t4), f(t2), chosen, chosen / bound);
+    };
+    row(&mut s, "k1", Some(b.thm1_k1_min), Some(b.thm4_k1_min), None, g.k1, b.thm4_k1_min);
+    row(&mut s, "k2", Some(b.thm1_k2_min), Some(b.thm4_k2_min), None, g.k2, b.thm4_k2_min_at_k1);
+    row(&mut s, "k3", None, None, Some(b.thm2_k3_min), g.k3, b.thm2_k3_min);
+    row(&mut s, "k4", None, None, Some(b.thm2_k4_min), g.k4, b.thm2_k4_min_at_k3);
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "k2 bounds are evaluated at k1 = its bound (Thm 1: {:.4}, Thm 4: {:.4}); at the chosen k1 = {} the Thm 4 bound is {:.4}.",
+        b.thm1_k1_min, b.thm4_k1_min, g.k1, b.thm4_k2_min_at_k1
+    );
+    let _ = writeln!(
+        s,
+        "k4 bound at k3 = its bound: {:.4}; at the chosen k3 = {}: {:.4} ('ratio' uses this one).",
+        b.thm2_k4_min, g.k3, b.thm2_k4_min_at_k3
+    );
+    let _ = writeln!(
+        s,
+        "Table I: k1 = 7.8759, k2 = 240.0121 (the Theorem 4 bounds); k3 = 4.3754, k4 = 86.5760 (1.1 x the Theorem 2 bounds)."
+    );
+    let _ = writeln!(
+        s,
+        "chosen gains {} the conditions of Theorems 2 and 4.",
+        if b.satisfied_by(g) { "satisfy" } else { "do NOT satisfy" }
+    );
+    s
+}

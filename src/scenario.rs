@@ -1,0 +1,350 @@
+//! A simulation scenario as data: Sec. V of the paper, or any variation of it, loaded from a
+//! preset or a TOML file (see `scenarios/paper.toml`, which holds every field).
+//!
+//! Presets: `paper` (Sec. V-A: no disturbance) and `paper-disturbed` (Sec. V-B). Both use the
+//! initial conditions of Sec. V with `q(0)` and `q_d` normalised (their printed values have norm
+//! 0.999986), the reference (51), the limits 500 N / 200 N m per axis, +3 % parameter
+//! uncertainty, Table I's gains, `dt = 1 ms` and the control evaluated at every RK4 stage.
+//!
+//! In a file every field is required and unknown fields are rejected, so that a scenario file
+//! always says everything that produced a result.
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::control::{FiniteTimeGains, GainError, Saturation, SaturationError, SaturationMode};
+use crate::disturbance::Disturbance;
+use crate::math::Quat;
+use crate::plant::PlantState;
+use crate::reference::Spiral;
+use crate::scheme::ObserverInit;
+use crate::vehicle::{Uncertainty, UncertaintyError};
+
+/// When the control system is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ControlTiming {
+    /// Controller and observer evaluated at every integrator stage and integrated with the plant
+    /// (a continuous-time controller, as in the paper's analysis).
+    Continuous,
+    /// A digital controller at `rate_hz`: at each sample it reads the measurement, computes and
+    /// holds the wrench (zero-order hold), and advances the observer by one forward-Euler step
+    /// of the sample period with that measurement and the applied wrench.
+    Sampled {
+        /// Control rate (Hz); the period must be a whole number of plant steps.
+        rate_hz: f64,
+    },
+}
+
+/// Initial conditions of Sec. V.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// `r(0)` (m), inertial NED.
+    pub r: [f64; 3],
+    /// `q(0) = [eta, eps]`, normalised on use.
+    pub q: [f64; 4],
+    /// `v(0)` (m/s), body.
+    pub v: [f64; 3],
+    /// `omega(0)` (rad/s), body.
+    pub omega: [f64; 3],
+    /// Observer `r^(0)` (m).
+    pub r_hat: [f64; 3],
+    /// Observer `v^(0)` (m/s).
+    pub v_hat: [f64; 3],
+}
+
+/// Output options.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputOptions {
+    /// Write every n-th sample to `timeseries.csv` (1 = every step). Metrics use every step.
+    pub decimation: usize,
+}
+
+/// A complete scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name used in outputs.
+    pub name: String,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Plant step (s).
+    pub dt_s: f64,
+    /// Continuous or sampled control.
+    pub control: ControlTiming,
+    /// Actuator limits.
+    pub limits: Saturation,
+    /// How the true plant differs from the nominal model.
+    pub uncertainty: Uncertainty,
+    /// External disturbance.
+    pub disturbance: Disturbance,
+    /// Initial state and observer estimates.
+    pub initial: Initial,
+    /// Desired trajectory (51).
+    pub reference: Spiral,
+    /// Finite-time scheme gains (Table I).
+    pub gains: FiniteTimeGains,
+    /// Output options.
+    pub output: OutputOptions,
+}
+
+/// A scenario that cannot be run.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// Unknown preset.
+    #[error("unknown scenario `{0}`: use `paper`, `paper-disturbed` or a path to a .toml file")]
+    UnknownPreset(String),
+    /// File could not be read.
+    #[error("cannot read scenario file {path}: {source}")]
+    Read {
+        /// Path.
+        path: String,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// File is not a valid scenario.
+    #[error("scenario file {path} is invalid: {message}")]
+    Parse {
+        /// Path.
+        path: String,
+        /// What the parser said (missing/unknown field, type, line).
+        message: String,
+    },
+    /// A value out of range.
+    #[error("scenario `{name}`: {message}")]
+    Invalid {
+        /// Scenario name.
+        name: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// Bad gains.
+    #[error("scenario gains: {0}")]
+    Gains(#[from] GainError),
+    /// Bad limits.
+    #[error("scenario limits: {0}")]
+    Limits(#[from] SaturationError),
+    /// Bad uncertainty.
+    #[error("scenario uncertainty: {0}")]
+    Uncertainty(#[from] UncertaintyError),
+}
+
+fn v3(a: &[f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+impl Scenario {
+    /// Sec. V-A: spiral (51), no disturbance.
+    pub fn paper() -> Self {
+        Scenario {
+            name: "paper".into(),
+            duration_s: 100.0,
+            dt_s: 0.001,
+            control: ControlTiming::Continuous,
+            limits: Saturation::paper(),
+            uncertainty: Uncertainty::default(),
+            disturbance: Disturbance::off(),
+            initial: Initial {
+                r: [5.0, 18.0, -2.0],
+                q: [-0.5000, -0.6928, 0.1732, 0.4899],
+                v: [0.0, 0.0, 0.0],
+                omega: [2.1, -1.3, 1.6],
+                r_hat: [-1.0, 11.0, 6.0],
+                v_hat: [0.9, -1.8, 0.5],
+            },
+            reference: Spiral::paper(),
+            gains: FiniteTimeGains::table1(),
+            output: OutputOptions { decimation: 10 },
+        }
+    }
+
+    /// Sec. V-B: as [`Scenario::paper`] with the disturbances `tau_d1`, `tau_d2`.
+    pub fn paper_disturbed() -> Self {
+        Scenario { name: "paper-disturbed".into(), disturbance: Disturbance::paper(), ..Scenario::paper() }
+    }
+
+    /// A preset by name, or a TOML file by path (validated).
+    pub fn load(spec: &str) -> Result<Self, ScenarioError> {
+        let s = match spec {
+            "paper" => Scenario::paper(),
+            "paper-disturbed" => Scenario::paper_disturbed(),
+            _ if spec.ends_with(".toml") || Path::new(spec).exists() => Scenario::from_file(Path::new(spec))?,
+            _ => return Err(ScenarioError::UnknownPreset(spec.into())),
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Parse a TOML file (not yet validated).
+    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        let p = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read { path: p.clone(), source })?;
+        Scenario::from_toml(&text).map_err(|message| ScenarioError::Parse { path: p, message })
+    }
+
+    /// Parse TOML text (not yet validated).
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        toml::from_str(text).map_err(|e| e.to_string().trim().replace('\n', " "))
+    }
+
+    /// As TOML text (every field).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scenario always serialises")
+    }
+
+    /// Number of plant steps.
+    pub fn steps(&self) -> usize {
+        (self.duration_s / self.dt_s).round() as usize
+    }
+
+    /// Plant steps per control sample (1 in continuous mode).
+    pub fn steps_per_sample(&self) -> usize {
+        match self.control {
+            ControlTiming::Continuous => 1,
+            ControlTiming::Sampled { rate_hz } => (1.0 / (rate_hz * self.dt_s)).round().max(1.0) as usize,
+        }
+    }
+
+    fn invalid(&self, message: String) -> ScenarioError {
+        ScenarioError::Invalid { name: self.name.clone(), message }
+    }
+
+    /// Check ranges and consistency.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        if !(self.dt_s > 0.0 && self.dt_s <= 0.1) {
+            return Err(self.invalid(format!("dt_s = {} must lie in (0, 0.1] s", self.dt_s)));
+        }
+        if !(self.duration_s > 0.0 && self.duration_s <= 1.0e5) {
+            return Err(self.invalid(format!("duration_s = {} must lie in (0, 1e5] s", self.duration_s)));
+        }
+        let n = self.duration_s / self.dt_s;
+        if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+            return Err(
+                self.invalid(format!("duration_s = {} is not a whole number of steps dt_s = {}", self.duration_s, self.dt_s))
+            );
+        }
+        if self.steps() > 50_000_000 {
+            return Err(self.invalid(format!("{} steps is too many (at most 5e7)", self.steps())));
+        }
+        if let ControlTiming::Sampled { rate_hz } = self.control {
+            if !(rate_hz.is_finite() && rate_hz > 0.0) {
+                return Err(self.invalid(format!("control rate {rate_hz} Hz must be positive")));
+            }
+            let m = 1.0 / (rate_hz * self.dt_s);
+            if m < 1.0 - 1e-9 || (m - m.round()).abs() > 1e-6 {
+                return Err(self.invalid(format!(
+                    "control period 1/{rate_hz} Hz must be a whole number (>= 1) of plant steps dt_s = {} s",
+                    self.dt_s
+                )));
+            }
+        }
+        self.limits.validate()?;
+        self.uncertainty.validate()?;
+        self.gains.validate()?;
+        if !(self.disturbance.scale.is_finite() && (0.0..=100.0).contains(&self.disturbance.scale)) {
+            return Err(self.invalid(format!("disturbance scale {} must lie in [0, 100]", self.disturbance.scale)));
+        }
+        for (what, q) in [("initial.q", self.initial.q), ("reference.q_d", self.reference.q_d)] {
+            let n = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+            if !((n - 1.0).abs() <= 1e-3) {
+                return Err(self.invalid(format!(
+                    "{what} = {q:?} has norm {n:.6}: it must be a unit quaternion [eta, eps] (within 1e-3; it is then normalised)"
+                )));
+            }
+        }
+        let all = self
+            .initial
+            .r
+            .iter()
+            .chain(&self.initial.v)
+            .chain(&self.initial.omega)
+            .chain(&self.initial.r_hat)
+            .chain(&self.initial.v_hat);
+        if all.clone().any(|c| !c.is_finite()) {
+            return Err(self.invalid("initial conditions must be finite".into()));
+        }
+        let sp = &self.reference;
+        if !(sp.radius_m.is_finite()
+            && sp.radius_m >= 0.0
+            && sp.rate_rad_s.is_finite()
+            && sp.z0_m.is_finite()
+            && sp.climb_m_s.is_finite())
+        {
+            return Err(self.invalid("reference parameters must be finite, radius >= 0".into()));
+        }
+        if self.output.decimation == 0 {
+            return Err(self.invalid("output.decimation must be >= 1".into()));
+        }
+        Ok(())
+    }
+
+    /// `x(0)` with `q(0)` normalised.
+    pub fn initial_state(&self) -> PlantState {
+        let i = &self.initial;
+        PlantState { r: v3(&i.r), q: Quat::from_wxyz(i.q).normalized(), v: v3(&i.v), w: v3(&i.omega) }
+    }
+
+    /// `r^(0)`, `v^(0)`.
+    pub fn observer_init(&self) -> ObserverInit {
+        ObserverInit { r_hat: v3(&self.initial.r_hat), v_hat: v3(&self.initial.v_hat) }
+    }
+
+    /// Whether the limits are the paper's 500 N / 200 N m per axis.
+    pub fn has_paper_limits(&self) -> bool {
+        self.limits == Saturation { force_n: Some(500.0), moment_nm: Some(200.0), mode: SaturationMode::PerAxis }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_validate_and_round_trip_through_toml() {
+        for s in [Scenario::paper(), Scenario::paper_disturbed()] {
+            s.validate().unwrap();
+            let back = Scenario::from_toml(&s.to_toml()).unwrap();
+            assert_eq!(back, s);
+        }
+    }
+
+    #[test]
+    fn initial_quaternion_is_normalised() {
+        let x = Scenario::paper().initial_state();
+        assert!((x.q.norm() - 1.0).abs() < 1e-15);
+        assert!(x.q.eta < 0.0);
+    }
+
+    #[test]
+    fn unknown_and_missing_fields_are_errors() {
+        let t = Scenario::paper().to_toml();
+        let extra = t.replacen("dt_s", "bogus = 1\ndt_s", 1);
+        let e = Scenario::from_toml(&extra).unwrap_err();
+        assert!(e.contains("bogus"), "{e}");
+        let missing: String = t.lines().filter(|l| !l.starts_with("dt_s")).collect::<Vec<_>>().join("\n");
+        let e = Scenario::from_toml(&missing).unwrap_err();
+        assert!(e.contains("dt_s"), "{e}");
+        let no_limit: String = t.lines().filter(|l| !l.starts_with("force_n")).collect::<Vec<_>>().join("\n");
+        assert!(Scenario::from_toml(&no_limit).unwrap_err().contains("force_n"));
+    }
+
+    #[test]
+    fn out_of_range_values_are_errors() {
+        let mut s = Scenario::paper();
+        s.control = ControlTiming::Sampled { rate_hz: 300.0 };
+        assert!(s.validate().unwrap_err().to_string().contains("whole number"));
+        let mut s = Scenario::paper();
+        s.initial.q = [1.0, 1.0, 0.0, 0.0];
+        assert!(s.validate().unwrap_err().to_string().contains("unit quaternion"));
+        let mut s = Scenario::paper();
+        s.dt_s = -1.0;
+        assert!(s.validate().is_err());
+        let mut s = Scenario::paper();
+        s.limits.force_n = Some(0.0);
+        assert!(s.validate().is_err());
+    }
+}

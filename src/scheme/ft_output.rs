@@ -1,0 +1,85 @@
+//! `ft-output`: the paper's finite-time output-feedback scheme (Theorem 4): the observer (42)
+//! estimates `z^1, z^2` from `r`, `q` and the applied `tau1`; (46) is (35) at `r^ = z^1`,
+//! `v^ = M1^-1 R^T z^2`; (47) is (39) with `v^` in the Coriolis term. The scheme measures only
+//! [`OutputMeasurement`] (no `v`).
+
+use std::sync::Arc;
+
+use crate::control::{FiniteTimeGains, FtRotational, FtTranslational};
+use crate::math::sgn_nonzero;
+use crate::observer::{FtObserver, ObserverState};
+use crate::reference::{Desired, Reference};
+use crate::sensing::OutputMeasurement;
+use crate::vehicle::VehicleParams;
+use crate::wrench::Wrench;
+
+use super::{Estimate, ObserverInit, Scheme, SchemeKind};
+
+/// Observer (42) + controllers (46), (47), nominal model.
+#[derive(Clone)]
+pub struct FtOutputFeedback {
+    reference: Arc<dyn Reference>,
+    m1: nalgebra::Vector3<f64>,
+    tau1: FtTranslational,
+    tau2: FtRotational,
+    observer: FtObserver,
+    s: f64,
+}
+
+impl FtOutputFeedback {
+    /// From validated gains, the nominal parameters and the reference.
+    pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams, reference: Arc<dyn Reference>) -> Self {
+        FtOutputFeedback {
+            reference,
+            m1: nominal.m1,
+            tau1: FtTranslational::new(g, nominal),
+            tau2: FtRotational::new(g, nominal),
+            observer: FtObserver::new(g, nominal),
+            s: 1.0,
+        }
+    }
+
+    /// The observer (for its Lyapunov function).
+    pub fn observer(&self) -> &FtObserver {
+        &self.observer
+    }
+
+    /// The frozen `sgn(e_eta(0))`.
+    pub fn attitude_sign(&self) -> f64 {
+        self.s
+    }
+}
+
+impl Scheme for FtOutputFeedback {
+    type Meas = OutputMeasurement;
+    type State = ObserverState;
+
+    fn kind(&self) -> SchemeKind {
+        SchemeKind::FtOutput
+    }
+
+    fn init(&mut self, t0: f64, y0: &OutputMeasurement, obs0: &ObserverInit) -> ObserverState {
+        let rs = self.reference.at(t0);
+        self.s = sgn_nonzero(rs.q_d.conj().mul(&y0.q).eta);
+        self.observer.initial(&y0.q, &obs0.r_hat, &obs0.v_hat)
+    }
+
+    #[inline]
+    fn command(&self, t: f64, y: &OutputMeasurement, xc: &ObserverState) -> Wrench {
+        let rs = self.reference.at(t);
+        let des = Desired::new(&rs, &self.m1, &y.q, &y.w);
+        let v_hat = self.observer.v_hat(&y.q, xc);
+        let f = self.tau1.eval(&rs, &des, &xc.z1, &y.q, &v_hat, &y.w).tau1;
+        let m = self.tau2.eval(&des, self.s, &y.q, &v_hat, &y.w).tau2;
+        Wrench::new(f, m)
+    }
+
+    #[inline]
+    fn rate(&self, _: f64, y: &OutputMeasurement, xc: &ObserverState, applied: &Wrench) -> ObserverState {
+        self.observer.rate(&y.r, &y.q, xc, &applied.force)
+    }
+
+    fn estimate(&self, y: &OutputMeasurement, xc: &ObserverState) -> Option<Estimate> {
+        Some(Estimate { r_hat: xc.z1, v_hat: self.observer.v_hat(&y.q, xc) })
+    }
+}

@@ -1,0 +1,14 @@
+//! The vehicle: Kambara's parameters (Sec. V), their perturbation, and the Fossen terms of
+//! (15)-(25) computed from them.
+//!
+//! Frames and units: body frame B (x forward, z down), inertial frame I (NED, z down); SI units
+//! (m, kg, s, N, N m, rad). `nu = [v; omega]` is in B. The B-frame origin is the centre of gravity
+//! (`r_G = 0`, Sec. III-C), so `M` is diagonal (20).
+
+mod dynamics;
+mod params;
+mod uncertainty;
+
+pub use dynamics::{ForceTerms, accelerations, coriolis, damping, kinetic_energy, restoring, restoring_eq19};
+pub use params::{ParamError, VehicleParams};
+pub use uncertainty::{Uncertainty, UncertaintyError, UncertaintyMode};
