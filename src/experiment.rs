@@ -72,7 +72,7 @@ pub enum ExperimentError {
     #[error(transparent)]
     Uncertainty(#[from] UncertaintyError),
     /// The plant could not be built.
-    #[error("cannot build the {plant} plant: {source}")]
+    #[error("cannot build the {plant} plant")]
     Plant {
         /// Plant name.
         plant: &'static str,
@@ -80,7 +80,7 @@ pub enum ExperimentError {
         source: PlantError,
     },
     /// The run failed.
-    #[error("{scheme} on the {plant} plant, scenario `{scenario}`: {source}")]
+    #[error("{scheme} on the {plant} plant, scenario `{scenario}`")]
     Run {
         /// Scheme name.
         scheme: &'static str,

@@ -14,13 +14,14 @@ use std::path::Path;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::control::gains::ObserverErrorBound;
 use crate::control::{FiniteTimeGains, GainError, Saturation, SaturationError, SaturationMode};
 use crate::disturbance::Disturbance;
 use crate::math::Quat;
 use crate::plant::PlantState;
 use crate::reference::Spiral;
 use crate::scheme::ObserverInit;
-use crate::vehicle::{Uncertainty, UncertaintyError};
+use crate::vehicle::{Uncertainty, UncertaintyError, VehicleParams};
 
 /// When the control system is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -99,7 +100,7 @@ pub enum ScenarioError {
     #[error("unknown scenario `{0}`: use `paper`, `paper-disturbed` or a path to a .toml file")]
     UnknownPreset(String),
     /// File could not be read.
-    #[error("cannot read scenario file {path}: {source}")]
+    #[error("cannot read scenario file {path}")]
     Read {
         /// Path.
         path: String,
@@ -291,6 +292,17 @@ impl Scenario {
     /// `r^(0)`, `v^(0)`.
     pub fn observer_init(&self) -> ObserverInit {
         ObserverInit { r_hat: v3(&self.initial.r_hat), v_hat: v3(&self.initial.v_hat) }
+    }
+
+    /// The initial observer error for Theorem 4's `phi1`: `z~1(0) = r(0) - r^(0)`,
+    /// `z~2(0) = R(q0) M1 (v(0) - v^(0))` with the nominal `M1` (needs the unmeasured `v(0)`).
+    pub fn observer_error(&self, nominal: &VehicleParams) -> ObserverErrorBound {
+        let x0 = self.initial_state();
+        let o = self.observer_init();
+        ObserverErrorBound::Initial {
+            z1_tilde0: x0.r - o.r_hat,
+            z2_tilde0: x0.q.rot() * nominal.m1.component_mul(&(x0.v - o.v_hat)),
+        }
     }
 
     /// Whether the limits are the paper's 500 N / 200 N m per axis.

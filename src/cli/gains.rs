@@ -24,21 +24,13 @@ pub struct GainsArgs {
     pub json: bool,
 }
 
-/// The observer-error bound of a scenario: `z~1(0) = r(0) - r^(0)`,
-/// `z~2(0) = R(q0) M1 (v(0) - v^(0))`.
-pub fn initial_error(sc: &Scenario, nominal: &VehicleParams) -> ObserverErrorBound {
-    let x0 = sc.initial_state();
-    let o = sc.observer_init();
-    ObserverErrorBound::Initial { z1_tilde0: x0.r - o.r_hat, z2_tilde0: x0.q.rot() * nominal.m1.component_mul(&(x0.v - o.v_hat)) }
-}
-
 /// Print the bounds.
 pub fn gains(a: &GainsArgs) -> Result<(), Failure> {
     let sc = Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
     let nominal = VehicleParams::kambara();
     let err = match a.phi1 {
         Some(p) => ObserverErrorBound::Phi1(p),
-        None => initial_error(&sc, &nominal),
+        None => sc.observer_error(&nominal),
     };
     let b = Bounds::compute(&sc.gains, &nominal.m1, &err).map_err(|e| Failure::Usage(e.into()))?;
     if a.json {

@@ -14,7 +14,7 @@
 
 mod analytic;
 
-pub use analytic::AnalyticPlant;
+pub use analytic::{AnalyticPlant, state_rate};
 
 use nalgebra::Vector3;
 

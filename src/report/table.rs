@@ -74,7 +74,7 @@ pub fn summary_table(outcomes: &[&Outcome]) -> String {
 pub fn feasibility_line(o: &Outcome) -> String {
     let f = &o.feasibility;
     format!(
-        "steady tracking needs |tau1| up to [{:.0}, {:.0}, {:.0}] N and |tau2| up to [{:.0}, {:.0}, {:.0}] N m per body axis (nominal model); limits {} N / {} N m ({:?}): {}",
+        "steady tracking needs |tau1| up to [{:.0}, {:.0}, {:.0}] N and |tau2| up to [{:.0}, {:.0}, {:.0}] N m per body axis (nominal model); limits {} N / {} N m ({}): {}",
         f.required_force_n[0],
         f.required_force_n[1],
         f.required_force_n[2],
@@ -83,7 +83,10 @@ pub fn feasibility_line(o: &Outcome) -> String {
         f.required_moment_nm[2],
         limit(f.limit_force_n),
         limit(f.limit_moment_nm),
-        f.limit_mode,
+        match f.limit_mode {
+            crate::control::SaturationMode::PerAxis => "per axis",
+            crate::control::SaturationMode::Norm => "on the norm",
+        },
         if f.feasible { "feasible" } else { "NOT feasible: the reference cannot be tracked exactly everywhere" }
     )
 }

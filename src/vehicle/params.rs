@@ -67,6 +67,13 @@ impl VehicleParams {
         }
     }
 
+    /// The 6x6 inertia `M = diag(M1, M2)` of (20) (kg, kg m^2).
+    pub fn mass_matrix(&self) -> nalgebra::Matrix6<f64> {
+        nalgebra::Matrix6::from_diagonal(&nalgebra::Vector6::new(
+            self.m1.x, self.m1.y, self.m1.z, self.m2.x, self.m2.y, self.m2.z,
+        ))
+    }
+
     /// Names of the scalar parameters, in the order of [`VehicleParams::for_each_mut`].
     pub const NAMES: [&'static str; 26] = [
         "m11", "m22", "m33", "m44", "m55", "m66", //

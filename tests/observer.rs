@@ -1,0 +1,127 @@
+//! Theorem 3: the finite-time observer (42)-(44) with the exact model and tau_d = 0, and the
+//! output-feedback scheme's blindness to the translational velocity.
+
+mod common;
+
+use ftauv::control::{FiniteTimeGains, Saturation};
+use ftauv::experiment::{PlantKind, RunSpec, run_on};
+use ftauv::integrate::Tableau;
+use ftauv::metrics::settle_time;
+use ftauv::observer::FtObserver;
+use ftauv::plant::{AnalyticPlant, Plant, PlantError, PlantState, StageForces, StageInput};
+use ftauv::scenario::Scenario;
+use ftauv::scheme::{FtOutputFeedback, Scheme, SchemeKind};
+use ftauv::sensing::{Measurement, OutputMeasurement};
+use ftauv::vehicle::{Uncertainty, VehicleParams};
+
+/// Exact model, no disturbance, the paper's limits: the observer error z~ = (z~1, z~2) reaches
+/// 1e-8 in finite time and stays there; V_ob (C.1) never increases by more than 1e-12 of V_ob(0)
+/// between samples (RK4's local error; the run's largest rise is printed).
+#[test]
+fn observer_converges_in_finite_time_and_v_ob_decreases() {
+    let mut sc = Scenario::paper();
+    sc.uncertainty = Uncertainty::exact();
+    sc.duration_s = 30.0;
+    let o = common::run(SchemeKind::FtOutput, sc);
+    let p = VehicleParams::kambara();
+    let obs = FtObserver::new(&FiniteTimeGains::table1(), &p);
+    let s = &o.log.samples;
+    let z = |x: &ftauv::log::Sample| {
+        let z1 = x.r_tilde().unwrap();
+        let z2 = x.x.q.rot() * p.m1.component_mul(&x.v_tilde().unwrap());
+        (z1, z2)
+    };
+    let t: Vec<f64> = s.iter().map(|x| x.t).collect();
+    let norm = |x: &ftauv::log::Sample| {
+        let (a, b) = z(x);
+        (a.norm_squared() + b.norm_squared()).sqrt()
+    };
+    let settle = settle_time(&t, s.iter().map(norm), 1e-8).expect("observer error reaches 1e-8");
+    assert!(settle < 20.0, "observer settles at {settle} s");
+    let v: Vec<f64> = s
+        .iter()
+        .map(|x| {
+            let (a, b) = z(x);
+            obs.lyapunov(&a, &b)
+        })
+        .collect();
+    let rise = v.windows(2).map(|w| w[1] - w[0]).fold(f64::NEG_INFINITY, f64::max);
+    eprintln!("observer: ||z~|| < 1e-8 from t = {settle:.3} s; V_ob(0) = {:.4e}; largest rise {rise:e}", v[0]);
+    assert!(rise <= 1e-12 * v[0], "V_ob rose by {rise:e} (V_ob(0) = {:e})", v[0]);
+    assert!(v.last().unwrap() < &1e-16);
+}
+
+/// The output-feedback scheme measures only r, q, omega ([`OutputMeasurement`] has no v).
+#[test]
+fn output_feedback_measurement_has_no_velocity() {
+    const { assert!(!<OutputMeasurement as Measurement>::HAS_VELOCITY) };
+    fn meas_of<S: Scheme<Meas = OutputMeasurement>>(_: &S) {}
+    let sc = Scenario::paper();
+    let reference = std::sync::Arc::new(sc.reference.clone());
+    meas_of(&FtOutputFeedback::new(&sc.gains, &VehicleParams::kambara(), reference));
+}
+
+/// A plant whose every reported velocity is NaN: anything that reads v is poisoned.
+struct VelocityBlind(AnalyticPlant);
+
+struct Blindfold<'a>(&'a mut dyn StageInput);
+
+fn blind(x: &PlantState) -> PlantState {
+    PlantState { v: nalgebra::Vector3::repeat(f64::NAN), ..*x }
+}
+
+impl StageInput for Blindfold<'_> {
+    fn forces(&mut self, stage: usize, t: f64, x: &PlantState) -> StageForces {
+        self.0.forces(stage, t, &blind(x))
+    }
+}
+
+impl Plant for VelocityBlind {
+    fn name(&self) -> &'static str {
+        "analytic"
+    }
+    fn time(&self) -> f64 {
+        self.0.time()
+    }
+    fn dt(&self) -> f64 {
+        self.0.dt()
+    }
+    fn state(&self) -> PlantState {
+        blind(&self.0.state())
+    }
+    fn params(&self) -> &VehicleParams {
+        self.0.params()
+    }
+    fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
+        self.0.set_state(t, x)
+    }
+    fn stage_tableau(&self) -> Option<&'static Tableau> {
+        self.0.stage_tableau()
+    }
+    fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
+        self.0.step(&mut Blindfold(input))
+    }
+}
+
+/// End to end: ft-output gives bit-identical commands and trajectories when every velocity it
+/// could read is NaN; ft-state, which does read v, is poisoned.
+#[test]
+fn output_feedback_is_blind_to_velocity_end_to_end() {
+    let mut sc = Scenario::paper();
+    sc.duration_s = 5.0;
+    sc.limits = Saturation { force_n: Some(1000.0), ..Saturation::paper() };
+    let true_p = sc.uncertainty.apply(&VehicleParams::kambara()).unwrap();
+    let spec = |scheme| RunSpec { plant: PlantKind::Analytic, scheme, scenario: sc.clone(), nominal: VehicleParams::kambara() };
+    let mk = || AnalyticPlant::new(true_p.clone(), sc.dt_s, 0.0, sc.initial_state()).unwrap();
+
+    let normal = run_on(&mut mk(), &spec(SchemeKind::FtOutput)).unwrap();
+    let blinded = run_on(&mut VelocityBlind(mk()), &spec(SchemeKind::FtOutput)).unwrap();
+    assert_eq!(normal.samples.len(), blinded.samples.len());
+    for (a, b) in normal.samples.iter().zip(&blinded.samples) {
+        assert_eq!(a.tau_cmd, b.tau_cmd, "t = {}", a.t);
+        assert_eq!(a.x.r, b.x.r);
+        assert_eq!(a.x.q, b.x.q);
+    }
+    let poisoned = run_on(&mut VelocityBlind(mk()), &spec(SchemeKind::FtState));
+    assert!(poisoned.is_err() || poisoned.unwrap().samples.iter().any(|s| !s.tau_cmd.is_finite()));
+}
