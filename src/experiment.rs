@@ -93,7 +93,12 @@ pub enum ExperimentError {
     },
 }
 
-fn drive<S: Scheme>(plant: &mut dyn Plant, mut scheme: S, spec: &RunSpec, reference: &dyn Reference) -> Result<Log, RunError> {
+fn drive<S: Scheme>(
+    plant: &mut dyn Plant,
+    mut scheme: S,
+    spec: &RunSpec,
+    reference: &Arc<dyn Reference>,
+) -> Result<Log, RunError> {
     let sc = &spec.scenario;
     let cfg = LoopConfig {
         steps: sc.steps(),
@@ -112,8 +117,8 @@ pub fn run_on(plant: &mut dyn Plant, spec: &RunSpec) -> Result<Log, RunError> {
     let reference: Arc<dyn Reference> = Arc::new(spec.scenario.reference.clone());
     let (g, nom) = (&spec.scenario.gains, &spec.nominal);
     match spec.scheme {
-        SchemeKind::FtOutput => drive(plant, FtOutputFeedback::new(g, nom, reference.clone()), spec, &*reference),
-        SchemeKind::FtState => drive(plant, FtStateFeedback::new(g, nom, reference.clone()), spec, &*reference),
+        SchemeKind::FtOutput => drive(plant, FtOutputFeedback::new(g, nom), spec, &reference),
+        SchemeKind::FtState => drive(plant, FtStateFeedback::new(g, nom), spec, &reference),
     }
 }
 

@@ -1,18 +1,53 @@
-//! The run log: one typed [`Sample`] per plant step. Metrics, CSV files and figures read only
-//! this log. Errors are those of Sec. III-D: `e_r = r - r_d` (inertial), `e_q = q_d_bar (x) q`,
-//! `e_v = v - v_d` with `v_d = R^T(q) r_d_dot`, `e_omega = omega - omega_d` (body).
-//! Observer errors: `r~ = r - r^`, `v~ = v - v^`.
+//! The run log: one compact [`Record`] per plant step, and the derived [`Sample`] view (errors,
+//! desired motion, disturbance) computed from it on demand. Metrics, CSV files and figures read
+//! only the log. Errors are those of Sec. III-D: `e_r = r - r_d` (inertial),
+//! `e_q = q_d_bar (x) q`, `e_v = v - v_d` with `v_d = R^T(q) r_d_dot`, `e_omega = omega - omega_d`
+//! (body). Observer errors: `r~ = r - r^`, `v~ = v - v^`.
+//!
+//! Only what the loop produces is stored (state, estimates, commanded and applied wrench: 256
+//! bytes a step); the rest is a function of it and of the reference, so it is recomputed when
+//! read rather than written 10^5 times per run.
+
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 
+use crate::disturbance::Disturbance;
 use crate::math::Quat;
 use crate::plant::PlantState;
-use crate::reference::{Desired, RefSample};
+use crate::reference::{RefSample, Reference, Tracking};
 use crate::scheme::Estimate;
 use crate::wrench::Wrench;
 
-/// The loop's state at one instant `t`: plant state, desired motion, errors, estimates, and the
-/// wrenches acting from `t` (at the first stage of the step that starts at `t`).
+/// What the loop stores at each instant `t`: the plant state, the estimates, and the wrenches
+/// acting from `t` (at the first stage of the step that starts at `t`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Record {
+    /// Time (s).
+    pub t: f64,
+    /// Plant state.
+    pub x: PlantState,
+    /// `r^` (m), NaN without observer.
+    pub r_hat: Vector3<f64>,
+    /// `v^` (m/s), NaN without observer.
+    pub v_hat: Vector3<f64>,
+    /// Commanded wrench (before saturation).
+    pub tau_cmd: Wrench,
+    /// Applied wrench (after saturation).
+    pub tau_app: Wrench,
+}
+
+impl Record {
+    /// From the loop's values.
+    pub fn new(t: f64, x: &PlantState, est: Option<Estimate>, tau_cmd: Wrench, tau_app: Wrench) -> Self {
+        let nan = Vector3::repeat(f64::NAN);
+        let (r_hat, v_hat) = est.map_or((nan, nan), |e| (e.r_hat, e.v_hat));
+        Record { t, x: *x, r_hat, v_hat, tau_cmd, tau_app }
+    }
+}
+
+/// The loop at one instant `t`, derived from a [`Record`]: plant state, desired motion, errors,
+/// estimates, disturbance, and the wrenches acting from `t`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     /// Time (s).
@@ -40,21 +75,14 @@ pub struct Sample {
 }
 
 impl Sample {
-    /// Build a sample, computing the desired motion and errors.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        t: f64,
-        x: &PlantState,
-        rs: &RefSample,
-        m1: &Vector3<f64>,
-        est: Option<Estimate>,
-        tau_cmd: Wrench,
-        tau_app: Wrench,
-        tau_d: Wrench,
-    ) -> Self {
-        let des = Desired::new(rs, m1, &x.q, &x.w);
+    /// The derived view of a record, with the reference `rs` at its time and the disturbance
+    /// acting then.
+    pub fn new(rec: &Record, rs: &RefSample, tau_d: Wrench) -> Self {
+        let x = &rec.x;
+        let des = Tracking::new(rs, &x.q, &x.q.rot(), &x.w);
+        let est = (!rec.r_hat.x.is_nan()).then_some(Estimate { r_hat: rec.r_hat, v_hat: rec.v_hat });
         Sample {
-            t,
+            t: rec.t,
             x: *x,
             r_d: rs.r_d,
             e_r: x.r - rs.r_d,
@@ -62,8 +90,8 @@ impl Sample {
             e_v: x.v - des.v_d,
             e_w: x.w - des.omega_d,
             est,
-            tau_cmd,
-            tau_app,
+            tau_cmd: rec.tau_cmd,
+            tau_app: rec.tau_app,
             tau_d,
         }
     }
@@ -135,22 +163,65 @@ impl Sample {
     }
 }
 
-/// Every sample of a run, in time order.
-#[derive(Clone, Debug, Default)]
+/// Every record of a run, in time order, with what is needed to derive the samples.
+#[derive(Clone)]
 pub struct Log {
-    /// Samples at `t_0, t_0 + dt, ..., t_end`.
-    pub samples: Vec<Sample>,
+    /// Records at `t_0, t_0 + dt, ..., t_end`.
+    pub records: Vec<Record>,
+    reference: Arc<dyn Reference>,
+    disturbance: Disturbance,
+}
+
+impl std::fmt::Debug for Log {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Log").field("records", &self.records.len()).finish()
+    }
 }
 
 impl Log {
-    /// An empty log with room for `n` samples.
-    pub fn with_capacity(n: usize) -> Self {
-        Log { samples: Vec::with_capacity(n) }
+    /// An empty log with room for `n` records, for a run with this reference and disturbance.
+    pub fn new(n: usize, reference: Arc<dyn Reference>, disturbance: Disturbance) -> Self {
+        Log { records: Vec::with_capacity(n), reference, disturbance }
+    }
+
+    /// Number of records.
+    pub fn len(&self) -> usize {
+        self.records.len()
+    }
+
+    /// Whether it is empty.
+    pub fn is_empty(&self) -> bool {
+        self.records.is_empty()
+    }
+
+    /// Whether the scheme had an observer.
+    pub fn has_estimates(&self) -> bool {
+        self.records.first().is_some_and(|r| !r.r_hat.x.is_nan())
+    }
+
+    /// The derived view of a record.
+    pub fn derive(&self, rec: &Record) -> Sample {
+        Sample::new(rec, &self.reference.at(rec.t), self.disturbance.at(rec.t))
+    }
+
+    /// Sample `i`.
+    pub fn sample(&self, i: usize) -> Sample {
+        self.derive(&self.records[i])
+    }
+
+    /// Every sample, in time order.
+    pub fn samples(&self) -> impl ExactSizeIterator<Item = Sample> + DoubleEndedIterator + '_ {
+        self.records.iter().map(|r| self.derive(r))
     }
 
     /// The last sample.
-    pub fn last(&self) -> Option<&Sample> {
-        self.samples.last()
+    pub fn last(&self) -> Option<Sample> {
+        self.records.last().map(|r| self.derive(r))
+    }
+
+    /// The first sample.
+    pub fn first(&self) -> Option<Sample> {
+        self.records.first().map(|r| self.derive(r))
     }
 }
 
@@ -161,8 +232,8 @@ mod tests {
     #[test]
     fn columns_match_values() {
         let x = PlantState { r: Vector3::zeros(), q: Quat::identity(), v: Vector3::zeros(), w: Vector3::zeros() };
-        let rs = crate::reference::Reference::at(&crate::reference::Spiral::paper(), 0.0);
-        let s = Sample::new(0.0, &x, &rs, &Vector3::new(1.0, 1.0, 1.0), None, Wrench::zero(), Wrench::zero(), Wrench::zero());
+        let rs = crate::reference::Spiral::paper().at(0.0);
+        let s = Sample::new(&Record::new(0.0, &x, None, Wrench::zero(), Wrench::zero()), &rs, Wrench::zero());
         assert_eq!(Sample::columns().len(), s.values().len());
     }
 }

@@ -21,12 +21,22 @@ pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// `x^a` for `x > 0`, computed as `2^(a log2 x)`.
+///
+/// About 30 % cheaper than `powf` on glibc (the controllers and observer evaluate 15 fractional
+/// powers per call), at a relative error below 1e-14 for the exponents and magnitudes used here
+/// (tested against `powf` in `tests/math.rs`).
+#[inline]
+pub fn pow_pos(x: f64, a: f64) -> f64 {
+    (a * x.log2()).exp2()
+}
+
 /// `sig^a(x) = sgn(x) |x|^a` (Sec. II-A), with `sig^a(0) = 0`.
 ///
 /// Real-valued for every real `x` (never NaN for a finite `x`), odd in `x`, and continuous for `a > 0`.
 #[inline]
 pub fn sig(x: f64, a: f64) -> f64 {
-    if x == 0.0 { 0.0 } else { x.signum() * x.abs().powf(a) }
+    if x == 0.0 { 0.0 } else { x.signum() * pow_pos(x.abs(), a) }
 }
 
 /// Elementwise [`sig`] of a vector.
@@ -61,21 +71,25 @@ pub struct Quat {
 
 impl Quat {
     /// `[1, 0, 0, 0]`: no rotation.
+    #[inline]
     pub fn identity() -> Self {
         Quat { eta: 1.0, eps: Vector3::zeros() }
     }
 
     /// From the scalar and the vector part.
+    #[inline]
     pub fn new(eta: f64, eps: Vector3<f64>) -> Self {
         Quat { eta, eps }
     }
 
     /// From `[w, x, y, z]` (paper order = MuJoCo `qpos[3..7]` order).
+    #[inline]
     pub fn from_wxyz(a: [f64; 4]) -> Self {
         Quat { eta: a[0], eps: Vector3::new(a[1], a[2], a[3]) }
     }
 
     /// To `[w, x, y, z]` (paper order = MuJoCo `qpos[3..7]` order).
+    #[inline]
     pub fn to_wxyz(&self) -> [f64; 4] {
         [self.eta, self.eps.x, self.eps.y, self.eps.z]
     }
@@ -102,28 +116,33 @@ impl Quat {
     }
 
     /// Euclidean norm `sqrt(eta^2 + eps^T eps)` (8).
+    #[inline]
     pub fn norm(&self) -> f64 {
         (self.eta * self.eta + self.eps.norm_squared()).sqrt()
     }
 
     /// `q / |q|`.
+    #[inline]
     pub fn normalized(&self) -> Self {
         let n = self.norm();
         Quat { eta: self.eta / n, eps: self.eps / n }
     }
 
     /// Conjugate `q_bar = [eta, -eps]`; the inverse of a unit quaternion.
+    #[inline]
     pub fn conj(&self) -> Self {
         Quat { eta: self.eta, eps: -self.eps }
     }
 
     /// `-q`: the same attitude, `R(-q) = R(q)` (13).
+    #[inline]
     pub fn neg(&self) -> Self {
         Quat { eta: -self.eta, eps: -self.eps }
     }
 
     /// The quaternion product (28): `q_a (x) q_b = [eta_a eta_b - eps_a^T eps_b;
     /// eta_a eps_b + eta_b eps_a + eps_a x eps_b]` (Hamilton convention).
+    #[inline]
     pub fn mul(&self, b: &Quat) -> Quat {
         Quat { eta: self.eta * b.eta - self.eps.dot(&b.eps), eps: b.eps * self.eta + self.eps * b.eta + self.eps.cross(&b.eps) }
     }

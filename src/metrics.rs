@@ -140,15 +140,13 @@ fn max(it: &mut dyn Iterator<Item = f64>) -> f64 {
 impl Metrics {
     /// Compute from a log and the limits that were in force.
     pub fn from_log(log: &Log, saturation: &Saturation) -> Self {
-        let s = &log.samples;
-        let t: Vec<f64> = s.iter().map(|x| x.t).collect();
-        let rows: Vec<[f64; 6]> = s.iter().map(norms).collect();
-        let has_est = s.first().is_some_and(|x| x.est.is_some());
-        let tail = &rows[tail_start(&t, TAIL_S)..];
-        let n = s.len().max(1) as f64;
+        let n = log.len();
+        let (mut t, mut rows) = (Vec::with_capacity(n), Vec::with_capacity(n));
         let (mut sat_f, mut sat_m) = (0usize, 0usize);
         let (mut pc, mut pa) = (Peak { force_n: 0.0, moment_nm: 0.0 }, Peak { force_n: 0.0, moment_nm: 0.0 });
-        for x in s {
+        for x in log.samples() {
+            t.push(x.t);
+            rows.push(norms(&x));
             let (f, m) = saturation.is_active(&x.tau_cmd);
             sat_f += f as usize;
             sat_m += m as usize;
@@ -157,6 +155,9 @@ impl Metrics {
             pa.force_n = pa.force_n.max(x.tau_app.force.amax());
             pa.moment_nm = pa.moment_nm.max(x.tau_app.moment.amax());
         }
+        let has_est = log.has_estimates();
+        let tail = &rows[tail_start(&t, TAIL_S)..];
+        let n = n.max(1) as f64;
         let settle = |j: usize, th: f64| settle_time(&t, rows.iter().map(|r| r[j]), th);
         Metrics {
             settle_s: SettleTimes {
@@ -170,7 +171,7 @@ impl Metrics {
             peak_commanded: pc,
             peak_applied: pa,
             saturated_fraction: SaturatedFraction { force: sat_f as f64 / n, moment: sat_m as f64 / n },
-            final_e_eta: s.last().map_or(f64::NAN, |x| x.e_q.eta),
+            final_e_eta: log.last().map_or(f64::NAN, |x| x.e_q.eta),
         }
     }
 }

@@ -11,7 +11,7 @@
 //! - (32): `z_1d = r_d`, `z_2d = R M1 v_d = R M1 R^T r_d_dot`, and
 //!   `z_2d_dot = R [S(omega) M1 - M1 S(omega)] R^T r_d_dot + R M1 R^T r_d_ddot`.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::math::Quat;
@@ -104,12 +104,24 @@ pub struct Desired {
     pub z2d_dot: Vector3<f64>,
 }
 
-impl Desired {
-    /// Evaluate with the measured attitude `q` and angular rate `w` and the nominal `diag(M1)`.
+/// The attitude error and desired body velocities of (26), (28) — the part of [`Desired`] the
+/// log needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tracking {
+    /// `e_q = q_d_bar (x) q` (28).
+    pub e_q: Quat,
+    /// `v_d = R^T(q) r_d_dot` (26), m/s, B frame.
+    pub v_d: Vector3<f64>,
+    /// `omega_d = R^T(e_q) w_dd` (26), rad/s, B frame.
+    pub omega_d: Vector3<f64>,
+    /// `omega_d_dot` (31), rad/s^2, B frame.
+    pub omega_d_dot: Vector3<f64>,
+}
+
+impl Tracking {
+    /// With the measured attitude `q` (rotation `rot = R(q)`) and rate `w`.
     #[inline]
-    pub fn new(rs: &RefSample, m1: &Vector3<f64>, q: &Quat, w: &Vector3<f64>) -> Self {
-        let rot = q.rot();
-        let rt = rot.transpose();
+    pub fn new(rs: &RefSample, q: &Quat, rot: &Matrix3<f64>, w: &Vector3<f64>) -> Self {
         let e_q = rs.q_d.conj().mul(q);
         let (omega_d, omega_d_dot) = if rs.w_dd == Vector3::zeros() && rs.w_dd_dot == Vector3::zeros() {
             (Vector3::zeros(), Vector3::zeros())
@@ -119,12 +131,42 @@ impl Desired {
             let e_w = w - omega_d;
             (omega_d, re_t * rs.w_dd_dot - e_w.cross(&omega_d))
         };
-        let v_d = rt * rs.r_d_dot;
+        Tracking { e_q, v_d: rot.transpose() * rs.r_d_dot, omega_d, omega_d_dot }
+    }
+}
+
+impl Desired {
+    /// Evaluate with the measured attitude `q` and angular rate `w` and the nominal `diag(M1)`.
+    #[inline]
+    pub fn new(rs: &RefSample, m1: &Vector3<f64>, q: &Quat, w: &Vector3<f64>) -> Self {
+        let rot = q.rot();
+        let rt = rot.transpose();
+        let Tracking { e_q, v_d, omega_d, omega_d_dot } = Tracking::new(rs, q, &rot, w);
         let m1vd = m1.component_mul(&v_d);
         let z2d = rot * m1vd;
         // [S(w) M1 - M1 S(w)] v_d = w x (M1 v_d) - M1 (w x v_d)
         let z2d_dot = rot * (w.cross(&m1vd) - m1.component_mul(&w.cross(&v_d)) + m1.component_mul(&(rt * rs.r_d_ddot)));
         Desired { e_q, v_d, omega_d, omega_d_dot, z2d, z2d_dot }
+    }
+}
+
+/// The desired motion at one instant as the control loop sees it: the reference sample and the
+/// quantities derived from it with the measured attitude and rate. The loop computes it once per
+/// evaluation and hands it to the scheme and the log.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Target {
+    /// The reference at `t`.
+    pub rs: RefSample,
+    /// Derived with the measured `q`, `omega` and the nominal `M1`.
+    pub des: Desired,
+}
+
+impl Target {
+    /// Evaluate `reference` at `t` with the measured `q`, `w` and the nominal `diag(M1)`.
+    #[inline]
+    pub fn new(reference: &dyn Reference, t: f64, m1: &Vector3<f64>, q: &Quat, w: &Vector3<f64>) -> Self {
+        let rs = reference.at(t);
+        Target { rs, des: Desired::new(&rs, m1, q, w) }
     }
 }
 

@@ -17,9 +17,11 @@ use nalgebra::Vector3;
 use crate::control::Saturation;
 use crate::disturbance::Disturbance;
 use crate::integrate::{OdeState, StageCombiner};
-use crate::log::{Log, Sample};
+use crate::log::{Log, Record};
 use crate::plant::{Plant, PlantError, PlantState, StageForces, StageInput};
-use crate::reference::Reference;
+use std::sync::Arc;
+
+use crate::reference::{Reference, Target};
 use crate::scenario::ControlTiming;
 use crate::scheme::{ObserverInit, Scheme};
 use crate::sensing::Measurement;
@@ -38,8 +40,8 @@ pub struct LoopConfig<'a> {
     pub disturbance: Disturbance,
     /// Observer initial estimates.
     pub observer_init: ObserverInit,
-    /// Desired motion (for the logged errors).
-    pub reference: &'a dyn Reference,
+    /// Desired motion.
+    pub reference: &'a Arc<dyn Reference>,
     /// Nominal `diag(M1)` (for the logged `v_d`).
     pub nominal_m1: Vector3<f64>,
 }
@@ -81,10 +83,10 @@ pub enum RunError {
 /// Integrates the scheme's state along the plant's stages (continuous timing).
 struct CoIntegrated<'s, S: Scheme> {
     scheme: &'s S,
-    saturation: &'s Saturation,
-    disturbance: &'s Disturbance,
+    cfg: &'s LoopConfig<'s>,
     comb: StageCombiner<S::State>,
-    first: (Wrench, Wrench),
+    /// The commanded and applied wrench of the first stage.
+    first: Option<(Wrench, Wrench)>,
 }
 
 impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
@@ -92,13 +94,14 @@ impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
     fn forces(&mut self, stage: usize, t: f64, x: &PlantState) -> StageForces {
         let xc = self.comb.stage_state();
         let y = S::Meas::sense(x);
-        let cmd = self.scheme.command(t, &y, &xc);
-        let app = self.saturation.apply(&cmd);
-        self.comb.push(self.scheme.rate(t, &y, &xc, &app));
+        let target = self.cfg.target(t, &y);
+        let cmd = self.scheme.command(&y, &xc, &target);
+        let app = self.cfg.saturation.apply(&cmd);
+        self.comb.push(self.scheme.rate(&y, &xc, &target, &app));
         if stage == 0 {
-            self.first = (cmd, app);
+            self.first = Some((cmd, app));
         }
-        StageForces { control: app, disturbance: self.disturbance.at(t) }
+        StageForces { control: app, disturbance: self.cfg.disturbance.at(t) }
     }
 }
 
@@ -115,38 +118,40 @@ impl StageInput for Held<'_> {
     }
 }
 
+impl LoopConfig<'_> {
+    /// The desired motion at `t` as seen with the measured attitude and rate.
+    #[inline]
+    fn target<M: Measurement>(&self, t: f64, y: &M) -> Target {
+        let o = y.output();
+        Target::new(&**self.reference, t, &self.nominal_m1, &o.q, &o.w)
+    }
+}
+
 /// Run the closed loop for `cfg.steps` plant steps from the plant's current state.
 pub fn run_loop<P: Plant + ?Sized, S: Scheme>(plant: &mut P, scheme: &mut S, cfg: &LoopConfig) -> Result<Log, RunError> {
     let dt = plant.dt();
-    let mut log = Log::with_capacity(cfg.steps + 1);
-    let t0 = plant.time();
+    let mut log = Log::new(cfg.steps + 1, cfg.reference.clone(), cfg.disturbance);
     let y0 = S::Meas::sense(&plant.state());
-    let mut xc = scheme.init(t0, &y0, &cfg.observer_init);
-    let sample = |t: f64, x: &PlantState, y: &S::Meas, xc: &S::State, cmd: Wrench, app: Wrench| {
-        Sample::new(t, x, &cfg.reference.at(t), &cfg.nominal_m1, scheme.estimate(y, xc), cmd, app, cfg.disturbance.at(t))
+    let mut xc = scheme.init(&y0, &cfg.target(plant.time(), &y0), &cfg.observer_init);
+    let scheme: &S = scheme;
+    let record = |t: f64, x: &PlantState, y: &S::Meas, xc: &S::State, cmd: Wrench, app: Wrench| {
+        Record::new(t, x, scheme.estimate(y, xc), cmd, app)
     };
     match cfg.timing {
         ControlTiming::Continuous => {
             let tableau = plant.stage_tableau().ok_or(RunError::NeedsStages { plant: plant.name() })?;
             for _ in 0..cfg.steps {
                 let (t, x) = (plant.time(), plant.state());
-                let mut input = CoIntegrated {
-                    scheme: &*scheme,
-                    saturation: &cfg.saturation,
-                    disturbance: &cfg.disturbance,
-                    comb: StageCombiner::new(tableau, xc, dt),
-                    first: (Wrench::zero(), Wrench::zero()),
-                };
+                let mut input = CoIntegrated { scheme, cfg, comb: StageCombiner::new(tableau, xc, dt), first: None };
                 plant.step(&mut input)?;
-                if !input.comb.is_complete() {
+                let (Some((cmd, app)), true) = (input.first, input.comb.is_complete()) else {
                     return Err(RunError::StageMismatch {
                         plant: plant.name(),
                         got: input.comb.next_stage(),
                         want: tableau.stages,
                     });
-                }
-                let (cmd, app) = input.first;
-                log.samples.push(sample(t, &x, &S::Meas::sense(&x), &xc, cmd, app));
+                };
+                log.records.push(record(t, &x, &S::Meas::sense(&x), &xc, cmd, app));
                 xc = input.comb.finish();
             }
         }
@@ -164,20 +169,22 @@ pub fn run_loop<P: Plant + ?Sized, S: Scheme>(plant: &mut P, scheme: &mut S, cfg
                 let (t, x) = (plant.time(), plant.state());
                 let y = S::Meas::sense(&x);
                 if k % every == 0 {
+                    let target = cfg.target(t, &y);
                     xc_logged = xc;
-                    cmd = scheme.command(t, &y, &xc);
+                    cmd = scheme.command(&y, &xc, &target);
                     app = cfg.saturation.apply(&cmd);
-                    xc = xc.add_scaled(&scheme.rate(t, &y, &xc, &app), ts);
+                    xc = xc.add_scaled(&scheme.rate(&y, &xc, &target, &app), ts);
                 }
                 plant.step(&mut Held { control: app, disturbance: &cfg.disturbance })?;
-                log.samples.push(sample(t, &x, &y, &xc_logged, cmd, app));
+                log.records.push(record(t, &x, &y, &xc_logged, cmd, app));
             }
         }
     }
     // The final instant: the wrench the controller would command there.
     let (t, x) = (plant.time(), plant.state());
     let y = S::Meas::sense(&x);
-    let cmd = scheme.command(t, &y, &xc);
-    log.samples.push(sample(t, &x, &y, &xc, cmd, cfg.saturation.apply(&cmd)));
+    let target = cfg.target(t, &y);
+    let cmd = scheme.command(&y, &xc, &target);
+    log.records.push(record(t, &x, &y, &xc, cmd, cfg.saturation.apply(&cmd)));
     Ok(log)
 }

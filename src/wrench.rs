@@ -17,11 +17,13 @@ pub struct Wrench {
 
 impl Wrench {
     /// From force and moment.
+    #[inline]
     pub fn new(force: Vector3<f64>, moment: Vector3<f64>) -> Self {
         Wrench { force, moment }
     }
 
     /// The zero wrench.
+    #[inline]
     pub fn zero() -> Self {
         Wrench::default()
     }
@@ -44,12 +46,14 @@ impl Wrench {
 
 impl Add for Wrench {
     type Output = Wrench;
+    #[inline]
     fn add(self, o: Wrench) -> Wrench {
         Wrench { force: self.force + o.force, moment: self.moment + o.moment }
     }
 }
 
 impl AddAssign for Wrench {
+    #[inline]
     fn add_assign(&mut self, o: Wrench) {
         self.force += o.force;
         self.moment += o.moment;
@@ -58,6 +62,7 @@ impl AddAssign for Wrench {
 
 impl Sub for Wrench {
     type Output = Wrench;
+    #[inline]
     fn sub(self, o: Wrench) -> Wrench {
         Wrench { force: self.force - o.force, moment: self.moment - o.moment }
     }
@@ -65,6 +70,7 @@ impl Sub for Wrench {
 
 impl Neg for Wrench {
     type Output = Wrench;
+    #[inline]
     fn neg(self) -> Wrench {
         Wrench { force: -self.force, moment: -self.moment }
     }
@@ -72,6 +78,7 @@ impl Neg for Wrench {
 
 impl Mul<f64> for Wrench {
     type Output = Wrench;
+    #[inline]
     fn mul(self, s: f64) -> Wrench {
         Wrench { force: self.force * s, moment: self.moment * s }
     }

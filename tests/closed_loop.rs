@@ -33,9 +33,9 @@ fn state_feedback_closed_loop_identities() {
     };
 
     let o = common::run(SchemeKind::FtState, common::ideal(3.0));
-    let s = sgn_nonzero(o.log.samples[0].e_q.eta);
+    let s = sgn_nonzero(o.log.sample(0).e_q.eta);
     let mut worst_exact = 0f64;
-    for x in &o.log.samples {
+    for x in &o.log.samples().collect::<Vec<_>>() {
         let rs = spiral.at(x.t);
         let (_, _, u1, u2) = terms(x, s);
         let rate = state_rate(&p, &x.x, &(x.tau_app + x.tau_d));
@@ -50,7 +50,7 @@ fn state_feedback_closed_loop_identities() {
     let mut sc = common::ideal(0.014);
     sc.dt_s = 1e-5;
     let o = common::run(SchemeKind::FtState, sc);
-    let smp = &o.log.samples;
+    let smp: Vec<_> = o.log.samples().collect();
     let (mut worst_fd, mut checked) = (0f64, 0);
     for k in 1..smp.len() - 1 {
         let (_, phi, u1, u2) = terms(&smp[k], s);
@@ -73,7 +73,7 @@ fn state_feedback_closed_loop_identities() {
 #[test]
 fn state_feedback_settles_in_finite_time_to_the_nearer_equilibrium() {
     let o = common::run(SchemeKind::FtState, common::ideal(30.0));
-    let s = &o.log.samples;
+    let s: Vec<_> = o.log.samples().collect();
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
     let e_r = settle_time(&t, s.iter().map(|x| x.e_r.norm()), 1e-6).expect("e_r settles");
     let e_eps = settle_time(&t, s.iter().map(|x| x.e_q.eps.norm()), 1e-6).expect("e_eps settles");
@@ -94,7 +94,7 @@ fn attitude_goes_to_plus_one_from_the_other_side() {
     let q = sc.initial.q;
     sc.initial.q = [-q[0], -q[1], -q[2], -q[3]];
     let o = common::run(SchemeKind::FtState, sc);
-    assert!(o.log.samples[0].e_q.eta > 0.0);
+    assert!(o.log.sample(0).e_q.eta > 0.0);
     assert!((o.metrics.final_e_eta - 1.0).abs() < 1e-9, "final e_eta {}", o.metrics.final_e_eta);
 }
 
@@ -107,7 +107,7 @@ fn output_feedback_settles_with_exact_model() {
     sc.limits.force_n = Some(1000.0);
     sc.limits.moment_nm = Some(200.0);
     let o = common::run(SchemeKind::FtOutput, sc);
-    let s = &o.log.samples;
+    let s: Vec<_> = o.log.samples().collect();
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
     let e_r = settle_time(&t, s.iter().map(|x| x.e_r.norm()), 1e-6).expect("e_r settles");
     let e_eps = settle_time(&t, s.iter().map(|x| x.e_q.eps.norm()), 1e-6).expect("e_eps settles");

@@ -64,8 +64,17 @@ proptest! {
         // Hoelder continuity: |sig(x+h) - sig(x)| <= 2^(1-a) h^a for a <= 1 (Lemma 2 (4)), or a
         // Lipschitz bound a |x|^(a-1) h for a > 1
         let bound = if a <= 1.0 { 2f64.powf(1.0 - a) * h.powf(a) } else { a * (x.abs() + h).powf(a - 1.0) * h };
-        // plus the rounding error of the difference of two values of size |s|
-        prop_assert!(jump <= bound * (1.0 + 1e-9) + 4.0 * f64::EPSILON * s.abs(), "jump {jump} bound {bound}");
+        // plus the error of the difference of two powers of size |s| (each within 1e-14, below)
+        prop_assert!(jump <= bound * (1.0 + 1e-9) + 2e-14 * s.abs(), "jump {jump} bound {bound}");
+    }
+
+    /// `pow_pos` (2^(a log2 x)) agrees with `powf` to 1e-14 relative for the magnitudes and
+    /// exponents of the paper's laws.
+    #[test]
+    fn fast_power_matches_powf(e in -12.0..6.0f64, a in 0.3..1.5f64) {
+        let x = 10f64.powf(e);
+        let (fast, exact) = (ftauv::math::pow_pos(x, a), x.powf(a));
+        prop_assert!(((fast - exact) / exact).abs() < 1e-14, "x = {x}, a = {a}: {fast} vs {exact}");
     }
 
     /// Fractional powers of negative numbers (the paper's odd roots) are never NaN.

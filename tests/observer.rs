@@ -25,7 +25,7 @@ fn observer_converges_in_finite_time_and_v_ob_decreases() {
     let o = common::run(SchemeKind::FtOutput, sc);
     let p = VehicleParams::kambara();
     let obs = FtObserver::new(&FiniteTimeGains::table1(), &p);
-    let s = &o.log.samples;
+    let s: Vec<_> = o.log.samples().collect();
     let z = |x: &ftauv::log::Sample| {
         let z1 = x.r_tilde().unwrap();
         let z2 = x.x.q.rot() * p.m1.component_mul(&x.v_tilde().unwrap());
@@ -56,9 +56,7 @@ fn observer_converges_in_finite_time_and_v_ob_decreases() {
 fn output_feedback_measurement_has_no_velocity() {
     const { assert!(!<OutputMeasurement as Measurement>::HAS_VELOCITY) };
     fn meas_of<S: Scheme<Meas = OutputMeasurement>>(_: &S) {}
-    let sc = Scenario::paper();
-    let reference = std::sync::Arc::new(sc.reference.clone());
-    meas_of(&FtOutputFeedback::new(&sc.gains, &VehicleParams::kambara(), reference));
+    meas_of(&FtOutputFeedback::new(&Scenario::paper().gains, &VehicleParams::kambara()));
 }
 
 /// A plant whose every reported velocity is NaN: anything that reads v is poisoned.
@@ -116,12 +114,12 @@ fn output_feedback_is_blind_to_velocity_end_to_end() {
 
     let normal = run_on(&mut mk(), &spec(SchemeKind::FtOutput)).unwrap();
     let blinded = run_on(&mut VelocityBlind(mk()), &spec(SchemeKind::FtOutput)).unwrap();
-    assert_eq!(normal.samples.len(), blinded.samples.len());
-    for (a, b) in normal.samples.iter().zip(&blinded.samples) {
+    assert_eq!(normal.len(), blinded.len());
+    for (a, b) in normal.records.iter().zip(&blinded.records) {
         assert_eq!(a.tau_cmd, b.tau_cmd, "t = {}", a.t);
         assert_eq!(a.x.r, b.x.r);
         assert_eq!(a.x.q, b.x.q);
     }
     let poisoned = run_on(&mut VelocityBlind(mk()), &spec(SchemeKind::FtState));
-    assert!(poisoned.is_err() || poisoned.unwrap().samples.iter().any(|s| !s.tau_cmd.is_finite()));
+    assert!(poisoned.is_err() || poisoned.unwrap().records.iter().any(|s| !s.tau_cmd.is_finite()));
 }

@@ -21,10 +21,10 @@ fn z2d_dot_matches_finite_difference_along_a_run() {
     let m1 = VehicleParams::kambara().m1;
     let spiral = Spiral::paper();
     let z2d = |k: usize| {
-        let x = &o.log.samples[k];
+        let x = &o.log.sample(k);
         Desired::new(&spiral.at(x.t), &m1, &x.x.q, &x.x.w).z2d
     };
-    let s = &o.log.samples;
+    let s: Vec<_> = o.log.samples().collect();
     let (mut worst, mut at) = (0f64, 0.0);
     for k in 1..s.len() - 1 {
         let h = s[k + 1].t - s[k - 1].t;

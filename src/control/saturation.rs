@@ -88,7 +88,7 @@ fn limit(x: &Vector3<f64>, l: Option<f64>, mode: SaturationMode) -> Vector3<f64>
 fn exceeds(x: &Vector3<f64>, l: Option<f64>, mode: SaturationMode) -> bool {
     match (l, mode) {
         (None, _) => false,
-        (Some(l), SaturationMode::PerAxis) => x.iter().any(|c| c.abs() > l),
+        (Some(l), SaturationMode::PerAxis) => x.amax() > l,
         (Some(l), SaturationMode::Norm) => x.norm() > l,
     }
 }

@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 
 use crate::control::FiniteTimeGains;
 use crate::integrate::OdeState;
-use crate::math::{Quat, sum_abs_pow};
+use crate::math::{Quat, pow_pos, sum_abs_pow};
 use crate::vehicle::{VehicleParams, damping, restoring};
 
 /// Observer state `(z^1, z^2)`: `z^1` (m) and `z^2` (N s), inertial frame.
@@ -43,7 +43,7 @@ fn sig_pair(x: &Vector3<f64>, a1: f64) -> (Vector3<f64>, Vector3<f64>) {
     for i in 0..3 {
         let a = x[i].abs();
         if a > 0.0 {
-            let p = a.powf(a1);
+            let p = pow_pos(a, a1);
             s1[i] = x[i].signum() * p;
             s2[i] = x[i].signum() * (p * p / a);
         }

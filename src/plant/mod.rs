@@ -107,19 +107,24 @@ pub const MAX_SPEED: f64 = 1.0e3;
 pub const MAX_RATE: f64 = 1.0e4;
 
 /// Check a state after a step: finite and inside the plausible region.
+#[inline]
 pub fn check_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
+    // squared norms against squared bounds on the hot path; NaN fails every comparison
+    let ok = x.r.norm_squared() <= MAX_POSITION_M * MAX_POSITION_M
+        && x.v.norm_squared() <= MAX_SPEED * MAX_SPEED
+        && x.w.norm_squared() <= MAX_RATE * MAX_RATE
+        && (x.q.norm() - 1.0).abs() <= 1e-3;
+    if ok {
+        return Ok(());
+    }
     let checks = [
         ("|r| (m)", x.r.norm(), MAX_POSITION_M),
         ("|v| (m/s)", x.v.norm(), MAX_SPEED),
         ("|omega| (rad/s)", x.w.norm(), MAX_RATE),
         ("|q| - 1", (x.q.norm() - 1.0).abs(), 1e-3),
     ];
-    for (quantity, value, limit) in checks {
-        if !(value <= limit) {
-            return Err(PlantError::Diverged { t, quantity, value, limit });
-        }
-    }
-    Ok(())
+    let (quantity, value, limit) = checks.into_iter().find(|(_, v, l)| !(v <= l)).unwrap_or(("state", f64::NAN, 0.0));
+    Err(PlantError::Diverged { t, quantity, value, limit })
 }
 
 /// A vehicle simulator the closed loop can drive.

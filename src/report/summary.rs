@@ -89,7 +89,7 @@ impl Summary {
                 limits: sc.limits,
                 uncertainty: sc.uncertainty.clone(),
                 disturbance: sc.disturbance,
-                initial_e_eta: o.log.samples.first().map_or(f64::NAN, |s| s.e_q.eta),
+                initial_e_eta: o.log.first().map_or(f64::NAN, |s| s.e_q.eta),
                 true_params: o.true_params.clone(),
             },
             provenance: o.provenance.clone(),

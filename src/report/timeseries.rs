@@ -12,10 +12,10 @@ use crate::log::{Log, Sample};
 pub fn write_timeseries(log: &Log, decimation: usize, path: &Path) -> anyhow::Result<()> {
     let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     w.write_record(Sample::columns())?;
-    let n = log.samples.len();
-    for (i, s) in log.samples.iter().enumerate() {
+    let n = log.len();
+    for (i, rec) in log.records.iter().enumerate() {
         if i % decimation.max(1) == 0 || i + 1 == n {
-            w.serialize(s.values())?;
+            w.serialize(log.derive(rec).values())?;
         }
     }
     w.flush().with_context(|| format!("cannot write {}", path.display()))?;

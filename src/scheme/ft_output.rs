@@ -3,12 +3,10 @@
 //! `v^ = M1^-1 R^T z^2`; (47) is (39) with `v^` in the Coriolis term. The scheme measures only
 //! [`OutputMeasurement`] (no `v`).
 
-use std::sync::Arc;
-
 use crate::control::{FiniteTimeGains, FtRotational, FtTranslational};
 use crate::math::sgn_nonzero;
 use crate::observer::{FtObserver, ObserverState};
-use crate::reference::{Desired, Reference};
+use crate::reference::Target;
 use crate::sensing::OutputMeasurement;
 use crate::vehicle::VehicleParams;
 use crate::wrench::Wrench;
@@ -18,8 +16,6 @@ use super::{Estimate, ObserverInit, Scheme, SchemeKind};
 /// Observer (42) + controllers (46), (47), nominal model.
 #[derive(Clone)]
 pub struct FtOutputFeedback {
-    reference: Arc<dyn Reference>,
-    m1: nalgebra::Vector3<f64>,
     tau1: FtTranslational,
     tau2: FtRotational,
     observer: FtObserver,
@@ -27,11 +23,9 @@ pub struct FtOutputFeedback {
 }
 
 impl FtOutputFeedback {
-    /// From validated gains, the nominal parameters and the reference.
-    pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams, reference: Arc<dyn Reference>) -> Self {
+    /// From validated gains and the nominal parameters.
+    pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         FtOutputFeedback {
-            reference,
-            m1: nominal.m1,
             tau1: FtTranslational::new(g, nominal),
             tau2: FtRotational::new(g, nominal),
             observer: FtObserver::new(g, nominal),
@@ -58,24 +52,21 @@ impl Scheme for FtOutputFeedback {
         SchemeKind::FtOutput
     }
 
-    fn init(&mut self, t0: f64, y0: &OutputMeasurement, obs0: &ObserverInit) -> ObserverState {
-        let rs = self.reference.at(t0);
-        self.s = sgn_nonzero(rs.q_d.conj().mul(&y0.q).eta);
+    fn init(&mut self, y0: &OutputMeasurement, target0: &Target, obs0: &ObserverInit) -> ObserverState {
+        self.s = sgn_nonzero(target0.des.e_q.eta);
         self.observer.initial(&y0.q, &obs0.r_hat, &obs0.v_hat)
     }
 
     #[inline]
-    fn command(&self, t: f64, y: &OutputMeasurement, xc: &ObserverState) -> Wrench {
-        let rs = self.reference.at(t);
-        let des = Desired::new(&rs, &self.m1, &y.q, &y.w);
+    fn command(&self, y: &OutputMeasurement, xc: &ObserverState, target: &Target) -> Wrench {
         let v_hat = self.observer.v_hat(&y.q, xc);
-        let f = self.tau1.eval(&rs, &des, &xc.z1, &y.q, &v_hat, &y.w).tau1;
-        let m = self.tau2.eval(&des, self.s, &y.q, &v_hat, &y.w).tau2;
+        let f = self.tau1.eval(&target.rs, &target.des, &xc.z1, &y.q, &v_hat, &y.w).tau1;
+        let m = self.tau2.eval(&target.des, self.s, &y.q, &v_hat, &y.w).tau2;
         Wrench::new(f, m)
     }
 
     #[inline]
-    fn rate(&self, _: f64, y: &OutputMeasurement, xc: &ObserverState, applied: &Wrench) -> ObserverState {
+    fn rate(&self, y: &OutputMeasurement, xc: &ObserverState, _: &Target, applied: &Wrench) -> ObserverState {
         self.observer.rate(&y.r, &y.q, xc, &applied.force)
     }
 

@@ -3,7 +3,9 @@
 //! ```text
 //!   x_c_dot = f_c(t, y, x_c, tau_applied),     tau_commanded = h(t, y, x_c)
 //! ```
-//! driven by the measurement `y` (of type [`Scheme::Meas`]: output-feedback schemes cannot see `v`).
+//! driven by the measurement `y` (of type [`Scheme::Meas`]: output-feedback schemes cannot see `v`)
+//! and the desired motion ([`Target`], computed by the loop from the reference and the measured
+//! attitude and rate).
 //! The closed loop ([`crate::runner`]) saturates `tau_commanded`, feeds the applied value back to
 //! the observer, and integrates `x_c` together with the plant.
 //!
@@ -22,6 +24,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::integrate::OdeState;
+use crate::reference::Target;
 use crate::sensing::Measurement;
 use crate::wrench::Wrench;
 
@@ -76,15 +79,16 @@ pub trait Scheme: Send {
     /// Which scheme this is.
     fn kind(&self) -> SchemeKind;
 
-    /// Initialise at `t0` from the first measurement: freezes `sgn(e_eta(0))` and sets the
-    /// observer to `obs0`.
-    fn init(&mut self, t0: f64, y0: &Self::Meas, obs0: &ObserverInit) -> Self::State;
+    /// Initialise at `t0` from the first measurement and desired motion: freezes
+    /// `sgn(e_eta(0))` and sets the observer to `obs0`.
+    fn init(&mut self, y0: &Self::Meas, target0: &Target, obs0: &ObserverInit) -> Self::State;
 
-    /// The commanded wrench (before saturation), B frame.
-    fn command(&self, t: f64, y: &Self::Meas, xc: &Self::State) -> Wrench;
+    /// The commanded wrench (before saturation), B frame, for the desired motion `target`
+    /// (evaluated at the same instant with the measured attitude and rate).
+    fn command(&self, y: &Self::Meas, xc: &Self::State, target: &Target) -> Wrench;
 
     /// `x_c_dot` given the *applied* wrench.
-    fn rate(&self, t: f64, y: &Self::Meas, xc: &Self::State, applied: &Wrench) -> Self::State;
+    fn rate(&self, y: &Self::Meas, xc: &Self::State, target: &Target, applied: &Wrench) -> Self::State;
 
     /// Observer estimates, if the scheme has an observer.
     fn estimate(&self, y: &Self::Meas, xc: &Self::State) -> Option<Estimate>;

@@ -1,0 +1,78 @@
+//! Criterion benchmarks of the analytic plant and the finite-time scheme (issue targets, on the
+//! project's 2-core machine): the whole 100 s `paper` scenario at 1 ms in <= 50 ms with the
+//! control sampled at 1 kHz and <= 150 ms with the control evaluated at every RK4 stage; the
+//! plant step within 2x of a plain C RK4 step of the same equations
+//! (`benches/c_reference/fossen_rk4.c`). Results: README, "Performance".
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use ftauv::experiment::{self, PlantKind, RunSpec};
+use ftauv::plant::{AnalyticPlant, HeldForces, Plant, StageForces};
+use ftauv::reference::Target;
+use ftauv::scenario::{ControlTiming, Scenario};
+use ftauv::scheme::{FtOutputFeedback, Scheme, SchemeKind};
+use ftauv::sensing::{Measurement, OutputMeasurement};
+use ftauv::vehicle::VehicleParams;
+use ftauv::wrench::Wrench;
+use nalgebra::Vector3;
+use std::hint::black_box;
+
+fn plant_step(c: &mut Criterion) {
+    let sc = Scenario::paper();
+    let p = sc.uncertainty.apply(&VehicleParams::kambara()).unwrap();
+    let mut plant = AnalyticPlant::new(p, 1e-3, 0.0, sc.initial_state()).unwrap();
+    let mut input = HeldForces(StageForces {
+        control: Wrench::new(Vector3::new(300.0, -200.0, 50.0), Vector3::new(10.0, -5.0, 8.0)),
+        disturbance: Wrench::zero(),
+    });
+    let x0 = plant.state();
+    c.bench_function("analytic plant RK4 step", |b| {
+        b.iter(|| {
+            plant.step(black_box(&mut input)).unwrap();
+            if plant.time() > 50.0 {
+                plant.set_state(0.0, &x0).unwrap();
+            }
+        })
+    });
+}
+
+fn scheme_eval(c: &mut Criterion) {
+    let sc = Scenario::paper();
+    let nominal = VehicleParams::kambara();
+    let mut scheme = FtOutputFeedback::new(&sc.gains, &nominal);
+    let y = OutputMeasurement::sense(&sc.initial_state());
+    let target = |t: f64| Target::new(&sc.reference, t, &nominal.m1, &y.q, &y.w);
+    let xc = scheme.init(&y, &target(0.0), &sc.observer_init());
+    c.bench_function("ft-output reference + command + observer rate", |b| {
+        b.iter(|| {
+            let tg = target(black_box(1.234));
+            let cmd = scheme.command(black_box(&y), black_box(&xc), &tg);
+            black_box(scheme.rate(&y, &xc, &tg, &cmd))
+        })
+    });
+}
+
+fn whole_scenario(c: &mut Criterion) {
+    let mut g = c.benchmark_group("paper scenario 100 s at 1 ms (ft-output, analytic)");
+    g.sample_size(20);
+    for (name, timing) in [
+        ("sampled 1 kHz", ControlTiming::Sampled { rate_hz: 1000.0 }),
+        ("continuous (every RK4 stage)", ControlTiming::Continuous),
+    ] {
+        let mut sc = Scenario::paper();
+        sc.control = timing;
+        let spec =
+            RunSpec { plant: PlantKind::Analytic, scheme: SchemeKind::FtOutput, scenario: sc, nominal: VehicleParams::kambara() };
+        g.bench_function(format!("{name}: closed loop + log"), |b| {
+            b.iter(|| {
+                let p = spec.scenario.uncertainty.apply(&spec.nominal).unwrap();
+                let mut plant = AnalyticPlant::new(p, spec.scenario.dt_s, 0.0, spec.scenario.initial_state()).unwrap();
+                black_box(experiment::run_on(&mut plant, &spec).unwrap())
+            })
+        });
+        g.bench_function(format!("{name}: + metrics + feasibility"), |b| b.iter(|| black_box(experiment::run(&spec).unwrap())));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, plant_step, scheme_eval, whole_scenario);
+criterion_main!(benches);
