@@ -5,7 +5,7 @@
 //! (`benches/c_reference/fossen_rk4.c`). Results: README, "Performance".
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ftauv::experiment::{self, PlantKind, RunSpec};
+use ftauv::experiment::{self, RunSpec};
 use ftauv::plant::{AnalyticPlant, HeldForces, Plant, StageForces};
 use ftauv::reference::Target;
 use ftauv::scenario::{ControlTiming, Scenario};
@@ -60,8 +60,7 @@ fn whole_scenario(c: &mut Criterion) {
     ] {
         let mut sc = Scenario::paper();
         sc.control = timing;
-        let spec =
-            RunSpec { plant: PlantKind::Analytic, scheme: SchemeKind::FtOutput, scenario: sc, nominal: VehicleParams::kambara() };
+        let spec = RunSpec::analytic(SchemeKind::FtOutput, sc);
         g.bench_function(format!("{name}: closed loop + log"), |b| {
             b.iter(|| {
                 let p = spec.scenario.uncertainty.apply(&spec.nominal).unwrap();

@@ -3,6 +3,7 @@
 //! parameters) and the reference; runs the closed loop; computes metrics, feasibility and
 //! provenance.
 
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use serde::Serialize;
@@ -10,8 +11,8 @@ use serde::Serialize;
 use crate::feasibility::{self, Feasibility};
 use crate::log::Log;
 use crate::metrics::Metrics;
-use crate::plant::{AnalyticPlant, Plant, PlantError};
-use crate::provenance::Provenance;
+use crate::plant::{AnalyticPlant, Coupling, Plant, PlantError, PlantState};
+use crate::provenance::{Provenance, sha256_hex};
 use crate::reference::Reference;
 use crate::runner::{LoopConfig, RunError, run_loop};
 use crate::scenario::Scenario;
@@ -24,6 +25,8 @@ use crate::vehicle::{UncertaintyError, VehicleParams};
 pub enum PlantKind {
     /// Pure-Rust RK4 integration of (24)-(25).
     Analytic,
+    /// MuJoCo 2.2's rigid-body step with the Rust hydrodynamics plugin.
+    Mujoco,
 }
 
 impl PlantKind {
@@ -31,6 +34,97 @@ impl PlantKind {
     pub fn name(&self) -> &'static str {
         match self {
             PlantKind::Analytic => "analytic",
+            PlantKind::Mujoco => "mujoco",
+        }
+    }
+}
+
+/// An MJCF file, with the SHA-256 of its content (for provenance).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModelFile {
+    /// Path as given.
+    pub path: PathBuf,
+    /// SHA-256 of the file's bytes.
+    pub sha256: String,
+}
+
+impl ModelFile {
+    /// Read and hash a model file.
+    pub fn open(path: &Path) -> Result<Self, ExperimentError> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| ExperimentError::ModelFile { path: path.display().to_string(), message: e.to_string() })?;
+        Ok(ModelFile { path: path.to_path_buf(), sha256: sha256_hex(&bytes) })
+    }
+}
+
+/// A plant to build: kind, MuJoCo coupling, and the model file (required for MuJoCo; for the
+/// analytic plant it only supplies the nominal parameters).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlantSetup {
+    /// Which plant.
+    pub kind: PlantKind,
+    /// MuJoCo coupling (ignored by the analytic plant).
+    pub coupling: Coupling,
+    /// The MJCF file.
+    pub model: Option<ModelFile>,
+}
+
+impl PlantSetup {
+    /// The analytic plant with Kambara's built-in parameters.
+    pub fn analytic() -> Self {
+        PlantSetup { kind: PlantKind::Analytic, coupling: Coupling::Callback, model: None }
+    }
+
+    /// A setup, checking that the MuJoCo plant has a model file.
+    pub fn new(kind: PlantKind, coupling: Coupling, model: Option<&Path>) -> Result<Self, ExperimentError> {
+        let model = model.map(ModelFile::open).transpose()?;
+        if kind == PlantKind::Mujoco && model.is_none() {
+            return Err(ExperimentError::NeedsModel);
+        }
+        Ok(PlantSetup { kind, coupling, model })
+    }
+
+    /// The nominal vehicle: from the model file when there is one, else Kambara's built-in
+    /// Sec. V values (identical to `models/kambara.xml`, tested).
+    pub fn nominal(&self) -> Result<VehicleParams, ExperimentError> {
+        match &self.model {
+            None => Ok(VehicleParams::kambara()),
+            #[cfg(feature = "mujoco")]
+            Some(m) => crate::plant::mjcf::load_params(&m.path).map_err(ExperimentError::Model),
+            #[cfg(not(feature = "mujoco"))]
+            Some(_) => Err(ExperimentError::NoMujoco),
+        }
+    }
+
+    /// Output name of the plant (`analytic`, `mujoco`).
+    pub fn name(&self) -> &'static str {
+        self.kind.name()
+    }
+
+    /// Build the plant for vehicle `params` with step `dt` at `(t0, x0)` and hand it to `f`.
+    pub fn with<T>(
+        &self,
+        params: &VehicleParams,
+        dt: f64,
+        t0: f64,
+        x0: &PlantState,
+        f: impl FnOnce(&mut dyn Plant) -> T,
+    ) -> Result<T, ExperimentError> {
+        let plant_err = |source| ExperimentError::Plant { plant: self.name(), source };
+        match self.kind {
+            PlantKind::Analytic => {
+                let mut p = AnalyticPlant::new(params.clone(), dt, t0, *x0).map_err(plant_err)?;
+                Ok(f(&mut p))
+            }
+            #[cfg(feature = "mujoco")]
+            PlantKind::Mujoco => {
+                let file = self.model.as_ref().ok_or(ExperimentError::NeedsModel)?;
+                let mut model = crate::mujoco::Model::load(&file.path).map_err(ExperimentError::Model)?;
+                let mut p = crate::plant::MujocoPlant::new(&mut model, params, self.coupling, dt, t0, x0).map_err(plant_err)?;
+                Ok(f(&mut p))
+            }
+            #[cfg(not(feature = "mujoco"))]
+            PlantKind::Mujoco => Err(ExperimentError::NoMujoco),
         }
     }
 }
@@ -39,13 +133,26 @@ impl PlantKind {
 #[derive(Clone, Debug, Serialize)]
 pub struct RunSpec {
     /// Plant.
-    pub plant: PlantKind,
+    pub plant: PlantSetup,
     /// Scheme.
     pub scheme: SchemeKind,
     /// Scenario (validated).
     pub scenario: Scenario,
     /// Nominal vehicle parameters (the model the controller uses; the plant's are perturbed).
     pub nominal: VehicleParams,
+}
+
+impl RunSpec {
+    /// A run of `scheme` in `scenario` on `plant`, with the plant's nominal parameters.
+    pub fn new(plant: PlantSetup, scheme: SchemeKind, scenario: Scenario) -> Result<Self, ExperimentError> {
+        let nominal = plant.nominal()?;
+        Ok(RunSpec { plant, scheme, scenario, nominal })
+    }
+
+    /// The analytic plant with the built-in parameters.
+    pub fn analytic(scheme: SchemeKind, scenario: Scenario) -> Self {
+        RunSpec { plant: PlantSetup::analytic(), scheme, scenario, nominal: VehicleParams::kambara() }
+    }
 }
 
 /// The result of a run.
@@ -71,6 +178,24 @@ pub enum ExperimentError {
     /// Bad uncertainty.
     #[error(transparent)]
     Uncertainty(#[from] UncertaintyError),
+    /// The model file cannot be read.
+    #[error("cannot read model file {path}: {message}")]
+    ModelFile {
+        /// Path.
+        path: String,
+        /// Why.
+        message: String,
+    },
+    /// MuJoCo refused the model.
+    #[cfg(feature = "mujoco")]
+    #[error(transparent)]
+    Model(crate::mujoco::MjError),
+    /// The MuJoCo plant needs a model file.
+    #[error("the MuJoCo plant needs a model file: --model models/kambara.xml")]
+    NeedsModel,
+    /// Built without MuJoCo.
+    #[error("this build has no MuJoCo plant (built with --no-default-features); rebuild with the default features")]
+    NoMujoco,
     /// The plant could not be built.
     #[error("cannot build the {plant} plant")]
     Plant {
@@ -122,26 +247,12 @@ pub fn run_on(plant: &mut dyn Plant, spec: &RunSpec) -> Result<Log, RunError> {
     }
 }
 
-/// Build the plant for `spec` with the true parameters.
-pub fn build_plant(spec: &RunSpec, true_params: &VehicleParams) -> Result<Box<dyn Plant>, ExperimentError> {
-    let sc = &spec.scenario;
-    match spec.plant {
-        PlantKind::Analytic => AnalyticPlant::new(true_params.clone(), sc.dt_s, 0.0, sc.initial_state())
-            .map(|p| Box::new(p) as Box<dyn Plant>)
-            .map_err(|source| ExperimentError::Plant { plant: "analytic", source }),
-    }
-}
-
 /// Run a specification end to end.
 pub fn run(spec: &RunSpec) -> Result<Outcome, ExperimentError> {
     let sc = &spec.scenario;
     let true_params = sc.uncertainty.apply(&spec.nominal)?;
-    let mut plant = build_plant(spec, &true_params)?;
-    let log = run_on(plant.as_mut(), spec).map_err(|source| ExperimentError::Run {
-        scheme: spec.scheme.name(),
-        plant: spec.plant.name(),
-        scenario: sc.name.clone(),
-        source,
+    let log = spec.plant.with(&true_params, sc.dt_s, 0.0, &sc.initial_state(), |p| run_on(p, spec))?.map_err(|source| {
+        ExperimentError::Run { scheme: spec.scheme.name(), plant: spec.plant.name(), scenario: sc.name.clone(), source }
     })?;
     let metrics = Metrics::from_log(&log, &sc.limits);
     let reference = sc.reference.clone();

@@ -26,10 +26,14 @@ pub mod control;
 pub mod disturbance;
 pub mod experiment;
 pub mod feasibility;
+pub mod frames;
+pub mod hydro;
 pub mod integrate;
 pub mod log;
 pub mod math;
 pub mod metrics;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
 pub mod observer;
 pub mod plant;
 pub mod provenance;

@@ -4,7 +4,7 @@
 mod common;
 
 use ftauv::control::{FiniteTimeGains, Saturation};
-use ftauv::experiment::{PlantKind, RunSpec, run_on};
+use ftauv::experiment::{RunSpec, run_on};
 use ftauv::integrate::Tableau;
 use ftauv::metrics::settle_time;
 use ftauv::observer::FtObserver;
@@ -109,7 +109,7 @@ fn output_feedback_is_blind_to_velocity_end_to_end() {
     sc.duration_s = 5.0;
     sc.limits = Saturation { force_n: Some(1000.0), ..Saturation::paper() };
     let true_p = sc.uncertainty.apply(&VehicleParams::kambara()).unwrap();
-    let spec = |scheme| RunSpec { plant: PlantKind::Analytic, scheme, scenario: sc.clone(), nominal: VehicleParams::kambara() };
+    let spec = |scheme| RunSpec::analytic(scheme, sc.clone());
     let mk = || AnalyticPlant::new(true_p.clone(), sc.dt_s, 0.0, sc.initial_state()).unwrap();
 
     let normal = run_on(&mut mk(), &spec(SchemeKind::FtOutput)).unwrap();

@@ -5,11 +5,11 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{Failure, Overrides};
-use crate::experiment::{self, ExperimentError, PlantKind, RunSpec};
+use crate::experiment::{self, ExperimentError, PlantKind, PlantSetup, RunSpec};
+use crate::plant::Coupling;
 use crate::report;
 use crate::scenario::Scenario;
 use crate::scheme::SchemeKind;
-use crate::vehicle::VehicleParams;
 
 /// Arguments of `run`.
 #[derive(Args, Debug)]
@@ -17,6 +17,13 @@ pub struct RunArgs {
     /// Plant to simulate.
     #[arg(long, value_enum, default_value = "analytic")]
     pub plant: PlantKind,
+    /// MJCF model file: required for the MuJoCo plant; for the analytic plant it supplies the
+    /// nominal parameters (default: Kambara's built-in Sec. V values).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// How the MuJoCo plant applies the hydrodynamics: every RK4 stage (callback) or once per step (xfrc).
+    #[arg(long, value_enum, default_value = "callback")]
+    pub coupling: Coupling,
     /// Control scheme.
     #[arg(long, value_enum, default_value = "ft-output")]
     pub scheme: SchemeKind,
@@ -52,7 +59,8 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let sc = scenario(&a.scenario, &a.overrides)?;
     let out =
         a.out.clone().unwrap_or_else(|| PathBuf::from(format!("results/{}-{}-{}", sc.name, a.plant.name(), a.scheme.name())));
-    let spec = RunSpec { plant: a.plant, scheme: a.scheme, scenario: sc, nominal: VehicleParams::kambara() };
+    let setup = PlantSetup::new(a.plant, a.coupling, a.model.as_deref()).map_err(failure)?;
+    let spec = RunSpec::new(setup, a.scheme, sc).map_err(failure)?;
     let outcome = experiment::run(&spec).map_err(failure)?;
     report::write_run(&outcome, &out).map_err(Failure::Runtime)?;
     print!("{}", report::summary_table(&[&outcome]));

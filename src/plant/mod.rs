@@ -13,8 +13,14 @@
 //! - `MujocoPlant` (feature `mujoco`): MuJoCo 2.2's rigid-body step plus the Rust hydrodynamics.
 
 mod analytic;
+#[cfg(feature = "mujoco")]
+pub mod mjcf;
+#[cfg(feature = "mujoco")]
+mod mujoco;
 
 pub use analytic::{AnalyticPlant, state_rate};
+#[cfg(feature = "mujoco")]
+pub use mujoco::MujocoPlant;
 
 use nalgebra::Vector3;
 
@@ -22,6 +28,26 @@ use crate::integrate::{OdeState, Tableau};
 use crate::math::Quat;
 use crate::vehicle::VehicleParams;
 use crate::wrench::Wrench;
+
+/// How the plugin's forces enter MuJoCo's step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Coupling {
+    /// Through `xfrc_applied`, once per step (zero-order hold).
+    Xfrc,
+    /// Through the passive-force callback, at every RK4 stage, with exact added mass.
+    Callback,
+}
+
+impl Coupling {
+    /// Output name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Coupling::Xfrc => "xfrc",
+            Coupling::Callback => "callback",
+        }
+    }
+}
 
 /// The vehicle state of (24)-(25).
 ///

@@ -49,8 +49,15 @@ impl ForceTerms {
 /// `= [-(M1 v) x omega; -(M1 v) x v - (M2 omega) x omega]`.
 #[inline]
 pub fn coriolis(p: &VehicleParams, v: &Vector3<f64>, w: &Vector3<f64>) -> Wrench {
-    let m1v = p.m1.component_mul(v);
-    let m2w = p.m2.component_mul(w);
+    coriolis_of(&p.m1, &p.m2, v, w)
+}
+
+/// `C(nu) nu` of (17)/(21) for any diagonal inertia `diag(m1, m2)` (the lumped `M`, the rigid
+/// body's `M_RB` or the added mass `M_A`: (17) is linear in `M`).
+#[inline]
+pub fn coriolis_of(m1: &Vector3<f64>, m2: &Vector3<f64>, v: &Vector3<f64>, w: &Vector3<f64>) -> Wrench {
+    let m1v = m1.component_mul(v);
+    let m2w = m2.component_mul(w);
     Wrench { force: -m1v.cross(w), moment: -m1v.cross(v) - m2w.cross(w) }
 }
 
@@ -62,15 +69,31 @@ pub fn damping(p: &VehicleParams, v: &Vector3<f64>, w: &Vector3<f64>) -> Wrench 
     Wrench { force: d1.component_mul(v), moment: d2.component_mul(w) }
 }
 
+/// `R^T e3`: the inertial "down" axis (NED) seen in the body frame (third row of `R(q)`).
+#[inline]
+fn down(q: &Quat) -> Vector3<f64> {
+    let (w, x, y, z) = (q.eta, q.eps.x, q.eps.y, q.eps.z);
+    Vector3::new(2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y))
+}
+
+/// The weight as a body-frame wrench about the B origin: `[f_G; r_G x f_G]`, `f_G = R^T [0 0 W]^T`.
+#[inline]
+pub fn gravity_wrench(p: &VehicleParams, q: &Quat) -> Wrench {
+    let f_g = down(q) * p.weight;
+    Wrench { force: f_g, moment: p.r_g.cross(&f_g) }
+}
+
+/// The buoyancy as a body-frame wrench about the B origin: `[f_B; r_B x f_B]`, `f_B = -R^T [0 0 B]^T`.
+#[inline]
+pub fn buoyancy_wrench(p: &VehicleParams, q: &Quat) -> Wrench {
+    let f_b = -down(q) * p.buoyancy;
+    Wrench { force: f_b, moment: p.r_b.cross(&f_b) }
+}
+
 /// `g(q)` of (19), in Fossen's form `-[f_G + f_B; r_G x f_G + r_B x f_B]` (NED, z down).
 #[inline]
 pub fn restoring(p: &VehicleParams, q: &Quat) -> Wrench {
-    // R^T e3: the inertial "down" axis seen in the body frame (third row of R).
-    let (w, x, y, z) = (q.eta, q.eps.x, q.eps.y, q.eps.z);
-    let down = Vector3::new(2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y));
-    let f_g = down * p.weight;
-    let f_b = -down * p.buoyancy;
-    Wrench { force: -(f_g + f_b), moment: -(p.r_g.cross(&f_g) + p.r_b.cross(&f_b)) }
+    -(gravity_wrench(p, q) + buoyancy_wrench(p, q))
 }
 
 /// `g(q)` exactly as printed in (19), for checking [`restoring`] against the paper.

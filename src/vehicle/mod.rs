@@ -9,6 +9,9 @@ mod dynamics;
 mod params;
 mod uncertainty;
 
-pub use dynamics::{ForceTerms, accelerations, coriolis, damping, kinetic_energy, restoring, restoring_eq19};
+pub use dynamics::{
+    ForceTerms, accelerations, buoyancy_wrench, coriolis, coriolis_of, damping, gravity_wrench, kinetic_energy, restoring,
+    restoring_eq19,
+};
 pub use params::{ParamError, VehicleParams};
 pub use uncertainty::{Uncertainty, UncertaintyError, UncertaintyMode};

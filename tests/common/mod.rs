@@ -2,10 +2,10 @@
 #![allow(dead_code)]
 
 use ftauv::control::Saturation;
-use ftauv::experiment::{self, Outcome, PlantKind, RunSpec};
+use ftauv::experiment::{self, Outcome, RunSpec};
 use ftauv::scenario::{ControlTiming, Scenario};
 use ftauv::scheme::SchemeKind;
-use ftauv::vehicle::{Uncertainty, VehicleParams};
+use ftauv::vehicle::Uncertainty;
 
 /// The paper scenario with the exact model, no disturbance and no saturation.
 pub fn ideal(duration_s: f64) -> Scenario {
@@ -19,6 +19,6 @@ pub fn ideal(duration_s: f64) -> Scenario {
 
 /// Run a scheme on the analytic plant.
 pub fn run(scheme: SchemeKind, scenario: Scenario) -> Outcome {
-    let spec = RunSpec { plant: PlantKind::Analytic, scheme, scenario, nominal: VehicleParams::kambara() };
+    let spec = RunSpec::analytic(scheme, scenario);
     experiment::run(&spec).expect("run succeeds")
 }

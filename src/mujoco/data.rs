@@ -1,0 +1,176 @@
+//! [`Data`]: an owned `mjData` tied to the lifetime of its [`Model`], freed in `Drop`, with
+//! checked `step`/`forward`: a fatal MuJoCo error or any raised warning counter (e.g. the silent
+//! state reset after a bad `qacc`) is returned as an error, never passed off as a result.
+
+use std::ptr::NonNull;
+
+use super::passive::{self, PassiveHook};
+use super::{MjError, Model, ffi, handlers};
+
+/// Simulation state of one model (`mjData*`), owned.
+pub struct Data<'m> {
+    ptr: NonNull<ffi::mjData>,
+    model: &'m Model,
+    poisoned: bool,
+}
+
+// SAFETY: an mjData is plain heap memory owned by this value and only touched through &mut self
+// (or &self for reads); MuJoCo keeps no thread affinity. Moving it to another thread is safe.
+unsafe impl Send for Data<'_> {}
+
+impl Drop for Data<'_> {
+    fn drop(&mut self) {
+        // SAFETY: ptr came from mj_makeData and is freed exactly once.
+        unsafe { ffi::mj_deleteData(self.ptr.as_ptr()) }
+    }
+}
+
+const WARNING_NAMES: [&str; 8] = [
+    "mjWARN_INERTIA (near-singular inertia)",
+    "mjWARN_CONTACTFULL",
+    "mjWARN_CNSTRFULL",
+    "mjWARN_VGEOMFULL",
+    "mjWARN_BADQPOS (bad qpos: MuJoCo reset the state)",
+    "mjWARN_BADQVEL (bad qvel: MuJoCo reset the state)",
+    "mjWARN_BADQACC (bad qacc: MuJoCo reset the state)",
+    "mjWARN_BADCTRL (bad control)",
+];
+
+impl<'m> Data<'m> {
+    /// Allocate data for `model`, at its reference configuration.
+    pub fn new(model: &'m Model) -> Result<Self, MjError> {
+        // SAFETY: model is a valid compiled model.
+        let raw = handlers::catch(|| unsafe { ffi::mj_makeData(model.as_ptr()) })?;
+        let ptr = NonNull::new(raw).ok_or(MjError::Allocation)?;
+        Ok(Data { ptr, model, poisoned: false })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    fn raw(&self) -> &ffi::mjData {
+        // SAFETY: valid for the life of self.
+        unsafe { self.ptr.as_ref() }
+    }
+
+    fn raw_mut(&mut self) -> &mut ffi::mjData {
+        // SAFETY: valid and uniquely borrowed.
+        unsafe { self.ptr.as_mut() }
+    }
+
+    /// Simulation time (s).
+    pub fn time(&self) -> f64 {
+        self.raw().time
+    }
+
+    /// Set the simulation time (s).
+    pub fn set_time(&mut self, t: f64) {
+        self.raw_mut().time = t;
+    }
+
+    /// `qpos` (nq).
+    pub fn qpos(&self) -> &[f64] {
+        // SAFETY: qpos has nq entries for the life of self.
+        unsafe { std::slice::from_raw_parts(self.raw().qpos, self.model.nq()) }
+    }
+
+    /// `qpos` (nq), writable.
+    pub fn qpos_mut(&mut self) -> &mut [f64] {
+        let n = self.model.nq();
+        // SAFETY: qpos has nq entries, uniquely borrowed.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().qpos, n) }
+    }
+
+    /// `qvel` (nv).
+    pub fn qvel(&self) -> &[f64] {
+        // SAFETY: qvel has nv entries.
+        unsafe { std::slice::from_raw_parts(self.raw().qvel, self.model.nv()) }
+    }
+
+    /// `qvel` (nv), writable.
+    pub fn qvel_mut(&mut self) -> &mut [f64] {
+        let n = self.model.nv();
+        // SAFETY: qvel has nv entries, uniquely borrowed.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().qvel, n) }
+    }
+
+    /// `qacc` (nv) of the last evaluation.
+    pub fn qacc(&self) -> &[f64] {
+        // SAFETY: qacc has nv entries.
+        unsafe { std::slice::from_raw_parts(self.raw().qacc, self.model.nv()) }
+    }
+
+    /// `xfrc_applied` (nbody x 6: world-frame force, torque at each body's COM), writable.
+    pub fn xfrc_applied_mut(&mut self) -> &mut [f64] {
+        let n = 6 * self.model.nbody();
+        // SAFETY: xfrc_applied has 6 nbody entries, uniquely borrowed.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().xfrc_applied, n) }
+    }
+
+    /// Zero MuJoCo's warning counters.
+    fn clear_warnings(&mut self) {
+        for w in self.raw_mut().warning.iter_mut() {
+            w.number = 0;
+        }
+        handlers::take_warnings();
+    }
+
+    /// Turn raised warning counters into an error.
+    fn check_warnings(&mut self) -> Result<(), MjError> {
+        let time = self.time();
+        let raised = self.raw().warning.iter().position(|w| w.number > 0);
+        let messages = handlers::take_warnings();
+        if let Some(i) = raised {
+            self.clear_warnings();
+            let kind = WARNING_NAMES.get(i).copied().unwrap_or("unknown warning");
+            return Err(MjError::Warning { time, kind, message: messages.join("; ") });
+        }
+        Ok(())
+    }
+
+    fn checked(&mut self, call: impl FnOnce(*const ffi::mjModel, *mut ffi::mjData)) -> Result<(), MjError> {
+        if self.poisoned {
+            return Err(MjError::Poisoned);
+        }
+        self.clear_warnings();
+        let (m, d) = (self.model.as_ptr(), self.ptr.as_ptr());
+        if let Err(e) = handlers::catch(|| call(m, d)) {
+            self.poisoned = true;
+            return Err(e);
+        }
+        self.check_warnings()
+    }
+
+    /// `mj_forward`: evaluate the dynamics at the current state.
+    pub fn forward(&mut self) -> Result<(), MjError> {
+        // SAFETY: m and d are the valid model/data pair of self.
+        self.checked(|m, d| unsafe { ffi::mj_forward(m, d) })
+    }
+
+    /// `mj_step` (no passive hook on this thread: the process-global callback does nothing).
+    pub fn step(&mut self) -> Result<(), MjError> {
+        // SAFETY: m and d are the valid model/data pair of self.
+        self.checked(|m, d| unsafe { ffi::mj_step(m, d) })
+    }
+
+    /// `mj_step` with `hook` called at every evaluation of the passive forces (every RK4 stage).
+    /// The hook is active on the calling thread only, for this call only.
+    pub fn step_with(&mut self, hook: &mut dyn PassiveHook) -> Result<(), MjError> {
+        let d = self.ptr.as_ptr();
+        let _active = passive::activate(d, hook);
+        // SAFETY: m and d are the valid model/data pair of self; the hook outlives the call.
+        let r = self.checked(|m, d| unsafe { ffi::mj_step(m, d) });
+        drop(_active);
+        passive::rethrow_hook_panic();
+        r
+    }
+
+    /// `mj_resetData`: back to the model's reference configuration, time 0.
+    pub fn reset(&mut self) {
+        // SAFETY: valid pair; resetting also clears the stack after a fatal error.
+        unsafe { ffi::mj_resetData(self.model.as_ptr(), self.ptr.as_ptr()) };
+        self.poisoned = false;
+    }
+}

@@ -1,0 +1,132 @@
+//! The process-global passive-force callback and its per-thread dispatch.
+//!
+//! `mjcb_passive` is one global function pointer for every model and thread. [`trampoline`]
+//! is installed there once; it looks up the hook registered *by the current thread* for the
+//! `mjData` being evaluated ([`activate`]) and calls it. So two plants stepping at once on two
+//! threads each see only their own stages, and a model stepped without a hook gets no extra
+//! force. The hook runs inside MuJoCo's `mj_passive`, after `mj_crb`/`mj_factorM` and before
+//! `mj_fwdActuation`/`mj_fwdAcceleration` of the same stage (MuJoCo 2.2.2 order).
+
+use std::cell::{Cell, RefCell};
+use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
+
+use super::ffi;
+
+/// What the callback lets a hook see and do at one evaluation.
+pub struct PassiveStage<'a> {
+    m: &'a ffi::mjModel,
+    d: &'a mut ffi::mjData,
+}
+
+impl PassiveStage<'_> {
+    /// Simulation time of this stage (s).
+    pub fn time(&self) -> f64 {
+        self.d.time
+    }
+
+    /// `qpos` of this stage.
+    pub fn qpos(&self) -> &[f64] {
+        // SAFETY: qpos has nq entries while the callback runs.
+        unsafe { std::slice::from_raw_parts(self.d.qpos, self.m.nq as usize) }
+    }
+
+    /// `qvel` of this stage.
+    pub fn qvel(&self) -> &[f64] {
+        // SAFETY: qvel has nv entries.
+        unsafe { std::slice::from_raw_parts(self.d.qvel, self.m.nv as usize) }
+    }
+
+    /// `qfrc_passive` (nv): add generalized forces here.
+    pub fn qfrc_passive_mut(&mut self) -> &mut [f64] {
+        // SAFETY: qfrc_passive has nv entries; we hold the only access during the callback.
+        unsafe { std::slice::from_raw_parts_mut(self.d.qfrc_passive, self.m.nv as usize) }
+    }
+
+    /// Add the symmetric 3x3 `a` to the inertia block of dofs `first..first+3` (a chain of dofs,
+    /// each the parent of the next, as a free joint's dofs are). Call [`PassiveStage::factor_m`]
+    /// afterwards. Needs [`super::Model::disable_simple_dofs`] (else MuJoCo ignores off-diagonals).
+    pub fn add_inertia_block(&mut self, first: usize, a: &[[f64; 3]; 3]) {
+        let nv = self.m.nv as usize;
+        assert!(first + 3 <= nv);
+        // SAFETY: dof_Madr/dof_parentid have nv entries; qM has nM entries and row i of the
+        // sparse lower triangle is M(i,i), M(i,parent(i)), ... (MuJoCo's layout), so the entries
+        // written lie inside qM. The call happens while d is being evaluated by this thread.
+        unsafe {
+            for i in 0..3 {
+                let di = first + i;
+                assert_eq!(*self.m.dof_parentid.add(di), if i == 0 { *self.m.dof_parentid.add(first) } else { di as i32 - 1 });
+                let adr = *self.m.dof_Madr.add(di) as usize;
+                for j in 0..=i {
+                    *self.d.qM.add(adr + (i - j)) += a[i][j];
+                }
+            }
+        }
+    }
+
+    /// Refactor `qM` (`mj_factorM`) so that this stage's acceleration uses the edited inertia.
+    pub fn factor_m(&mut self) {
+        // SAFETY: the valid model/data pair being evaluated by this thread.
+        unsafe { ffi::mj_factorM(self.m, self.d) }
+    }
+}
+
+/// Called at every evaluation of passive forces.
+pub trait PassiveHook {
+    /// Add forces (and possibly inertia) for this stage.
+    fn passive(&mut self, stage: &mut PassiveStage<'_>);
+}
+
+#[derive(Clone, Copy)]
+struct Active {
+    data: *mut ffi::mjData,
+    hook: *mut (dyn PassiveHook + 'static),
+}
+
+thread_local! {
+    static ACTIVE: Cell<Option<Active>> = const { Cell::new(None) };
+    static HOOK_PANIC: RefCell<Option<Box<dyn std::any::Any + Send>>> = const { RefCell::new(None) };
+}
+
+/// Restores the previously active hook when dropped.
+pub struct Activation {
+    previous: Option<Active>,
+}
+
+impl Drop for Activation {
+    fn drop(&mut self) {
+        ACTIVE.with(|a| a.set(self.previous));
+    }
+}
+
+/// Make `hook` the passive hook for `data` on this thread until the guard is dropped.
+pub fn activate<'a>(data: *mut ffi::mjData, hook: &'a mut (dyn PassiveHook + 'a)) -> Activation {
+    let raw: *mut (dyn PassiveHook + 'a) = hook;
+    // SAFETY: only the lifetime is erased; the guard is dropped (and the pointer forgotten)
+    // before 'a ends, because `Data::step_with` holds both for the duration of the call.
+    let hook = unsafe { std::mem::transmute::<*mut (dyn PassiveHook + 'a), *mut (dyn PassiveHook + 'static)>(raw) };
+    let previous = ACTIVE.with(|a| a.replace(Some(Active { data, hook })));
+    Activation { previous }
+}
+
+/// Re-raise, on the Rust side of `mj_step`, a panic caught inside the hook.
+pub fn rethrow_hook_panic() {
+    if let Some(p) = HOOK_PANIC.with(|h| h.borrow_mut().take()) {
+        resume_unwind(p);
+    }
+}
+
+/// The function installed as `mjcb_passive`.
+pub unsafe extern "C-unwind" fn trampoline(m: *const ffi::mjModel, d: *mut ffi::mjData) {
+    let Some(active) = ACTIVE.with(|a| a.get()) else { return };
+    if active.data != d || m.is_null() || d.is_null() {
+        return;
+    }
+    // SAFETY: MuJoCo passes the valid model/data being evaluated; the hook pointer is live
+    // (see `activate`) and used by this thread only.
+    let (m, d, hook) = unsafe { (&*m, &mut *d, &mut *active.hook) };
+    let mut stage = PassiveStage { m, d };
+    // a Rust panic must not unwind through MuJoCo: keep it and re-raise after mj_step
+    if let Err(p) = catch_unwind(AssertUnwindSafe(|| hook.passive(&mut stage))) {
+        HOOK_PANIC.with(|h| *h.borrow_mut() = Some(p));
+    }
+}

@@ -1,0 +1,117 @@
+//! The vehicle as described by an MJCF file (`models/kambara.xml`): reads and checks the layout
+//! ftauv needs and the paper's parameters, so that both plants are built from one source.
+//!
+//! Expected (errors name what is missing): a body `kambara` with a free joint, its centre of mass
+//! at the body origin with principal axes along the body axes (B origin at the CG, (20)); gravity
+//! along MuJoCo's -z; MuJoCo's fluid model off (`density = viscosity = 0`); a site
+//! `kambara/cob` (centre of buoyancy) on the body; custom numerics `kambara/added_mass` (6),
+//! `kambara/damping_linear` (6), `kambara/damping_quadratic` (6), `kambara/buoyancy` (1). The
+//! control wrench is applied by the plugin at the body origin; actuators in the file, if any, are
+//! left at zero control.
+//!
+//! Frames: see [`crate::frames`]; the file's body frame is forward-left-up (`T = diag(1,-1,-1)`
+//! from the paper's), which changes `r_B`'s sign in y and z only.
+
+use nalgebra::Vector3;
+
+use crate::frames::flip;
+use crate::mujoco::{MjError, Model};
+use crate::vehicle::VehicleParams;
+
+/// Name of the vehicle's body in the MJCF file.
+pub const BODY: &str = "kambara";
+/// Name of the centre-of-buoyancy site.
+pub const COB_SITE: &str = "kambara/cob";
+
+/// Where things are in a compiled Kambara model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Body id of the vehicle.
+    pub body: usize,
+    /// `|gravity|` (m/s^2).
+    pub g: f64,
+    /// `diag(M_A)` from `kambara/added_mass`: translational then rotational.
+    pub added_mass: [f64; 6],
+}
+
+fn model_err(m: &Model, message: String) -> MjError {
+    MjError::Model { path: m.path().to_string(), message }
+}
+
+fn numeric<const N: usize>(m: &Model, name: &str) -> Result<[f64; N], MjError> {
+    let v =
+        m.numeric(name).ok_or_else(|| model_err(m, format!("missing <custom><numeric name=\"{name}\" .../> ({N} values)")))?;
+    let a: [f64; N] = v.try_into().map_err(|_| model_err(m, format!("numeric `{name}` has {} values, expected {N}", v.len())))?;
+    if let Some(bad) = a.iter().find(|x| !x.is_finite() || **x < 0.0) {
+        return Err(model_err(m, format!("numeric `{name}` has the invalid value {bad} (must be finite and >= 0)")));
+    }
+    Ok(a)
+}
+
+/// Read the layout and the nominal vehicle parameters of a Kambara model.
+pub fn read(m: &Model) -> Result<(Layout, VehicleParams), MjError> {
+    let body = m.body_id(BODY).ok_or_else(|| model_err(m, format!("no body named `{BODY}`")))?;
+    if !m.has_free_joint(body) {
+        return Err(model_err(m, format!("body `{BODY}` must have a free joint (the first joint of the model)")));
+    }
+    let grav = m.gravity();
+    if !(grav[0] == 0.0 && grav[1] == 0.0 && grav[2] < 0.0) {
+        return Err(model_err(m, format!("gravity must point along MuJoCo's -z (z up), got {grav:?}")));
+    }
+    let g = -grav[2];
+    let (density, viscosity) = m.medium();
+    if density != 0.0 || viscosity != 0.0 {
+        return Err(model_err(
+            m,
+            format!(
+                "MuJoCo's fluid forces are on (density = {density}, viscosity = {viscosity}); the plugin supplies the hydrodynamics, so set <option density=\"0\" viscosity=\"0\"/>"
+            ),
+        ));
+    }
+    let ipos = m.body_ipos(body);
+    if ipos.iter().any(|c| c.abs() > 1e-12) {
+        return Err(model_err(
+            m,
+            format!("the centre of mass of `{BODY}` must be at the body origin (the paper's B origin is the CG), got {ipos:?}"),
+        ));
+    }
+    let iq = m.body_iquat(body);
+    if (iq[0].abs() - 1.0).abs() > 1e-9 {
+        return Err(model_err(
+            m,
+            format!("the principal axes of `{BODY}` must be the body axes (diagonal inertia), got iquat {iq:?}"),
+        ));
+    }
+    let mass = m.body_mass(body);
+    let inertia = Vector3::from(m.body_inertia(body));
+    let added_mass: [f64; 6] = numeric(m, "kambara/added_mass")?;
+    let d_lin: [f64; 6] = numeric(m, "kambara/damping_linear")?;
+    let d_quad: [f64; 6] = numeric(m, "kambara/damping_quadratic")?;
+    let [buoyancy]: [f64; 1] = numeric(m, "kambara/buoyancy")?;
+    let cob = m.site_id(COB_SITE).ok_or_else(|| model_err(m, format!("no site named `{COB_SITE}` (centre of buoyancy)")))?;
+    let (cob_body, cob_pos) = m.site(cob);
+    if cob_body != body {
+        return Err(model_err(m, format!("site `{COB_SITE}` must belong to body `{BODY}`")));
+    }
+    let v3 = |a: &[f64]| Vector3::new(a[0], a[1], a[2]);
+    let params = VehicleParams {
+        m1: Vector3::repeat(mass) + v3(&added_mass[..3]),
+        m2: inertia + v3(&added_mass[3..]),
+        d1_lin: v3(&d_lin[..3]),
+        d1_quad: v3(&d_quad[..3]),
+        d2_lin: v3(&d_lin[3..]),
+        d2_quad: v3(&d_quad[3..]),
+        weight: mass * g,
+        buoyancy,
+        r_g: Vector3::zeros(),
+        r_b: flip(&Vector3::from(cob_pos)),
+    };
+    params.validate().map_err(|e| model_err(m, e.to_string()))?;
+    Ok((Layout { body, g, added_mass }, params))
+}
+
+/// Nominal vehicle parameters from an MJCF file (for the analytic plant and the controllers).
+pub fn load_params(path: &std::path::Path) -> Result<VehicleParams, MjError> {
+    let m = Model::load(path)?;
+    Ok(read(&m)?.1)
+}

@@ -1,0 +1,266 @@
+//! The MuJoCo co-simulation plant: MuJoCo 2.2's rigid-body RK4 step of `models/kambara.xml`
+//! plus the Rust hydrodynamics plugin ([`crate::hydro`]), in one of two couplings.
+//!
+//! MuJoCo integrates the rigid body `M_RB = diag(m I, I_B)` with its own Coriolis terms and the
+//! weight `W = m g`. The plugin adds, in the paper's body frame mapped by [`crate::frames`]: the
+//! damping, the added-mass Coriolis terms `-C_A(nu) nu`, the buoyancy at `r_B`, the disturbance, and
+//! the added-mass inertia `M_A`, and the control wrench (a body-frame generalized force at the CG).
+//!
+//! **`callback`** (forces at every RK4 stage, through the process-global `mjcb_passive`,
+//! dispatched per thread): at each stage the stage state is read from `qpos`/`qvel`, the forces
+//! (control included) are written to `qfrc_passive`, and the added mass is made exact by
+//! adding `R M_A11 R^T` to the translational block of MuJoCo's inertia `qM` (world-frame
+//! translational dofs) and `M_A22` to the rotational block, then refactoring `qM`
+//! (`mj_factorM`). MuJoCo integrates the world-frame acceleration `a_W = R (v_dot + omega x v)`,
+//! so the force also gets `M_A11 (omega x v)`. This keeps RK4's order in the forces; it relies on
+//! MuJoCo 2.2.2 evaluating `mj_passive` after `mj_crb`/`mj_factorM` and before the acceleration
+//! solve, and on there being no contacts. The closed loop can evaluate the controller at every
+//! stage ([`Plant::stage_tableau`] is RK4).
+//!
+//! **`xfrc`** (no engine hook): before each `mj_step` one wrench is written to `xfrc_applied`
+//! (world frame, at the CG) and held over the four stages (zero-order hold). To centre the hold it
+//! is evaluated at the mid-step state predicted from the current state and the previous step's
+//! accelerations (time `t + dt/2`); this makes the held forces second order. The added-mass
+//! inertia is explicit, `-M_A nu_dot` with `nu_dot` the mean body-frame acceleration of the
+//! previous step: first order (a lag of one step), and its error `e_k` obeys
+//! `e_k = -(M_A,ii / M_RB,ii) e_{k-1}`, so it is stable only while every `M_A,ii / M_RB,ii < 1`
+//! (checked when the plant is built; 0.499 for Kambara's surge, measured stable). The coupling
+//! uses no engine hook and none of the analytic model's equations.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::frames::{self, flip};
+use crate::hydro::Hydro;
+use crate::integrate::{RK4, Tableau};
+use crate::mujoco::{Data, Integrator, MjError, Model, PassiveHook, PassiveStage};
+use crate::vehicle::VehicleParams;
+use crate::wrench::Wrench;
+
+use super::mjcf::{self, Layout};
+use super::{Coupling, Plant, PlantError, PlantState, StageForces, StageInput, check_state};
+
+/// MuJoCo rigid body + Rust hydrodynamics.
+pub struct MujocoPlant<'m> {
+    data: Data<'m>,
+    layout: Layout,
+    hydro: Hydro,
+    params: VehicleParams,
+    coupling: Coupling,
+    dt: f64,
+    /// Body-frame velocities at the start of the previous step (xfrc's explicit added mass).
+    previous_nu: Option<(Vector3<f64>, Vector3<f64>)>,
+}
+
+fn engine(t: f64, e: MjError) -> PlantError {
+    PlantError::Engine { t, message: e.to_string() }
+}
+
+/// The body wrench `w` (paper body frame, about the origin) as free-joint generalized forces.
+#[inline]
+fn generalized(rot_w: &Matrix3<f64>, w: &Wrench) -> [f64; 6] {
+    let f = rot_w * flip(&w.force);
+    let m = flip(&w.moment);
+    [f.x, f.y, f.z, m.x, m.y, m.z]
+}
+
+impl<'m> MujocoPlant<'m> {
+    /// Build the plant on `model` (an MJCF of the Kambara layout, see [`mjcf`]) simulating the
+    /// vehicle `true_params`: the model's rigid body is set to `m = W/g` and
+    /// `I_B = M2 - M_A22` (the file's split of `M2`, scaled), the plugin gets the rest. The model
+    /// is switched to RK4 with step `dt`.
+    pub fn new(
+        model: &'m mut Model,
+        true_params: &VehicleParams,
+        coupling: Coupling,
+        dt: f64,
+        t0: f64,
+        x0: &PlantState,
+    ) -> Result<Self, PlantError> {
+        let bad = |e: MjError| PlantError::InvalidState(e.to_string());
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(PlantError::InvalidState(format!("step dt = {dt} s must be positive")));
+        }
+        true_params.validate().map_err(|e| PlantError::InvalidState(e.to_string()))?;
+        let (layout, nominal) = mjcf::read(model).map_err(bad)?;
+        let a22_nom = Vector3::new(layout.added_mass[3], layout.added_mass[4], layout.added_mass[5]);
+        let a22 = a22_nom.component_mul(&true_params.m2.component_div(&nominal.m2));
+        let inertia = true_params.m2 - a22;
+        let mass = true_params.weight / layout.g;
+        let hydro = Hydro::new(true_params, mass, &inertia).map_err(|e| PlantError::InvalidState(e.to_string()))?;
+        if coupling == Coupling::Xfrc {
+            let ratios = hydro.added_translational / mass;
+            let rot = hydro.added_rotational.component_div(&inertia);
+            if ratios.max() >= 1.0 || rot.max() >= 1.0 {
+                return Err(PlantError::InvalidState(format!(
+                    "the xfrc coupling's explicit added mass is unstable when M_A/M_RB >= 1 (here {:.3} translational, {:.3} rotational); use the callback coupling",
+                    ratios.max(),
+                    rot.max()
+                )));
+            }
+        }
+        model.set_body_inertia(layout.body, mass, [inertia.x, inertia.y, inertia.z]).map_err(bad)?;
+        model.set_timestep(dt);
+        model.set_integrator(Integrator::Rk4);
+        model.disable_simple_dofs();
+        let model: &'m Model = model;
+        let data = Data::new(model).map_err(bad)?;
+        let mut p = MujocoPlant { data, layout, hydro, params: true_params.clone(), coupling, dt, previous_nu: None };
+        p.set_state(t0, x0)?;
+        Ok(p)
+    }
+
+    /// The coupling.
+    pub fn coupling(&self) -> Coupling {
+        self.coupling
+    }
+
+    /// The plugin.
+    pub fn hydro(&self) -> &Hydro {
+        &self.hydro
+    }
+
+    /// The vehicle as MuJoCo simulates it, read back from the model (rigid mass and inertia,
+    /// weight `m g`) and the plugin: for checking that both plants use the same parameters.
+    pub fn simulated_params(&self) -> VehicleParams {
+        let m = self.data.model();
+        let b = self.layout.body;
+        let mass = m.body_mass(b);
+        let mut p = self.params.clone();
+        p.m1 = Vector3::repeat(mass) + self.hydro.added_translational;
+        p.m2 = Vector3::from(m.body_inertia(b)) + self.hydro.added_rotational;
+        p.weight = mass * -m.gravity()[2];
+        p
+    }
+
+    fn step_callback(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
+        let t = self.time();
+        let mut hook = StageHook { input, hydro: &self.hydro, stage: 0 };
+        self.data.step_with(&mut hook).map_err(|e| engine(t, e))?;
+        if hook.stage != RK4.stages {
+            return Err(PlantError::Engine {
+                t,
+                message: format!("the passive callback ran {} times in one RK4 step (expected 4)", hook.stage),
+            });
+        }
+        Ok(())
+    }
+
+    fn step_xfrc(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
+        let (t, dt) = (self.time(), self.dt);
+        let x = self.state();
+        // body-frame accelerations: mean over the previous step
+        let (v_dot, w_dot) = match self.previous_nu {
+            Some((v0, w0)) => ((x.v - v0) / dt, (x.w - w0) / dt),
+            None => (Vector3::zeros(), Vector3::zeros()),
+        };
+        // the wrench held over [t, t + dt] is evaluated at the predicted mid-step state, so that
+        // the hold is centred (second order) instead of lagging by half a step
+        let half = 0.5 * dt;
+        let xm = PlantState {
+            r: x.r + x.q.rot() * x.v * half,
+            q: x.q.add_scaled(&x.q.rate(&x.w), half).normalized(),
+            v: x.v + v_dot * half,
+            w: x.w + w_dot * half,
+        };
+        let f = input.forces(0, t + half, &xm);
+        let h = &self.hydro;
+        let inertial = Wrench::new(-h.added_translational.component_mul(&v_dot), -h.added_rotational.component_mul(&w_dot));
+        let body = h.terms(&xm.q, &xm.v, &xm.w).total() + f.control + f.disturbance + inertial;
+        let rot_w = frames::quat_paper_to_mujoco(&xm.q).rot();
+        let fw = rot_w * flip(&body.force);
+        let mw = rot_w * flip(&body.moment);
+        let b = self.layout.body;
+        let xfrc = &mut self.data.xfrc_applied_mut()[6 * b..6 * b + 6];
+        xfrc.copy_from_slice(&[fw.x, fw.y, fw.z, mw.x, mw.y, mw.z]);
+        self.previous_nu = Some((x.v, x.w));
+        self.data.step().map_err(|e| engine(t, e))
+    }
+}
+
+/// The callback coupling's per-stage work.
+struct StageHook<'a> {
+    input: &'a mut dyn StageInput,
+    hydro: &'a Hydro,
+    stage: usize,
+}
+
+impl PassiveHook for StageHook<'_> {
+    fn passive(&mut self, st: &mut PassiveStage<'_>) {
+        let x = frames::state_from_mujoco(&st.qpos()[..7], &st.qvel()[..6]);
+        let f: StageForces = self.input.forces(self.stage, st.time(), &x);
+        self.stage += 1;
+        let h = self.hydro;
+        let a11 = &h.added_translational;
+        // MuJoCo integrates a_W = R (v_dot + w x v): with M_A11 in qM the force also needs M_A11 (w x v)
+        let correction = Wrench::new(a11.component_mul(&x.w.cross(&x.v)), Vector3::zeros());
+        let body = h.terms(&x.q, &x.v, &x.w).total() + f.control + f.disturbance + correction;
+        let rot_w = frames::quat_paper_to_mujoco(&x.q.normalized()).rot();
+        let g = generalized(&rot_w, &body);
+        for (q, gi) in st.qfrc_passive_mut()[..6].iter_mut().zip(g) {
+            *q += gi;
+        }
+        // exact added mass: R M_A11 R^T on the world-frame translational dofs, M_A22 on the
+        // body-frame rotational dofs (diagonal in FLU as in FRD)
+        let ma = rot_w * Matrix3::from_diagonal(a11) * rot_w.transpose();
+        let block = |m: &Matrix3<f64>| {
+            [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]]
+        };
+        st.add_inertia_block(0, &block(&ma));
+        if h.added_rotational != Vector3::zeros() {
+            st.add_inertia_block(3, &block(&Matrix3::from_diagonal(&h.added_rotational)));
+        }
+        st.factor_m();
+    }
+}
+
+impl Plant for MujocoPlant<'_> {
+    fn name(&self) -> &'static str {
+        "mujoco"
+    }
+
+    fn time(&self) -> f64 {
+        self.data.time()
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn state(&self) -> PlantState {
+        let mut x = frames::state_from_mujoco(self.data.qpos(), self.data.qvel());
+        x.q = x.q.normalized();
+        x
+    }
+
+    fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+
+    fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
+        if (x.q.norm() - 1.0).abs() > 1e-6 {
+            return Err(PlantError::InvalidState(format!("|q| = {} is not 1", x.q.norm())));
+        }
+        check_state(t, x)?;
+        let (qpos, qvel) = frames::state_to_mujoco(x);
+        self.data.qpos_mut()[..7].copy_from_slice(&qpos);
+        self.data.qvel_mut()[..6].copy_from_slice(&qvel);
+        self.data.set_time(t);
+        self.previous_nu = None;
+        Ok(())
+    }
+
+    fn stage_tableau(&self) -> Option<&'static Tableau> {
+        match self.coupling {
+            Coupling::Callback => Some(&RK4),
+            Coupling::Xfrc => None,
+        }
+    }
+
+    fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
+        match self.coupling {
+            Coupling::Callback => self.step_callback(input)?,
+            Coupling::Xfrc => self.step_xfrc(input)?,
+        }
+        check_state(self.time(), &self.state())
+    }
+}
