@@ -42,7 +42,7 @@ fn steps(c: &mut Criterion) {
     let (qpos, qvel) = ftauv::frames::state_to_mujoco(&x0);
     data.qpos_mut()[..7].copy_from_slice(&qpos);
     data.qvel_mut()[..6].copy_from_slice(&qvel);
-    g.bench_function("bare mj_step", |b| b.iter(|| black_box(data.step().unwrap())));
+    g.bench_function("bare mj_step", |b| b.iter(|| data.step().unwrap()));
 
     let p = sc.uncertainty.apply(&VehicleParams::kambara()).unwrap();
     for coupling in [Coupling::Xfrc, Coupling::Callback] {

@@ -43,5 +43,6 @@ pub mod runner;
 pub mod scenario;
 pub mod scheme;
 pub mod sensing;
+pub mod study;
 pub mod vehicle;
 pub mod wrench;

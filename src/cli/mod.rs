@@ -4,6 +4,7 @@
 //! fix in the invocation); 1 a run that failed (divergence, I/O).
 
 mod gains;
+mod main_job;
 mod overrides;
 mod run;
 
@@ -14,11 +15,17 @@ use clap::{Parser, Subcommand};
 pub use overrides::Overrides;
 
 /// Finite-time output-feedback tracking of the Kambara AUV (analytic and MuJoCo plants).
+///
+/// Without a command: the paper's Sec. V study on the MuJoCo plant (every scheme, with and without
+/// disturbances, at the paper's and at a feasible force limit), e.g.
+/// `ftauv --model models/kambara.xml --out results`.
 #[derive(Parser, Debug)]
-#[command(name = "ftauv", version, about, long_about = None)]
+#[command(name = "ftauv", version, about, long_about = None, args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    #[command(flatten)]
+    main: main_job::MainArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -66,7 +73,7 @@ pub fn main() -> ExitCode {
             }
             Err(e) => Err(Failure::Usage(e.into())),
         },
-        None => Err(Failure::Usage(anyhow::anyhow!("no command given; see `ftauv --help`"))),
+        None => main_job::main_job(&cli.main),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -52,12 +52,12 @@ impl PassiveStage<'_> {
         // sparse lower triangle is M(i,i), M(i,parent(i)), ... (MuJoCo's layout), so the entries
         // written lie inside qM. The call happens while d is being evaluated by this thread.
         unsafe {
-            for i in 0..3 {
+            for (i, row) in a.iter().enumerate() {
                 let di = first + i;
                 assert_eq!(*self.m.dof_parentid.add(di), if i == 0 { *self.m.dof_parentid.add(first) } else { di as i32 - 1 });
                 let adr = *self.m.dof_Madr.add(di) as usize;
-                for j in 0..=i {
-                    *self.d.qM.add(adr + (i - j)) += a[i][j];
+                for (j, v) in row.iter().enumerate().take(i + 1) {
+                    *self.d.qM.add(adr + (i - j)) += v;
                 }
             }
         }

@@ -1,12 +1,14 @@
 //! Outputs of a run: `timeseries.csv`, `summary.json`, the resolved `scenario.toml`, and the
 //! console table. Everything is derived from an [`Outcome`](crate::experiment::Outcome).
 
+pub mod figures;
 mod summary;
 mod table;
 mod timeseries;
 
+pub use figures::{error_norms, trajectory_3d};
 pub use summary::{RunInfo, Summary};
-pub use table::{feasibility_line, print_gains, summary_table};
+pub use table::{feasibility_line, markdown_summary, print_gains, summary_table};
 pub use timeseries::write_timeseries;
 
 use std::path::Path;

@@ -143,3 +143,58 @@ pub fn print_gains(g: &FiniteTimeGains, b: &Bounds) -> String {
     );
     s
 }
+
+/// The summary as a markdown document: one table row per run, the feasibility of each distinct
+/// limit, and the provenance.
+pub fn markdown_summary(outcomes: &[&Outcome]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# ftauv results\n");
+    let _ = writeln!(
+        s,
+        "| plant | scheme | scenario | limit N / N m | settle e_r<0.05 (s) | settle e_r<0.01 (s) | tail mean e_r (m) | tail max e_r (m) | tail mean e_eps | tail mean r~ (m) | tail mean v~ (m/s) | peak cmd force (N) | saturated force | final e_eta |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for o in outcomes {
+        let m = &o.metrics;
+        let l = &o.spec.scenario.limits;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} / {} | {} | {} | {} | {} | {} | {} | {} | {:.3e} | {:.1} % | {:+.4} |",
+            o.spec.plant.name(),
+            o.spec.scheme.name(),
+            o.spec.scenario.name,
+            limit(l.force_n),
+            limit(l.moment_nm),
+            opt(m.settle_s.e_r_005, 2),
+            opt(m.settle_s.e_r_001, 2),
+            sci(Some(m.tail20_mean.e_r)),
+            sci(Some(m.tail20_max.e_r)),
+            sci(Some(m.tail20_mean.e_eps)),
+            sci(m.tail20_mean.r_tilde),
+            sci(m.tail20_mean.v_tilde),
+            m.peak_commanded.force_n,
+            100.0 * m.saturated_fraction.force,
+            m.final_e_eta
+        );
+    }
+    let _ =
+        writeln!(s, "\nTail statistics cover the last 20 s. `never`: the norm is above the threshold at the end of the run.\n");
+    let _ = writeln!(s, "## Feasibility of the limits\n");
+    let mut seen: Vec<(Option<f64>, Option<f64>)> = vec![];
+    for o in outcomes {
+        let l = &o.spec.scenario.limits;
+        if !seen.contains(&(l.force_n, l.moment_nm)) {
+            seen.push((l.force_n, l.moment_nm));
+            let _ = writeln!(s, "- {}", feasibility_line(o));
+        }
+    }
+    if let Some(o) = outcomes.first() {
+        let p = &o.provenance;
+        let _ = writeln!(
+            s,
+            "\n## Provenance\n\nftauv {} (git {}), command `{}`. Each run's `summary.json` holds its configuration hash.",
+            p.version, p.git, p.command
+        );
+    }
+    s
+}
