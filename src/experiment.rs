@@ -51,8 +51,11 @@ pub struct ModelFile {
 impl ModelFile {
     /// Read and hash a model file.
     pub fn open(path: &Path) -> Result<Self, ExperimentError> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| ExperimentError::ModelFile { path: path.display().to_string(), message: e.to_string() })?;
+        let err = |message: String| ExperimentError::ModelFile { path: path.display().to_string(), message };
+        if !path.exists() {
+            return Err(err("no such file".into()));
+        }
+        let bytes = std::fs::read(path).map_err(|e| err(e.to_string()))?;
         Ok(ModelFile { path: path.to_path_buf(), sha256: sha256_hex(&bytes) })
     }
 }
@@ -179,7 +182,7 @@ pub enum ExperimentError {
     #[error(transparent)]
     Uncertainty(#[from] UncertaintyError),
     /// The model file cannot be read.
-    #[error("cannot read model file {path}: {message}")]
+    #[error("model file {path}: {message}")]
     ModelFile {
         /// Path.
         path: String,
