@@ -22,6 +22,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cli;
+pub mod compare;
 pub mod control;
 pub mod disturbance;
 pub mod experiment;
@@ -38,6 +39,7 @@ pub mod observer;
 pub mod plant;
 pub mod provenance;
 pub mod reference;
+pub mod replay;
 pub mod report;
 pub mod runner;
 pub mod scenario;

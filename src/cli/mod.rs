@@ -3,9 +3,11 @@
 //! Exit codes: 0 success; 2 a bad argument, scenario, gain or model file (anything the user can
 //! fix in the invocation); 1 a run that failed (divergence, I/O).
 
+mod compare;
 mod gains;
 mod main_job;
 mod overrides;
+mod replay;
 mod run;
 
 use std::process::ExitCode;
@@ -34,6 +36,10 @@ enum Command {
     Run(run::RunArgs),
     /// Lower bounds of Theorems 1, 2 and 4 beside the paper's Table I.
     Gains(gains::GainsArgs),
+    /// Compare the analytic and the MuJoCo plant: open loop, per-term breakdown, closed loop.
+    Compare(compare::CompareArgs),
+    /// Drive a plant with a recorded body-frame wrench (CSV) and write the state trajectory.
+    Replay(replay::ReplayArgs),
     /// Print a scenario (preset or file) as a complete TOML file.
     Scenario {
         /// `paper`, `paper-disturbed`, or a .toml path.
@@ -66,6 +72,8 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Run(a)) => run::run(&a),
         Some(Command::Gains(a)) => gains::gains(&a),
+        Some(Command::Compare(a)) => compare::compare(&a),
+        Some(Command::Replay(a)) => replay::run(&a),
         Some(Command::Scenario { scenario }) => match crate::scenario::Scenario::load(&scenario) {
             Ok(s) => {
                 print!("{}", s.to_toml());

@@ -102,6 +102,13 @@ impl<'m> Data<'m> {
         unsafe { std::slice::from_raw_parts(self.raw().qacc, self.model.nv()) }
     }
 
+    /// `qfrc_bias` (nv): Coriolis, centrifugal and gravitational generalized forces of the last
+    /// evaluation (left-hand side of `M qacc + qfrc_bias = qfrc_total`).
+    pub fn qfrc_bias(&self) -> &[f64] {
+        // SAFETY: qfrc_bias has nv entries.
+        unsafe { std::slice::from_raw_parts(self.raw().qfrc_bias, self.model.nv()) }
+    }
+
     /// `xfrc_applied` (nbody x 6: world-frame force, torque at each body's COM), writable.
     pub fn xfrc_applied_mut(&mut self) -> &mut [f64] {
         let n = 6 * self.model.nbody();
@@ -162,6 +169,18 @@ impl<'m> Data<'m> {
         let _active = passive::activate(d, hook);
         // SAFETY: m and d are the valid model/data pair of self; the hook outlives the call.
         let r = self.checked(|m, d| unsafe { ffi::mj_step(m, d) });
+        drop(_active);
+        passive::rethrow_hook_panic();
+        r
+    }
+
+    /// `mj_forward` with `hook` as the passive hook (one evaluation of the dynamics at the
+    /// current state, with the plugin's forces).
+    pub fn forward_with(&mut self, hook: &mut dyn PassiveHook) -> Result<(), MjError> {
+        let d = self.ptr.as_ptr();
+        let _active = passive::activate(d, hook);
+        // SAFETY: m and d are the valid model/data pair of self; the hook outlives the call.
+        let r = self.checked(|m, d| unsafe { ffi::mj_forward(m, d) });
         drop(_active);
         passive::rethrow_hook_panic();
         r

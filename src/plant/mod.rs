@@ -17,10 +17,12 @@ mod analytic;
 pub mod mjcf;
 #[cfg(feature = "mujoco")]
 mod mujoco;
+mod terms;
 
 pub use analytic::{AnalyticPlant, state_rate};
 #[cfg(feature = "mujoco")]
 pub use mujoco::MujocoPlant;
+pub use terms::{TERM_NAMES, TermWrenches};
 
 use nalgebra::Vector3;
 

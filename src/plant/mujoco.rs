@@ -30,14 +30,14 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::frames::{self, flip};
-use crate::hydro::Hydro;
+use crate::hydro::{Hydro, HydroTerms};
 use crate::integrate::{RK4, Tableau};
 use crate::mujoco::{Data, Integrator, MjError, Model, PassiveHook, PassiveStage};
 use crate::vehicle::VehicleParams;
 use crate::wrench::Wrench;
 
 use super::mjcf::{self, Layout};
-use super::{Coupling, Plant, PlantError, PlantState, StageForces, StageInput, check_state};
+use super::{Coupling, Plant, PlantError, PlantState, StageForces, StageInput, TermWrenches, check_state};
 
 /// MuJoCo rigid body + Rust hydrodynamics.
 pub struct MujocoPlant<'m> {
@@ -145,9 +145,11 @@ impl<'m> MujocoPlant<'m> {
         Ok(())
     }
 
-    fn step_xfrc(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
-        let (t, dt) = (self.time(), self.dt);
-        let x = self.state();
+    /// The xfrc coupling's held wrench for the step from `(t, x)`, term by term: evaluated at the
+    /// predicted mid-step state (from `x` and the previous step's mean accelerations), with the
+    /// explicit added mass. Returns the terms and the mid-step attitude.
+    fn xfrc_terms(&self, t: f64, x: &PlantState, input: &mut dyn StageInput) -> (XfrcTerms, PlantState) {
+        let dt = self.dt;
         // body-frame accelerations: mean over the previous step
         let (v_dot, w_dot) = match self.previous_nu {
             Some((v0, w0)) => ((x.v - v0) / dt, (x.w - w0) / dt),
@@ -162,19 +164,181 @@ impl<'m> MujocoPlant<'m> {
             v: x.v + v_dot * half,
             w: x.w + w_dot * half,
         };
-        let f = input.forces(0, t + half, &xm);
+        let forces = input.forces(0, t + half, &xm);
         let h = &self.hydro;
-        let inertial = Wrench::new(-h.added_translational.component_mul(&v_dot), -h.added_rotational.component_mul(&w_dot));
-        let body = h.terms(&xm.q, &xm.v, &xm.w).total() + f.control + f.disturbance + inertial;
+        let added_mass = Wrench::new(-h.added_translational.component_mul(&v_dot), -h.added_rotational.component_mul(&w_dot));
+        (XfrcTerms { hydro: h.terms(&xm.q, &xm.v, &xm.w), forces, added_mass }, xm)
+    }
+
+    fn write_xfrc(&mut self, terms: &XfrcTerms, xm: &PlantState) {
+        let body = terms.total();
         let rot_w = frames::quat_paper_to_mujoco(&xm.q).rot();
         let fw = rot_w * flip(&body.force);
         let mw = rot_w * flip(&body.moment);
         let b = self.layout.body;
-        let xfrc = &mut self.data.xfrc_applied_mut()[6 * b..6 * b + 6];
-        xfrc.copy_from_slice(&[fw.x, fw.y, fw.z, mw.x, mw.y, mw.z]);
+        self.data.xfrc_applied_mut()[6 * b..6 * b + 6].copy_from_slice(&[fw.x, fw.y, fw.z, mw.x, mw.y, mw.z]);
+    }
+
+    fn step_xfrc(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
+        let t = self.time();
+        let x = self.state();
+        let (terms, xm) = self.xfrc_terms(t, &x, input);
+        self.write_xfrc(&terms, &xm);
         self.previous_nu = Some((x.v, x.w));
         self.data.step().map_err(|e| engine(t, e))
     }
+
+    /// The generalized forces this plant applies at state `x` (time `t`) with the forces of
+    /// `input`, term by term in the paper's body frame, and the resulting acceleration, as
+    /// MuJoCo computes it: its own gravity and gyroscopic terms (from `qfrc_bias`), the plugin's
+    /// terms as written into MuJoCo and converted back, and the acceleration from `qacc`. For
+    /// the xfrc coupling `previous` is the state one step earlier (for its explicit added mass).
+    /// The plant's own state is left unchanged.
+    pub fn terms_at(
+        &mut self,
+        t: f64,
+        x: &PlantState,
+        previous: Option<&PlantState>,
+        input: &mut dyn StageInput,
+    ) -> Result<TermWrenches, PlantError> {
+        let saved = (self.data.qpos().to_vec(), self.data.qvel().to_vec(), self.data.time(), self.previous_nu);
+        let r = self.terms_at_inner(t, x, previous, input);
+        let (qpos, qvel, time, prev) = saved;
+        self.data.qpos_mut().copy_from_slice(&qpos);
+        self.data.qvel_mut().copy_from_slice(&qvel);
+        self.data.set_time(time);
+        self.previous_nu = prev;
+        let b = self.layout.body;
+        self.data.xfrc_applied_mut()[6 * b..6 * b + 6].fill(0.0);
+        r
+    }
+
+    fn terms_at_inner(
+        &mut self,
+        t: f64,
+        x: &PlantState,
+        previous: Option<&PlantState>,
+        input: &mut dyn StageInput,
+    ) -> Result<TermWrenches, PlantError> {
+        let (qpos, qvel) = frames::state_to_mujoco(x);
+        let mj_wrench = |g: &[f64], rot_w: &Matrix3<f64>| {
+            Wrench::new(flip(&(rot_w.transpose() * Vector3::new(g[0], g[1], g[2]))), flip(&Vector3::new(g[3], g[4], g[5])))
+        };
+        let rot_w = frames::quat_paper_to_mujoco(&x.q).rot();
+        // MuJoCo's own terms: gravity at zero velocity, then the velocity-dependent bias
+        self.data.qpos_mut()[..7].copy_from_slice(&qpos);
+        self.data.qvel_mut()[..6].fill(0.0);
+        self.data.set_time(t);
+        self.data.forward().map_err(|e| engine(t, e))?;
+        let gravity = -mj_wrench(self.data.qfrc_bias(), &rot_w);
+        self.data.qvel_mut()[..6].copy_from_slice(&qvel);
+        let mut terms = TermWrenches { gravity, ..Default::default() };
+        match self.coupling {
+            Coupling::Callback => {
+                let mut hook = RecordingHook { input, hydro: &self.hydro, terms: None };
+                self.data.forward_with(&mut hook).map_err(|e| engine(t, e))?;
+                let rec = hook.terms.ok_or_else(|| PlantError::Engine { t, message: "the passive hook did not run".into() })?;
+                terms.added_coriolis = rec[0];
+                terms.damping = rec[1];
+                terms.buoyancy = rec[2];
+                terms.control = rec[3];
+                terms.disturbance = rec[4];
+            }
+            Coupling::Xfrc => {
+                self.previous_nu = previous.map(|p| (p.v, p.w));
+                let (held, xm) = self.xfrc_terms(t, x, input);
+                self.write_xfrc(&held, &xm);
+                self.data.forward().map_err(|e| engine(t, e))?;
+                terms.added_coriolis = held.hydro.added_coriolis;
+                terms.damping = held.hydro.damping;
+                terms.buoyancy = held.hydro.buoyancy;
+                terms.control = held.forces.control;
+                terms.disturbance = held.forces.disturbance;
+                terms.added_mass = held.added_mass;
+            }
+        }
+        // the acceleration MuJoCo computes; the rigid Coriolis term in body form:
+        // m v_dot = R^T F_W - m (w x v) (MuJoCo integrates the world-frame velocity), and the
+        // rotational bias is MuJoCo's (I w) x w
+        let qacc = self.data.qacc();
+        let a_w = rot_w.transpose() * Vector3::new(qacc[0], qacc[1], qacc[2]);
+        terms.v_dot = flip(&a_w) - x.w.cross(&x.v);
+        terms.w_dot = flip(&Vector3::new(qacc[3], qacc[4], qacc[5]));
+        let bias = mj_wrench(self.data.qfrc_bias(), &rot_w);
+        let m = self.data.model().body_mass(self.layout.body);
+        terms.rigid_coriolis = Wrench::new(-(x.w.cross(&x.v)) * m, -(bias.moment + gravity.moment));
+        if self.coupling == Coupling::Callback {
+            let h = &self.hydro;
+            terms.added_mass =
+                Wrench::new(-h.added_translational.component_mul(&terms.v_dot), -h.added_rotational.component_mul(&terms.w_dot));
+        }
+        Ok(terms)
+    }
+}
+
+/// The xfrc coupling's held wrench, by term.
+struct XfrcTerms {
+    hydro: HydroTerms,
+    forces: StageForces,
+    added_mass: Wrench,
+}
+
+impl XfrcTerms {
+    fn total(&self) -> Wrench {
+        self.hydro.total() + self.forces.control + self.forces.disturbance + self.added_mass
+    }
+}
+
+/// One evaluation of the callback coupling that also records what it wrote, converted back from
+/// MuJoCo's generalized forces to the paper's body frame.
+struct RecordingHook<'a> {
+    input: &'a mut dyn StageInput,
+    hydro: &'a Hydro,
+    terms: Option<[Wrench; 5]>,
+}
+
+impl PassiveHook for RecordingHook<'_> {
+    fn passive(&mut self, st: &mut PassiveStage<'_>) {
+        let x = frames::state_from_mujoco(&st.qpos()[..7], &st.qvel()[..6]);
+        let f = self.input.forces(0, st.time(), &x);
+        let (parts, _) = callback_forces(st, self.hydro, &x, &f);
+        let rot_w = frames::quat_paper_to_mujoco(&x.q.normalized()).rot();
+        let back = |g: &[f64; 6]| {
+            Wrench::new(flip(&(rot_w.transpose() * Vector3::new(g[0], g[1], g[2]))), flip(&Vector3::new(g[3], g[4], g[5])))
+        };
+        self.terms = Some(parts.map(|g| back(&g)));
+    }
+}
+
+/// The callback coupling's work at one evaluation: forces into `qfrc_passive`, exact added mass
+/// into `qM`. Returns the generalized force of each term (added Coriolis, damping, buoyancy,
+/// control, disturbance) and of the added-mass force correction.
+fn callback_forces(st: &mut PassiveStage<'_>, h: &Hydro, x: &PlantState, f: &StageForces) -> ([[f64; 6]; 5], [f64; 6]) {
+    let terms = h.terms(&x.q, &x.v, &x.w);
+    let a11 = &h.added_translational;
+    // MuJoCo integrates a_W = R (v_dot + w x v): with M_A11 in qM the force also needs M_A11 (w x v)
+    let correction = Wrench::new(a11.component_mul(&x.w.cross(&x.v)), Vector3::zeros());
+    let rot_w = frames::quat_paper_to_mujoco(&x.q.normalized()).rot();
+    let parts = [terms.added_coriolis, terms.damping, terms.buoyancy, f.control, f.disturbance].map(|w| generalized(&rot_w, &w));
+    let corr = generalized(&rot_w, &correction);
+    let qfrc = st.qfrc_passive_mut();
+    for g in parts.iter().chain(std::iter::once(&corr)) {
+        for (q, gi) in qfrc[..6].iter_mut().zip(g) {
+            *q += gi;
+        }
+    }
+    // exact added mass: R M_A11 R^T on the world-frame translational dofs, M_A22 on the
+    // body-frame rotational dofs (diagonal in FLU as in FRD)
+    let ma = rot_w * Matrix3::from_diagonal(a11) * rot_w.transpose();
+    let block = |m: &Matrix3<f64>| {
+        [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]]
+    };
+    st.add_inertia_block(0, &block(&ma));
+    if h.added_rotational != Vector3::zeros() {
+        st.add_inertia_block(3, &block(&Matrix3::from_diagonal(&h.added_rotational)));
+    }
+    st.factor_m();
+    (parts, corr)
 }
 
 /// The callback coupling's per-stage work.
@@ -189,27 +353,7 @@ impl PassiveHook for StageHook<'_> {
         let x = frames::state_from_mujoco(&st.qpos()[..7], &st.qvel()[..6]);
         let f: StageForces = self.input.forces(self.stage, st.time(), &x);
         self.stage += 1;
-        let h = self.hydro;
-        let a11 = &h.added_translational;
-        // MuJoCo integrates a_W = R (v_dot + w x v): with M_A11 in qM the force also needs M_A11 (w x v)
-        let correction = Wrench::new(a11.component_mul(&x.w.cross(&x.v)), Vector3::zeros());
-        let body = h.terms(&x.q, &x.v, &x.w).total() + f.control + f.disturbance + correction;
-        let rot_w = frames::quat_paper_to_mujoco(&x.q.normalized()).rot();
-        let g = generalized(&rot_w, &body);
-        for (q, gi) in st.qfrc_passive_mut()[..6].iter_mut().zip(g) {
-            *q += gi;
-        }
-        // exact added mass: R M_A11 R^T on the world-frame translational dofs, M_A22 on the
-        // body-frame rotational dofs (diagonal in FLU as in FRD)
-        let ma = rot_w * Matrix3::from_diagonal(a11) * rot_w.transpose();
-        let block = |m: &Matrix3<f64>| {
-            [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]]
-        };
-        st.add_inertia_block(0, &block(&ma));
-        if h.added_rotational != Vector3::zeros() {
-            st.add_inertia_block(3, &block(&Matrix3::from_diagonal(&h.added_rotational)));
-        }
-        st.factor_m();
+        callback_forces(st, self.hydro, &x, &f);
     }
 }
 

@@ -12,6 +12,8 @@ use anyhow::{Context, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use nalgebra::Vector3;
+
 use crate::log::{Log, Sample};
 use crate::reference::Reference;
 
@@ -58,6 +60,22 @@ fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")
 }
 
+/// Draw with the backend the file name asks for: `.svg` (vector) or anything else (PNG).
+macro_rules! render {
+    ($path:expr, $size:expr, |$root:ident| $draw:expr) => {{
+        let path: &Path = $path;
+        let svg = path.extension().is_some_and(|e| e == "svg");
+        let r: anyhow::Result<()> = if svg {
+            let $root = SVGBackend::new(path, $size).into_drawing_area();
+            $draw.and_then(|_| $root.present().map_err(plot_err))
+        } else {
+            let $root = BitMapBackend::new(path, $size).into_drawing_area();
+            $draw.and_then(|_| $root.present().map_err(plot_err))
+        };
+        r.with_context(|| format!("cannot draw {}", path.display()))
+    }};
+}
+
 /// The 3-D trajectory (NED, height `-z` up) of each run against the reference over `[0, t_end]`.
 pub fn trajectory_3d(
     path: &Path,
@@ -66,32 +84,42 @@ pub fn trajectory_3d(
     reference: &dyn Reference,
     t_end: f64,
 ) -> anyhow::Result<()> {
-    ensure_font()?;
-    let root = BitMapBackend::new(path, (1000, 800)).into_drawing_area();
-    draw_trajectory(&root, title, runs, reference, t_end).with_context(|| format!("cannot draw {}", path.display()))?;
-    root.present().map_err(plot_err).with_context(|| format!("cannot write {}", path.display()))
+    let refpts: Vec<Vector3<f64>> = (0..=2000).map(|k| reference.at(t_end * k as f64 / 2000.0).r_d).collect();
+    let series: Vec<(&str, Vec<Vector3<f64>>)> =
+        runs.iter().map(|(n, l)| (*n, thin(l, 4000).iter().map(|s| s.x.r).collect())).collect();
+    paths_3d(path, title, Some(("reference r_d (51)", refpts)), &series)
 }
 
-fn draw_trajectory<DB: DrawingBackend>(
+/// 3-D paths in the NED frame (height `-z` drawn up), with an optional reference in black.
+pub fn paths_3d(
+    path: &Path,
+    title: &str,
+    reference: Option<(&str, Vec<Vector3<f64>>)>,
+    series: &[(&str, Vec<Vector3<f64>>)],
+) -> anyhow::Result<()> {
+    ensure_font()?;
+    render!(path, (1000, 800), |root| draw_paths(&root, title, &reference, series))
+}
+
+fn draw_paths<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
-    runs: &[(&str, &Log)],
-    reference: &dyn Reference,
-    t_end: f64,
+    reference: &Option<(&str, Vec<Vector3<f64>>)>,
+    series: &[(&str, Vec<Vector3<f64>>)],
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
-    let refpts: Vec<(f64, f64, f64)> =
-        (0..=2000).map(|k| reference.at(t_end * k as f64 / 2000.0).r_d).map(|r| (r.x, -r.z, r.y)).collect();
-    type Points = Vec<(f64, f64, f64)>;
-    let series: Vec<(&str, Points)> =
-        runs.iter().map(|(n, l)| (*n, thin(l, 4000).iter().map(|s| (s.x.r.x, -s.x.r.z, s.x.r.y)).collect())).collect();
-    let all = refpts.iter().chain(series.iter().flat_map(|(_, p)| p.iter()));
+    let view = |r: &Vector3<f64>| (r.x, -r.z, r.y);
+    let all = reference.iter().flat_map(|(_, p)| p.iter()).chain(series.iter().flat_map(|(_, p)| p.iter()));
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for p in all {
-        for (i, c) in [p.0, p.1, p.2].into_iter().enumerate() {
+        let v = view(p);
+        for (i, c) in [v.0, v.1, v.2].into_iter().enumerate() {
             lo[i] = lo[i].min(c);
             hi[i] = hi[i].max(c);
         }
+    }
+    if !lo[0].is_finite() {
+        (lo, hi) = ([0.0; 3], [1.0; 3]);
     }
     let pad = |i: usize| 0.05 * (hi[i] - lo[i]).max(1.0);
     let mut chart = ChartBuilder::on(root)
@@ -106,20 +134,22 @@ fn draw_trajectory<DB: DrawingBackend>(
         p.into_matrix()
     });
     chart.configure_axes().label_style(("sans-serif", 13)).draw().map_err(plot_err)?;
-    chart
-        .draw_series(LineSeries::new(refpts, BLACK.stroke_width(2)))
-        .map_err(plot_err)?
-        .label("reference r_d (51)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-    for (i, (name, pts)) in series.into_iter().enumerate() {
-        let c = PALETTE[i % PALETTE.len()];
-        let start = pts[0];
+    if let Some((name, pts)) = reference {
         chart
-            .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+            .draw_series(LineSeries::new(pts.iter().map(view), BLACK.stroke_width(2)))
             .map_err(plot_err)?
-            .label(name)
+            .label(*name)
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    }
+    for (i, (name, pts)) in series.iter().enumerate() {
+        let c = PALETTE[i % PALETTE.len()];
+        let Some(start) = pts.first() else { continue };
+        chart
+            .draw_series(LineSeries::new(pts.iter().map(view), c.stroke_width(2)))
+            .map_err(plot_err)?
+            .label(*name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
-        chart.draw_series(std::iter::once(Circle::new(start, 5, c.filled()))).map_err(plot_err)?;
+        chart.draw_series(std::iter::once(Circle::new(view(start), 5, c.filled()))).map_err(plot_err)?;
     }
     chart
         .configure_series_labels()
@@ -129,7 +159,7 @@ fn draw_trajectory<DB: DrawingBackend>(
         .draw()
         .map_err(plot_err)?;
     root.draw(&Text::new(
-        "axes: x north (m), y height -z (m), z east (m); dots: r(0)",
+        "axes: x north (m), y height -z (m), z east (m); dots: start",
         (20, 775),
         ("sans-serif", 15).into_font(),
     ))
@@ -137,7 +167,7 @@ fn draw_trajectory<DB: DrawingBackend>(
     Ok(())
 }
 
-/// One panel of a time series on a log scale.
+/// One panel of a time series on a log scale, with one line per run, read from the logs.
 pub struct Panel<'a> {
     /// Title.
     pub title: &'a str,
@@ -147,75 +177,131 @@ pub struct Panel<'a> {
     pub value: &'a dyn Fn(&Sample) -> Option<f64>,
 }
 
-/// Panels stacked in a grid of `cols` columns, each with one line per run, log-scale y.
-pub fn log_panels(path: &Path, title: &str, runs: &[(&str, &Log)], panels: &[Panel<'_>], cols: usize) -> anyhow::Result<()> {
-    ensure_font()?;
-    let rows = panels.len().div_ceil(cols);
-    let root = BitMapBackend::new(path, (700 * cols as u32, 330 * rows as u32 + 50)).into_drawing_area();
-    draw_log_panels(&root, title, runs, panels, cols).with_context(|| format!("cannot draw {}", path.display()))?;
-    root.present().map_err(plot_err).with_context(|| format!("cannot write {}", path.display()))
+/// A panel of ready-made lines.
+pub struct SeriesPanel {
+    /// Title.
+    pub title: String,
+    /// y-axis label with unit.
+    pub ylabel: String,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+    /// `(label, [(t, value)])` per line.
+    pub lines: Vec<(String, Vec<(f64, f64)>)>,
 }
 
-fn draw_log_panels<DB: DrawingBackend>(
+/// Panels of logs stacked in a grid of `cols` columns, log-scale y.
+pub fn log_panels(path: &Path, title: &str, runs: &[(&str, &Log)], panels: &[Panel<'_>], cols: usize) -> anyhow::Result<()> {
+    let thinned: Vec<(&str, Vec<Sample>)> = runs.iter().map(|(n, l)| (*n, thin(l, 5000))).collect();
+    let panels: Vec<SeriesPanel> = panels
+        .iter()
+        .map(|p| SeriesPanel {
+            title: p.title.to_string(),
+            ylabel: p.ylabel.to_string(),
+            log_y: true,
+            lines: thinned
+                .iter()
+                .map(|(n, s)| (n.to_string(), s.iter().filter_map(|x| (p.value)(x).map(|v| (x.t, v))).collect()))
+                .collect(),
+        })
+        .collect();
+    series_panels(path, title, &panels, cols)
+}
+
+/// Panels of lines stacked in a grid of `cols` columns.
+pub fn series_panels(path: &Path, title: &str, panels: &[SeriesPanel], cols: usize) -> anyhow::Result<()> {
+    ensure_font()?;
+    let rows = panels.len().div_ceil(cols);
+    render!(path, (700 * cols as u32, 330 * rows as u32 + 50), |root| draw_series_panels(&root, title, panels, cols))
+}
+
+fn draw_series_panels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
-    runs: &[(&str, &Log)],
-    panels: &[Panel<'_>],
+    panels: &[SeriesPanel],
     cols: usize,
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
     let root = root.titled(title, ("sans-serif", 24)).map_err(plot_err)?;
     let rows = panels.len().div_ceil(cols);
     let areas = root.split_evenly((rows, cols));
-    let thinned: Vec<(&str, Vec<Sample>)> = runs.iter().map(|(n, l)| (*n, thin(l, 5000))).collect();
     for (panel, area) in panels.iter().zip(areas.iter()) {
-        let data: Vec<(&str, Vec<(f64, f64)>)> = thinned
+        let lines: Vec<(&str, Vec<(f64, f64)>)> = panel
+            .lines
             .iter()
-            .map(|(n, s)| {
-                (*n, s.iter().filter_map(|x| (panel.value)(x).filter(|v| v.is_finite()).map(|v| (x.t, v.max(1e-16)))).collect())
+            .map(|(n, d)| {
+                (
+                    n.as_str(),
+                    d.iter()
+                        .filter(|(_, v)| v.is_finite())
+                        .map(|&(t, v)| (t, if panel.log_y { v.max(1e-16) } else { v }))
+                        .collect(),
+                )
             })
             .collect();
-        let t_end = thinned.iter().flat_map(|(_, s)| s.last()).map(|s| s.t).fold(1.0, f64::max);
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (_, d) in &data {
-            for &(_, v) in d {
-                lo = lo.min(v);
-                hi = hi.max(v);
+        let (mut t0, mut t1, mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for (_, d) in &lines {
+            for &(t, v) in d {
+                (t0, t1, lo, hi) = (t0.min(t), t1.max(t), lo.min(v), hi.max(v));
             }
         }
         if !lo.is_finite() {
-            (lo, hi) = (1e-3, 1.0);
+            (t0, t1, lo, hi) = (0.0, 1.0, 1e-3, 1.0);
         }
-        let (lo, hi) = (lo.max(1e-16) / 2.0, hi * 2.0);
-        let mut chart = ChartBuilder::on(area)
-            .caption(panel.title, ("sans-serif", 17))
-            .margin(8)
-            .x_label_area_size(38)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..t_end, (lo..hi).log_scale())
-            .map_err(plot_err)?;
-        chart
-            .configure_mesh()
-            .x_desc("t (s)")
-            .y_desc(panel.ylabel)
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .label_style(("sans-serif", 12))
-            .axis_desc_style(("sans-serif", 14))
-            .draw()
-            .map_err(plot_err)?;
-        for (i, (name, d)) in data.into_iter().enumerate() {
-            if d.is_empty() {
-                continue;
-            }
-            let c = PALETTE[i % PALETTE.len()];
-            chart
-                .draw_series(LineSeries::new(d, c.stroke_width(2)))
-                .map_err(plot_err)?
-                .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        if t1 <= t0 {
+            t1 = t0 + 1.0;
         }
-        chart
-            .configure_series_labels()
+        let mut chart = ChartBuilder::on(area);
+        chart.caption(&panel.title, ("sans-serif", 17)).margin(8).x_label_area_size(38).y_label_area_size(75);
+        if panel.log_y {
+            let (lo, hi) = (lo.max(1e-16) / 2.0, hi.max(1e-15) * 2.0);
+            let mut c = chart.build_cartesian_2d(t0..t1, (lo..hi).log_scale()).map_err(plot_err)?;
+            c.configure_mesh()
+                .x_desc("t (s)")
+                .y_desc(panel.ylabel.as_str())
+                .y_label_formatter(&|v| format!("{v:.0e}"))
+                .label_style(("sans-serif", 12))
+                .axis_desc_style(("sans-serif", 14))
+                .draw()
+                .map_err(plot_err)?;
+            draw_lines(&mut c, lines)?;
+        } else {
+            let pad = 0.05 * (hi - lo).max(1e-9);
+            let mut c = chart.build_cartesian_2d(t0..t1, lo - pad..hi + pad).map_err(plot_err)?;
+            c.configure_mesh()
+                .x_desc("t (s)")
+                .y_desc(panel.ylabel.as_str())
+                .label_style(("sans-serif", 12))
+                .axis_desc_style(("sans-serif", 14))
+                .draw()
+                .map_err(plot_err)?;
+            draw_lines(&mut c, lines)?;
+        }
+    }
+    Ok(())
+}
+
+fn draw_lines<
+    'a,
+    DB: DrawingBackend + 'a,
+    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
+>(
+    c: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    lines: Vec<(&str, Vec<(f64, f64)>)>,
+) -> anyhow::Result<()> {
+    let n = lines.len();
+    for (i, (name, d)) in lines.into_iter().enumerate() {
+        if d.is_empty() {
+            continue;
+        }
+        let col = PALETTE[i % PALETTE.len()];
+        c.draw_series(LineSeries::new(d, col.stroke_width(2)))
+            .map_err(plot_err)?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+    }
+    if n > 0 {
+        c.configure_series_labels()
             .label_font(("sans-serif", 13))
             .border_style(BLACK)
             .background_style(WHITE.mix(0.85))

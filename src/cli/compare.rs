@@ -1,0 +1,105 @@
+//! `ftauv compare --model models/kambara.xml [--out DIR]`: the analytic and the MuJoCo plant
+//! against each other (open loop, per-term breakdown, closed loop); writes `compare.json`,
+//! `compare.md` and figures.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::{Failure, Overrides};
+use crate::experiment::{PlantKind, PlantSetup};
+use crate::plant::Coupling;
+
+/// Arguments of `compare`.
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// The MJCF model.
+    #[arg(long, default_value = "models/kambara.xml")]
+    pub model: PathBuf,
+    /// Output directory.
+    #[arg(long, default_value = "results/compare")]
+    pub out: PathBuf,
+    /// Open-loop duration (s).
+    #[arg(long, default_value_t = 20.0)]
+    pub open_loop_duration: f64,
+    /// Overrides of the closed-loop scenarios (e.g. --duration 30, --limit-force 1000).
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Run the comparison.
+pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
+    if !(a.open_loop_duration > 0.0 && a.open_loop_duration <= 1000.0) {
+        return Err(Failure::Usage(anyhow::anyhow!("--open-loop-duration {} must lie in (0, 1000] s", a.open_loop_duration)));
+    }
+    let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(&a.model)).map_err(super::run::failure)?;
+    setup.nominal().map_err(super::run::failure)?;
+    for mut s in [crate::scenario::Scenario::paper(), crate::scenario::Scenario::paper_disturbed()] {
+        a.overrides.apply(&mut s);
+        s.validate().map_err(|e| Failure::Usage(e.into()))?;
+    }
+    eprintln!(
+        "comparing the analytic and the MuJoCo plant (open loop at 10, 1, 0.1 ms; closed loop on paper, paper-disturbed) ..."
+    );
+    let report = run(&setup, a)?;
+    crate::compare::write(&report, &a.out).map_err(Failure::Runtime)?;
+    print!("{}", summary(&report));
+    println!("wrote {}/compare.json, compare.md, open_loop_trajectories.png, open_loop_differences.png", a.out.display());
+    if report.all_within_tolerance {
+        Ok(())
+    } else {
+        Err(Failure::Runtime(anyhow::anyhow!("the plants disagree beyond the tolerances (see compare.md)")))
+    }
+}
+
+#[cfg(feature = "mujoco")]
+fn run(setup: &PlantSetup, a: &CompareArgs) -> Result<crate::compare::CompareReport, Failure> {
+    crate::compare::run(setup, a.open_loop_duration, |s| a.overrides.apply(s)).map_err(super::run::failure)
+}
+
+#[cfg(not(feature = "mujoco"))]
+fn run(_: &PlantSetup, _: &CompareArgs) -> Result<crate::compare::CompareReport, Failure> {
+    Err(super::run::failure(crate::experiment::ExperimentError::NoMujoco))
+}
+
+fn summary(r: &crate::compare::CompareReport) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<9} {:>7} {:>11} {:>11} {:>11} {:>11} {:>9} {:>9}",
+        "coupling", "dt (s)", "max pos m", "max att rad", "max v m/s", "max w rad/s", "order pos", "within"
+    );
+    for x in &r.open_loop {
+        let _ = writeln!(
+            s,
+            "{:<9} {:>7} {:>11.2e} {:>11.2e} {:>11.2e} {:>11.2e} {:>9} {:>9}",
+            x.coupling.name(),
+            x.dt,
+            x.max_pos_err_m,
+            x.max_att_err_rad,
+            x.max_v_err,
+            x.max_omega_err,
+            x.order_pos.map_or("-".into(), |o| format!("{o:.2}")),
+            x.within_tolerance.map_or("-", |b| if b { "yes" } else { "NO" })
+        );
+    }
+    for b in &r.breakdown {
+        let _ = writeln!(s, "{}: largest per-term difference in `{}` (see compare.md)", b.coupling.name(), b.largest);
+    }
+    let bad: Vec<String> = r
+        .closed_loop
+        .iter()
+        .filter(|c| !c.within_tolerance)
+        .map(|c| format!("{} {} {}", c.scheme.name(), c.scenario, c.coupling.name()))
+        .collect();
+    let _ = writeln!(
+        s,
+        "closed loop: {} of {} scheme/scenario/coupling cases within tolerance{}",
+        r.closed_loop.len() - bad.len(),
+        r.closed_loop.len(),
+        if bad.is_empty() { String::new() } else { format!(" (not: {})", bad.join(", ")) }
+    );
+    let _ = writeln!(s, "all within tolerance: {}", if r.all_within_tolerance { "yes" } else { "NO" });
+    s
+}

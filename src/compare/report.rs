@@ -1,0 +1,157 @@
+//! `compare.json`, `compare.md` and the figures of a [`CompareReport`].
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Context;
+
+use super::CompareReport;
+use crate::report::figures::{SeriesPanel, paths_3d, series_panels};
+
+fn e(x: f64) -> String {
+    format!("{x:.2e}")
+}
+
+fn o(x: Option<f64>) -> String {
+    x.map_or("-".into(), |v| format!("{v:.2}"))
+}
+
+/// The markdown report.
+pub fn markdown(r: &CompareReport) -> String {
+    let mut s = String::new();
+    let t = &r.tolerances;
+    let _ = writeln!(s, "# Analytic vs MuJoCo plant\n");
+    let _ = writeln!(
+        s,
+        "Tolerances: open loop over {} s at dt = {} s: `callback` within {} m and {} rad, `xfrc` within {} m; closed loop: settle times and tail errors within {} % or {} absolute. **All within tolerance: {}.**\n",
+        t.duration_s,
+        t.dt,
+        t.callback_pos_m,
+        t.callback_att_rad,
+        t.xfrc_pos_m,
+        100.0 * t.closed_loop_rel,
+        t.closed_loop_abs,
+        if r.all_within_tolerance { "yes" } else { "NO" }
+    );
+    let _ = writeln!(
+        s,
+        "## Open loop\n\nSame multi-sine wrench plus the Sec. V-B disturbance, same initial state (Sec. V), both plants in lockstep. Orders: from this dt to the next smaller one.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| coupling | dt (s) | max pos (m) | final pos (m) | max att (rad) | max v (m/s) | max omega (rad/s) | order pos | order att | order v | order omega | within tolerance |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for x in &r.open_loop {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            x.coupling.name(),
+            x.dt,
+            e(x.max_pos_err_m),
+            e(x.final_pos_err_m),
+            e(x.max_att_err_rad),
+            e(x.max_v_err),
+            e(x.max_omega_err),
+            o(x.order_pos),
+            o(x.order_att),
+            o(x.order_v),
+            o(x.order_omega),
+            x.within_tolerance.map_or("-", |b| if b { "yes" } else { "NO" })
+        );
+    }
+    let _ = writeln!(s, "\n## Which term differs (along the analytic trajectory, same states)\n");
+    for b in &r.breakdown {
+        let _ = writeln!(
+            s,
+            "**{}** (dt = {} s, {} states): largest difference in `{}`; acceleration differences up to {} m/s^2 and {} rad/s^2.\n",
+            b.coupling.name(),
+            b.dt,
+            b.samples,
+            b.largest,
+            e(b.max_v_dot_diff),
+            e(b.max_w_dot_diff)
+        );
+        let _ = writeln!(
+            s,
+            "| term | max force diff (N) | max moment diff (N m) | max force (N) | max moment (N m) |\n|---|---|---|---|---|"
+        );
+        for d in &b.terms {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} |",
+                d.term,
+                e(d.max_force_diff_n),
+                e(d.max_moment_diff_nm),
+                e(d.max_force_n),
+                e(d.max_moment_nm)
+            );
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s, "## Closed loop\n");
+    let _ = writeln!(
+        s,
+        "| scheme | scenario | coupling | metric | analytic | MuJoCo | difference | within tolerance |\n|---|---|---|---|---|---|---|---|"
+    );
+    for c in &r.closed_loop {
+        for m in &c.metrics {
+            let v = |x: Option<f64>| x.map_or("never / n.a.".into(), |v| format!("{v:.4e}"));
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                c.scheme.name(),
+                c.scenario,
+                c.coupling.name(),
+                m.metric,
+                v(m.analytic),
+                v(m.mujoco),
+                m.diff.map_or("-".into(), |d| format!("{d:+.2e}")),
+                if m.within_tolerance { "yes" } else { "NO" }
+            );
+        }
+    }
+    let p = &r.provenance;
+    let _ = writeln!(s, "\nftauv {} (git {}), config {}, command `{}`.", p.version, p.git, p.config_sha256, p.command);
+    s
+}
+
+/// Write `compare.json`, `compare.md`, `open_loop_trajectories.png`, `open_loop_differences.png`.
+pub fn write(r: &CompareReport, out: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    std::fs::write(out.join("compare.json"), serde_json::to_string_pretty(r)? + "\n")?;
+    std::fs::write(out.join("compare.md"), markdown(r))?;
+    let at_1ms: Vec<_> = r.open_loop.iter().filter(|x| (x.dt - 1e-3).abs() < 1e-12).collect();
+    if let Some(first) = at_1ms.first() {
+        let mut series = vec![("analytic", first.paths.0.clone())];
+        for x in &at_1ms {
+            series.push((
+                if x.coupling == crate::plant::Coupling::Callback { "MuJoCo, callback" } else { "MuJoCo, xfrc" },
+                x.paths.1.clone(),
+            ));
+        }
+        paths_3d(&out.join("open_loop_trajectories.png"), "open loop, dt = 1 ms: both plants overlaid", None, &series)?;
+    }
+    let names = [
+        ("position difference", "||r_a - r_m|| (m)"),
+        ("attitude difference", "angle(q_a^-1 q_m) (rad)"),
+        ("velocity difference", "||v_a - v_m|| (m/s)"),
+        ("angular-rate difference", "||w_a - w_m|| (rad/s)"),
+    ];
+    let panels: Vec<SeriesPanel> = names
+        .iter()
+        .enumerate()
+        .map(|(i, (title, ylabel))| SeriesPanel {
+            title: title.to_string(),
+            ylabel: ylabel.to_string(),
+            log_y: true,
+            lines: r
+                .open_loop
+                .iter()
+                .map(|x| (format!("{} dt={}", x.coupling.name(), x.dt), x.series.iter().map(|p| (p[0], p[i + 1])).collect()))
+                .collect(),
+        })
+        .collect();
+    series_panels(&out.join("open_loop_differences.png"), "analytic vs MuJoCo, open loop: differences over time", &panels, 2)?;
+    Ok(())
+}

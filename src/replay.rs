@@ -1,0 +1,217 @@
+//! Replay: drive a plant with a recorded body-frame wrench, to hold the simulator against a logged
+//! experiment (or against another simulator).
+//!
+//! Input: a CSV file with a header and the columns `t` (s) and `fx, fy, fz` (N), `mx, my, mz`
+//! (N m) — the body-frame force and moment about the CG — or, to replay one of ftauv's own runs,
+//! `t` and `tau_app_fx ... tau_app_mz` of a `timeseries.csv`. Other columns are ignored. Row `i`'s
+//! wrench acts on `[t_i, t_(i+1))` (piecewise constant); the run spans `[t_0, t_last]`. Each plant
+//! step of length `dt` holds the wrench that is active at the step's midpoint, so with row times on
+//! the `dt` grid the input is reproduced exactly.
+//!
+//! Output: `trajectory.csv` (`t`, `r_x..z`, `q_eta, q_eps1..3`, `v_1..3`, `omega_1..3`, and the applied
+//! `fx..mz`), in the paper's frames, one row per step.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::disturbance::Disturbance;
+use crate::math::Quat;
+use crate::plant::{Plant, PlantError, PlantState, StageForces, StageInput};
+use crate::wrench::Wrench;
+
+/// A recorded wrench, piecewise constant between rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WrenchLog {
+    /// `(t_i, wrench_i)`, times strictly increasing.
+    pub rows: Vec<(f64, Wrench)>,
+}
+
+/// A bad input file.
+#[derive(Debug, thiserror::Error)]
+pub enum ReplayError {
+    /// The file cannot be read.
+    #[error("cannot read {path}: {message}")]
+    Read {
+        /// Path.
+        path: String,
+        /// Why.
+        message: String,
+    },
+    /// Wrong content.
+    #[error("{path}: {message}")]
+    Invalid {
+        /// Path.
+        path: String,
+        /// What is wrong (with the row number).
+        message: String,
+    },
+}
+
+const PLAIN: [&str; 6] = ["fx", "fy", "fz", "mx", "my", "mz"];
+
+impl WrenchLog {
+    /// Read and check a CSV file.
+    pub fn from_csv(path: &Path) -> Result<Self, ReplayError> {
+        let shown = path.display().to_string();
+        let invalid = |message: String| ReplayError::Invalid { path: shown.clone(), message };
+        let mut rdr = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_path(path)
+            .map_err(|e| ReplayError::Read { path: shown.clone(), message: e.to_string() })?;
+        let header = rdr.headers().map_err(|e| invalid(format!("cannot read the header: {e}")))?.clone();
+        let find = |name: &str| header.iter().position(|h| h == name);
+        let t_col = find("t").ok_or_else(|| invalid("missing column `t` (time in s)".into()))?;
+        let cols: Vec<usize> = match PLAIN.iter().map(|c| find(c)).collect::<Option<Vec<_>>>() {
+            Some(c) => c,
+            None => PLAIN.iter().map(|c| find(&format!("tau_app_{c}"))).collect::<Option<Vec<_>>>().ok_or_else(|| {
+                let missing: Vec<&str> = PLAIN.iter().copied().filter(|c| find(c).is_none()).collect();
+                invalid(format!(
+                    "missing columns {} (need t, fx, fy, fz, mx, my, mz: body-frame force in N and moment in N m)",
+                    missing.join(", ")
+                ))
+            })?,
+        };
+        let mut rows: Vec<(f64, Wrench)> = vec![];
+        for (i, rec) in rdr.records().enumerate() {
+            let line = i + 2;
+            let rec = rec.map_err(|e| invalid(format!("line {line}: {e}")))?;
+            let get = |c: usize, name: &str| -> Result<f64, ReplayError> {
+                let s = rec.get(c).ok_or_else(|| invalid(format!("line {line}: no value for `{name}`")))?;
+                let v: f64 = s.parse().map_err(|_| invalid(format!("line {line}: `{name}` = `{s}` is not a number")))?;
+                if v.is_finite() { Ok(v) } else { Err(invalid(format!("line {line}: `{name}` = {s} is not finite"))) }
+            };
+            let t = get(t_col, "t")?;
+            let mut w = [0.0; 6];
+            for (k, &c) in cols.iter().enumerate() {
+                w[k] = get(c, PLAIN[k])?;
+            }
+            if let Some(&(prev, _)) = rows.last() {
+                if !(t > prev) {
+                    return Err(invalid(format!("line {line}: time {t} s does not increase (previous row: {prev} s)")));
+                }
+            }
+            rows.push((t, Wrench::from_slice(&w)));
+        }
+        if rows.len() < 2 {
+            return Err(invalid(format!("{} data rows: at least two are needed (the last row's time ends the run)", rows.len())));
+        }
+        Ok(WrenchLog { rows })
+    }
+
+    /// First and last time (s).
+    pub fn span(&self) -> (f64, f64) {
+        (self.rows[0].0, self.rows[self.rows.len() - 1].0)
+    }
+
+    /// The wrench active at `t` (row `i` with `t_i <= t < t_(i+1)`; the first row before `t_0`).
+    pub fn at(&self, t: f64) -> Wrench {
+        let i = self.rows.partition_point(|(ti, _)| *ti <= t);
+        self.rows[i.saturating_sub(1)].1
+    }
+}
+
+/// An initial state given in a file or on the command line.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// `r(0)` (m), NED.
+    pub r: [f64; 3],
+    /// `q(0) = [eta, eps]`, normalised on use (must be within 1e-3 of unit norm).
+    pub q: [f64; 4],
+    /// `v(0)` (m/s), body.
+    pub v: [f64; 3],
+    /// `omega(0)` (rad/s), body.
+    pub omega: [f64; 3],
+}
+
+impl InitialState {
+    /// As a plant state, checked.
+    pub fn state(&self) -> Result<PlantState, String> {
+        let n = self.q.iter().map(|c| c * c).sum::<f64>().sqrt();
+        if !((n - 1.0).abs() <= 1e-3) {
+            return Err(format!("q = {:?} has norm {n:.6}: it must be a unit quaternion [eta, eps]", self.q));
+        }
+        if self.r.iter().chain(&self.v).chain(&self.omega).any(|c| !c.is_finite()) {
+            return Err("the initial state must be finite".into());
+        }
+        let v3 = |a: &[f64; 3]| nalgebra::Vector3::new(a[0], a[1], a[2]);
+        Ok(PlantState { r: v3(&self.r), q: Quat::from_wxyz(self.q).normalized(), v: v3(&self.v), w: v3(&self.omega) })
+    }
+
+    /// Read a TOML file with `r`, `q`, `v`, `omega`.
+    pub fn from_file(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.to_string().trim().replace('\n', " ")))
+    }
+}
+
+/// Holds the wrench active at each step's midpoint; the disturbance (if any) at stage times.
+struct Replayed<'a> {
+    log: &'a WrenchLog,
+    held: Wrench,
+    disturbance: Disturbance,
+}
+
+impl StageInput for Replayed<'_> {
+    fn forces(&mut self, _: usize, t: f64, _: &PlantState) -> StageForces {
+        StageForces { control: self.held, disturbance: self.disturbance.at(t) }
+    }
+}
+
+/// One row of the replayed trajectory: time, state, wrench held over the following step.
+pub type TrajectoryRow = (f64, PlantState, Wrench);
+
+/// Drive `plant` (already at `t_0` and the initial state) through the whole log.
+pub fn replay(plant: &mut dyn Plant, log: &WrenchLog, disturbance: Disturbance) -> Result<Vec<TrajectoryRow>, PlantError> {
+    let (t0, t1) = log.span();
+    let dt = plant.dt();
+    let steps = ((t1 - t0) / dt).round() as usize;
+    let mut input = Replayed { log, held: log.at(t0), disturbance };
+    let mut out = Vec::with_capacity(steps + 1);
+    for _ in 0..steps {
+        let t = plant.time();
+        input.held = input.log.at(t + 0.5 * dt);
+        out.push((t, plant.state(), input.held));
+        plant.step(&mut input)?;
+    }
+    out.push((plant.time(), plant.state(), log.at(plant.time())));
+    Ok(out)
+}
+
+/// Write a replayed trajectory as CSV.
+pub fn write_trajectory(path: &Path, rows: &[TrajectoryRow]) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_path(path)?;
+    w.write_record([
+        "t", "r_x", "r_y", "r_z", "q_eta", "q_eps1", "q_eps2", "q_eps3", "v_1", "v_2", "v_3", "omega_1", "omega_2", "omega_3",
+        "fx", "fy", "fz", "mx", "my", "mz",
+    ])?;
+    for (t, x, f) in rows {
+        let mut v = vec![*t];
+        v.extend(x.r.iter());
+        v.extend(x.q.to_wxyz());
+        v.extend(x.v.iter());
+        v.extend(x.w.iter());
+        v.extend(f.to_vector6().iter());
+        w.serialize(v)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn piecewise_constant_lookup() {
+        let log = WrenchLog {
+            rows: vec![(0.0, Wrench::zero()), (1.0, Wrench::from_slice(&[1.0; 6])), (2.0, Wrench::from_slice(&[2.0; 6]))],
+        };
+        assert_eq!(log.at(0.5).force.x, 0.0);
+        assert_eq!(log.at(1.0).force.x, 1.0);
+        assert_eq!(log.at(1.999).force.x, 1.0);
+        assert_eq!(log.at(-1.0).force.x, 0.0);
+        assert_eq!(log.span(), (0.0, 2.0));
+    }
+}
