@@ -16,7 +16,7 @@ use crate::provenance::{Provenance, sha256_hex};
 use crate::reference::Reference;
 use crate::runner::{LoopConfig, RunError, run_loop};
 use crate::scenario::Scenario;
-use crate::scheme::{FtOutputFeedback, FtStateFeedback, Scheme, SchemeKind};
+use crate::scheme::{BacksteppingScheme, FtOutputFeedback, FtStateFeedback, Scheme, SchemeKind};
 use crate::vehicle::{UncertaintyError, VehicleParams};
 
 /// Which plant to simulate.
@@ -247,6 +247,7 @@ pub fn run_on(plant: &mut dyn Plant, spec: &RunSpec) -> Result<Log, RunError> {
     match spec.scheme {
         SchemeKind::FtOutput => drive(plant, FtOutputFeedback::new(g, nom), spec, &reference),
         SchemeKind::FtState => drive(plant, FtStateFeedback::new(g, nom), spec, &reference),
+        SchemeKind::Backstepping => drive(plant, BacksteppingScheme::new(&spec.scenario.backstepping, nom), spec, &reference),
     }
 }
 

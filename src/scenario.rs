@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::control::gains::ObserverErrorBound;
-use crate::control::{FiniteTimeGains, GainError, Saturation, SaturationError, SaturationMode};
+use crate::control::{BacksteppingGains, FiniteTimeGains, GainError, Saturation, SaturationError, SaturationMode};
 use crate::disturbance::Disturbance;
 use crate::math::Quat;
 use crate::plant::PlantState;
@@ -89,6 +89,8 @@ pub struct Scenario {
     pub reference: Spiral,
     /// Finite-time scheme gains (Table I).
     pub gains: FiniteTimeGains,
+    /// Backstepping baseline gains (Table II).
+    pub backstepping: BacksteppingGains,
     /// Output options.
     pub output: OutputOptions,
 }
@@ -159,6 +161,7 @@ impl Scenario {
             },
             reference: Spiral::paper(),
             gains: FiniteTimeGains::table1(),
+            backstepping: BacksteppingGains::table2(),
             output: OutputOptions { decimation: 10 },
         }
     }
@@ -246,6 +249,7 @@ impl Scenario {
         self.limits.validate()?;
         self.uncertainty.validate()?;
         self.gains.validate()?;
+        self.backstepping.validate()?;
         if !(self.disturbance.scale.is_finite() && (0.0..=100.0).contains(&self.disturbance.scale)) {
             return Err(self.invalid(format!("disturbance scale {} must lie in [0, 100]", self.disturbance.scale)));
         }

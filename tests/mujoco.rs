@@ -348,7 +348,7 @@ fn main_command_writes_table_files_and_figures() {
     let o = ftauv(&["--model", MODEL, "--out", out.to_str().unwrap(), "--duration", "10"], None);
     let (stdout, stderr) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
     assert!(o.status.success(), "{stderr}");
-    for s in ["mujoco", "ft-output", "ft-state", "paper-disturbed", "500/200", "1000/200", "NOT feasible"] {
+    for s in ["mujoco", "ft-output", "ft-state", "backstepping", "paper-disturbed", "500/200", "1000/200", "NOT feasible"] {
         assert!(stdout.contains(s), "`{s}` missing from\n{stdout}");
     }
     for case in ["paper-500N", "paper-1000N", "paper-disturbed-500N", "paper-disturbed-1000N"] {
@@ -356,7 +356,7 @@ fn main_command_writes_table_files_and_figures() {
             let bytes = std::fs::read(out.join(case).join(f)).unwrap();
             assert!(bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"), "{case}/{f}");
         }
-        for scheme in ["ft-output", "ft-state"] {
+        for scheme in ["ft-output", "ft-state", "backstepping"] {
             let s: serde_json::Value =
                 serde_json::from_str(&std::fs::read_to_string(out.join(case).join(scheme).join("summary.json")).unwrap())
                     .unwrap();

@@ -7,6 +7,7 @@ mod compare;
 mod gains;
 mod main_job;
 mod overrides;
+mod paper;
 mod replay;
 mod run;
 
@@ -40,6 +41,8 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Drive a plant with a recorded body-frame wrench (CSV) and write the state trajectory.
     Replay(replay::ReplayArgs),
+    /// The paper's comparison: finite-time vs backstepping, report.md and Figs. 2-14.
+    Paper(paper::PaperArgs),
     /// Print a scenario (preset or file) as a complete TOML file.
     Scenario {
         /// `paper`, `paper-disturbed`, or a .toml path.
@@ -74,6 +77,7 @@ pub fn main() -> ExitCode {
         Some(Command::Gains(a)) => gains::gains(&a),
         Some(Command::Compare(a)) => compare::compare(&a),
         Some(Command::Replay(a)) => replay::run(&a),
+        Some(Command::Paper(a)) => paper::paper(&a),
         Some(Command::Scenario { scenario }) => match crate::scenario::Scenario::load(&scenario) {
             Ok(s) => {
                 print!("{}", s.to_toml());

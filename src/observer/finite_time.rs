@@ -13,26 +13,10 @@
 
 use nalgebra::Vector3;
 
+use super::{ObserverState, ZModel};
 use crate::control::FiniteTimeGains;
-use crate::integrate::OdeState;
 use crate::math::{Quat, pow_pos, sum_abs_pow};
-use crate::vehicle::{VehicleParams, damping, restoring};
-
-/// Observer state `(z^1, z^2)`: `z^1` (m) and `z^2` (N s), inertial frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ObserverState {
-    /// `z^1 = r^` (m).
-    pub z1: Vector3<f64>,
-    /// `z^2 = R M1 v^` (N s).
-    pub z2: Vector3<f64>,
-}
-
-impl OdeState for ObserverState {
-    #[inline]
-    fn add_scaled(&self, k: &Self, h: f64) -> Self {
-        ObserverState { z1: self.z1 + k.z1 * h, z2: self.z2 + k.z2 * h }
-    }
-}
+use crate::vehicle::VehicleParams;
 
 /// `(sig^a1(x), sig^a2(x))` with `a2 = 2 a1 - 1`, from one power per component:
 /// `|x|^a2 = (|x|^a1)^2 / |x|`.
@@ -70,28 +54,21 @@ impl FtObserver {
 
     /// Initial state from `r^(0)` and `v^(0)`: `z^1 = r^(0)`, `z^2 = R(q0) M1 v^(0)`.
     pub fn initial(&self, q0: &Quat, r_hat0: &Vector3<f64>, v_hat0: &Vector3<f64>) -> ObserverState {
-        ObserverState { z1: *r_hat0, z2: q0.rot() * self.nominal.m1.component_mul(v_hat0) }
+        ObserverState::initial(&self.nominal.m1, q0, r_hat0, v_hat0)
     }
 
     /// `v^ = M1^-1 R^T z^2` (m/s, body).
     #[inline]
     pub fn v_hat(&self, q: &Quat, x: &ObserverState) -> Vector3<f64> {
-        (q.rot().transpose() * x.z2).component_div(&self.nominal.m1)
+        x.v_hat(&self.nominal.m1, q)
     }
 
     /// `(z^1_dot, z^2_dot)` of (42) for measured `r`, `q` and applied `tau1` (N, body).
     #[inline]
     pub fn rate(&self, r: &Vector3<f64>, q: &Quat, x: &ObserverState, tau1: &Vector3<f64>) -> ObserverState {
-        let p = &self.nominal;
-        let rot = q.rot();
-        let rt = rot.transpose();
-        let z1t = r - x.z1;
-        let v_hat = (rt * x.z2).component_div(&p.m1);
-        // R M1^-1 R^T applied to a vector
-        let rmr = |a: Vector3<f64>| rot * (rt * a).component_div(&p.m1);
-        let force = tau1 - damping(p, &v_hat, &Vector3::zeros()).force - restoring(p, q).force;
-        let (s1, s2) = sig_pair(&z1t, self.a1);
-        ObserverState { z1: rmr(x.z2) + s1 * self.l1, z2: rot * force + rmr(s2) * self.l2 }
+        let model = ZModel::new(&self.nominal, q, x, tau1);
+        let (s1, s2) = sig_pair(&(r - x.z1), self.a1);
+        ObserverState { z1: model.z1_dot + s1 * self.l1, z2: model.z2_dot + model.rmr(&s2) * self.l2 }
     }
 
     /// `V_ob = l2/(1+alpha2) sum_i |z~1i|^(1+alpha2) + 1/2 z~2^T z~2` (C.1).

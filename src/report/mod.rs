@@ -2,6 +2,8 @@
 //! console table. Everything is derived from an [`Outcome`](crate::experiment::Outcome).
 
 pub mod figures;
+pub mod paper_figures;
+pub mod paper_report;
 mod summary;
 mod table;
 mod timeseries;

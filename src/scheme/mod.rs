@@ -10,11 +10,14 @@
 //! the observer, and integrates `x_c` together with the plant.
 //!
 //! - [`FtStateFeedback`] (`ft-state`): (35) + (39), measuring `v`;
-//! - [`FtOutputFeedback`] (`ft-output`): observer (42) + (46) + (47), the paper's scheme.
+//! - [`FtOutputFeedback`] (`ft-output`): observer (42) + (46) + (47), the paper's scheme;
+//! - [`BacksteppingScheme`] (`backstepping`): observer (50) + (48) + (49), the baseline of [15].
 
+mod backstepping;
 mod ft_output;
 mod ft_state;
 
+pub use backstepping::{BacksteppingScheme, BacksteppingState};
 pub use ft_output::FtOutputFeedback;
 pub use ft_state::FtStateFeedback;
 
@@ -54,6 +57,8 @@ pub enum SchemeKind {
     FtOutput,
     /// Finite-time state feedback (35), (39) with measured `v`.
     FtState,
+    /// Observer backstepping (48)-(50) of [15], the paper's baseline.
+    Backstepping,
 }
 
 impl SchemeKind {
@@ -62,11 +67,12 @@ impl SchemeKind {
         match self {
             SchemeKind::FtOutput => "ft-output",
             SchemeKind::FtState => "ft-state",
+            SchemeKind::Backstepping => "backstepping",
         }
     }
 
     /// Every scheme.
-    pub const ALL: [SchemeKind; 2] = [SchemeKind::FtOutput, SchemeKind::FtState];
+    pub const ALL: [SchemeKind; 3] = [SchemeKind::FtOutput, SchemeKind::FtState, SchemeKind::Backstepping];
 }
 
 /// A control scheme as a continuous-time system with state [`Scheme::State`].

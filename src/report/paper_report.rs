@@ -1,0 +1,149 @@
+//! `report.md` of the `paper` study: the finite-time scheme against the backstepping baseline in
+//! the Sec. V cases, with the feasibility finding and the paper's two claims checked.
+
+use std::fmt::Write;
+
+use super::table::feasibility_line;
+use crate::experiment::Outcome;
+use crate::scheme::SchemeKind;
+
+fn t(x: Option<f64>) -> String {
+    x.map_or("never".into(), |v| format!("{v:.2}"))
+}
+
+fn e(x: f64) -> String {
+    format!("{x:.2e}")
+}
+
+fn eo(x: Option<f64>) -> String {
+    x.map_or("-".into(), e)
+}
+
+/// A case: its label, whether it is disturbed, and its finite-time and backstepping outcomes.
+pub struct CaseResult<'a> {
+    /// Directory label (`paper-500N`, ...).
+    pub label: &'a str,
+    /// Sec. V-B disturbance on.
+    pub disturbed: bool,
+    /// Finite-time output feedback.
+    pub ft: &'a Outcome,
+    /// Backstepping baseline.
+    pub bs: &'a Outcome,
+}
+
+/// The claims as checked in one case.
+pub fn claims(c: &CaseResult) -> String {
+    let (sf, sb) = (c.ft.metrics.settle_s.e_r_005, c.bs.metrics.settle_s.e_r_005);
+    let faster = match (sf, sb) {
+        (Some(f), Some(b)) => {
+            format!("{}: finite-time {f:.2} s, backstepping {b:.2} s", if f < b { "holds" } else { "does NOT hold" })
+        }
+        (Some(f), None) => format!("holds: finite-time {f:.2} s, backstepping never"),
+        (None, Some(b)) => format!("does NOT hold: finite-time never, backstepping {b:.2} s"),
+        (None, None) => "cannot be decided: neither settles (the limits are infeasible, see above)".into(),
+    };
+    let (tf, tb) = (c.ft.metrics.tail20_mean.e_r, c.bs.metrics.tail20_mean.e_r);
+    let accuracy = format!(
+        "{}: tail mean ||e_r|| finite-time {} m, backstepping {} m",
+        if tf < tb { "holds" } else { "does NOT hold" },
+        e(tf),
+        e(tb)
+    );
+    format!("- `{}`: faster convergence (||e_r|| < 0.05 m sooner) {faster}; higher accuracy {accuracy}.", c.label)
+}
+
+/// The markdown report.
+pub fn markdown(plant: &str, cases: &[CaseResult], figures: &[String]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Sec. V: finite-time output feedback vs observer backstepping, {plant} plant\n");
+    let _ = writeln!(
+        s,
+        "Schemes: the paper's finite-time output-feedback scheme (observer (42)-(44), controllers (46), (47), Table I) and the output-feedback backstepping baseline of [15] (observer (50), controllers (48), (49), Table II, reconstructed as documented in `src/control/backstepping.rs`). Both use the nominal model; the plant has the scenario's parameter uncertainty. Reference (51); Sec. V initial conditions.\n"
+    );
+    let _ = writeln!(s, "## Feasibility of the limits\n");
+    let mut seen = vec![];
+    for c in cases {
+        let l = c.ft.spec.scenario.limits.force_n;
+        if !seen.contains(&l) {
+            seen.push(l);
+            let _ = writeln!(s, "- {}", feasibility_line(c.ft));
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\nAt the paper's limits (500 N per axis) the reference is infeasible: on parts of the circle the steady force it needs exceeds the limit, so no scheme can track it there, and the comparison of the schemes at those limits measures how they saturate, not how they converge. The feasible limit is where the comparison means something.\n"
+    );
+    let _ = writeln!(s, "## Summary\n");
+    let _ = writeln!(
+        s,
+        "| case | scheme | settle e_r<0.05 (s) | settle e_r<0.01 (s) | tail mean e_r (m) | tail max e_r (m) | tail mean e_eps | settle r~<0.01 (s) | tail mean r~ (m) | tail mean v~ (m/s) | peak cmd force (N) | peak cmd moment (N m) | saturated force / moment | final e_eta |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for c in cases {
+        for o in [c.ft, c.bs] {
+            let m = &o.metrics;
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} % / {:.1} % | {:+.4} |",
+                c.label,
+                o.spec.scheme.name(),
+                t(m.settle_s.e_r_005),
+                t(m.settle_s.e_r_001),
+                e(m.tail20_mean.e_r),
+                e(m.tail20_max.e_r),
+                e(m.tail20_mean.e_eps),
+                t(m.settle_s.r_tilde_001),
+                eo(m.tail20_mean.r_tilde),
+                eo(m.tail20_mean.v_tilde),
+                m.peak_commanded.force_n,
+                m.peak_commanded.moment_nm,
+                100.0 * m.saturated_fraction.force,
+                100.0 * m.saturated_fraction.moment,
+                m.final_e_eta
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\nTail statistics: last 20 s. Peak commanded: the controller's output before saturation (applied values never exceed the limits).\n"
+    );
+    let _ = writeln!(s, "## The paper's claims\n");
+    let _ = writeln!(
+        s,
+        "\"The finite-time scheme offers a faster convergence rate and a higher tracking accuracy (with disturbances, a better disturbance rejection)\":\n"
+    );
+    for c in cases {
+        let _ = writeln!(s, "{}", claims(c));
+    }
+    let _ = writeln!(
+        s,
+        "\nThe backstepping law regulates `q` to `q_d` itself (not to the set `{{+q_d, -q_d}}`): from Sec. V's `q(0)`, whose nearer equilibrium is `e_q = [-1, 0]`, it rotates the long way round to `e_eta = +1` (column `final e_eta`), while the finite-time scheme goes to the nearer one. Its integrators have no anti-windup, which slows it further when the force saturates.\n"
+    );
+    let _ = writeln!(s, "## Figures\n");
+    for f in figures {
+        let _ = writeln!(s, "- {f}");
+    }
+    if let Some(c) = cases.first() {
+        let p = &c.ft.provenance;
+        let _ = writeln!(
+            s,
+            "\nftauv {} (git {}); command `{}`; each run's `summary.json` holds its configuration hash.",
+            p.version, p.git, p.command
+        );
+    }
+    s
+}
+
+/// Pair up the outcomes of a study of the finite-time and the backstepping scheme by case.
+pub fn pair<'a>(labels: &'a [(String, bool)], outcomes: &'a [Outcome]) -> Vec<CaseResult<'a>> {
+    labels
+        .iter()
+        .enumerate()
+        .filter_map(|(i, (label, disturbed))| {
+            let runs = &outcomes[2 * i..2 * i + 2];
+            let ft = runs.iter().find(|o| o.spec.scheme == SchemeKind::FtOutput)?;
+            let bs = runs.iter().find(|o| o.spec.scheme == SchemeKind::Backstepping)?;
+            Some(CaseResult { label, disturbed: *disturbed, ft, bs })
+        })
+        .collect()
+}

@@ -1,0 +1,145 @@
+//! The backstepping baseline (48)-(50) and the paper's two claims against it.
+
+mod common;
+
+use ftauv::control::Saturation;
+use ftauv::scenario::Scenario;
+use ftauv::scheme::SchemeKind;
+
+/// Least-squares slope and R^2 of y against x.
+fn fit(x: &[f64], y: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    let syy: f64 = y.iter().map(|b| (b - my).powi(2)).sum();
+    let k = sxy / sxx;
+    (k, (k * k * sxx) / syy)
+}
+
+/// Exact model, no disturbance, no saturation: the observer error decays exponentially (a
+/// straight line in log scale, fitted), and the tracking error converges.
+#[test]
+fn backstepping_observer_is_exponential_and_tracking_converges() {
+    let o = common::run(SchemeKind::Backstepping, common::ideal(100.0));
+    let s: Vec<_> = o.log.samples().collect();
+    let pts: Vec<(f64, f64)> = s
+        .iter()
+        .filter_map(|x| {
+            let z = (x.r_tilde()?.norm_squared()
+                + (x.x.q.rot() * ftauv::vehicle::VehicleParams::kambara().m1.component_mul(&x.v_tilde()?)).norm_squared())
+            .sqrt();
+            (z > 1e-10 && z < 1e-1).then_some((x.t, z.ln()))
+        })
+        .collect();
+    assert!(pts.len() > 1000, "{} samples in the fit window", pts.len());
+    let (t, l): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
+    let (rate, r2) = fit(&t, &l);
+    eprintln!("observer (50): ||z~|| ~ exp({rate:.3} t), R^2 = {r2:.4}, over t in [{:.1}, {:.1}] s", t[0], t[t.len() - 1]);
+    assert!(rate < -0.5 && r2 > 0.97, "rate {rate}, R^2 {r2}");
+    // tracking converges: the error keeps shrinking and ends below 1.2 cm
+    let max_in = |a: f64, b: f64| s.iter().filter(|x| x.t >= a && x.t <= b).map(|x| x.e_r.norm()).fold(0.0, f64::max);
+    let (mid, end) = (max_in(40.0, 60.0), max_in(80.0, 100.0));
+    assert!(end < 0.5 * mid && end < 0.012, "max ||e_r|| in [40, 60] s: {mid}, in [80, 100] s: {end}");
+    assert!(
+        (o.metrics.final_e_eta - 1.0).abs() < 1e-3,
+        "backstepping regulates q to q_d: e_eta -> +1, got {}",
+        o.metrics.final_e_eta
+    );
+}
+
+/// With the 3 % model error, the disturbance and the paper's limits everything stays bounded.
+#[test]
+fn backstepping_stays_bounded_with_model_error() {
+    for sc in [Scenario::paper(), Scenario::paper_disturbed()] {
+        let o = common::run(SchemeKind::Backstepping, sc);
+        let s: Vec<_> = o.log.samples().collect();
+        let max = |f: &dyn Fn(&ftauv::log::Sample) -> f64| s.iter().map(f).fold(0.0, f64::max);
+        assert!(max(&|x| x.e_r.norm()) < 15.0);
+        assert!(max(&|x| x.e_v.norm()) < 10.0);
+        assert!(max(&|x| x.e_w.norm()) < 10.0);
+        assert!(max(&|x| x.r_tilde().unwrap().norm()) < 15.0 && max(&|x| x.v_tilde().unwrap().norm()) < 5.0);
+        assert!(o.metrics.tail20_max.e_r < 2.0);
+    }
+}
+
+fn feasible(mut s: Scenario) -> Scenario {
+    s.limits = Saturation { force_n: Some(1000.0), ..Saturation::paper() };
+    s
+}
+
+/// The paper's claims, at a feasible limit on the analytic plant: the finite-time scheme settles
+/// (||e_r|| < 0.05 m) sooner than backstepping, and with disturbances its tail tracking error is
+/// smaller (also without them).
+#[test]
+fn finite_time_beats_backstepping_at_a_feasible_limit() {
+    for sc in [Scenario::paper(), Scenario::paper_disturbed()] {
+        let name = sc.name.clone();
+        let ft = common::run(SchemeKind::FtOutput, feasible(sc.clone()));
+        let bs = common::run(SchemeKind::Backstepping, feasible(sc));
+        let (tf, tb) =
+            (ft.metrics.settle_s.e_r_005.expect("finite-time settles"), bs.metrics.settle_s.e_r_005.unwrap_or(f64::INFINITY));
+        eprintln!(
+            "{name}: settle {tf:.2} s vs {tb:.2} s; tail e_r {:.3e} vs {:.3e} m",
+            ft.metrics.tail20_mean.e_r, bs.metrics.tail20_mean.e_r
+        );
+        assert!(tf < tb, "{name}: finite-time settles at {tf} s, backstepping at {tb} s");
+        assert!(ft.metrics.tail20_mean.e_r < bs.metrics.tail20_mean.e_r, "{name}: tail error");
+        assert!(ft.metrics.tail20_max.e_r < bs.metrics.tail20_max.e_r, "{name}: tail max error");
+    }
+}
+
+/// `ftauv paper` writes report.md with the claims and Figs. 2-14 in PNG and SVG.
+#[test]
+fn paper_command_writes_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("paper");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_ftauv"))
+        .args(["paper", "--plant", "analytic", "--out", out.to_str().unwrap(), "--duration", "20"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for s in [
+        "NOT feasible",
+        "The paper's claims",
+        "| paper-1000N | ft-output |",
+        "| paper-disturbed-1000N | backstepping |",
+        "faster convergence",
+    ] {
+        assert!(md.contains(s), "`{s}` missing from report.md");
+    }
+    for (case, figs) in [
+        (
+            "paper-1000N",
+            vec![
+                "fig02_trajectory",
+                "fig03_position",
+                "fig04_velocity_error",
+                "fig05_attitude_error",
+                "fig06_observer_error",
+                "fig07_control",
+                "fig10_position_error",
+            ],
+        ),
+        (
+            "paper-disturbed-500N",
+            vec![
+                "fig08_trajectory",
+                "fig09_position",
+                "fig10_position_error",
+                "fig11_velocity_error",
+                "fig12_attitude_error",
+                "fig13_observer_error",
+                "fig14_control",
+            ],
+        ),
+    ] {
+        for f in figs {
+            for ext in ["png", "svg"] {
+                let p = out.join(case).join("figures").join(format!("{f}.{ext}"));
+                assert!(std::fs::metadata(&p).map(|m| m.len() > 5_000).unwrap_or(false), "{}", p.display());
+            }
+        }
+    }
+}
