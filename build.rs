@@ -25,7 +25,7 @@ fn record_git() {
 
 #[cfg(feature = "mujoco")]
 mod mujoco {
-    use std::path::{Path, PathBuf};
+    use std::path::PathBuf;
 
     const INSTALL: &str = "install Debian's MuJoCo 2.2 development files and libclang:\n\n    \
         apt-get install -y libmujoco-dev libclang-dev\n\n  \
@@ -34,7 +34,8 @@ mod mujoco {
 
     fn fail(what: &str) -> ! {
         eprintln!("\nerror: {what}\n  To build ftauv with its MuJoCo plant, {INSTALL}\n");
-        panic!("{what}; {INSTALL}");
+        // exit rather than panic: cargo shows this message without a backtrace
+        std::process::exit(1)
     }
 
     fn include_dir() -> PathBuf {
@@ -43,10 +44,11 @@ mod mujoco {
             Some(d) => vec![PathBuf::from(d)],
             None => vec!["/usr/include".into(), "/usr/local/include".into()],
         };
+        let shown: Vec<String> = candidates.iter().map(|d| d.display().to_string()).collect();
         candidates
             .into_iter()
             .find(|d| d.join("mujoco/mujoco.h").exists())
-            .unwrap_or_else(|| fail("MuJoCo headers (mujoco/mujoco.h) not found in /usr/include or /usr/local/include"))
+            .unwrap_or_else(|| fail(&format!("MuJoCo headers (mujoco/mujoco.h) not found in {}", shown.join(" or "))))
     }
 
     fn lib_dir() -> PathBuf {
@@ -57,10 +59,11 @@ mod mujoco {
             Some(d) => vec![PathBuf::from(d)],
             None => vec![multiarch.into(), "/usr/lib".into(), "/usr/local/lib".into()],
         };
+        let shown: Vec<String> = candidates.iter().map(|d| d.display().to_string()).collect();
         candidates
             .into_iter()
             .find(|d| d.join("libmujoco.so").exists())
-            .unwrap_or_else(|| fail("the MuJoCo library (libmujoco.so) was not found"))
+            .unwrap_or_else(|| fail(&format!("the MuJoCo library (libmujoco.so) was not found in {}", shown.join(" or "))))
     }
 
     pub fn build() {
@@ -90,7 +93,6 @@ mod mujoco {
         };
         let out = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
         bindings.write_to_file(out.join("mujoco_bindings.rs")).expect("write bindings");
-        let _ = Path::new(&inc);
     }
 }
 

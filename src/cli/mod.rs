@@ -8,6 +8,7 @@ mod gains;
 mod main_job;
 mod overrides;
 mod paper;
+mod plant_args;
 mod replay;
 mod run;
 

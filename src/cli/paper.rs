@@ -7,9 +7,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::plant_args::PlantArgs;
 use super::{Failure, Overrides};
-use crate::experiment::{PlantKind, PlantSetup};
-use crate::plant::Coupling;
 use crate::report::{paper_figures, paper_report};
 use crate::scheme::SchemeKind;
 use crate::study;
@@ -17,15 +16,9 @@ use crate::study;
 /// Arguments of `paper`.
 #[derive(Args, Debug)]
 pub struct PaperArgs {
-    /// Plant.
-    #[arg(long, value_enum, default_value = "analytic")]
-    pub plant: PlantKind,
-    /// MJCF model (required for MuJoCo).
-    #[arg(long)]
-    pub model: Option<PathBuf>,
-    /// MuJoCo coupling.
-    #[arg(long, value_enum, default_value = "callback")]
-    pub coupling: Coupling,
+    /// Plant options.
+    #[command(flatten)]
+    pub plant: PlantArgs,
     /// Report directory.
     #[arg(long, default_value = "results/paper")]
     pub out: PathBuf,
@@ -42,8 +35,8 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     if !(a.feasible_force.is_finite() && a.feasible_force > 0.0) {
         return Err(Failure::Usage(anyhow::anyhow!("--feasible-force {} must be positive", a.feasible_force)));
     }
-    let plant = PlantSetup::new(a.plant, a.coupling, a.model.as_deref()).map_err(super::run::failure)?;
-    let xfrc = a.plant == PlantKind::Mujoco && a.coupling == Coupling::Xfrc;
+    let plant = a.plant.setup()?;
+    let xfrc = a.plant.needs_sampled_control();
     let cases = study::paper_cases(a.feasible_force, |s| {
         a.overrides.apply(s);
         if xfrc && s.control == crate::scenario::ControlTiming::Continuous {

@@ -7,9 +7,9 @@ use anyhow::Context;
 use clap::Args;
 
 use super::Failure;
+use super::plant_args::PlantArgs;
 use crate::disturbance::Disturbance;
-use crate::experiment::{PlantKind, PlantSetup};
-use crate::plant::Coupling;
+use crate::experiment::PlantKind;
 use crate::provenance::{Provenance, sha256_hex};
 use crate::replay::{InitialState, WrenchLog, replay, write_trajectory};
 use crate::vehicle::Uncertainty;
@@ -23,15 +23,9 @@ fn parse_vec<const N: usize>(s: &str) -> Result<[f64; N], String> {
 /// Arguments of `replay`.
 #[derive(Args, Debug)]
 pub struct ReplayArgs {
-    /// Plant.
-    #[arg(long, value_enum, default_value = "analytic")]
-    pub plant: PlantKind,
-    /// MJCF model (required for MuJoCo; nominal parameters for the analytic plant).
-    #[arg(long)]
-    pub model: Option<PathBuf>,
-    /// MuJoCo coupling.
-    #[arg(long, value_enum, default_value = "callback")]
-    pub coupling: Coupling,
+    /// Plant options.
+    #[command(flatten)]
+    pub plant: PlantArgs,
     /// CSV with `t, fx, fy, fz, mx, my, mz` (body frame; N, N m), piecewise constant between rows.
     #[arg(long)]
     pub input: PathBuf,
@@ -81,7 +75,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     init.v = a.v.unwrap_or(init.v);
     init.omega = a.omega.unwrap_or(init.omega);
     let x0 = init.state().map_err(usage)?;
-    let setup = PlantSetup::new(a.plant, a.coupling, a.model.as_deref()).map_err(super::run::failure)?;
+    let setup = a.plant.setup()?;
     let u = Uncertainty { delta: a.uncertainty, ..Uncertainty::default() };
     let params = u.apply(&setup.nominal().map_err(super::run::failure)?).map_err(|e| Failure::Usage(e.into()))?;
     let disturbance = if a.disturbance { Disturbance::paper() } else { Disturbance::off() };
@@ -95,7 +89,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     let input_sha = std::fs::read(&a.input).map(|b| sha256_hex(&b)).unwrap_or_default();
     let info = serde_json::json!({
         "plant": setup.name(),
-        "coupling": if a.plant == PlantKind::Mujoco { Some(a.coupling.name()) } else { None },
+        "coupling": if a.plant.plant == PlantKind::Mujoco { Some(a.plant.coupling.name()) } else { None },
         "input": a.input.display().to_string(),
         "input_sha256": input_sha,
         "dt_s": a.dt,

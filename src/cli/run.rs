@@ -4,9 +4,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use super::plant_args::PlantArgs;
 use super::{Failure, Overrides};
-use crate::experiment::{self, ExperimentError, PlantKind, PlantSetup, RunSpec};
-use crate::plant::Coupling;
+use crate::experiment::{self, ExperimentError, RunSpec};
 use crate::report;
 use crate::scenario::Scenario;
 use crate::scheme::SchemeKind;
@@ -14,16 +14,9 @@ use crate::scheme::SchemeKind;
 /// Arguments of `run`.
 #[derive(Args, Debug)]
 pub struct RunArgs {
-    /// Plant to simulate.
-    #[arg(long, value_enum, default_value = "analytic")]
-    pub plant: PlantKind,
-    /// MJCF model file: required for the MuJoCo plant; for the analytic plant it supplies the
-    /// nominal parameters (default: Kambara's built-in Sec. V values).
-    #[arg(long)]
-    pub model: Option<PathBuf>,
-    /// How the MuJoCo plant applies the hydrodynamics: every RK4 stage (callback) or once per step (xfrc).
-    #[arg(long, value_enum, default_value = "callback")]
-    pub coupling: Coupling,
+    /// Plant options.
+    #[command(flatten)]
+    pub plant: PlantArgs,
     /// Control scheme.
     #[arg(long, value_enum, default_value = "ft-output")]
     pub scheme: SchemeKind,
@@ -57,9 +50,11 @@ pub fn failure(e: ExperimentError) -> Failure {
 /// Run it.
 pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let sc = scenario(&a.scenario, &a.overrides)?;
-    let out =
-        a.out.clone().unwrap_or_else(|| PathBuf::from(format!("results/{}-{}-{}", sc.name, a.plant.name(), a.scheme.name())));
-    let setup = PlantSetup::new(a.plant, a.coupling, a.model.as_deref()).map_err(failure)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("results/{}-{}-{}", sc.name, a.plant.plant.name(), a.scheme.name())));
+    let setup = a.plant.setup()?;
     let spec = RunSpec::new(setup, a.scheme, sc).map_err(failure)?;
     let outcome = experiment::run(&spec).map_err(failure)?;
     report::write_run(&outcome, &out).map_err(Failure::Runtime)?;

@@ -12,7 +12,7 @@ use crate::integrate::{self, RK4, Tableau};
 use crate::vehicle::{VehicleParams, accelerations};
 use crate::wrench::Wrench;
 
-use super::{Plant, PlantError, PlantState, StageInput, check_state};
+use super::{Plant, PlantError, PlantState, StageInput, check_new_state, check_state};
 
 /// Pure-Rust RK4 integration of (24)-(25).
 #[derive(Clone, Debug)]
@@ -65,10 +65,7 @@ impl Plant for AnalyticPlant {
     }
 
     fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
-        if (x.q.norm() - 1.0).abs() > 1e-6 {
-            return Err(PlantError::InvalidState(format!("|q| = {} is not 1", x.q.norm())));
-        }
-        check_state(t, x)?;
+        check_new_state(t, x)?;
         self.t = t;
         self.x = *x;
         Ok(())

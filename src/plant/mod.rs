@@ -155,6 +155,14 @@ pub fn check_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
     Err(PlantError::Diverged { t, quantity, value, limit })
 }
 
+/// Check a state a caller wants to set: unit quaternion (within 1e-6), then [`check_state`].
+pub fn check_new_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
+    if !((x.q.norm() - 1.0).abs() <= 1e-6) {
+        return Err(PlantError::InvalidState(format!("|q| = {} is not 1", x.q.norm())));
+    }
+    check_state(t, x)
+}
+
 /// A vehicle simulator the closed loop can drive.
 pub trait Plant {
     /// Short name used in outputs: `"analytic"` or `"mujoco"`.

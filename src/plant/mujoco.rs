@@ -37,7 +37,7 @@ use crate::vehicle::VehicleParams;
 use crate::wrench::Wrench;
 
 use super::mjcf::{self, Layout};
-use super::{Coupling, Plant, PlantError, PlantState, StageForces, StageInput, TermWrenches, check_state};
+use super::{Coupling, Plant, PlantError, PlantState, StageForces, StageInput, TermWrenches, check_new_state, check_state};
 
 /// MuJoCo rigid body + Rust hydrodynamics.
 pub struct MujocoPlant<'m> {
@@ -53,6 +53,13 @@ pub struct MujocoPlant<'m> {
 
 fn engine(t: f64, e: MjError) -> PlantError {
     PlantError::Engine { t, message: e.to_string() }
+}
+
+/// Free-joint generalized forces `g` (world-frame force, body-frame FLU moment) as a paper
+/// body-frame wrench: the inverse of [`generalized`].
+#[inline]
+fn body_wrench(rot_w: &Matrix3<f64>, g: &[f64]) -> Wrench {
+    Wrench::new(flip(&(rot_w.transpose() * Vector3::new(g[0], g[1], g[2]))), flip(&Vector3::new(g[3], g[4], g[5])))
 }
 
 /// The body wrench `w` (paper body frame, about the origin) as free-joint generalized forces.
@@ -221,16 +228,13 @@ impl<'m> MujocoPlant<'m> {
         input: &mut dyn StageInput,
     ) -> Result<TermWrenches, PlantError> {
         let (qpos, qvel) = frames::state_to_mujoco(x);
-        let mj_wrench = |g: &[f64], rot_w: &Matrix3<f64>| {
-            Wrench::new(flip(&(rot_w.transpose() * Vector3::new(g[0], g[1], g[2]))), flip(&Vector3::new(g[3], g[4], g[5])))
-        };
         let rot_w = frames::quat_paper_to_mujoco(&x.q).rot();
         // MuJoCo's own terms: gravity at zero velocity, then the velocity-dependent bias
         self.data.qpos_mut()[..7].copy_from_slice(&qpos);
         self.data.qvel_mut()[..6].fill(0.0);
         self.data.set_time(t);
         self.data.forward().map_err(|e| engine(t, e))?;
-        let gravity = -mj_wrench(self.data.qfrc_bias(), &rot_w);
+        let gravity = -body_wrench(&rot_w, self.data.qfrc_bias());
         self.data.qvel_mut()[..6].copy_from_slice(&qvel);
         let mut terms = TermWrenches { gravity, ..Default::default() };
         match self.coupling {
@@ -264,7 +268,7 @@ impl<'m> MujocoPlant<'m> {
         let a_w = rot_w.transpose() * Vector3::new(qacc[0], qacc[1], qacc[2]);
         terms.v_dot = flip(&a_w) - x.w.cross(&x.v);
         terms.w_dot = flip(&Vector3::new(qacc[3], qacc[4], qacc[5]));
-        let bias = mj_wrench(self.data.qfrc_bias(), &rot_w);
+        let bias = body_wrench(&rot_w, self.data.qfrc_bias());
         let m = self.data.model().body_mass(self.layout.body);
         terms.rigid_coriolis = Wrench::new(-(x.w.cross(&x.v)) * m, -(bias.moment + gravity.moment));
         if self.coupling == Coupling::Callback {
@@ -303,10 +307,7 @@ impl PassiveHook for RecordingHook<'_> {
         let f = self.input.forces(0, st.time(), &x);
         let (parts, _) = callback_forces(st, self.hydro, &x, &f);
         let rot_w = frames::quat_paper_to_mujoco(&x.q.normalized()).rot();
-        let back = |g: &[f64; 6]| {
-            Wrench::new(flip(&(rot_w.transpose() * Vector3::new(g[0], g[1], g[2]))), flip(&Vector3::new(g[3], g[4], g[5])))
-        };
-        self.terms = Some(parts.map(|g| back(&g)));
+        self.terms = Some(parts.map(|g| body_wrench(&rot_w, &g)));
     }
 }
 
@@ -381,10 +382,7 @@ impl Plant for MujocoPlant<'_> {
     }
 
     fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
-        if (x.q.norm() - 1.0).abs() > 1e-6 {
-            return Err(PlantError::InvalidState(format!("|q| = {} is not 1", x.q.norm())));
-        }
-        check_state(t, x)?;
+        check_new_state(t, x)?;
         let (qpos, qvel) = frames::state_to_mujoco(x);
         self.data.qpos_mut()[..7].copy_from_slice(&qpos);
         self.data.qvel_mut()[..6].copy_from_slice(&qvel);

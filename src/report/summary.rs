@@ -8,7 +8,7 @@ use crate::control::Saturation;
 use crate::disturbance::Disturbance;
 use crate::experiment::Outcome;
 use crate::feasibility::Feasibility;
-use crate::metrics::{Peak, SaturatedFraction, SettleTimes, TailStats};
+use crate::metrics::Metrics;
 use crate::provenance::Provenance;
 use crate::scenario::ControlTiming;
 use crate::vehicle::{Uncertainty, VehicleParams};
@@ -43,20 +43,9 @@ pub struct Summary {
     pub scheme: String,
     /// Scenario name.
     pub scenario: String,
-    /// Settle times.
-    pub settle_s: SettleTimes,
-    /// Tail means (last 20 s).
-    pub tail20_mean: TailStats,
-    /// Tail maxima (last 20 s).
-    pub tail20_max: TailStats,
-    /// Peak commanded.
-    pub peak_commanded: Peak,
-    /// Peak applied.
-    pub peak_applied: Peak,
-    /// Saturation share.
-    pub saturated_fraction: SaturatedFraction,
-    /// Final `e_eta`.
-    pub final_e_eta: f64,
+    /// The metrics (settle times, tail statistics, peaks, saturation, final `e_eta`), inline.
+    #[serde(flatten)]
+    pub metrics: Metrics,
     /// Feasibility.
     pub feasibility: Feasibility,
     /// Configuration.
@@ -68,19 +57,12 @@ pub struct Summary {
 impl Summary {
     /// The summary of an outcome.
     pub fn of(o: &Outcome) -> Self {
-        let m = o.metrics.clone();
         let sc = &o.spec.scenario;
         Summary {
             plant: o.spec.plant.name().into(),
             scheme: o.spec.scheme.name().into(),
             scenario: sc.name.clone(),
-            settle_s: m.settle_s,
-            tail20_mean: m.tail20_mean,
-            tail20_max: m.tail20_max,
-            peak_commanded: m.peak_commanded,
-            peak_applied: m.peak_applied,
-            saturated_fraction: m.saturated_fraction,
-            final_e_eta: m.final_e_eta,
+            metrics: o.metrics.clone(),
             feasibility: o.feasibility.clone(),
             run: RunInfo {
                 dt_s: sc.dt_s,

@@ -24,50 +24,59 @@ fn limit(l: Option<f64>) -> String {
     l.map_or("none".into(), |v| format!("{v:.0}"))
 }
 
-/// A table with one row per outcome.
+/// Column headers of the run table: `(console, markdown)`.
+const COLUMNS: [(&str, &str); 14] = [
+    ("plant", "plant"),
+    ("scheme", "scheme"),
+    ("scenario", "scenario"),
+    ("limit N/Nm", "limit N / N m"),
+    ("er<.05 s", "settle e_r<0.05 (s)"),
+    ("er<.01 s", "settle e_r<0.01 (s)"),
+    ("tail er", "tail mean e_r (m)"),
+    ("max er", "tail max e_r (m)"),
+    ("tail eeps", "tail mean e_eps"),
+    ("tail r~", "tail mean r~ (m)"),
+    ("tail v~", "tail mean v~ (m/s)"),
+    ("peak cmd N", "peak cmd force (N)"),
+    ("sat F", "saturated force"),
+    ("e_eta", "final e_eta"),
+];
+
+/// Console column widths (negative: left-aligned).
+const WIDTHS: [i32; 14] = [-9, -13, -16, 11, 8, 8, 9, 9, 9, 9, 9, 10, 7, 7];
+
+/// The cells of one run's row, in [`COLUMNS`] order.
+fn cells(o: &Outcome) -> [String; 14] {
+    let m = &o.metrics;
+    let l = &o.spec.scenario.limits;
+    [
+        o.spec.plant.name().to_string(),
+        o.spec.scheme.name().to_string(),
+        o.spec.scenario.name.clone(),
+        format!("{}/{}", limit(l.force_n), limit(l.moment_nm)),
+        opt(m.settle_s.e_r_005, 2),
+        opt(m.settle_s.e_r_001, 2),
+        sci(Some(m.tail20_mean.e_r)),
+        sci(Some(m.tail20_max.e_r)),
+        sci(Some(m.tail20_mean.e_eps)),
+        sci(m.tail20_mean.r_tilde),
+        sci(m.tail20_mean.v_tilde),
+        format!("{:.3e}", m.peak_commanded.force_n),
+        format!("{:.1}%", 100.0 * m.saturated_fraction.force),
+        format!("{:+.3}", m.final_e_eta),
+    ]
+}
+
+fn pad(cell: &str, w: i32) -> String {
+    let n = w.unsigned_abs() as usize;
+    if w < 0 { format!("{cell:<n$}") } else { format!("{cell:>n$}") }
+}
+
+/// A console table with one row per outcome.
 pub fn summary_table(outcomes: &[&Outcome]) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:<9} {:<13} {:<16} {:>11} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>6} {:>6}",
-        "plant",
-        "scheme",
-        "scenario",
-        "limit N/Nm",
-        "er<.05 s",
-        "er<.01 s",
-        "tail er",
-        "max er",
-        "tail eeps",
-        "tail r~",
-        "tail v~",
-        "peak cmd N",
-        "sat F",
-        "e_eta"
-    );
-    for o in outcomes {
-        let m = &o.metrics;
-        let l = &o.spec.scenario.limits;
-        let _ = writeln!(
-            s,
-            "{:<9} {:<13} {:<16} {:>11} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10.3e} {:>5.1}% {:>+6.3}",
-            o.spec.plant.name(),
-            o.spec.scheme.name(),
-            o.spec.scenario.name,
-            format!("{}/{}", limit(l.force_n), limit(l.moment_nm)),
-            opt(m.settle_s.e_r_005, 2),
-            opt(m.settle_s.e_r_001, 2),
-            sci(Some(m.tail20_mean.e_r)),
-            sci(Some(m.tail20_max.e_r)),
-            sci(Some(m.tail20_mean.e_eps)),
-            sci(m.tail20_mean.r_tilde),
-            sci(m.tail20_mean.v_tilde),
-            m.peak_commanded.force_n,
-            100.0 * m.saturated_fraction.force,
-            m.final_e_eta,
-        );
-    }
-    s
+    let line = |c: &[String]| c.iter().zip(WIDTHS).map(|(c, w)| pad(c, w)).collect::<Vec<_>>().join(" ") + "\n";
+    let header: Vec<String> = COLUMNS.iter().map(|c| c.0.to_string()).collect();
+    outcomes.iter().fold(line(&header), |s, o| s + &line(&cells(o)))
 }
 
 /// One paragraph on feasibility of an outcome's limits.
@@ -149,33 +158,10 @@ pub fn print_gains(g: &FiniteTimeGains, b: &Bounds) -> String {
 pub fn markdown_summary(outcomes: &[&Outcome]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# ftauv results\n");
-    let _ = writeln!(
-        s,
-        "| plant | scheme | scenario | limit N / N m | settle e_r<0.05 (s) | settle e_r<0.01 (s) | tail mean e_r (m) | tail max e_r (m) | tail mean e_eps | tail mean r~ (m) | tail mean v~ (m/s) | peak cmd force (N) | saturated force | final e_eta |"
-    );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| {} |", COLUMNS.iter().map(|c| c.1).collect::<Vec<_>>().join(" | "));
+    let _ = writeln!(s, "|{}", "---|".repeat(COLUMNS.len()));
     for o in outcomes {
-        let m = &o.metrics;
-        let l = &o.spec.scenario.limits;
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} / {} | {} | {} | {} | {} | {} | {} | {} | {:.3e} | {:.1} % | {:+.4} |",
-            o.spec.plant.name(),
-            o.spec.scheme.name(),
-            o.spec.scenario.name,
-            limit(l.force_n),
-            limit(l.moment_nm),
-            opt(m.settle_s.e_r_005, 2),
-            opt(m.settle_s.e_r_001, 2),
-            sci(Some(m.tail20_mean.e_r)),
-            sci(Some(m.tail20_max.e_r)),
-            sci(Some(m.tail20_mean.e_eps)),
-            sci(m.tail20_mean.r_tilde),
-            sci(m.tail20_mean.v_tilde),
-            m.peak_commanded.force_n,
-            100.0 * m.saturated_fraction.force,
-            m.final_e_eta
-        );
+        let _ = writeln!(s, "| {} |", cells(o).join(" | "));
     }
     let _ =
         writeln!(s, "\nTail statistics cover the last 20 s. `never`: the norm is above the threshold at the end of the run.\n");
