@@ -90,6 +90,8 @@ impl Reference for Spiral {
 /// The body-frame desired quantities and errors that depend on the measured attitude and rate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Desired {
+    /// `R(q)` of the measured attitude.
+    pub rot: Matrix3<f64>,
     /// Attitude error `e_q = q_d_bar (x) q` (28).
     pub e_q: Quat,
     /// `v_d = R^T(q) r_d_dot` (26), m/s, B frame.
@@ -146,7 +148,7 @@ impl Desired {
         let z2d = rot * m1vd;
         // [S(w) M1 - M1 S(w)] v_d = w x (M1 v_d) - M1 (w x v_d)
         let z2d_dot = rot * (w.cross(&m1vd) - m1.component_mul(&w.cross(&v_d)) + m1.component_mul(&(rt * rs.r_d_ddot)));
-        Desired { e_q, v_d, omega_d, omega_d_dot, z2d, z2d_dot }
+        Desired { rot, e_q, v_d, omega_d, omega_d_dot, z2d, z2d_dot }
     }
 }
 

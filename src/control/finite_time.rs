@@ -24,9 +24,9 @@
 use nalgebra::Vector3;
 
 use super::FiniteTimeGains;
-use crate::math::{Quat, sig_v};
+use crate::math::sig_v;
 use crate::reference::{Desired, RefSample};
-use crate::vehicle::{VehicleParams, damping, restoring};
+use crate::vehicle::{ForceTerms, VehicleParams};
 
 /// `tau1` of (35)/(46), with exponents and `k1^(1/p1)` precomputed.
 #[derive(Clone, Debug)]
@@ -58,17 +58,20 @@ impl FtTranslational {
 
     /// `tau1` (35) at position (estimate) `r`, body velocity (estimate) `v`, measured `q`, `w`.
     #[inline]
+    ///
+    /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]); `des.rot` is
+    /// `R(q)`.
     pub fn eval(
         &self,
         rs: &RefSample,
         des: &Desired,
         r: &Vector3<f64>,
-        q: &Quat,
         v: &Vector3<f64>,
         w: &Vector3<f64>,
+        model: &ForceTerms,
     ) -> Tau1Parts {
         let m1 = &self.nominal.m1;
-        let rot = q.rot();
+        let rot = des.rot;
         let rt = rot.transpose();
         let z2 = rot * m1.component_mul(v);
         let e_z1 = r - rs.r_d;
@@ -79,8 +82,8 @@ impl FtTranslational {
         // M1 [S(w) M1^-1 R^T - M1^-1 S(w) R^T] e_z2 = M1 (w x M1^-1 R^T e_z2) - w x R^T e_z2
         let coupling = m1.component_mul(&w.cross(&rt_ez2.component_div(m1))) - w.cross(&rt_ez2);
         let feedback = -self.k2 * m1.component_mul(&(rt * sig_v(&phi, self.e1)));
-        let tau1 =
-            feedback - coupling + damping(&self.nominal, v, w).force + restoring(&self.nominal, q).force + rt * des.z2d_dot;
+        // + D1(v) v + g1(q): the model terms enter with the opposite of their right-hand-side sign
+        let tau1 = feedback - coupling - model.damping.force - model.restoring.force + rt * des.z2d_dot;
         Tau1Parts { beta2, phi, tau1 }
     }
 }
@@ -114,15 +117,18 @@ impl FtRotational {
     /// `tau2` (39) with `s = sgn(e_eta(0))`, measured `q`, `w`, and the velocity `v` used in
     /// `C1(v) v` (true `v` in (39), the estimate `v^` in (47)).
     #[inline]
-    pub fn eval(&self, des: &Desired, s: f64, q: &Quat, v: &Vector3<f64>, w: &Vector3<f64>) -> Tau2Parts {
+    /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]).
+    pub fn eval(&self, des: &Desired, s: f64, v: &Vector3<f64>, w: &Vector3<f64>, model: &ForceTerms) -> Tau2Parts {
         let p = &self.nominal;
         let e_w = w - des.omega_d;
         let xi = sig_v(&e_w, self.inv_p2) + des.e_q.eps * (s * self.k3p);
         let m1v = p.m1.component_mul(v);
         let m2w = p.m2.component_mul(w);
-        let tau2 = -self.k4 * p.m2.component_mul(&sig_v(&xi, self.e2)) - m1v.cross(v) - m2w.cross(w)
-            + damping(p, v, w).moment
-            + restoring(p, q).moment
+        let tau2 = -self.k4 * p.m2.component_mul(&sig_v(&xi, self.e2))
+            - m1v.cross(v)
+            - m2w.cross(w)
+            - model.damping.moment
+            - model.restoring.moment
             + p.m2.component_mul(&des.omega_d_dot);
         Tau2Parts { xi, tau2 }
     }

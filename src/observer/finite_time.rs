@@ -11,7 +11,7 @@
 //! nominal parameters throughout. Theorem 3: with the exact model and `tau_d1 = 0` the error
 //! `(z~1, z~2)` reaches zero in finite time; `V_ob` of (C.1) is non-increasing along it.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::{ObserverState, ZModel};
 use crate::control::FiniteTimeGains;
@@ -66,7 +66,20 @@ impl FtObserver {
     /// `(z^1_dot, z^2_dot)` of (42) for measured `r`, `q` and applied `tau1` (N, body).
     #[inline]
     pub fn rate(&self, r: &Vector3<f64>, q: &Quat, x: &ObserverState, tau1: &Vector3<f64>) -> ObserverState {
-        let model = ZModel::new(&self.nominal, q, x, tau1);
+        self.rate_with(r, q, &q.rot(), x, tau1)
+    }
+
+    /// [`FtObserver::rate`] with `R(q)` already computed.
+    #[inline]
+    pub fn rate_with(
+        &self,
+        r: &Vector3<f64>,
+        q: &Quat,
+        rot: &Matrix3<f64>,
+        x: &ObserverState,
+        tau1: &Vector3<f64>,
+    ) -> ObserverState {
+        let model = ZModel::with_rotation(&self.nominal, q, rot, x, tau1);
         let (s1, s2) = sig_pair(&(r - x.z1), self.a1);
         ObserverState { z1: model.z1_dot + s1 * self.l1, z2: model.z2_dot + model.rmr(&s2) * self.l2 }
     }

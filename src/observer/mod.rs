@@ -65,7 +65,13 @@ impl ZModel {
     /// applied `tau1` (N, body).
     #[inline]
     pub fn new(p: &VehicleParams, q: &Quat, x: &ObserverState, tau1: &Vector3<f64>) -> Self {
-        let rot = q.rot();
+        Self::with_rotation(p, q, &q.rot(), x, tau1)
+    }
+
+    /// [`ZModel::new`] with `R(q)` already computed.
+    #[inline]
+    pub fn with_rotation(p: &VehicleParams, q: &Quat, rot: &Matrix3<f64>, x: &ObserverState, tau1: &Vector3<f64>) -> Self {
+        let rot = *rot;
         let v_hat = (rot.transpose() * x.z2).component_div(&p.m1);
         let force = tau1 - damping(p, &v_hat, &Vector3::zeros()).force - restoring(p, q).force;
         ZModel { rot, m1: p.m1, z1_dot: rot * v_hat, z2_dot: rot * force }

@@ -8,7 +8,7 @@ use crate::math::sgn_nonzero;
 use crate::observer::{FtObserver, ObserverState};
 use crate::reference::Target;
 use crate::sensing::OutputMeasurement;
-use crate::vehicle::VehicleParams;
+use crate::vehicle::{ForceTerms, VehicleParams};
 use crate::wrench::Wrench;
 
 use super::{Estimate, ObserverInit, Scheme, SchemeKind};
@@ -16,6 +16,7 @@ use super::{Estimate, ObserverInit, Scheme, SchemeKind};
 /// Observer (42) + controllers (46), (47), nominal model.
 #[derive(Clone)]
 pub struct FtOutputFeedback {
+    nominal: VehicleParams,
     tau1: FtTranslational,
     tau2: FtRotational,
     observer: FtObserver,
@@ -26,6 +27,7 @@ impl FtOutputFeedback {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         FtOutputFeedback {
+            nominal: nominal.clone(),
             tau1: FtTranslational::new(g, nominal),
             tau2: FtRotational::new(g, nominal),
             observer: FtObserver::new(g, nominal),
@@ -59,15 +61,16 @@ impl Scheme for FtOutputFeedback {
 
     #[inline]
     fn command(&self, y: &OutputMeasurement, xc: &ObserverState, target: &Target) -> Wrench {
-        let v_hat = self.observer.v_hat(&y.q, xc);
-        let f = self.tau1.eval(&target.rs, &target.des, &xc.z1, &y.q, &v_hat, &y.w).tau1;
-        let m = self.tau2.eval(&target.des, self.s, &y.q, &v_hat, &y.w).tau2;
+        let v_hat = (target.des.rot.transpose() * xc.z2).component_div(&self.nominal.m1);
+        let model = ForceTerms::at(&self.nominal, &y.q, &v_hat, &y.w);
+        let f = self.tau1.eval(&target.rs, &target.des, &xc.z1, &v_hat, &y.w, &model).tau1;
+        let m = self.tau2.eval(&target.des, self.s, &v_hat, &y.w, &model).tau2;
         Wrench::new(f, m)
     }
 
     #[inline]
-    fn rate(&self, y: &OutputMeasurement, xc: &ObserverState, _: &Target, applied: &Wrench) -> ObserverState {
-        self.observer.rate(&y.r, &y.q, xc, &applied.force)
+    fn rate(&self, y: &OutputMeasurement, xc: &ObserverState, target: &Target, applied: &Wrench) -> ObserverState {
+        self.observer.rate_with(&y.r, &y.q, &target.des.rot, xc, &applied.force)
     }
 
     fn estimate(&self, y: &OutputMeasurement, xc: &ObserverState) -> Option<Estimate> {

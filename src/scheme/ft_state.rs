@@ -5,7 +5,7 @@ use crate::control::{FiniteTimeGains, FtRotational, FtTranslational};
 use crate::math::sgn_nonzero;
 use crate::reference::Target;
 use crate::sensing::FullMeasurement;
-use crate::vehicle::VehicleParams;
+use crate::vehicle::{ForceTerms, VehicleParams};
 use crate::wrench::Wrench;
 
 use super::{Estimate, ObserverInit, Scheme, SchemeKind};
@@ -13,6 +13,7 @@ use super::{Estimate, ObserverInit, Scheme, SchemeKind};
 /// (35) + (39) with the nominal model.
 #[derive(Clone)]
 pub struct FtStateFeedback {
+    nominal: VehicleParams,
     tau1: FtTranslational,
     tau2: FtRotational,
     s: f64,
@@ -21,7 +22,12 @@ pub struct FtStateFeedback {
 impl FtStateFeedback {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
-        FtStateFeedback { tau1: FtTranslational::new(g, nominal), tau2: FtRotational::new(g, nominal), s: 1.0 }
+        FtStateFeedback {
+            nominal: nominal.clone(),
+            tau1: FtTranslational::new(g, nominal),
+            tau2: FtRotational::new(g, nominal),
+            s: 1.0,
+        }
     }
 
     /// The frozen `sgn(e_eta(0))`.
@@ -44,8 +50,9 @@ impl Scheme for FtStateFeedback {
 
     #[inline]
     fn command(&self, y: &FullMeasurement, _: &(), target: &Target) -> Wrench {
-        let f = self.tau1.eval(&target.rs, &target.des, &y.r, &y.q, &y.v, &y.w).tau1;
-        let m = self.tau2.eval(&target.des, self.s, &y.q, &y.v, &y.w).tau2;
+        let model = ForceTerms::at(&self.nominal, &y.q, &y.v, &y.w);
+        let f = self.tau1.eval(&target.rs, &target.des, &y.r, &y.v, &y.w, &model).tau1;
+        let m = self.tau2.eval(&target.des, self.s, &y.v, &y.w, &model).tau2;
         Wrench::new(f, m)
     }
 
