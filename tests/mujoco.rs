@@ -367,3 +367,28 @@ fn main_command_writes_table_files_and_figures() {
     }
     assert!(std::fs::read_to_string(out.join("summary.md")).unwrap().contains("| mujoco | ft-output |"));
 }
+
+/// The callback coupling's added mass is exact (inside MuJoCo's implicit inertia), so it has no
+/// stability limit of its own: with an added mass 5 times the rigid mass it still agrees with the
+/// analytic plant; the xfrc coupling's explicit added mass would be unstable there and is refused.
+#[test]
+fn added_mass_stability_limits() {
+    let nominal = mjcf::load_params(Path::new(MODEL)).unwrap();
+    let mut heavy = nominal.clone();
+    let m = nominal.weight / 9.81;
+    heavy.m1 = nalgebra::Vector3::new(6.0 * m, 3.0 * m, 2.0 * m);
+    let x0 = Scenario::paper().initial_state();
+    let mut model = Model::load(Path::new(MODEL)).unwrap();
+    let mut mj = MujocoPlant::new(&mut model, &heavy, Coupling::Callback, 1e-3, 0.0, &x0).unwrap();
+    let mut an = AnalyticPlant::new(heavy.clone(), 1e-3, 0.0, x0).unwrap();
+    let mut worst = 0f64;
+    for _ in 0..5000 {
+        mj.step(&mut ftauv::compare::open_loop::MultiSine).unwrap();
+        an.step(&mut ftauv::compare::open_loop::MultiSine).unwrap();
+        worst = worst.max((mj.state().r - an.state().r).norm());
+    }
+    assert!(worst < 1e-4, "callback with M_A = 5 m: {worst:e} m");
+    let mut model = Model::load(Path::new(MODEL)).unwrap();
+    let e = MujocoPlant::new(&mut model, &heavy, Coupling::Xfrc, 1e-3, 0.0, &x0).err().expect("xfrc refuses");
+    assert!(e.to_string().contains("unstable when M_A/M_RB >= 1"), "{e}");
+}
