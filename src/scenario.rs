@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::control::gains::ObserverErrorBound;
-use crate::control::{BacksteppingGains, FiniteTimeGains, GainError, Saturation, SaturationError, SaturationMode};
+use crate::control::{BacksteppingGains, FiniteTimeGains, GainError, Saturation, SaturationError};
 use crate::disturbance::Disturbance;
 use crate::math::Quat;
 use crate::plant::PlantState;
@@ -307,11 +307,6 @@ impl Scenario {
             z1_tilde0: x0.r - o.r_hat,
             z2_tilde0: x0.q.rot() * nominal.m1.component_mul(&(x0.v - o.v_hat)),
         }
-    }
-
-    /// Whether the limits are the paper's 500 N / 200 N m per axis.
-    pub fn has_paper_limits(&self) -> bool {
-        self.limits == Saturation { force_n: Some(500.0), moment_nm: Some(200.0), mode: SaturationMode::PerAxis }
     }
 }
 

@@ -40,10 +40,6 @@ impl FtOutputFeedback {
         &self.observer
     }
 
-    /// The frozen `sgn(e_eta(0))`.
-    pub fn attitude_sign(&self) -> f64 {
-        self.s
-    }
 }
 
 impl Scheme for FtOutputFeedback {

@@ -30,10 +30,6 @@ impl FtStateFeedback {
         }
     }
 
-    /// The frozen `sgn(e_eta(0))`.
-    pub fn attitude_sign(&self) -> f64 {
-        self.s
-    }
 }
 
 impl Scheme for FtStateFeedback {
