@@ -73,6 +73,13 @@ impl Failure {
 /// Parse the command line, run, and map the outcome to an exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    // at start-up: the MuJoCo library must be the 2.2.2 the bindings were generated for, and its
+    // error and warning handlers are installed before anything else can call into it
+    #[cfg(feature = "mujoco")]
+    if let Err(e) = crate::mujoco::init() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     let result = match cli.command {
         Some(Command::Run(a)) => run::run(&a),
         Some(Command::Gains(a)) => gains::gains(&a),
