@@ -3,7 +3,11 @@
  * "plant step within 2x of a plain C RK4 step".
  *
  *   gcc -O2 -o /tmp/fossen_rk4 benches/c_reference/fossen_rk4.c -lm && /tmp/fossen_rk4
+ *
+ * With arguments `STEPS REPS` it runs REPS x STEPS steps (for instruction counts under
+ * valgrind --tool=callgrind, beside examples/plant_steps.rs).
  */
+#include <stdlib.h>
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
@@ -69,22 +73,23 @@ static void rk4(State *x, const double tau[6], double h) {
     for (int i = 0; i < 4; i++) x->q[i] /= n;
 }
 
-int main(void) {
+int main(int argc, char **argv) {
     const double tau[6] = {300, -200, 50, 10, -5, 8};
+    const long steps = argc > 1 ? atol(argv[1]) : 2000000;
+    const int reps = argc > 2 ? atoi(argv[2]) : 7;
     double best = 1e30;
-    for (int rep = 0; rep < 7; rep++) {
+    for (int rep = 0; rep < reps; rep++) {
         State x = {{5, 18, -2}, {-0.5, -0.6928, 0.1732, 0.4899}, {0, 0, 0}, {2.1, -1.3, 1.6}};
         double n = sqrt(x.q[0] * x.q[0] + x.q[1] * x.q[1] + x.q[2] * x.q[2] + x.q[3] * x.q[3]);
         for (int i = 0; i < 4; i++) x.q[i] /= n;
-        const long steps = 2000000;
         struct timespec a, b;
         clock_gettime(CLOCK_MONOTONIC, &a);
         for (long k = 0; k < steps; k++) rk4(&x, tau, 1e-3);
         clock_gettime(CLOCK_MONOTONIC, &b);
         double ns = ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / steps;
         if (ns < best) best = ns;
-        if (rep == 6) printf("final r = [%.6f %.6f %.6f]\n", x.r[0], x.r[1], x.r[2]);
+        if (rep == reps - 1) printf("final r = [%.6f %.6f %.6f]\n", x.r[0], x.r[1], x.r[2]);
     }
-    printf("plain C RK4 step of (24)-(25): %.1f ns (best of 7 x 2e6 steps)\n", best);
+    printf("plain C RK4 step of (24)-(25): %.1f ns (best of %d x %ld steps)\n", best, reps, steps);
     return 0;
 }

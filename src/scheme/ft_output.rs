@@ -39,7 +39,6 @@ impl FtOutputFeedback {
     pub fn observer(&self) -> &FtObserver {
         &self.observer
     }
-
 }
 
 impl Scheme for FtOutputFeedback {

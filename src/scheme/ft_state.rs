@@ -29,7 +29,6 @@ impl FtStateFeedback {
             s: 1.0,
         }
     }
-
 }
 
 impl Scheme for FtStateFeedback {
