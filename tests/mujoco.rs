@@ -392,3 +392,19 @@ fn added_mass_stability_limits() {
     let e = MujocoPlant::new(&mut model, &heavy, Coupling::Xfrc, 1e-3, 0.0, &x0).err().expect("xfrc refuses");
     assert!(e.to_string().contains("unstable when M_A/M_RB >= 1"), "{e}");
 }
+
+/// MuJoCo's own tools accept the model: `mujoco-testxml` (Debian `libmujoco-samples`) loads,
+/// saves and reloads it. Skipped, with a message, when the samples are not installed.
+#[test]
+fn mujocos_own_tools_accept_the_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = std::fs::canonicalize(MODEL).unwrap();
+    match Command::new("mujoco-testxml").arg(&model).current_dir(dir.path()).output() {
+        Err(_) => eprintln!("mujoco-testxml not installed (apt-get install -y libmujoco-samples): check skipped"),
+        Ok(o) => {
+            let text = String::from_utf8_lossy(&o.stdout);
+            assert!(o.status.success(), "{text}{}", String::from_utf8_lossy(&o.stderr));
+            assert!(text.contains("Comparison of original and saved model"), "{text}");
+        }
+    }
+}

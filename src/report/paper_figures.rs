@@ -32,14 +32,19 @@ fn components(runs: &[(&str, Vec<Sample>)], what: &str, unit: &str, get: Getter,
         .collect()
 }
 
+/// Prefix the panels' titles with (a), (b), ... as in the paper.
+fn letter(panels: &mut [SeriesPanel]) {
+    for (i, p) in panels.iter_mut().enumerate() {
+        p.title = format!("({}) {}", (b'a' + i as u8) as char, p.title);
+    }
+}
+
 /// Write Figs. 2-14 of the case into `dir` for `ft` (the finite-time scheme) and `bs` (the
 /// baseline): `disturbed` selects the paper's numbering (2-7 or 8-14).
 pub fn write(dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
-    let runs: Vec<(&str, Vec<Sample>)> = [("finite-time (46), (47), (42)", ft), ("backstepping (48)-(50)", bs)]
-        .iter()
-        .map(|(n, o)| (*n, thin(&o.log, 3000)))
-        .collect();
+    let runs: Vec<(&str, Vec<Sample>)> =
+        [("finite-time", ft), ("backstepping", bs)].iter().map(|(n, o)| (*n, thin(&o.log, 3000))).collect();
     let sc = &ft.spec.scenario;
     let nums = if disturbed { [8, 9, 10, 11, 12, 13, 14] } else { [2, 3, 10, 4, 5, 6, 7] };
     let both = |stem: &str, f: &dyn Fn(&Path) -> anyhow::Result<()>| -> anyhow::Result<()> {
@@ -48,7 +53,8 @@ pub fn write(dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool
         }
         Ok(())
     };
-    let title = |fig: u32, what: &str| format!("Fig. {fig}: {what} ({case})");
+    let title =
+        |fig: u32, what: &str| format!("Fig. {fig}: {what}, {case} (finite-time: (42), (46), (47); backstepping: (48)-(50))");
 
     // Figs. 2 / 8: 3-D trajectory
     let refpts: Vec<_> =
@@ -75,11 +81,13 @@ pub fn write(dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool
     both(&format!("fig{:02}_position", nums[1]), &|p| series_panels(p, &title(nums[1], "position r against r_d"), &pos, 1))?;
 
     // Fig. 10: position error components
-    let er = components(&runs, "e_r", "e_r (m)", |x| [x.e_r.x, x.e_r.y, x.e_r.z], ["e_r1", "e_r2", "e_r3"]);
+    let mut er = components(&runs, "e_r", "e_r (m)", |x| [x.e_r.x, x.e_r.y, x.e_r.z], ["e_r1", "e_r2", "e_r3"]);
+    letter(&mut er);
     both("fig10_position_error", &|p| series_panels(p, &title(10, "position tracking error e_r"), &er, 2))?;
 
     // Figs. 4 / 11: velocity error components
-    let ev = components(&runs, "e_v", "e_v (m/s)", |x| [x.e_v.x, x.e_v.y, x.e_v.z], ["e_v1", "e_v2", "e_v3"]);
+    let mut ev = components(&runs, "e_v", "e_v (m/s)", |x| [x.e_v.x, x.e_v.y, x.e_v.z], ["e_v1", "e_v2", "e_v3"]);
+    letter(&mut ev);
     both(&format!("fig{:02}_velocity_error", nums[3]), &|p| {
         series_panels(p, &title(nums[3], "translational velocity error e_v"), &ev, 2)
     })?;
@@ -104,6 +112,7 @@ pub fn write(dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool
             lines: (0..3).map(|i| (format!("e_omega{}", i + 1), s.iter().map(|x| (x.t, x.e_w[i])).collect())).collect(),
         });
     }
+    letter(&mut att);
     both(&format!("fig{:02}_attitude_error", nums[4]), &|p| {
         series_panels(p, &title(nums[4], "attitude error e_q and angular-rate error e_omega"), &att, 2)
     })?;
@@ -148,6 +157,7 @@ pub fn write(dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool
             ["tau21", "tau22", "tau23"],
         ));
     }
+    letter(&mut ctl);
     both(&format!("fig{:02}_control", nums[6]), &|p| {
         series_panels(p, &title(nums[6], "control forces tau1 and moments tau2"), &ctl, 2)
     })?;
