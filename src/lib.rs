@@ -13,10 +13,24 @@
 //!   `v`, `omega`: body-frame velocities. `tau = [tau1; tau2]`: body-frame force and moment.
 //!
 //! ## One step of the closed loop ([`runner`])
-//! sense (`r, q, omega`; [`sensing`]) -> observe ([`observer`]) -> reference ([`reference`]) ->
+//! sense (`r, q, omega`; [`sensing`]) -> observe ([`observer`]) -> reference ([`reference`](mod@reference)) ->
 //! control ([`control`], [`scheme`]) -> saturate ([`control::saturation`]) -> disturb
 //! ([`disturbance`]) -> plant step ([`plant`]) -> log ([`log`]); then [`metrics`] and
 //! [`report`] read the log.
+//!
+//! ## Map
+//! - the paper's algebra and model: [`math`], [`vehicle`], [`reference`](mod@reference), [`disturbance`];
+//! - laws and observers: [`control`] (finite-time (35)/(39)/(46)/(47), backstepping (48)/(49),
+//!   gains of Theorems 1, 2, 4, saturation), [`observer`] ((42)-(44), (50)), [`scheme`] (their
+//!   pairings as continuous-time systems);
+//! - plants: [`plant`] (analytic RK4; MuJoCo with the plugin [`hydro`] and the frame mapping
+//!   [`frames`]), [`integrate`]; the MuJoCo C API behind safe wrappers: `mujoco` (feature
+//!   `mujoco`, the only `unsafe` code);
+//! - experiments: [`scenario`] (Sec. V as data), [`experiment`] (one run), [`study`] (several runs
+//!   in parallel), [`compare`] (the two plants against each other), [`replay`] (a recorded wrench
+//!   through a plant), [`feasibility`], [`provenance`];
+//! - outputs: [`log`], [`metrics`], [`report`] (CSV, JSON, tables, figures, the paper's report);
+//!   the command line: [`cli`].
 #![warn(missing_docs)]
 // `!(x <= limit)` is used on purpose: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

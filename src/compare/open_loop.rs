@@ -7,8 +7,7 @@ use serde::Serialize;
 use super::TOLERANCES;
 use crate::disturbance::Disturbance;
 use crate::experiment::{ExperimentError, PlantKind, PlantSetup};
-use crate::hydro::Hydro;
-use crate::plant::{Coupling, PlantError, PlantState, StageForces, StageInput, TERM_NAMES, TermWrenches};
+use crate::plant::{Coupling, PlantError, PlantState, StageForces, StageInput};
 use crate::vehicle::VehicleParams;
 use crate::wrench::Wrench;
 
@@ -80,7 +79,7 @@ pub struct OpenLoopComparison {
 /// The largest difference of one term along the trajectory.
 #[derive(Clone, Debug, Serialize)]
 pub struct TermDiff {
-    /// Term name (see [`TermWrenches`]).
+    /// Term name (see [`crate::plant::TermWrenches`]).
     pub term: &'static str,
     /// `max ||force_a - force_m||` (N).
     pub max_force_diff_n: f64,
@@ -242,7 +241,8 @@ pub fn breakdown(
     duration: f64,
     every: usize,
 ) -> Result<Breakdown, ExperimentError> {
-    use crate::plant::{AnalyticPlant, MujocoPlant, Plant};
+    use crate::hydro::Hydro;
+    use crate::plant::{AnalyticPlant, MujocoPlant, Plant, TERM_NAMES, TermWrenches};
     let file = model.model.as_ref().ok_or(ExperimentError::NeedsModel)?;
     let mut m = crate::mujoco::Model::load(&file.path).map_err(ExperimentError::Model)?;
     let plant_err = |plant, source| ExperimentError::Plant { plant, source };

@@ -1,5 +1,5 @@
 //! Safe wrappers of the MuJoCo 2.2.2 C library (Debian `libmujoco-dev`): the only module tree
-//! with `unsafe`. The generated bindings ([`ffi`]) are private; no `mj*` type appears in the
+//! with `unsafe`. The generated bindings (`ffi`) are private; no `mj*` type appears in the
 //! public API.
 //!
 //! - [`Model`]: a compiled `mjModel` loaded from a file (MuJoCo's error text in the `Err`),

@@ -1,4 +1,4 @@
-//! The passivity-based observer (50) of the backstepping baseline ([15]), as corrected in the
+//! The passivity-based observer (50) of the backstepping baseline (\[15\]), as corrected in the
 //! paper notes: the injections use `z~1 = r - z^1` (as printed, with `z^1`, the measurement would
 //! never be used):
 //! ```text

@@ -1,5 +1,5 @@
 //! Outputs of a run: `timeseries.csv`, `summary.json`, the resolved `scenario.toml`, and the
-//! console table. Everything is derived from an [`Outcome`](crate::experiment::Outcome).
+//! console table. Everything is derived from an [`crate::experiment::Outcome`].
 
 pub mod figures;
 pub mod paper_figures;

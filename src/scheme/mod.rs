@@ -11,7 +11,7 @@
 //!
 //! - [`FtStateFeedback`] (`ft-state`): (35) + (39), measuring `v`;
 //! - [`FtOutputFeedback`] (`ft-output`): observer (42) + (46) + (47), the paper's scheme;
-//! - [`BacksteppingScheme`] (`backstepping`): observer (50) + (48) + (49), the baseline of [15].
+//! - [`BacksteppingScheme`] (`backstepping`): observer (50) + (48) + (49), the baseline of \[15\].
 
 mod backstepping;
 mod ft_output;
@@ -57,7 +57,7 @@ pub enum SchemeKind {
     FtOutput,
     /// Finite-time state feedback (35), (39) with measured `v`.
     FtState,
-    /// Observer backstepping (48)-(50) of [15], the paper's baseline.
+    /// Observer backstepping (48)-(50) of \[15\], the paper's baseline.
     Backstepping,
 }
 

@@ -51,7 +51,7 @@ pub enum ParamError {
 }
 
 impl VehicleParams {
-    /// Kambara's nominal values, Sec. V (from the paper's reference [11]).
+    /// Kambara's nominal values, Sec. V (from the paper's reference \[11\]).
     pub fn kambara() -> Self {
         VehicleParams {
             m1: Vector3::new(175.4, 140.8, 140.8),
