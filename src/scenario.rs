@@ -126,13 +126,13 @@ pub enum ScenarioError {
         message: String,
     },
     /// Bad gains.
-    #[error("scenario gains: {0}")]
+    #[error(transparent)]
     Gains(#[from] GainError),
     /// Bad limits.
-    #[error("scenario limits: {0}")]
+    #[error(transparent)]
     Limits(#[from] SaturationError),
     /// Bad uncertainty.
-    #[error("scenario uncertainty: {0}")]
+    #[error(transparent)]
     Uncertainty(#[from] UncertaintyError),
 }
 

@@ -55,6 +55,9 @@ pub enum UncertaintyError {
     /// A sign for a parameter that does not exist.
     #[error("uncertainty sign given for unknown parameter `{0}`; known: {known}", known = VehicleParams::NAMES.join(", "))]
     UnknownParameter(String),
+    /// A seed TOML cannot hold.
+    #[error("uncertainty seed {0} is too large: it must be at most {max} (scenario files hold 64-bit signed integers)", max = i64::MAX)]
+    Seed(u64),
     /// A sign other than -1, 0, 1.
     #[error("uncertainty sign for `{name}` is {sign}; it must be -1, 0 or 1")]
     Sign {
@@ -89,6 +92,11 @@ impl Uncertainty {
     pub fn validate(&self) -> Result<(), UncertaintyError> {
         if !(0.0..=0.5).contains(&self.delta) {
             return Err(UncertaintyError::Delta(self.delta));
+        }
+        if let UncertaintyMode::Random { seed } = self.mode {
+            if seed > i64::MAX as u64 {
+                return Err(UncertaintyError::Seed(seed));
+            }
         }
         if let UncertaintyMode::Signs(signs) = &self.mode {
             for (name, &sign) in signs {
