@@ -23,6 +23,9 @@ use crate::reference::Spiral;
 use crate::scheme::ObserverInit;
 use crate::vehicle::{Uncertainty, UncertaintyError, VehicleParams};
 
+/// The most plant steps a run may take (the log keeps 256 bytes a step: 2.6 GB).
+pub const MAX_STEPS: usize = 10_000_000;
+
 /// When the control system is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "mode", rename_all = "kebab-case", deny_unknown_fields)]
@@ -231,8 +234,10 @@ impl Scenario {
                 self.invalid(format!("duration_s = {} is not a whole number of steps dt_s = {}", self.duration_s, self.dt_s))
             );
         }
-        if self.steps() > 50_000_000 {
-            return Err(self.invalid(format!("{} steps is too many (at most 5e7)", self.steps())));
+        if self.steps() > MAX_STEPS {
+            return Err(
+                self.invalid(format!("{} steps is too many (at most {MAX_STEPS}: the log keeps every step)", self.steps()))
+            );
         }
         if let ControlTiming::Sampled { rate_hz } = self.control {
             if !(rate_hz.is_finite() && rate_hz > 0.0) {

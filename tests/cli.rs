@@ -135,6 +135,8 @@ fn bad_arguments_exit_2_with_a_message() {
         vec!["run", "--scenario", "nope"],
         vec!["run", "--scenario", "missing.toml"],
         vec!["gains", "--phi1", "-3"],
+        vec!["run", "--seed", "18446744073709551615"],
+        vec!["run", "--duration", "100000"],
         vec!["frobnicate"],
     ] {
         let o = ftauv(&args);

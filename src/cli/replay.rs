@@ -65,6 +65,16 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         return Err(usage(format!("--dt {} must lie in (0, 0.1] s", a.dt)));
     }
     let log = WrenchLog::from_csv(&a.input).map_err(|e| Failure::Usage(e.into()))?;
+    let (t0, t1) = log.span();
+    let steps = (t1 - t0) / a.dt;
+    if steps > crate::scenario::MAX_STEPS as f64 {
+        return Err(usage(format!(
+            "the input spans {} s, {steps:.0} steps of {} s: at most {} steps",
+            t1 - t0,
+            a.dt,
+            crate::scenario::MAX_STEPS
+        )));
+    }
     let sc = crate::scenario::Scenario::paper();
     let mut init = match &a.initial {
         Some(p) => InitialState::from_file(p).map_err(usage)?,
@@ -79,7 +89,6 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     let u = Uncertainty { delta: a.uncertainty, ..Uncertainty::default() };
     let params = u.apply(&setup.nominal().map_err(super::run::failure)?).map_err(|e| Failure::Usage(e.into()))?;
     let disturbance = if a.disturbance { Disturbance::paper() } else { Disturbance::off() };
-    let (t0, t1) = log.span();
     let rows = setup
         .with(&params, a.dt, t0, &x0, |p| replay(p, &log, disturbance))
         .map_err(super::run::failure)?
