@@ -284,45 +284,9 @@ fn mujoco_tracks_like_the_analytic_plant() {
 }
 
 /// The output-feedback scheme on the MuJoCo plant is blind to the velocity: poisoning every
-/// velocity it could read changes nothing (see tests/observer.rs for the wrapper's idea).
+/// velocity it could read changes nothing (the wrapper is in tests/common).
 #[test]
 fn output_feedback_on_mujoco_never_reads_velocity() {
-    struct Blind<'a, P: Plant>(&'a mut P);
-    struct Fold<'a>(&'a mut dyn ftauv::plant::StageInput);
-    fn blind(x: &ftauv::plant::PlantState) -> ftauv::plant::PlantState {
-        ftauv::plant::PlantState { v: nalgebra::Vector3::repeat(f64::NAN), ..*x }
-    }
-    impl ftauv::plant::StageInput for Fold<'_> {
-        fn forces(&mut self, s: usize, t: f64, x: &ftauv::plant::PlantState) -> ftauv::plant::StageForces {
-            self.0.forces(s, t, &blind(x))
-        }
-    }
-    impl<P: Plant> Plant for Blind<'_, P> {
-        fn name(&self) -> &'static str {
-            self.0.name()
-        }
-        fn time(&self) -> f64 {
-            self.0.time()
-        }
-        fn dt(&self) -> f64 {
-            self.0.dt()
-        }
-        fn state(&self) -> ftauv::plant::PlantState {
-            blind(&self.0.state())
-        }
-        fn params(&self) -> &VehicleParams {
-            self.0.params()
-        }
-        fn set_state(&mut self, t: f64, x: &ftauv::plant::PlantState) -> Result<(), ftauv::plant::PlantError> {
-            self.0.set_state(t, x)
-        }
-        fn stage_tableau(&self) -> Option<&'static ftauv::integrate::Tableau> {
-            self.0.stage_tableau()
-        }
-        fn step(&mut self, input: &mut dyn ftauv::plant::StageInput) -> Result<(), ftauv::plant::PlantError> {
-            self.0.step(&mut Fold(input))
-        }
-    }
     let mut sc = Scenario::paper();
     sc.duration_s = 3.0;
     let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(Path::new(MODEL))).unwrap();
@@ -334,7 +298,7 @@ fn output_feedback_on_mujoco_never_reads_velocity() {
     let normal = run_on(&mut p1, &spec).unwrap();
     let mut m2 = Model::load(Path::new(MODEL)).unwrap();
     let mut p2 = MujocoPlant::new(&mut m2, &truth, Coupling::Callback, sc.dt_s, 0.0, &x0).unwrap();
-    let blinded = run_on(&mut Blind(&mut p2), &spec).unwrap();
+    let blinded = run_on(&mut common::VelocityBlind(&mut p2), &spec).unwrap();
     for (a, b) in normal.records.iter().zip(&blinded.records) {
         assert_eq!(a.tau_cmd, b.tau_cmd, "t = {}", a.t);
     }

@@ -5,10 +5,9 @@ mod common;
 
 use ftauv::control::{FiniteTimeGains, Saturation};
 use ftauv::experiment::{RunSpec, run_on};
-use ftauv::integrate::Tableau;
 use ftauv::metrics::settle_time;
 use ftauv::observer::FtObserver;
-use ftauv::plant::{AnalyticPlant, Plant, PlantError, PlantState, StageForces, StageInput};
+use ftauv::plant::AnalyticPlant;
 use ftauv::scenario::Scenario;
 use ftauv::scheme::{FtOutputFeedback, Scheme, SchemeKind};
 use ftauv::sensing::{Measurement, OutputMeasurement};
@@ -59,48 +58,6 @@ fn output_feedback_measurement_has_no_velocity() {
     meas_of(&FtOutputFeedback::new(&Scenario::paper().gains, &VehicleParams::kambara()));
 }
 
-/// A plant whose every reported velocity is NaN: anything that reads v is poisoned.
-struct VelocityBlind(AnalyticPlant);
-
-struct Blindfold<'a>(&'a mut dyn StageInput);
-
-fn blind(x: &PlantState) -> PlantState {
-    PlantState { v: nalgebra::Vector3::repeat(f64::NAN), ..*x }
-}
-
-impl StageInput for Blindfold<'_> {
-    fn forces(&mut self, stage: usize, t: f64, x: &PlantState) -> StageForces {
-        self.0.forces(stage, t, &blind(x))
-    }
-}
-
-impl Plant for VelocityBlind {
-    fn name(&self) -> &'static str {
-        "analytic"
-    }
-    fn time(&self) -> f64 {
-        self.0.time()
-    }
-    fn dt(&self) -> f64 {
-        self.0.dt()
-    }
-    fn state(&self) -> PlantState {
-        blind(&self.0.state())
-    }
-    fn params(&self) -> &VehicleParams {
-        self.0.params()
-    }
-    fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
-        self.0.set_state(t, x)
-    }
-    fn stage_tableau(&self) -> Option<&'static Tableau> {
-        self.0.stage_tableau()
-    }
-    fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
-        self.0.step(&mut Blindfold(input))
-    }
-}
-
 /// End to end: ft-output gives bit-identical commands and trajectories when every velocity it
 /// could read is NaN; ft-state, which does read v, is poisoned.
 #[test]
@@ -113,13 +70,13 @@ fn output_feedback_is_blind_to_velocity_end_to_end() {
     let mk = || AnalyticPlant::new(true_p.clone(), sc.dt_s, 0.0, sc.initial_state()).unwrap();
 
     let normal = run_on(&mut mk(), &spec(SchemeKind::FtOutput)).unwrap();
-    let blinded = run_on(&mut VelocityBlind(mk()), &spec(SchemeKind::FtOutput)).unwrap();
+    let blinded = run_on(&mut common::VelocityBlind(&mut mk()), &spec(SchemeKind::FtOutput)).unwrap();
     assert_eq!(normal.len(), blinded.len());
     for (a, b) in normal.records.iter().zip(&blinded.records) {
         assert_eq!(a.tau_cmd, b.tau_cmd, "t = {}", a.t);
         assert_eq!(a.x.r, b.x.r);
         assert_eq!(a.x.q, b.x.q);
     }
-    let poisoned = run_on(&mut VelocityBlind(mk()), &spec(SchemeKind::FtState));
+    let poisoned = run_on(&mut common::VelocityBlind(&mut mk()), &spec(SchemeKind::FtState));
     assert!(poisoned.is_err() || poisoned.unwrap().records.iter().any(|s| !s.tau_cmd.is_finite()));
 }

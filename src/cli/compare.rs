@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{Failure, Overrides};
+use crate::compare::verdict;
 use crate::experiment::{PlantKind, PlantSetup};
 use crate::plant::Coupling;
 
@@ -81,7 +82,7 @@ fn summary(r: &crate::compare::CompareReport) -> String {
             x.max_v_err,
             x.max_omega_err,
             x.order_pos.map_or("-".into(), |o| format!("{o:.2}")),
-            x.within_tolerance.map_or("-", |b| if b { "yes" } else { "NO" })
+            verdict(x.within_tolerance)
         );
     }
     for b in &r.breakdown {
@@ -100,6 +101,6 @@ fn summary(r: &crate::compare::CompareReport) -> String {
         r.closed_loop.len(),
         if bad.is_empty() { String::new() } else { format!(" (not: {})", bad.join(", ")) }
     );
-    let _ = writeln!(s, "all within tolerance: {}", if r.all_within_tolerance { "yes" } else { "NO" });
+    let _ = writeln!(s, "all within tolerance: {}", verdict(Some(r.all_within_tolerance)));
     s
 }

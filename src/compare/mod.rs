@@ -21,6 +21,11 @@ pub use closed_loop::{ClosedLoopComparison, MetricDiff};
 pub use open_loop::{Breakdown, OpenLoopComparison, TermDiff};
 pub use report::write;
 
+/// How the tables print a tolerance check: `yes`, `NO`, or `-` where none applies.
+pub fn verdict(within: Option<bool>) -> &'static str {
+    within.map_or("-", |b| if b { "yes" } else { "NO" })
+}
+
 use serde::Serialize;
 
 use crate::provenance::Provenance;

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::Context;
 
-use super::CompareReport;
+use super::{CompareReport, verdict};
 use crate::report::figures::{SeriesPanel, paths_3d, series_panels};
 
 fn e(x: f64) -> String {
@@ -31,7 +31,7 @@ pub fn markdown(r: &CompareReport) -> String {
         t.xfrc_pos_m,
         100.0 * t.closed_loop_rel,
         t.closed_loop_abs,
-        if r.all_within_tolerance { "yes" } else { "NO" }
+        verdict(Some(r.all_within_tolerance))
     );
     let _ = writeln!(
         s,
@@ -57,7 +57,7 @@ pub fn markdown(r: &CompareReport) -> String {
             o(x.order_att),
             o(x.order_v),
             o(x.order_omega),
-            x.within_tolerance.map_or("-", |b| if b { "yes" } else { "NO" })
+            verdict(x.within_tolerance)
         );
     }
     let _ = writeln!(s, "\n## Which term differs (along the analytic trajectory, same states)\n");
@@ -107,7 +107,7 @@ pub fn markdown(r: &CompareReport) -> String {
                 v(m.analytic),
                 v(m.mujoco),
                 m.diff.map_or("-".into(), |d| format!("{d:+.2e}")),
-                if m.within_tolerance { "yes" } else { "NO" }
+                verdict(Some(m.within_tolerance))
             );
         }
     }

@@ -21,15 +21,19 @@ use crate::log::Sample;
 
 type Getter = fn(&Sample) -> [f64; 3];
 
+/// One panel of the three components `get` picks from a scheme's samples.
+fn panel(scheme: &str, s: &[Sample], what: &str, unit: &str, get: Getter, names: [&str; 3]) -> SeriesPanel {
+    SeriesPanel {
+        title: format!("{what}, {scheme}"),
+        ylabel: unit.to_string(),
+        log_y: false,
+        lines: (0..3).map(|i| (names[i].to_string(), s.iter().map(|x| (x.t, get(x)[i])).collect())).collect(),
+    }
+}
+
+/// One such panel per scheme.
 fn components(runs: &[(&str, Vec<Sample>)], what: &str, unit: &str, get: Getter, names: [&str; 3]) -> Vec<SeriesPanel> {
-    runs.iter()
-        .map(|(scheme, s)| SeriesPanel {
-            title: format!("{what}, {scheme}"),
-            ylabel: unit.to_string(),
-            log_y: false,
-            lines: (0..3).map(|i| (names[i].to_string(), s.iter().map(|x| (x.t, get(x)[i])).collect())).collect(),
-        })
-        .collect()
+    runs.iter().map(|(scheme, s)| panel(scheme, s, what, unit, get, names)).collect()
 }
 
 /// Prefix the panels' titles with (a), (b), ... as in the paper.
@@ -120,15 +124,17 @@ pub fn write(dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool
     // Figs. 6 / 13: observer errors
     let mut obs = vec![];
     for ((n, s), eq) in runs.iter().zip(["observer (42)", "observer (50)"]) {
-        obs.extend(components(
-            &[(n, s.clone())],
+        obs.push(panel(
+            n,
+            s,
             &format!("r~ of {eq}"),
             "r~ (m)",
             |x| x.r_tilde().map_or([f64::NAN; 3], |v| [v.x, v.y, v.z]),
             ["r~1", "r~2", "r~3"],
         ));
-        obs.extend(components(
-            &[(n, s.clone())],
+        obs.push(panel(
+            n,
+            s,
             &format!("v~ of {eq}"),
             "v~ (m/s)",
             |x| x.v_tilde().map_or([f64::NAN; 3], |v| [v.x, v.y, v.z]),
@@ -142,15 +148,17 @@ pub fn write(dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool
     // Figs. 7 / 14: applied control
     let mut ctl = vec![];
     for (n, s) in &runs {
-        ctl.extend(components(
-            &[(n, s.clone())],
+        ctl.push(panel(
+            n,
+            s,
             "tau1 (applied)",
             "tau1 (N)",
             |x| [x.tau_app.force.x, x.tau_app.force.y, x.tau_app.force.z],
             ["tau11", "tau12", "tau13"],
         ));
-        ctl.extend(components(
-            &[(n, s.clone())],
+        ctl.push(panel(
+            n,
+            s,
             "tau2 (applied)",
             "tau2 (N m)",
             |x| [x.tau_app.moment.x, x.tau_app.moment.y, x.tau_app.moment.z],

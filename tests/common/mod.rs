@@ -3,9 +3,11 @@
 
 use ftauv::control::Saturation;
 use ftauv::experiment::{self, Outcome, RunSpec};
+use ftauv::integrate::Tableau;
+use ftauv::plant::{Plant, PlantError, PlantState, StageForces, StageInput};
 use ftauv::scenario::{ControlTiming, Scenario};
 use ftauv::scheme::SchemeKind;
-use ftauv::vehicle::Uncertainty;
+use ftauv::vehicle::{Uncertainty, VehicleParams};
 
 /// The paper scenario with the exact model, no disturbance and no saturation.
 pub fn ideal(duration_s: f64) -> Scenario {
@@ -21,4 +23,47 @@ pub fn ideal(duration_s: f64) -> Scenario {
 pub fn run(scheme: SchemeKind, scenario: Scenario) -> Outcome {
     let spec = RunSpec::analytic(scheme, scenario);
     experiment::run(&spec).expect("run succeeds")
+}
+
+/// A plant wrapper whose every reported velocity is NaN, in the state it reports and in the
+/// states it hands to the stage forces: anything that reads v is poisoned.
+pub struct VelocityBlind<'a, P: Plant>(pub &'a mut P);
+
+struct Blindfold<'a>(&'a mut dyn StageInput);
+
+fn blind(x: &PlantState) -> PlantState {
+    PlantState { v: nalgebra::Vector3::repeat(f64::NAN), ..*x }
+}
+
+impl StageInput for Blindfold<'_> {
+    fn forces(&mut self, stage: usize, t: f64, x: &PlantState) -> StageForces {
+        self.0.forces(stage, t, &blind(x))
+    }
+}
+
+impl<P: Plant> Plant for VelocityBlind<'_, P> {
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+    fn time(&self) -> f64 {
+        self.0.time()
+    }
+    fn dt(&self) -> f64 {
+        self.0.dt()
+    }
+    fn state(&self) -> PlantState {
+        blind(&self.0.state())
+    }
+    fn params(&self) -> &VehicleParams {
+        self.0.params()
+    }
+    fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
+        self.0.set_state(t, x)
+    }
+    fn stage_tableau(&self) -> Option<&'static Tableau> {
+        self.0.stage_tableau()
+    }
+    fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
+        self.0.step(&mut Blindfold(input))
+    }
 }
