@@ -141,6 +141,7 @@ pub fn write(dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool
             ["v~1", "v~2", "v~3"],
         ));
     }
+    letter(&mut obs);
     both(&format!("fig{:02}_observer_error", nums[5]), &|p| {
         series_panels(p, &title(nums[5], "observation errors r~ and v~"), &obs, 2)
     })?;
