@@ -311,6 +311,11 @@ pub fn run_on(plant: &mut dyn Plant, spec: &RunSpec) -> Result<Log, RunError> {
 pub fn run_on_keeping_log(plant: &mut dyn Plant, spec: &RunSpec) -> (Log, Result<(), RunError>) {
     let reference: Arc<dyn Reference> = Arc::new(spec.scenario.reference.clone());
     let sc = &spec.scenario;
+    // the water the run happens in (set on the plant, so both plants see the same flow)
+    let current = sc.current_from(plant.time()).map_err(|e| PlantError::Setup(e.to_string()));
+    if let Err(e) = current.and_then(|c| plant.set_current(c)) {
+        return (Log::new(0, reference.clone(), sc.disturbance), Err(e.into()));
+    }
     let cfg = LoopConfig {
         steps: sc.steps(),
         timing: sc.control,

@@ -21,6 +21,8 @@
 //!
 //! ## Map
 //! - the paper's algebra and model: [`math`], [`vehicle`], [`reference`](mod@reference), [`disturbance`];
+//! - past the paper: the ocean [`current`] (both plants), the thrusters and their allocation
+//!   ([`actuation`]), the [`sensors`];
 //! - laws and observers: [`control`] (finite-time (35)/(39)/(46)/(47), backstepping (48)/(49),
 //!   gains of Theorems 1, 2, 4, saturation, the explicit and implicit sampled laws), [`observer`] ((42)-(44), (50)), [`scheme`] (their
 //!   pairings as continuous-time systems);
@@ -42,6 +44,7 @@
 pub mod cli;
 pub mod compare;
 pub mod control;
+pub mod current;
 pub mod disturbance;
 pub mod experiment;
 pub mod feasibility;

@@ -128,6 +128,9 @@ pub struct Scenario {
     pub scheme: SchemeGains,
     /// The sensors (`[sensors]`; no sensor table: ideal).
     pub sensors: crate::sensors::SensorsConfig,
+    /// The ocean current (`[current]`; none: still water, the paper's case).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub current: Option<crate::current::CurrentConfig>,
     /// Output options.
     pub output: OutputOptions,
 }
@@ -215,6 +218,7 @@ impl Scenario {
             reference: Spiral::paper(),
             scheme: SchemeGains::paper(),
             sensors: crate::sensors::SensorsConfig::ideal(),
+            current: None,
             output: OutputOptions { decimation: 10 },
         }
     }
@@ -358,7 +362,15 @@ impl Scenario {
             return Err(self.invalid("output.decimation must be >= 1".into()));
         }
         self.sensors.validate(self.duration_s).map_err(|e| self.invalid(e.to_string()))?;
+        if let Some(c) = &self.current {
+            c.validate(self.duration_s).map_err(|e| self.invalid(e.to_string()))?;
+        }
         Ok(())
+    }
+
+    /// The ocean current over the run, from `t0` (`None`: still water).
+    pub fn current_from(&self, t0: f64) -> Result<Option<crate::current::Current>, crate::current::CurrentError> {
+        self.current.as_ref().map(|c| crate::current::Current::new(c, t0, self.duration_s)).transpose()
     }
 
     /// `x(0)` with `q(0)` normalised.

@@ -25,7 +25,7 @@ fn open_loop_agreement_and_orders() {
     let s = setup(Coupling::Callback);
     let p = s.nominal().unwrap();
     let x0 = Scenario::paper().initial_state();
-    let case = open_loop::OpenLoopCase { params: &p, input: open_loop::MultiSine::default(), x0 };
+    let case = open_loop::OpenLoopCase { params: &p, input: open_loop::MultiSine::default(), x0, current: None };
     let t = TOLERANCES;
     for (coupling, pos_tol, att_tol, order) in
         [(Coupling::Callback, t.callback_pos_m, t.callback_att_rad, 2.0), (Coupling::Xfrc, t.xfrc_pos_m, f64::INFINITY, 1.0)]
@@ -48,7 +48,7 @@ fn breakdown_names_the_responsible_term() {
     let s = setup(Coupling::Callback);
     let p = s.nominal().unwrap();
     let x0 = Scenario::paper().initial_state();
-    let case = open_loop::OpenLoopCase { params: &p, input: open_loop::MultiSine::default(), x0 };
+    let case = open_loop::OpenLoopCase { params: &p, input: open_loop::MultiSine::default(), x0, current: None };
     let cb = open_loop::breakdown(&s, Coupling::Callback, &case, 1e-3, 5.0, 25).unwrap();
     assert!(cb.largest.starts_with("none"), "callback: {}", cb.largest);
     for d in &cb.terms {

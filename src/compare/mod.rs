@@ -124,10 +124,14 @@ pub fn run(
     }
     let x0 = scenario.initial_state();
     let input = open_loop::MultiSine::for_scenario(scenario);
-    let case = open_loop::OpenLoopCase { params: &nominal, input, x0 };
+    let current = scenario
+        .current_from(0.0)
+        .map_err(|e| ExperimentError::Plant { plant: "analytic", source: crate::plant::PlantError::Setup(e.to_string()) })?;
+    let case = open_loop::OpenLoopCase { params: &nominal, input, x0, current: current.as_ref() };
     let open_loop = open_loop::compare(setup, &couplings, &case, duration_s)?;
+    let still = open_loop::OpenLoopCase { current: None, ..case };
     let breakdown =
-        couplings.iter().map(|&c| open_loop::breakdown(setup, c, &case, 1e-3, duration_s, 10)).collect::<Result<Vec<_>, _>>()?;
+        couplings.iter().map(|&c| open_loop::breakdown(setup, c, &still, 1e-3, duration_s, 10)).collect::<Result<Vec<_>, _>>()?;
     let scenarios = [scenario.clone(), disturbed(scenario)];
     let closed_loop = closed_loop::compare(setup, &couplings, &scenarios, &crate::scheme::SchemeKind::PAPER, adjust)?;
     let all_within_tolerance =

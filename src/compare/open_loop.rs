@@ -73,6 +73,8 @@ pub struct OpenLoopCase<'a> {
     pub input: MultiSine,
     /// The initial state.
     pub x0: PlantState,
+    /// The ocean current both plants are in (`None`: still water).
+    pub current: Option<&'a crate::current::Current>,
 }
 
 /// Differences between the plants for one coupling and step.
@@ -166,8 +168,10 @@ pub fn simulate(setup: &PlantSetup, case: &OpenLoopCase, dt: f64, duration: f64)
     let steps = (duration / dt).round() as usize;
     let keep = (steps / 2000).max(1);
     // the analytic trajectory first, then the MuJoCo one against it
+    let current = case.current.cloned();
     let reference: Vec<PlantState> = analytic
         .with(params, dt, 0.0, x0, |p| {
+            p.set_current(current.clone())?;
             let mut v = Vec::with_capacity(steps + 1);
             v.push(p.state());
             for _ in 0..steps {
@@ -178,6 +182,7 @@ pub fn simulate(setup: &PlantSetup, case: &OpenLoopCase, dt: f64, duration: f64)
         })?
         .map_err(|source| ExperimentError::Plant { plant: "analytic", source })?;
     let run = setup.with(params, dt, 0.0, x0, |p| {
+        p.set_current(current.clone())?;
         let mut out = OpenLoopComparison {
             coupling: setup.coupling,
             dt,
@@ -267,7 +272,8 @@ pub fn compare(
 /// against the analytic plant's. The xfrc coupling holds one wrench over a step, evaluated at a
 /// predicted mid-step state; its plugin terms are compared with the analytic terms at the
 /// analytic mid-step state, so that what differs is the prediction and the explicit added mass,
-/// not the hold's evaluation time.
+/// not the hold's evaluation time. The breakdown is computed in still water (the case's current,
+/// if any, is left out: [`TermWrenches`](crate::plant::TermWrenches) has no current term).
 #[cfg(feature = "mujoco")]
 pub fn breakdown(
     model: &PlantSetup,

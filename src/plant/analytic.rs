@@ -7,12 +7,25 @@
 //!   M2 omega_dot = (M1 v) x v + (M2 omega) x omega - D2(omega) omega - g2(q) + tau2 + tau_d2  (25)
 //! ```
 //! The forces are asked for at each of the four RK4 stages (stage time and stage state).
+//!
+//! With an ocean current ([`crate::current`]) the dynamic terms take the relative velocity
+//! `v_r = v - R^T v_c^n` and `v_dot = v_r_dot + v_c x omega + R^T a_c^n`; the state keeps the
+//! ground-relative `v`. Without one the step is the one above, unchanged.
 
+use crate::current::Current;
 use crate::integrate::{self, RK4, Tableau};
 use crate::vehicle::{VehicleParams, accelerations};
 use crate::wrench::Wrench;
 
 use super::{Clock, Plant, PlantError, PlantState, StageInput, check_new_state, check_state};
+
+/// `x_dot` with the current `c` at time `t` (the relative-velocity form of [`crate::current`]).
+#[inline]
+pub fn state_rate_in_current(p: &VehicleParams, c: &Current, t: f64, x: &PlantState, tau_total: &Wrench) -> PlantState {
+    let flow = c.flow(t, &x.q);
+    let (vr_dot, w_dot) = accelerations(p, &x.q, &(x.v - flow.v_c), &x.w, tau_total);
+    PlantState { r: x.q.rot() * x.v, q: x.q.rate(&x.w), v: vr_dot + flow.rate(&x.w), w: w_dot }
+}
 
 /// Pure-Rust RK4 integration of (24)-(25).
 #[derive(Clone, Debug)]
@@ -21,6 +34,7 @@ pub struct AnalyticPlant {
     dt: f64,
     clock: Clock,
     x: PlantState,
+    current: Option<Current>,
 }
 
 /// `x_dot` of (9), (10), (24), (25) for the total generalized force `tau + tau_d` (B frame).
@@ -37,9 +51,15 @@ impl AnalyticPlant {
             return Err(PlantError::Setup(format!("step dt = {dt} s must be positive")));
         }
         params.validate().map_err(|e| PlantError::Setup(e.to_string()))?;
-        let mut p = AnalyticPlant { params, dt, clock: Clock::new(t0, dt), x: x0 };
+        let mut p = AnalyticPlant { params, dt, clock: Clock::new(t0, dt), x: x0, current: None };
         p.set_state(t0, &x0)?;
         Ok(p)
+    }
+
+    /// The same plant in the ocean current `current` (`None`: still water).
+    pub fn with_current(mut self, current: Option<Current>) -> Self {
+        self.current = current;
+        self
     }
 }
 
@@ -75,13 +95,28 @@ impl Plant for AnalyticPlant {
         Some(&RK4)
     }
 
+    fn set_current(&mut self, current: Option<Current>) -> Result<(), PlantError> {
+        self.current = current;
+        Ok(())
+    }
+
+    fn current(&self) -> Option<&Current> {
+        self.current.as_ref()
+    }
+
     #[inline]
     fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
         let p = &self.params;
-        let mut x = integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
-            let f = input.forces(stage, t, xs);
-            state_rate(p, xs, &(f.control + f.disturbance))
-        });
+        let mut x = match &self.current {
+            None => integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
+                let f = input.forces(stage, t, xs);
+                state_rate(p, xs, &(f.control + f.disturbance))
+            }),
+            Some(c) => integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
+                let f = input.forces(stage, t, xs);
+                state_rate_in_current(p, c, t, xs, &(f.control + f.disturbance))
+            }),
+        };
         x.q = x.q.normalized();
         check_state(self.clock.next(), &x)?;
         self.clock.advance();

@@ -20,7 +20,7 @@ pub mod mjcf;
 mod mujoco;
 mod terms;
 
-pub use analytic::{AnalyticPlant, state_rate};
+pub use analytic::{AnalyticPlant, state_rate, state_rate_in_current};
 pub use clock::Clock;
 #[cfg(feature = "mujoco")]
 pub use mujoco::{MujocoPlant, xfrc_unsupported};
@@ -162,6 +162,18 @@ pub trait Plant {
     /// The explicit method whose stages [`StageInput::forces`] is called at, or `None` if it is
     /// called once per step and its value held over the step.
     fn stage_tableau(&self) -> Option<&'static Tableau>;
+    /// Put the vehicle in the ocean current `current` from now on (`None`: still water). A plant
+    /// that does not simulate currents keeps the default, which refuses one.
+    fn set_current(&mut self, current: Option<crate::current::Current>) -> Result<(), PlantError> {
+        match current {
+            None => Ok(()),
+            Some(_) => Err(PlantError::Setup(format!("the {} plant does not simulate ocean currents", self.name()))),
+        }
+    }
+    /// The ocean current, if any.
+    fn current(&self) -> Option<&crate::current::Current> {
+        None
+    }
     /// Advance by one step of [`Plant::dt`].
     fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError>;
 }

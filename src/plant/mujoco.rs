@@ -27,11 +27,21 @@
 //! `e_k = -(M_A,ii / M_RB,ii) e_{k-1}`, so it is stable only while every `M_A,ii / M_RB,ii < 1`
 //! (checked when the plant is built; 0.499 for Kambara's surge, measured stable). The coupling
 //! uses no engine hook and none of the analytic model's equations.
+//!
+//! **Ocean current** ([`crate::current`]): the plugin's damping and added-mass Coriolis terms take
+//! the relative velocity `nu_r`, and the force `M_A11 (v_c x omega) + M1 R^T a_c^n` is added
+//! ([`crate::current::Flow::inertial_force`]). Derivation: the plant must satisfy
+//! `M nu_dot = M nu_c_dot - C(nu_r) nu_r - D(nu_r) nu_r - g + tau`; MuJoCo supplies
+//! `-C_RB(nu) nu - W` with `M_RB` (and `M_A` in `qM`), and
+//! `-C_RB(nu) nu + C_RB(nu_r) nu_r = m v_c x omega` (force only, `r_G = 0`), so the plugin adds
+//! `-C_A(nu_r) nu_r - D(nu_r) nu_r + B + M nu_c_dot - m (v_c x omega)`, which is the force above
+//! with `nu_c_dot = [v_c x omega + R^T a_c^n; 0]`.
 
 use std::sync::Arc;
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::current::{Current, Flow};
 use crate::frames::{self, flip};
 use crate::hydro::{Hydro, HydroTerms};
 use crate::integrate::{RK4, Tableau};
@@ -57,6 +67,8 @@ pub struct MujocoPlant {
     clock: Clock,
     /// Body-frame velocities at the start of the previous step (xfrc's explicit added mass).
     previous_nu: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// The ocean current, if any.
+    current: Option<Current>,
 }
 
 fn engine(t: f64, e: MjError) -> PlantError {
@@ -150,6 +162,7 @@ impl MujocoPlant {
             dt,
             clock: Clock::new(t0, dt),
             previous_nu: None,
+            current: None,
         };
         p.set_state(t0, x0)?;
         Ok(p)
@@ -180,7 +193,7 @@ impl MujocoPlant {
 
     fn step_callback(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
         let t = self.time();
-        let mut hook = StageHook { input, hydro: &self.hydro, stage: 0 };
+        let mut hook = StageHook { input, hydro: &self.hydro, current: self.current.as_ref(), stage: 0 };
         self.data.step_with(&mut hook).map_err(|e| engine(t, e))?;
         if hook.stage != RK4.stages {
             return Err(PlantError::Engine {
@@ -212,8 +225,14 @@ impl MujocoPlant {
         };
         let forces = input.forces(0, t + half, &xm);
         let h = &self.hydro;
-        let added_mass = Wrench::new(-h.added_translational.component_mul(&v_dot), -h.added_rotational.component_mul(&w_dot));
-        (XfrcTerms { hydro: h.terms(&xm.q, &xm.v, &xm.w), forces, added_mass }, xm)
+        let mut added_mass = Wrench::new(-h.added_translational.component_mul(&v_dot), -h.added_rotational.component_mul(&w_dot));
+        let flow = self.current.as_ref().map(|c| c.flow(t + half, &xm.q));
+        let hydro = hydro_terms(h, flow.as_ref(), &xm);
+        if let Some(f) = &flow {
+            // the current's inertial force rides with the explicit added mass
+            added_mass.force += f.inertial_force(&h.added_translational, &h.params().m1, &xm.w);
+        }
+        (XfrcTerms { hydro, forces, added_mass }, xm)
     }
 
     fn write_xfrc(&mut self, terms: &XfrcTerms, xm: &PlantState) {
@@ -278,7 +297,7 @@ impl MujocoPlant {
         let mut terms = TermWrenches { gravity, ..Default::default() };
         match self.coupling {
             Coupling::Callback => {
-                let mut hook = RecordingHook { input, hydro: &self.hydro, terms: None };
+                let mut hook = RecordingHook { input, hydro: &self.hydro, current: self.current.as_ref(), terms: None };
                 self.data.forward_with(&mut hook).map_err(|e| engine(t, e))?;
                 let rec = hook.terms.ok_or_else(|| PlantError::Engine { t, message: "the passive hook did not run".into() })?;
                 terms.added_coriolis = rec[0];
@@ -337,6 +356,7 @@ impl XfrcTerms {
 struct RecordingHook<'a> {
     input: &'a mut dyn StageInput,
     hydro: &'a Hydro,
+    current: Option<&'a Current>,
     terms: Option<[Wrench; 5]>,
 }
 
@@ -344,7 +364,8 @@ impl PassiveHook for RecordingHook<'_> {
     fn passive(&mut self, st: &mut PassiveStage<'_>) {
         let x = frames::state_from_mujoco(&st.qpos()[..7], &st.qvel()[..6]);
         let f = self.input.forces(0, st.time(), &x);
-        let (parts, _) = callback_forces(st, self.hydro, &x, &f);
+        let flow = self.current.map(|c| c.flow(st.time(), &x.q));
+        let (parts, _) = callback_forces(st, self.hydro, flow.as_ref(), &x, &f);
         let rot_w = frames::quat_paper_to_mujoco(&x.q.normalized()).rot();
         self.terms = Some(parts.map(|g| body_wrench(&rot_w, &g)));
     }
@@ -353,11 +374,20 @@ impl PassiveHook for RecordingHook<'_> {
 /// The callback coupling's work at one evaluation: forces into `qfrc_passive`, exact added mass
 /// into `qM`. Returns the generalized force of each term (added Coriolis, damping, buoyancy,
 /// control, disturbance) and of the added-mass force correction.
-fn callback_forces(st: &mut PassiveStage<'_>, h: &Hydro, x: &PlantState, f: &StageForces) -> ([[f64; 6]; 5], [f64; 6]) {
-    let terms = h.terms(&x.q, &x.v, &x.w);
+fn callback_forces(
+    st: &mut PassiveStage<'_>,
+    h: &Hydro,
+    flow: Option<&Flow>,
+    x: &PlantState,
+    f: &StageForces,
+) -> ([[f64; 6]; 5], [f64; 6]) {
+    let terms = hydro_terms(h, flow, x);
     let a11 = &h.added_translational;
     // MuJoCo integrates a_W = R (v_dot + w x v): with M_A11 in qM the force also needs M_A11 (w x v)
-    let correction = Wrench::new(a11.component_mul(&x.w.cross(&x.v)), Vector3::zeros());
+    let mut correction = Wrench::new(a11.component_mul(&x.w.cross(&x.v)), Vector3::zeros());
+    if let Some(fl) = flow {
+        correction.force += fl.inertial_force(a11, &h.params().m1, &x.w);
+    }
     let rot_w = frames::quat_paper_to_mujoco(&x.q.normalized()).rot();
     let parts = [terms.added_coriolis, terms.damping, terms.buoyancy, f.control, f.disturbance].map(|w| generalized(&rot_w, &w));
     let corr = generalized(&rot_w, &correction);
@@ -381,10 +411,20 @@ fn callback_forces(st: &mut PassiveStage<'_>, h: &Hydro, x: &PlantState, f: &Sta
     (parts, corr)
 }
 
+/// The plugin's terms at `x`, in the water's frame when there is a current (`nu_r`).
+#[inline]
+fn hydro_terms(h: &Hydro, flow: Option<&Flow>, x: &PlantState) -> HydroTerms {
+    match flow {
+        None => h.terms(&x.q, &x.v, &x.w),
+        Some(f) => h.terms(&x.q, &(x.v - f.v_c), &x.w),
+    }
+}
+
 /// The callback coupling's per-stage work.
 struct StageHook<'a> {
     input: &'a mut dyn StageInput,
     hydro: &'a Hydro,
+    current: Option<&'a Current>,
     stage: usize,
 }
 
@@ -399,7 +439,8 @@ impl PassiveHook for StageHook<'_> {
         }
         let x = frames::state_from_mujoco(&st.qpos()[..7], &st.qvel()[..6]);
         let f: StageForces = self.input.forces(stage, st.time(), &x);
-        callback_forces(st, self.hydro, &x, &f);
+        let flow = self.current.map(|c| c.flow(st.time(), &x.q));
+        callback_forces(st, self.hydro, flow.as_ref(), &x, &f);
     }
 }
 
@@ -442,6 +483,15 @@ impl Plant for MujocoPlant {
             Coupling::Callback => Some(&RK4),
             Coupling::Xfrc => None,
         }
+    }
+
+    fn set_current(&mut self, current: Option<Current>) -> Result<(), PlantError> {
+        self.current = current;
+        Ok(())
+    }
+
+    fn current(&self) -> Option<&Current> {
+        self.current.as_ref()
     }
 
     fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {

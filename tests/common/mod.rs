@@ -63,6 +63,12 @@ impl<P: Plant> Plant for VelocityBlind<'_, P> {
     fn stage_tableau(&self) -> Option<&'static Tableau> {
         self.0.stage_tableau()
     }
+    fn set_current(&mut self, c: Option<ftauv::current::Current>) -> Result<(), PlantError> {
+        self.0.set_current(c)
+    }
+    fn current(&self) -> Option<&ftauv::current::Current> {
+        self.0.current()
+    }
     fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
         self.0.step(&mut Blindfold(input))
     }
