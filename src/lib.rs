@@ -41,6 +41,7 @@
 // `!(x <= limit)` is used on purpose: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod actuation;
 pub mod cli;
 pub mod compare;
 pub mod control;

@@ -114,6 +114,19 @@ impl Data {
         unsafe { std::slice::from_raw_parts(self.raw().qfrc_bias, self.model.nv()) }
     }
 
+    /// `ctrl` (nu), writable.
+    pub fn ctrl_mut(&mut self) -> &mut [f64] {
+        let n = self.model.nu();
+        // SAFETY: ctrl has nu entries, uniquely borrowed.
+        unsafe { std::slice::from_raw_parts_mut(self.raw_mut().ctrl, n) }
+    }
+
+    /// `qfrc_actuator` (nv) of the last evaluation.
+    pub fn qfrc_actuator(&self) -> &[f64] {
+        // SAFETY: qfrc_actuator has nv entries.
+        unsafe { std::slice::from_raw_parts(self.raw().qfrc_actuator, self.model.nv()) }
+    }
+
     /// `xfrc_applied` (nbody x 6: world-frame force, torque at each body's COM), writable.
     pub fn xfrc_applied_mut(&mut self) -> &mut [f64] {
         let n = 6 * self.model.nbody();

@@ -22,7 +22,7 @@ mod passive;
 
 pub use data::Data;
 pub use error::MjError;
-pub use model::{Integrator, Model};
+pub use model::{Actuator, Integrator, Model};
 pub use passive::{PassiveHook, PassiveStage};
 
 /// Check the library version and install the handlers (also done by [`Model::load`]).

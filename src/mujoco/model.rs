@@ -234,6 +234,36 @@ impl Model {
         unsafe { [*q.add(4 * id), *q.add(4 * id + 1), *q.add(4 * id + 2), *q.add(4 * id + 3)] }
     }
 
+    /// Actuator `id` as MJCF declared it (`id < nu`).
+    pub fn actuator(&self, id: usize) -> Actuator {
+        let m = self.raw();
+        assert!(id < self.nu());
+        let nuser = m.nuser_actuator.max(0) as usize;
+        // SAFETY: id < nu; every actuator_* array has nu rows of the documented widths (trnid 2,
+        // ctrlrange 2, gear 6, gainprm mjNGAIN = 10, user nuser_actuator); mj_id2name returns
+        // null or a NUL-terminated string owned by the model.
+        unsafe {
+            let name = ffi::mj_id2name(self.as_ptr(), ffi::mjtObj__mjOBJ_ACTUATOR as i32, id as i32);
+            let name = (!name.is_null()).then(|| std::ffi::CStr::from_ptr(name).to_string_lossy().into_owned());
+            let trn = *m.actuator_trntype.add(id) as u32;
+            let site = (trn == ffi::mjtTrn__mjTRN_SITE).then(|| *m.actuator_trnid.add(2 * id) as usize);
+            let gear = std::slice::from_raw_parts(m.actuator_gear.add(6 * id), 6);
+            let range = std::slice::from_raw_parts(m.actuator_ctrlrange.add(2 * id), 2);
+            Actuator {
+                name,
+                site,
+                gear: [gear[0], gear[1], gear[2], gear[3], gear[4], gear[5]],
+                ctrl_limited: *m.actuator_ctrllimited.add(id) != 0,
+                ctrl_range: [range[0], range[1]],
+                plain_motor: *m.actuator_dyntype.add(id) as u32 == ffi::mjtDyn__mjDYN_NONE
+                    && *m.actuator_gaintype.add(id) as u32 == ffi::mjtGain__mjGAIN_FIXED
+                    && *m.actuator_biastype.add(id) as u32 == ffi::mjtBias__mjBIAS_NONE
+                    && *m.actuator_gainprm.add(10 * id) == 1.0,
+                user: std::slice::from_raw_parts(m.actuator_user.add(nuser * id), nuser).to_vec(),
+            }
+        }
+    }
+
     /// Whether joint 0 is a free joint on body `body` with dofs 0..6 (the vehicle's layout).
     pub fn has_free_joint(&self, body: usize) -> bool {
         let m = self.raw();
@@ -317,4 +347,23 @@ impl Model {
         // SAFETY: dof_simplenum has nv entries; &mut self excludes concurrent readers.
         unsafe { std::slice::from_raw_parts_mut(m.dof_simplenum, nv).fill(0) }
     }
+}
+
+/// One actuator of a compiled model (what a thruster needs of it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Actuator {
+    /// Its name, if it has one.
+    pub name: Option<String>,
+    /// The site it acts at, when its transmission is a site.
+    pub site: Option<usize>,
+    /// `gear`: the wrench per unit control, in the site's frame (force, then moment).
+    pub gear: [f64; 6],
+    /// Whether `ctrlrange` applies.
+    pub ctrl_limited: bool,
+    /// `ctrlrange`: `[min, max]` control.
+    pub ctrl_range: [f64; 2],
+    /// A plain motor: no activation dynamics, fixed gain 1, no bias (force = gear x ctrl).
+    pub plain_motor: bool,
+    /// `user` (nuser_actuator values).
+    pub user: Vec<f64>,
 }

@@ -1,0 +1,82 @@
+//! The thruster layout from a vehicle's MJCF file: every actuator of the model is a thruster.
+//!
+//! A thruster is a plain MJCF motor (`<general>` or `<motor>`: no activation dynamics, gain 1, no
+//! bias) with a **site** transmission on the vehicle body and `gear="0 0 1 0 0 0"` (it pushes
+//! along the site's z axis), `ctrllimited` with `ctrlrange="-REVERSE FORWARD"` (N), and eight
+//! `user` values (`<size nuser_actuator="8"/>`): the [`DYNAMICS_FIELDS`] in that order. The
+//! site's position and z axis are converted from the file's forward-left-up body frame to the
+//! paper's forward-right-down one ([`crate::frames::flip`]).
+//!
+//! The MuJoCo plant leaves these actuators at zero control: the thrust reaches both plants as the
+//! same body wrench `B u` ([`super`]). MuJoCo's own transmission is used to check `B`
+//! (`tests/thrusters.rs`: the generalized force MuJoCo computes for a control equals `B u`).
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::layout::{DYNAMICS_FIELDS, Thruster, ThrusterDynamics, ThrusterLayout};
+use crate::frames::flip;
+use crate::mujoco::{MjError, Model};
+
+fn err(m: &Model, message: String) -> MjError {
+    MjError::Model { path: m.path().to_string(), message }
+}
+
+/// The thrusters of model `m` (whose vehicle is body `body`), or an error naming what is wrong.
+/// A model without actuators has no thrusters: that is an error too (the caller asked for them).
+pub fn read(m: &Model, body: usize) -> Result<ThrusterLayout, MjError> {
+    if m.nu() == 0 {
+        return Err(err(
+            m,
+            "the scenario uses thrusters but the model has no <actuator>: give a model with thrusters (e.g. models/kambara-thrusters.xml, models/bluerov2-heavy.xml)".into(),
+        ));
+    }
+    let mut out = vec![];
+    for id in 0..m.nu() {
+        let a = m.actuator(id);
+        let name = a.name.clone().unwrap_or_else(|| format!("actuator{id}"));
+        let bad = |what: String| Err(err(m, format!("actuator `{name}`: {what}")));
+        let Some(site) = a.site else { return bad("a thruster needs a site transmission (site=\"...\")".into()) };
+        if !a.plain_motor {
+            return bad("a thruster must be a plain motor (no dyntype, gain 1, no bias): its dynamics are ftauv's".into());
+        }
+        if a.gear != [0.0, 0.0, 1.0, 0.0, 0.0, 0.0] {
+            return bad(format!("gear = {:?}: a thruster pushes along its site's z axis, gear=\"0 0 1 0 0 0\"", a.gear));
+        }
+        if !a.ctrl_limited || !(a.ctrl_range[0] < 0.0 && a.ctrl_range[1] > 0.0) {
+            return bad(format!(
+                "needs ctrllimited=\"true\" and ctrlrange=\"-REVERSE FORWARD\" in N with both limits nonzero (got {:?})",
+                a.ctrl_range
+            ));
+        }
+        let Ok(values) = <[f64; 8]>::try_from(a.user.as_slice()) else {
+            return bad(format!(
+                "has {} user values; a thruster needs 8 (<size nuser_actuator=\"8\"/>): {}",
+                a.user.len(),
+                DYNAMICS_FIELDS.join(" ")
+            ));
+        };
+        let (owner, pos) = m.site(site);
+        if owner != body {
+            return bad("its site must be on the vehicle body".into());
+        }
+        let q = m.site_quat(site);
+        let rot = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));
+        let axis_flu = rot * Vector3::z();
+        out.push(Thruster {
+            name,
+            position: flip(&Vector3::from(pos)),
+            axis: flip(&axis_flu),
+            forward_n: a.ctrl_range[1],
+            reverse_n: -a.ctrl_range[0],
+            dynamics: ThrusterDynamics::from_values(&values),
+        });
+    }
+    ThrusterLayout::new(out).map_err(|e| err(m, e.to_string()))
+}
+
+/// Load `path` and read its thrusters.
+pub fn load(path: &std::path::Path) -> Result<ThrusterLayout, MjError> {
+    let m = Model::load(path)?;
+    let (layout, _) = crate::plant::mjcf::read(&m)?;
+    read(&m, layout.body)
+}
