@@ -29,14 +29,23 @@
 
     THRUSTERS (sites thruster1..thruster8, site group 2: shown by the viewer): the eight T200 of the Heavy
     layout, position and thrust axis (site z axis) in this body frame, from [vB22] Table A1:
-    four horizontal ones vectored at 45 deg, 8.5 cm below the CG, and four vertical ones. They are
-    drawn and not yet used: the control is the paper's body wrench at the CG, clamped to the
-    box that these thrusters can deliver (scenarios/bluerov2-heavy.toml, tests/bluerov2.rs).
-
+    four horizontal ones vectored at 45 deg, 8.5 cm below the CG, and four vertical ones. Each is an
+    <actuator> on its site (what ftauv reads for scenarios with [actuation] mode = "thrusters",
+    src/actuation/from_mjcf.rs; the paper's mode ignores them and leaves them at zero control):
+      ctrlrange = -40.2 51.5 N: a T200's reverse and forward thrust at 16 V (4.1 and 5.25 kgf, the
+        maker's technical details; forward is the nose-cone end, ~30 % stronger);
+      user = the 8 dynamics values of src/actuation/layout.rs (DYNAMICS_FIELDS), in order:
+        time_constant_s 0.1, rate_limit_n_per_s 400, motor_time_constant_s 0.1,
+        motor_accel_limit_rad_s2 0, k_forward 3.84e-4 and k_reverse 3.00e-4 N/(rad/s)^2 (the limits
+        at a loaded top speed of 366 rad/s = 3500 rpm), dead_zone_rad_s 20 (the ESC's dead band of
+        about 6 % of the range), power_coefficient 1.055 W/N^1.5 (about 390 W at 51.5 N).
+      The limits are the maker's; the dynamics, speed, dead band and power are typical values for a
+      T200 that are NOT identified for this vehicle: replace them with your own measurements.
     Open it in MuJoCo's viewer:  mujoco-simulate models/bluerov2-heavy.xml   (libmujoco-samples)
   -->
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="RK4" gravity="0 0 -9.81" density="0" viscosity="0"/>
+  <size nuser_actuator="8"/>
 
   <custom>
     <numeric name="bluerov2_heavy/added_mass" data="6.36 7.12 18.68 0.189 0.135 0.222"/>
@@ -65,6 +74,7 @@
     <site group="3"/>
     <default class="thruster">
       <site group="2" type="cylinder" size="0.045 0.03" rgba="0.9 0.3 0.1 1"/>
+      <general gear="0 0 1 0 0 0" ctrllimited="true" ctrlrange="-40.2 51.5" user="0.1 400 0.1 0 3.84e-4 3.00e-4 20 1.055"/>
     </default>
   </default>
 
@@ -96,4 +106,16 @@
     </body>
   </worldbody>
 
+  <actuator>
+    <!-- one per thruster site; class "thruster": gear along the site's z, ctrlrange = -reverse
+         forward (N), user = the 8 dynamics values (see the header) -->
+    <general class="thruster" name="bluerov2_heavy/thruster1" site="bluerov2_heavy/thruster1"/>
+    <general class="thruster" name="bluerov2_heavy/thruster2" site="bluerov2_heavy/thruster2"/>
+    <general class="thruster" name="bluerov2_heavy/thruster3" site="bluerov2_heavy/thruster3"/>
+    <general class="thruster" name="bluerov2_heavy/thruster4" site="bluerov2_heavy/thruster4"/>
+    <general class="thruster" name="bluerov2_heavy/thruster5" site="bluerov2_heavy/thruster5"/>
+    <general class="thruster" name="bluerov2_heavy/thruster6" site="bluerov2_heavy/thruster6"/>
+    <general class="thruster" name="bluerov2_heavy/thruster7" site="bluerov2_heavy/thruster7"/>
+    <general class="thruster" name="bluerov2_heavy/thruster8" site="bluerov2_heavy/thruster8"/>
+  </actuator>
 </mujoco>

@@ -128,6 +128,27 @@ impl PlantSetup {
         }
     }
 
+    /// The thrusters of the model file, configured by `cfg` (`None` in the paper's mode). Both
+    /// plants take them from the same file.
+    pub fn thrusters(
+        &self,
+        cfg: &crate::actuation::ActuationConfig,
+    ) -> Result<Option<crate::actuation::Thrusters>, ExperimentError> {
+        if cfg.is_paper() {
+            return Ok(None);
+        }
+        let Some(_file) = &self.model else {
+            return Err(ExperimentError::NeedsThrusterModel);
+        };
+        #[cfg(feature = "mujoco")]
+        {
+            let layout = crate::actuation::from_mjcf::load(&_file.path).map_err(ExperimentError::Model)?;
+            Ok(crate::actuation::Thrusters::new(cfg, &layout))
+        }
+        #[cfg(not(feature = "mujoco"))]
+        Err(ExperimentError::NoMujoco)
+    }
+
     /// Output name of the plant (`analytic`, `mujoco`).
     pub fn name(&self) -> &'static str {
         self.kind.name()
@@ -182,6 +203,10 @@ pub struct RunSpec {
     pub scenario: Scenario,
     /// Nominal vehicle parameters (the model the controller uses; the plant's are perturbed).
     pub nominal: VehicleParams,
+    /// The thrusters, when the scenario uses them (read from the model file, whose hash the
+    /// provenance records).
+    #[serde(skip)]
+    pub thrusters: Option<crate::actuation::Thrusters>,
 }
 
 impl RunSpec {
@@ -203,12 +228,19 @@ impl RunSpec {
             return Err(ExperimentError::XfrcNeedsSampledControl);
         }
         let nominal = plant.nominal()?;
-        Ok(RunSpec { plant, scheme, scenario, nominal })
+        let thrusters = plant.thrusters(&scenario.actuation)?;
+        Ok(RunSpec { plant, scheme, scenario, nominal, thrusters })
     }
 
     /// The analytic plant with the built-in parameters.
     pub fn analytic(scheme: impl Into<SchemeName>, scenario: Scenario) -> Self {
-        RunSpec { plant: PlantSetup::analytic(), scheme: scheme.into(), scenario, nominal: VehicleParams::kambara() }
+        RunSpec {
+            plant: PlantSetup::analytic(),
+            scheme: scheme.into(),
+            scenario,
+            nominal: VehicleParams::kambara(),
+            thrusters: None,
+        }
     }
 }
 
@@ -255,6 +287,11 @@ pub enum ExperimentError {
         "--vehicle gives the analytic plant's vehicle; the MuJoCo plant (and --model) take it from the MJCF file: give one of them"
     )]
     VehicleTwice,
+    /// Thrusters asked for without a model file to read them from.
+    #[error(
+        "the scenario's [actuation] uses thrusters, which are read from the vehicle's MJCF file: give --model (e.g. --model models/kambara-thrusters.xml)"
+    )]
+    NeedsThrusterModel,
     /// The MuJoCo plant needs a model file.
     #[error("the MuJoCo plant needs a model file: --model models/kambara.xml")]
     NeedsModel,
@@ -325,6 +362,7 @@ pub fn run_on_keeping_log(plant: &mut dyn Plant, spec: &RunSpec) -> (Log, Result
         reference: &reference,
         nominal_m1: spec.nominal.m1,
         sensors: &sc.sensors,
+        thrusters: spec.thrusters.as_ref(),
     };
     match registry::find(spec.scheme.name()) {
         Ok(def) => def.run(plant, spec, &cfg),

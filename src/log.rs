@@ -163,6 +163,59 @@ impl Sample {
     }
 }
 
+/// The thrusters over a run: per record, each thruster's set-point and thrust (N).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThrusterLog {
+    /// Thruster names, in the layout's order.
+    pub names: Vec<String>,
+    /// `[-reverse, forward]` of each (N).
+    pub limits: Vec<[f64; 2]>,
+    /// Each one's power coefficient (W / N^(3/2), [`crate::actuation::power`]).
+    pub power_coefficient: Vec<f64>,
+    /// Set-points, `n` per record.
+    pub set: Vec<f64>,
+    /// Thrusts at the record's time, `n` per record.
+    pub thrust: Vec<f64>,
+}
+
+impl ThrusterLog {
+    /// Empty, with room for `records` records, for `layout`.
+    pub fn new(layout: &crate::actuation::ThrusterLayout, records: usize) -> Self {
+        let n = layout.len();
+        ThrusterLog {
+            names: layout.thrusters.iter().map(|t| t.name.clone()).collect(),
+            limits: layout.thrusters.iter().map(|t| [-t.reverse_n, t.forward_n]).collect(),
+            power_coefficient: layout.thrusters.iter().map(|t| t.dynamics.power_coefficient).collect(),
+            set: Vec::with_capacity(n * records),
+            thrust: Vec::with_capacity(n * records),
+        }
+    }
+
+    /// Number of thrusters.
+    pub fn n(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Append one record's values (the first `n` of each).
+    pub fn push(&mut self, set: &crate::actuation::Thrusts, thrust: &crate::actuation::Thrusts) {
+        let n = self.n();
+        self.set.extend_from_slice(&set[..n]);
+        self.thrust.extend_from_slice(&thrust[..n]);
+    }
+
+    /// Thrusts of record `k`.
+    pub fn thrust_at(&self, k: usize) -> &[f64] {
+        let n = self.n();
+        &self.thrust[k * n..(k + 1) * n]
+    }
+
+    /// Set-points of record `k`.
+    pub fn set_at(&self, k: usize) -> &[f64] {
+        let n = self.n();
+        &self.set[k * n..(k + 1) * n]
+    }
+}
+
 /// Every record of a run, in time order, with what is needed to derive the samples.
 #[derive(Clone)]
 pub struct Log {
@@ -172,6 +225,8 @@ pub struct Log {
     /// velocity, rate: [`crate::sensors`]); empty when every sensor is ideal (it is the true
     /// state then).
     pub measured: Vec<PlantState>,
+    /// The thrusters' set-points and thrusts at each record (none without thrusters).
+    pub thrusters: Option<ThrusterLog>,
     reference: Arc<dyn Reference>,
     disturbance: Disturbance,
 }
@@ -185,7 +240,7 @@ impl std::fmt::Debug for Log {
 impl Log {
     /// An empty log with room for `n` records, for a run with this reference and disturbance.
     pub fn new(n: usize, reference: Arc<dyn Reference>, disturbance: Disturbance) -> Self {
-        Log { records: Vec::with_capacity(n), measured: vec![], reference, disturbance }
+        Log { records: Vec::with_capacity(n), measured: vec![], thrusters: None, reference, disturbance }
     }
 
     /// Number of records.

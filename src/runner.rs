@@ -11,9 +11,14 @@
 //!   runs; with the measurement held over the period no method can be better than first order.
 //!
 //! The disturbance `tau_d(t)` is evaluated at the plant's stage times in both cases.
+//!
+//! With thrusters ([`crate::actuation`]) the saturated command is allocated at each evaluation
+//! (the scheme is told the allocated wrench), the thrusters take the set-point of each step's
+//! first evaluation, and the plant gets their wrench at every stage time.
 
 use nalgebra::Vector3;
 
+use crate::actuation::{ThrusterBank, ThrusterModel, Thrusters, Thrusts};
 use crate::control::{Discretization, Saturation};
 use crate::disturbance::Disturbance;
 use crate::integrate::{self, EULER, StageCombiner};
@@ -47,6 +52,8 @@ pub struct LoopConfig<'a> {
     pub nominal_m1: Vector3<f64>,
     /// The sensors ([`crate::sensors`]; ideal: the schemes read the state itself).
     pub sensors: &'a SensorsConfig,
+    /// The thrusters (`None`: the paper's wrench at the CG).
+    pub thrusters: Option<&'a Thrusters>,
 }
 
 /// A failed run.
@@ -95,8 +102,20 @@ struct CoIntegrated<'s, S: Scheme> {
     cfg: &'s LoopConfig<'s>,
     sensors: &'s Sensors,
     comb: StageCombiner<S::State>,
-    /// The commanded and applied wrench of the first stage.
-    first: Option<(Wrench, Wrench)>,
+    /// The commanded and applied wrench of the first stage (and its thrust set-points).
+    first: Option<(Wrench, Wrench, Thrusts)>,
+    /// The thrusters' states and the step's start time.
+    bank: Option<(&'s mut ThrusterBank, f64)>,
+}
+
+/// The wrench the plant gets at time `t` of a step that started at `t0`: the applied wrench
+/// itself, or the thrusters' (ideal thrusters: the evaluation's own allocation).
+#[inline]
+fn plant_control(cfg: &LoopConfig, bank: &Option<(&mut ThrusterBank, f64)>, t: f64, app: Wrench) -> Wrench {
+    match (bank, cfg.thrusters) {
+        (Some((b, t0)), Some(th)) if b.model() != ThrusterModel::Ideal => th.layout().wrench(&b.thrusts_at(t - t0)),
+        _ => app,
+    }
 }
 
 impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
@@ -114,22 +133,26 @@ impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
         let e = self.cfg.evaluate(self.scheme, t, y, &xc, None);
         self.comb.push(self.scheme.rate(&e.y, &xc, &e.target, &e.app));
         if stage == 0 {
-            self.first = Some((e.cmd, e.app));
+            self.first = Some((e.cmd, e.app, e.u));
+            if let Some((b, _)) = &mut self.bank {
+                b.set(&e.u);
+            }
         }
-        StageForces { control: e.app, disturbance: self.cfg.disturbance.at(t) }
+        StageForces { control: plant_control(self.cfg, &self.bank, t, e.app), disturbance: self.cfg.disturbance.at(t) }
     }
 }
 
 /// A held control wrench with the disturbance evaluated at stage times (sampled timing).
 struct Held<'a> {
     control: Wrench,
-    disturbance: &'a Disturbance,
+    cfg: &'a LoopConfig<'a>,
+    bank: Option<(&'a mut ThrusterBank, f64)>,
 }
 
 impl StageInput for Held<'_> {
     #[inline]
     fn forces(&mut self, _: usize, t: f64, _: &PlantState) -> StageForces {
-        StageForces { control: self.control, disturbance: self.disturbance.at(t) }
+        StageForces { control: plant_control(self.cfg, &self.bank, t, self.control), disturbance: self.cfg.disturbance.at(t) }
     }
 }
 
@@ -141,8 +164,10 @@ struct Evaluation<M> {
     target: Target,
     /// The commanded wrench.
     cmd: Wrench,
-    /// The applied (saturated) wrench.
+    /// The applied wrench: saturated, and allocated when there are thrusters.
     app: Wrench,
+    /// The thrust set-points (zero without thrusters).
+    u: Thrusts,
 }
 
 impl LoopConfig<'_> {
@@ -174,8 +199,15 @@ impl LoopConfig<'_> {
             None => scheme.command(&y, xc, &target),
             Some((h, d)) => scheme.command_sampled(&y, xc, &target, h, d),
         };
-        let app = self.saturation.apply(&cmd);
-        Evaluation { y, target, cmd, app }
+        let sat = self.saturation.apply(&cmd);
+        let (app, u) = match self.thrusters {
+            None => (sat, [0.0; crate::actuation::MAX_THRUSTERS]),
+            Some(th) => {
+                let a = th.allocator.allocate(&sat);
+                (a.achieved, a.u)
+            }
+        };
+        Evaluation { y, target, cmd, app, u }
     }
 }
 
@@ -210,6 +242,16 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
     let mut xc = scheme.init(&y0, &cfg.target(plant.time(), &y0), &cfg.observer_init);
     let scheme: &S = scheme;
     let ideal = sensors.is_ideal();
+    let mut bank = cfg.thrusters.map(|th| ThrusterBank::new(th.layout(), th.response));
+    if let Some(th) = cfg.thrusters {
+        log.thrusters = Some(crate::log::ThrusterLog::new(th.layout(), cfg.steps + 1));
+    }
+    // the thrusters' set-points and thrusts at a record's time
+    let record_thrust = |log: &mut Log, bank: &Option<ThrusterBank>, u: &Thrusts| {
+        if let (Some(tl), Some(b)) = (&mut log.thrusters, bank) {
+            tl.push(u, &b.thrusts_at(0.0));
+        }
+    };
     // one record: the true state, what the scheme saw (`seen`, the sensors' reading), its
     // estimate from that, and the wrenches
     let record = |log: &mut Log, t: f64, x: &PlantState, seen: &PlantState, xc: &S::State, cmd: Wrench, app: Wrench| {
@@ -229,27 +271,34 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
                     sensors.update(t, &x);
                 }
                 let seen = sensors.read(&x);
-                let mut input =
-                    CoIntegrated { scheme, cfg, sensors: &sensors, comb: StageCombiner::new(tableau, xc, dt), first: None };
-                if let Err(e) = plant.step(&mut input) {
+                let mut input = CoIntegrated {
+                    scheme,
+                    cfg,
+                    sensors: &sensors,
+                    comb: StageCombiner::new(tableau, xc, dt),
+                    first: None,
+                    bank: bank.as_mut().map(|b| (b, t)),
+                };
+                let stepped = plant.step(&mut input);
+                let CoIntegrated { first, comb, .. } = input;
+                if let Some((_, _, u)) = &first {
+                    record_thrust(log, &bank, u);
+                }
+                if let Some(b) = &mut bank {
+                    b.finish(dt);
+                }
+                if let Err(e) = stepped {
                     // keep the last valid state (the start of the failed step) in the log
-                    if let Some((cmd, app)) = input.first {
+                    if let Some((cmd, app, _)) = first {
                         record(log, t, &x, &seen, &xc, cmd, app);
                     }
                     return Err(e.into());
                 }
-                let (Some((cmd, app)), true) = (input.first, input.comb.is_complete()) else {
-                    return Err(RunError::StageMismatch {
-                        plant: plant.name(),
-                        got: input.comb.next_stage(),
-                        want: tableau.stages,
-                    });
+                let (Some((cmd, app, _)), true) = (first, comb.is_complete()) else {
+                    return Err(RunError::StageMismatch { plant: plant.name(), got: comb.next_stage(), want: tableau.stages });
                 };
-                xc = {
-                    let next = input.comb.finish();
-                    record(log, t, &x, &seen, &xc, cmd, app);
-                    next
-                };
+                record(log, t, &x, &seen, &xc, cmd, app);
+                xc = comb.finish();
             }
         }
         ControlTiming::Sampled { rate_hz, discretization } => {
@@ -260,7 +309,7 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
             let every = m.round() as usize;
             let ts = every as f64 * dt;
             final_law = Some((ts, discretization));
-            let (mut cmd, mut app) = (Wrench::zero(), Wrench::zero());
+            let (mut cmd, mut app, mut u) = (Wrench::zero(), Wrench::zero(), [0.0; crate::actuation::MAX_THRUSTERS]);
             // The controller's state as of its last sample (held between samples for the log).
             let mut xc_logged = xc;
             for k in 0..cfg.steps {
@@ -272,12 +321,19 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
                 if k % every == 0 {
                     let e = cfg.evaluate(scheme, t, &seen, &xc, Some((ts, discretization)));
                     xc_logged = xc;
-                    (cmd, app) = (e.cmd, e.app);
+                    (cmd, app, u) = (e.cmd, e.app, e.u);
                     // one forward-Euler step of the sample period, with the measurement held
                     let rate = scheme.rate(&e.y, &xc, &e.target, &e.app);
                     xc = integrate::step(&EULER, t, &xc, ts, |_, _, _| rate);
                 }
-                let stepped = plant.step(&mut Held { control: app, disturbance: &cfg.disturbance });
+                if let Some(b) = &mut bank {
+                    b.set(&u);
+                }
+                record_thrust(log, &bank, &u);
+                let stepped = plant.step(&mut Held { control: app, cfg, bank: bank.as_mut().map(|b| (b, t)) });
+                if let Some(b) = &mut bank {
+                    b.finish(dt);
+                }
                 record(log, t, &x, &seen, &xc_logged, cmd, app);
                 stepped?;
             }
@@ -288,6 +344,7 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
     sensors.update(t, &x);
     let seen = sensors.read(&x);
     let e = cfg.evaluate(scheme, t, &seen, &xc, final_law);
+    record_thrust(log, &bank, &e.u);
     record(log, t, &x, &seen, &xc, e.cmd, e.app);
     Ok(())
 }

@@ -128,6 +128,9 @@ pub struct Scenario {
     pub scheme: SchemeGains,
     /// The sensors (`[sensors]`; no sensor table: ideal).
     pub sensors: crate::sensors::SensorsConfig,
+    /// How the wrench reaches the vehicle (`[actuation]`; none: the paper's wrench at the CG).
+    #[serde(default, skip_serializing_if = "crate::actuation::ActuationConfig::is_paper")]
+    pub actuation: crate::actuation::ActuationConfig,
     /// The ocean current (`[current]`; none: still water, the paper's case).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub current: Option<crate::current::CurrentConfig>,
@@ -139,7 +142,9 @@ pub struct Scenario {
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// Unknown preset.
-    #[error("unknown scenario `{0}`: use `paper`, `paper-disturbed`, `paper-realistic` or a path to a .toml file")]
+    #[error(
+        "unknown scenario `{0}`: use `paper`, `paper-disturbed`, `paper-realistic`, `paper-thrusters`, `paper-thrusters-current` or a path to a .toml file"
+    )]
     UnknownPreset(String),
     /// File could not be read (missing, not a regular file, too large, not UTF-8).
     #[error(transparent)]
@@ -218,6 +223,7 @@ impl Scenario {
             reference: Spiral::paper(),
             scheme: SchemeGains::paper(),
             sensors: crate::sensors::SensorsConfig::ideal(),
+            actuation: crate::actuation::ActuationConfig::Paper,
             current: None,
             output: OutputOptions { decimation: 10 },
         }
@@ -233,12 +239,50 @@ impl Scenario {
         Scenario { name: "paper-disturbed".into(), disturbance: Disturbance::paper(), ..Scenario::paper() }
     }
 
+    /// Sec. V on the vehicle's thrusters ([`crate::actuation`]: QP allocation, attitude first,
+    /// first-order thrusters), still water, with the feasible force limit of 1000 N per axis (the
+    /// reference needs 600 N; the moment limit stays 200 N m). Needs a model file with thrusters
+    /// (`models/kambara-thrusters.xml`, which delivers that whole box).
+    pub fn paper_thrusters() -> Self {
+        let mut limits = Saturation::paper();
+        limits.force_n = Some(1000.0);
+        Scenario {
+            name: "paper-thrusters".into(),
+            limits,
+            actuation: crate::actuation::ActuationConfig::thrusters(),
+            ..Scenario::paper()
+        }
+    }
+
+    /// [`Scenario::paper_thrusters`] in a current of 0.5 m/s mean speed toward the north-east
+    /// (set 45 deg, horizontal), varying slowly: Gauss-Markov speed (0.05 m/s, 300 s, clamped to
+    /// [0.3, 0.7] m/s) and set (10 deg, 300 s), knots every second, seed 1.
+    pub fn paper_thrusters_current() -> Self {
+        let current = crate::current::CurrentConfig {
+            speed_mps: 0.5,
+            set_deg: 45.0,
+            dip_deg: 0.0,
+            variation: Some(crate::current::Variation {
+                speed_sigma_mps: 0.05,
+                speed_tau_s: 300.0,
+                speed_range_mps: [0.3, 0.7],
+                set_sigma_deg: 10.0,
+                set_tau_s: 300.0,
+                knot_s: 1.0,
+                seed: 1,
+            }),
+        };
+        Scenario { name: "paper-thrusters-current".into(), current: Some(current), ..Scenario::paper_thrusters() }
+    }
+
     /// A preset by name, or a TOML file by path (validated).
     pub fn load(spec: &str) -> Result<Self, ScenarioError> {
         let s = match spec {
             "paper" => Scenario::paper(),
             "paper-disturbed" => Scenario::paper_disturbed(),
             "paper-realistic" => Scenario::paper_realistic(),
+            "paper-thrusters" => Scenario::paper_thrusters(),
+            "paper-thrusters-current" => Scenario::paper_thrusters_current(),
             _ if spec.ends_with(".toml") || Path::new(spec).symlink_metadata().is_ok() => Scenario::from_file(Path::new(spec))?,
             _ => return Err(ScenarioError::UnknownPreset(spec.into())),
         };
@@ -401,7 +445,9 @@ mod tests {
 
     #[test]
     fn presets_validate_and_round_trip_through_toml() {
-        for s in [Scenario::paper(), Scenario::paper_disturbed()] {
+        for s in
+            [Scenario::paper(), Scenario::paper_disturbed(), Scenario::paper_thrusters(), Scenario::paper_thrusters_current()]
+        {
             s.validate().unwrap();
             let back = Scenario::from_toml(&s.to_toml()).unwrap();
             assert_eq!(back, s);
