@@ -87,6 +87,9 @@ pub struct Metrics {
     pub final_e_eta: f64,
     /// How rough the applied control is ([`crate::roughness`]).
     pub roughness: Roughness,
+    /// What the thrusters did (runs with thrusters only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thrusters: Option<crate::actuation::usage::ThrusterUsage>,
 }
 
 /// Length of the tail window (s).
@@ -178,6 +181,7 @@ impl Metrics {
             saturated_fraction: SaturatedFraction { force: sat_f as f64 / n, moment: sat_m as f64 / n },
             final_e_eta: log.last().map_or(f64::NAN, |x| x.e_q.eta),
             roughness: roughness_of(log, control_every),
+            thrusters: crate::actuation::usage::ThrusterUsage::of(log, saturation),
         }
     }
 }

@@ -14,8 +14,8 @@
 //! control; at each sample in sampled control) and the thrusters take the set-point of the
 //! step's first stage for the whole plant step (`ideal` thrusters follow every stage's set-point).
 //! Logged per thruster: the set-point and the thrust at each step start; the metrics
-//! ([`crate::metrics::ThrusterMetrics`]) give peak and mean thrust, the time at a limit and the
-//! energy ([`power`]).
+//! ([`usage`], in every run's metrics) give peak and mean thrust, the time at a limit, the energy
+//! ([`power`]) and how often the command was out of reach.
 
 pub mod allocation;
 pub mod dynamics;
@@ -23,6 +23,7 @@ pub mod dynamics;
 pub mod from_mjcf;
 pub mod layout;
 pub mod power;
+pub mod usage;
 
 use serde::{Deserialize, Serialize};
 

@@ -119,17 +119,47 @@ pub(crate) fn paper_cases(feasible_force: f64, overrides: &Overrides, xfrc: bool
             "--coupling xfrc holds the wrench over each MuJoCo step: it cannot run with --control-rate continuous (give a rate in Hz, or use --coupling callback)"
         )));
     }
-    let cases = study::paper_cases(feasible_force, |s| {
-        overrides.apply(s);
-        if xfrc && s.control == ControlTiming::Continuous {
-            s.control =
-                ControlTiming::Sampled { rate_hz: 1.0 / s.dt_s, discretization: overrides.discretization.unwrap_or_default() };
-        }
-    });
-    for c in &cases {
+    let cases = study::paper_cases(feasible_force, |s| adjust_case(overrides, xfrc, s));
+    check_cases(&cases, overrides)?;
+    Ok(cases)
+}
+
+/// The command line's overrides on a study case (with the xfrc coupling, continuous control
+/// becomes sampled at the plant rate).
+fn adjust_case(overrides: &Overrides, xfrc: bool, s: &mut crate::scenario::Scenario) {
+    overrides.apply(s);
+    if xfrc && s.control == ControlTiming::Continuous {
+        s.control = ControlTiming::Sampled { rate_hz: 1.0 / s.dt_s, discretization: overrides.discretization.unwrap_or_default() };
+    }
+}
+
+fn check_cases(cases: &[study::Case], overrides: &Overrides) -> Result<(), Failure> {
+    for c in cases {
         c.scenario.validate().map_err(|e| Failure::Usage(e.into()))?;
         overrides.check_against(&c.scenario).map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
     }
+    Ok(())
+}
+
+/// The cases of `paper`'s thruster section ([`crate::report::thruster_report::CASES`]): the
+/// feasible case (1000 N / 200 N m) with the paper's wrench, on thrusters, and on thrusters in a
+/// current, with the command line's overrides; directories `thrusters/<label>`.
+pub(crate) fn thruster_cases(overrides: &Overrides, xfrc: bool) -> Result<Vec<study::Case>, Failure> {
+    use crate::report::thruster_report::{CASES, scenario_name};
+    use crate::scenario::Scenario;
+    let mut wrench = Scenario::paper_thrusters();
+    wrench.actuation = crate::actuation::ActuationConfig::Paper;
+    let bases = [wrench, Scenario::paper_thrusters(), Scenario::paper_thrusters_current()];
+    let cases: Vec<study::Case> = CASES
+        .iter()
+        .zip(bases)
+        .map(|((label, _), mut s)| {
+            s.name = scenario_name(label);
+            adjust_case(overrides, xfrc, &mut s);
+            study::Case { label: format!("thrusters/{label}"), scenario: s }
+        })
+        .collect();
+    check_cases(&cases, overrides)?;
     Ok(cases)
 }
 

@@ -26,9 +26,51 @@ pub struct PaperArgs {
     /// The feasible force limit compared with the paper's 500 N (N), in (0, 1e6].
     #[arg(long, default_value_t = 1000.0)]
     pub feasible_force: f64,
+    /// The vehicle model with thrusters for the report's thruster section (its hydrodynamics
+    /// must be the studied vehicle's).
+    #[arg(long, default_value = "models/kambara-thrusters.xml")]
+    pub thruster_model: PathBuf,
+    /// Leave the thruster section out.
+    #[arg(long)]
+    pub no_thrusters: bool,
     /// Scenario overrides (limits are set per case).
     #[command(flatten)]
     pub overrides: Overrides,
+}
+
+/// The thruster section: its runs (on the plant of `a` with the thruster model), their files,
+/// `thrusters/thrusters.json`, the figure, and the markdown.
+fn thrusters(a: &PaperArgs, dir: OutDir) -> Result<(OutDir, Vec<crate::experiment::Outcome>, String), Failure> {
+    use crate::report::thruster_report;
+    let cases = super::thruster_cases(&a.overrides, a.plant.needs_sampled_control())?;
+    let mut args = a.plant.clone();
+    args.model = Some(a.thruster_model.clone());
+    args.vehicle = None;
+    let plant = args.setup()?;
+    eprintln!("running the thruster section ({} cases) on the {} plant ...", cases.len(), plant.name());
+    let schemes = [SchemeKind::FtOutput, SchemeKind::Backstepping, SchemeKind::Pid];
+    let (dir, outcomes) = super::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
+    let labels: Vec<&str> = thruster_report::CASES.iter().map(|(l, _)| *l).collect();
+    let rows = thruster_report::rows(&labels, &outcomes);
+    let json = serde_json::json!({
+        "plant": plant.name(),
+        "model": a.thruster_model.display().to_string(),
+        "rows": rows,
+        "provenance": outcomes.first().map(|o| &o.provenance),
+    });
+    let text = serde_json::to_string_pretty(&json).map_err(|e| Failure::Runtime(e.into()))? + "\n";
+    dir.put_bytes("thrusters/thrusters.json", text.as_bytes()).map_err(Failure::Runtime)?;
+    if let Some(o) = outcomes.iter().find(|o| {
+        o.spec.scheme.name() == "ft-output" && o.spec.scenario.name == thruster_report::scenario_name("thrusters-current")
+    }) {
+        let title = format!("thrust of every thruster, ft-output, thrusters-current, {} plant", plant.name());
+        for ext in ["png", "svg"] {
+            dir.put(format!("thrusters/thruster_forces.{ext}"), |p| thruster_report::figure(p, &title, o))
+                .map_err(Failure::Runtime)?;
+        }
+    }
+    let md = thruster_report::markdown(plant.name(), &a.thruster_model.display().to_string(), &rows);
+    Ok((dir, outcomes, md))
 }
 
 /// Run the study and write the report.
@@ -58,7 +100,16 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         paper_figures::write(&dir, &sub, c.label, c.ft, c.bs, c.disturbed).map_err(Failure::Runtime)?;
         figures.push(format!("`{}/figures/`: Figs. {} (PNG and SVG)", c.label, if c.disturbed { "8-14" } else { "2-7 and 10" }));
     }
-    let md = paper_report::markdown(plant.name(), &pairs, &figures);
+    let mut md = paper_report::markdown(plant.name(), &pairs, &figures);
+    let mut thruster_outcomes = vec![];
+    let dir = if a.no_thrusters {
+        dir
+    } else {
+        let (dir, outcomes, section) = thrusters(a, dir)?;
+        md.push_str(&section);
+        thruster_outcomes = outcomes;
+        dir
+    };
     dir.put_bytes("report.md", md.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
@@ -66,7 +117,11 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     for c in &pairs {
         println!("{}", paper_report::claims(c));
     }
-    for w in outcomes.iter().filter_map(crate::report::chatter_warning) {
+    if !thruster_outcomes.is_empty() {
+        let refs: Vec<_> = thruster_outcomes.iter().collect();
+        print!("{}", crate::report::summary_table(&refs));
+    }
+    for w in outcomes.iter().chain(&thruster_outcomes).filter_map(crate::report::chatter_warning) {
         eprintln!("{w}");
     }
     println!("wrote {}/report.md, manifest.json and the figures under {}/<case>/figures/", a.out.display(), a.out.display());

@@ -61,6 +61,9 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             dir.finish().map_err(Failure::Runtime)?;
             print!("{}", report::summary_table(&[&outcome]));
             println!("{}", report::feasibility_line(&outcome));
+            if let Some(t) = report::thruster_line(&outcome) {
+                println!("{t}");
+            }
             if let Some(w) = report::chatter_warning(&outcome) {
                 eprintln!("{w}");
             }

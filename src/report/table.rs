@@ -115,6 +115,25 @@ pub fn feasibility_line(o: &Outcome) -> String {
     )
 }
 
+/// What the thrusters did, in one line (`None` without thrusters): energy, mean power, the
+/// thruster most often at a limit, and how often the command was out of reach.
+pub fn thruster_line(o: &Outcome) -> Option<String> {
+    let u = o.metrics.thrusters.as_ref()?;
+    let busiest = u.thrusters.iter().max_by(|a, b| a.at_limit_share.total_cmp(&b.at_limit_share))?;
+    let peak = u.thrusters.iter().map(|t| t.peak_n).fold(0.0, f64::max);
+    Some(format!(
+        "thrusters: energy {} kJ (mean {} W); peak thrust {} N; set-point at a limit {:.1} % of the time at most ({}); command out of reach in {:.1} % of samples (largest residual {} N, {} N m)",
+        sig3(u.energy_j / 1e3),
+        sig3(u.mean_power_w),
+        sig3(peak),
+        100.0 * busiest.at_limit_share,
+        busiest.name,
+        100.0 * u.unreachable_share,
+        sig3(u.max_residual_force_n),
+        sig3(u.max_residual_moment_nm),
+    ))
+}
+
 /// A warning when the run's applied control chatters ([`crate::roughness::Roughness::chatters`]),
 /// naming the likely cause for its timing: `None` for a smooth command.
 pub fn chatter_warning(o: &Outcome) -> Option<String> {

@@ -3,6 +3,9 @@
 //! for schemes without an observer. With real sensors ([`crate::sensors`]) the measured values
 //! follow, beside the true ones: `r_meas_{x,y,z}`, `q_meas_{eta,eps1,eps2,eps3}`,
 //! `v_meas_{1,2,3}` (the DVL's; the output-feedback schemes do not read it), `omega_meas_{1,2,3}`.
+//! With thrusters ([`crate::actuation`]) each thruster's set-point and thrust (N) follow:
+//! `thrust_set_NAME`, `thrust_NAME` (`NAME` the MJCF actuator's, `/` written as `_`); the
+//! `tau_app_*` columns are then the allocated wrench `B u` that the scheme was told.
 
 use std::path::Path;
 
@@ -25,6 +28,10 @@ pub fn write_timeseries(log: &Log, decimation: usize, path: &Path) -> anyhow::Re
             header.extend(axes.iter().map(|a| format!("{p}_{a}")));
         }
     }
+    let names: Vec<String> =
+        log.thrusters.as_ref().map_or(vec![], |t| t.names.iter().map(|n| n.replace(['/', ' ', ','], "_")).collect());
+    header.extend(names.iter().map(|n| format!("thrust_set_{n}")));
+    header.extend(names.iter().map(|n| format!("thrust_{n}")));
     w.write_record(header)?;
     let n = log.len();
     for (i, rec) in log.records.iter().enumerate() {
@@ -35,6 +42,10 @@ pub fn write_timeseries(log: &Log, decimation: usize, path: &Path) -> anyhow::Re
                 v.extend(m.q.to_wxyz());
                 v.extend(m.v.iter());
                 v.extend(m.w.iter());
+            }
+            if let Some(t) = &log.thrusters {
+                v.extend_from_slice(t.set_at(i));
+                v.extend_from_slice(t.thrust_at(i));
             }
             w.serialize(v)?;
         }

@@ -1,0 +1,159 @@
+//! Thrusters (`ftauv::actuation`) as the MJCF files describe them, checked against MuJoCo's own
+//! actuator transmission, the boxes they can deliver, and the closed loop on both plants.
+#![cfg(feature = "mujoco")]
+
+use std::path::Path;
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+
+use ftauv::actuation::{AllocationMethod, Allocator, MAX_THRUSTERS, Priority, ThrusterLayout, from_mjcf};
+use ftauv::experiment::{self, ExperimentError, PlantKind, PlantSetup, RunSpec};
+use ftauv::frames::{self, flip};
+use ftauv::mujoco::{Data, Model};
+use ftauv::plant::Coupling;
+use ftauv::scenario::Scenario;
+use ftauv::wrench::Wrench;
+
+const KAMBARA: &str = "models/kambara-thrusters.xml";
+const BLUEROV: &str = "models/bluerov2-heavy.xml";
+
+fn layout(path: &str) -> ThrusterLayout {
+    from_mjcf::load(Path::new(path)).unwrap()
+}
+
+/// The files' layouts in the paper's frame: positions and axes where the XML comments say.
+#[test]
+fn the_layouts_are_read_in_the_papers_frame() {
+    let b = layout(BLUEROV);
+    assert_eq!(b.len(), 8);
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let t1 = &b.thrusters[0];
+    assert_eq!(t1.name, "bluerov2_heavy/thruster1");
+    // the file's FLU (0.156, -0.111, -0.085) is FRD (0.156, 0.111, 0.085): 8.5 cm below the CG
+    assert!((t1.position - Vector3::new(0.156, 0.111, 0.085)).norm() < 1e-12);
+    assert!((t1.axis - Vector3::new(s, -s, 0.0)).norm() < 1e-12);
+    assert_eq!((t1.forward_n, t1.reverse_n), (51.5, 40.2));
+    // the verticals push up (NED -z) for positive thrust
+    assert!((b.thrusters[4].axis - Vector3::new(0.0, 0.0, -1.0)).norm() < 1e-12);
+    assert_eq!(b.thrusters[4].dynamics.dead_zone_rad_s, 20.0);
+    let k = layout(KAMBARA);
+    assert_eq!(k.len(), 8);
+    assert_eq!((k.thrusters[0].forward_n, k.thrusters[0].reverse_n), (800.0, 720.0));
+    assert_eq!((k.thrusters[7].forward_n, k.thrusters[7].reverse_n), (420.0, 380.0));
+    assert!(b.lost_directions().is_empty() && k.lost_directions().is_empty(), "both are fully actuated");
+}
+
+/// One source of truth: for random controls, the generalized force MuJoCo's own site
+/// transmission computes (`qfrc_actuator`) is the body wrench `B u` of the layout ftauv reads from
+/// the same file, at a tilted attitude (within 1e-12).
+#[test]
+fn b_matches_mujocos_transmission() {
+    for path in [KAMBARA, BLUEROV] {
+        let model = Arc::new(Model::load(Path::new(path)).unwrap());
+        let l = layout(path);
+        let mut d = Data::new(model.clone()).unwrap();
+        let x = Scenario::paper().initial_state();
+        let (qpos, _) = frames::state_to_mujoco(&x);
+        d.qpos_mut()[..7].copy_from_slice(&qpos);
+        let mut rng = ftauv::sensors::stream(5, path);
+        for _ in 0..10 {
+            let mut u = [0.0; MAX_THRUSTERS];
+            for (i, t) in l.thrusters.iter().enumerate() {
+                u[i] = (ftauv::sensors::normal(&mut rng) * 0.3 * t.reverse_n).clamp(-t.reverse_n, t.forward_n);
+            }
+            d.ctrl_mut().copy_from_slice(&u[..l.len()]);
+            d.forward().unwrap();
+            let g = d.qfrc_actuator();
+            let rot_w = frames::quat_paper_to_mujoco(&x.q).rot();
+            let mj = Wrench::new(flip(&(rot_w.transpose() * Vector3::new(g[0], g[1], g[2]))), flip(&Vector3::new(g[3], g[4], g[5])));
+            let ours = l.wrench(&u);
+            let diff = (mj - ours).to_vector6().norm();
+            assert!(diff < 1e-10 * (1.0 + ours.to_vector6().norm()), "{path}: {diff} ({mj:?} vs {ours:?})");
+        }
+    }
+}
+
+/// The 64 corners of a box `[+-f]^3 x [+-m]^3`, allocated by the QP: the largest residual.
+fn worst_corner(l: &ThrusterLayout, f: f64, m: f64) -> f64 {
+    let a = Allocator::new(l, AllocationMethod::Qp, Priority::Attitude);
+    let mut worst: f64 = 0.0;
+    for c in 0..64u32 {
+        let s = |b: u32| if c >> b & 1 == 1 { 1.0 } else { -1.0 };
+        let tau = Wrench::new(Vector3::new(s(0), s(1), s(2)) * f, Vector3::new(s(3), s(4), s(5)) * m);
+        worst = worst.max((a.allocate(&tau).achieved - tau).to_vector6().norm());
+    }
+    worst
+}
+
+/// Kambara's variant delivers the feasible box (1000 N, 200 N m per axis) at every corner, and
+/// not a box 5 % larger in force (its limits are sized, not generous); the BlueROV2 Heavy's T200
+/// deliver its scenario's 50 N / 7 N m box.
+#[test]
+fn the_sized_boxes_are_deliverable() {
+    let k = layout(KAMBARA);
+    let r = worst_corner(&k, 1000.0, 200.0);
+    assert!(r < 1e-3, "residual {r} N");
+    assert!(worst_corner(&k, 1050.0, 200.0) > 1.0, "the box is tight");
+    assert!(worst_corner(&layout(BLUEROV), 50.0, 7.0) < 1e-3);
+}
+
+/// The variant is Kambara: the same vehicle parameters as `models/kambara.xml`, bit for bit.
+#[test]
+fn the_variant_is_the_same_vehicle() {
+    let a = ftauv::plant::mjcf::load_params(Path::new("models/kambara.xml")).unwrap();
+    let b = ftauv::plant::mjcf::load_params(Path::new(KAMBARA)).unwrap();
+    assert_eq!(a, b);
+}
+
+fn setup(kind: PlantKind, model: &str) -> PlantSetup {
+    PlantSetup::new(kind, Coupling::Callback, Some(Path::new(model))).unwrap()
+}
+
+/// Ideal thrusters that can deliver the limit box change nothing but the allocation's rounding:
+/// the paper's scenario at 1000 N on ideal thrusters tracks as in the paper's mode (tail error
+/// within 1e-6 relative).
+#[test]
+fn ideal_thrusters_reproduce_the_papers_mode() {
+    let mut paper = Scenario::paper();
+    paper.limits.force_n = Some(1000.0);
+    paper.duration_s = 30.0;
+    let mut ideal = paper.clone();
+    ideal.actuation = ftauv::actuation::ActuationConfig::Thrusters {
+        allocation: AllocationMethod::Qp,
+        priority: Priority::Attitude,
+        response: ftauv::actuation::ThrusterModel::Ideal,
+    };
+    let run = |s: Scenario| experiment::run(&RunSpec::new(setup(PlantKind::Analytic, KAMBARA), ftauv::scheme::SchemeKind::FtOutput, s).unwrap()).unwrap();
+    let (a, b) = (run(paper), run(ideal));
+    let (ea, eb) = (a.metrics.tail20_mean.e_r, b.metrics.tail20_mean.e_r);
+    assert!(((ea - eb) / ea).abs() < 1e-6, "{ea} vs {eb}");
+    assert!(b.metrics.thrusters.as_ref().unwrap().unreachable_share == 0.0);
+}
+
+/// The closed loop with thrusters (first-order response) and a varying current on both plants:
+/// the metrics agree within compare's closed-loop tolerance, and the log carries every thruster.
+#[test]
+fn both_plants_agree_on_thrusters_in_a_current() {
+    let mut s = Scenario::paper_thrusters_current();
+    s.duration_s = 30.0;
+    let run = |kind| experiment::run(&RunSpec::new(setup(kind, KAMBARA), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap();
+    let (a, m) = (run(PlantKind::Analytic), run(PlantKind::Mujoco));
+    let c = ftauv::compare::closed_loop::compare_outcomes(&a, &m);
+    assert!(c.within_tolerance, "{c:?}");
+    let (ua, um) = (a.metrics.thrusters.unwrap(), m.metrics.thrusters.unwrap());
+    assert_eq!(ua.thrusters.len(), 8);
+    assert!(((ua.energy_j - um.energy_j) / ua.energy_j).abs() < 1e-4, "{} vs {}", ua.energy_j, um.energy_j);
+    let tl = a.log.thrusters.as_ref().unwrap();
+    assert_eq!(tl.thrust.len(), 8 * a.log.len());
+}
+
+/// Thrusters need a model file that has them: a clear error, not a silent paper-mode run.
+#[test]
+fn thrusters_without_a_thruster_model_are_refused() {
+    let s = Scenario::paper_thrusters();
+    let e = RunSpec::new(PlantSetup::analytic(), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap_err();
+    assert!(matches!(e, ExperimentError::NeedsThrusterModel), "{e}");
+    let e = RunSpec::new(setup(PlantKind::Analytic, "models/kambara.xml"), ftauv::scheme::SchemeKind::FtOutput, s).unwrap_err();
+    assert!(e.to_string().contains("no <actuator>"), "{e}");
+}
