@@ -66,7 +66,8 @@ fn b_matches_mujocos_transmission() {
             d.forward().unwrap();
             let g = d.qfrc_actuator();
             let rot_w = frames::quat_paper_to_mujoco(&x.q).rot();
-            let mj = Wrench::new(flip(&(rot_w.transpose() * Vector3::new(g[0], g[1], g[2]))), flip(&Vector3::new(g[3], g[4], g[5])));
+            let mj =
+                Wrench::new(flip(&(rot_w.transpose() * Vector3::new(g[0], g[1], g[2]))), flip(&Vector3::new(g[3], g[4], g[5])));
             let ours = l.wrench(&u);
             let diff = (mj - ours).to_vector6().norm();
             assert!(diff < 1e-10 * (1.0 + ours.to_vector6().norm()), "{path}: {diff} ({mj:?} vs {ours:?})");
@@ -124,7 +125,10 @@ fn ideal_thrusters_reproduce_the_papers_mode() {
         priority: Priority::Attitude,
         response: ftauv::actuation::ThrusterModel::Ideal,
     };
-    let run = |s: Scenario| experiment::run(&RunSpec::new(setup(PlantKind::Analytic, KAMBARA), ftauv::scheme::SchemeKind::FtOutput, s).unwrap()).unwrap();
+    let run = |s: Scenario| {
+        experiment::run(&RunSpec::new(setup(PlantKind::Analytic, KAMBARA), ftauv::scheme::SchemeKind::FtOutput, s).unwrap())
+            .unwrap()
+    };
     let (a, b) = (run(paper), run(ideal));
     let (ea, eb) = (a.metrics.tail20_mean.e_r, b.metrics.tail20_mean.e_r);
     assert!(((ea - eb) / ea).abs() < 1e-6, "{ea} vs {eb}");
@@ -137,7 +141,9 @@ fn ideal_thrusters_reproduce_the_papers_mode() {
 fn both_plants_agree_on_thrusters_in_a_current() {
     let mut s = Scenario::paper_thrusters_current();
     s.duration_s = 30.0;
-    let run = |kind| experiment::run(&RunSpec::new(setup(kind, KAMBARA), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap();
+    let run = |kind| {
+        experiment::run(&RunSpec::new(setup(kind, KAMBARA), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap()
+    };
     let (a, m) = (run(PlantKind::Analytic), run(PlantKind::Mujoco));
     let c = ftauv::compare::closed_loop::compare_outcomes(&a, &m);
     assert!(c.within_tolerance, "{c:?}");
@@ -156,4 +162,27 @@ fn thrusters_without_a_thruster_model_are_refused() {
     assert!(matches!(e, ExperimentError::NeedsThrusterModel), "{e}");
     let e = RunSpec::new(setup(PlantKind::Analytic, "models/kambara.xml"), ftauv::scheme::SchemeKind::FtOutput, s).unwrap_err();
     assert!(e.to_string().contains("no <actuator>"), "{e}");
+}
+
+/// `compare`'s closed loop with thrusters and a current: `ft-output` agrees between the plants and
+/// is not sensitive; `ft-state`, driven into a saturated limit cycle by the thruster lag, is
+/// sensitive (a 1 nm change of its initial position changes it beyond the tolerance) and so is
+/// left out of the verdict rather than counted as a plant disagreement.
+#[test]
+fn compare_marks_the_limit_cycle_as_sensitive() {
+    use ftauv::compare::closed_loop;
+    use ftauv::scheme::SchemeKind;
+    let mut s = Scenario::paper_thrusters_current();
+    s.duration_s = 40.0;
+    let c = closed_loop::compare(
+        &setup(PlantKind::Mujoco, KAMBARA),
+        &[Coupling::Callback],
+        &[s],
+        &[SchemeKind::FtOutput, SchemeKind::FtState],
+        |_| {},
+    )
+    .unwrap();
+    let (ft, st) = (&c[0], &c[1]);
+    assert!(ft.within_tolerance && !ft.sensitive, "{ft:?}");
+    assert!(st.sensitive && st.passes(), "{st:?}");
 }

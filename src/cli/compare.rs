@@ -111,19 +111,25 @@ fn summary(r: &crate::compare::CompareReport) -> String {
     for b in &r.breakdown {
         let _ = writeln!(s, "{}: largest per-term difference in `{}` (see compare.md)", b.coupling.name(), b.largest);
     }
-    let bad: Vec<String> = r
-        .closed_loop
-        .iter()
-        .filter(|c| !c.within_tolerance)
-        .map(|c| format!("{} {} {}", c.scheme.name(), c.scenario, c.coupling.name()))
-        .collect();
+    let name = |c: &crate::compare::closed_loop::ClosedLoopComparison| {
+        format!("{} {} {}", c.scheme.name(), c.scenario, c.coupling.name())
+    };
+    let bad: Vec<String> = r.closed_loop.iter().filter(|c| !c.passes()).map(name).collect();
+    let sensitive: Vec<String> = r.closed_loop.iter().filter(|c| !c.within_tolerance && c.sensitive).map(name).collect();
     let _ = writeln!(
         s,
         "closed loop: {} of {} scheme/scenario/coupling cases within tolerance{}",
-        r.closed_loop.len() - bad.len(),
+        r.closed_loop.iter().filter(|c| c.within_tolerance).count(),
         r.closed_loop.len(),
         if bad.is_empty() { String::new() } else { format!(" (not: {})", bad.join(", ")) }
     );
+    if !sensitive.is_empty() {
+        let _ = writeln!(
+            s,
+            "closed loop, not counted: {} (sensitive: moving the initial position by 1 nm changes the analytic run itself beyond the tolerance, so these runs amplify rounding and cannot compare plants; see compare.md)",
+            sensitive.join(", ")
+        );
+    }
     let _ = writeln!(s, "all within tolerance: {}", verdict(Some(r.all_within_tolerance)));
     s
 }

@@ -129,7 +129,8 @@ pub(crate) fn paper_cases(feasible_force: f64, overrides: &Overrides, xfrc: bool
 fn adjust_case(overrides: &Overrides, xfrc: bool, s: &mut crate::scenario::Scenario) {
     overrides.apply(s);
     if xfrc && s.control == ControlTiming::Continuous {
-        s.control = ControlTiming::Sampled { rate_hz: 1.0 / s.dt_s, discretization: overrides.discretization.unwrap_or_default() };
+        s.control =
+            ControlTiming::Sampled { rate_hz: 1.0 / s.dt_s, discretization: overrides.discretization.unwrap_or_default() };
     }
 }
 

@@ -1,6 +1,13 @@
 //! Closed-loop comparison of the two plants (see [`super`]): each scheme on each scenario, once on
 //! the analytic plant and once on MuJoCo, with the same control timing (`callback`: at every RK4
 //! stage; `xfrc`: sampled at the plant rate, as that coupling requires).
+//!
+//! **Sensitivity.** A closed loop in a saturated limit cycle (for instance the finite-time state
+//! feedback on lagging thrusters) amplifies any difference, rounding included: its metrics then say
+//! nothing about the plants. So each case also runs the analytic plant from an initial position
+//! moved by 1 nm; when that run's metrics differ from the unmoved run's beyond the tolerance, the
+//! case is reported as **sensitive** and does not count in the verdict (the open loop and the
+//! per-term breakdown are the plant check there).
 
 use serde::Serialize;
 
@@ -42,7 +49,20 @@ pub struct ClosedLoopComparison {
     pub metrics: Vec<MetricDiff>,
     /// Every metric within tolerance.
     pub within_tolerance: bool,
+    /// The analytic run itself moves beyond the tolerance when its initial position moves by
+    /// 1 nm: the closed loop amplifies rounding, and the case is left out of the verdict.
+    pub sensitive: bool,
 }
+
+impl ClosedLoopComparison {
+    /// Whether the case passes: within tolerance, or too sensitive to compare plants.
+    pub fn passes(&self) -> bool {
+        self.within_tolerance || self.sensitive
+    }
+}
+
+/// How far the sensitivity run's initial position is moved (m, along north).
+pub const NUDGE_M: f64 = 1e-9;
 
 fn agree(a: Option<f64>, m: Option<f64>) -> bool {
     match (a, m) {
@@ -97,6 +117,7 @@ pub fn compare_outcomes(a: &Outcome, m: &Outcome) -> ClosedLoopComparison {
         control: a.spec.scenario.control,
         within_tolerance: metrics.iter().all(|d| d.within_tolerance),
         metrics,
+        sensitive: false,
     }
 }
 
@@ -119,11 +140,24 @@ pub fn compare(
                 }
                 let mj = PlantSetup { kind: PlantKind::Mujoco, coupling, model: model.model.clone(), vehicle: None };
                 let an = PlantSetup { kind: PlantKind::Analytic, coupling, model: model.model.clone(), vehicle: None };
-                jobs.push((RunSpec::new(an, scheme, sc.clone())?, RunSpec::new(mj, scheme, sc)?));
+                let mut nudged = sc.clone();
+                nudged.initial.r[0] += NUDGE_M;
+                jobs.push((
+                    RunSpec::new(an.clone(), scheme, sc.clone())?,
+                    RunSpec::new(mj, scheme, sc)?,
+                    RunSpec::new(an, scheme, nudged)?,
+                ));
             }
         }
     }
-    let specs: Vec<&RunSpec> = jobs.iter().flat_map(|(a, m)| [a, m]).collect();
+    let specs: Vec<&RunSpec> = jobs.iter().flat_map(|(a, m, n)| [a, m, n]).collect();
     let outcomes: Vec<Outcome> = specs.par_iter().map(|s| experiment::run(s)).collect::<Result<_, _>>()?;
-    Ok(outcomes.chunks(2).map(|p| compare_outcomes(&p[0], &p[1])).collect())
+    Ok(outcomes
+        .chunks(3)
+        .map(|p| {
+            let mut c = compare_outcomes(&p[0], &p[1]);
+            c.sensitive = !compare_outcomes(&p[0], &p[2]).within_tolerance;
+            c
+        })
+        .collect())
 }

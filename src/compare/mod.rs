@@ -135,7 +135,7 @@ pub fn run(
     let scenarios = [scenario.clone(), disturbed(scenario)];
     let closed_loop = closed_loop::compare(setup, &couplings, &scenarios, &crate::scheme::SchemeKind::PAPER, adjust)?;
     let all_within_tolerance =
-        open_loop.iter().all(|x| x.within_tolerance != Some(false)) && closed_loop.iter().all(|c| c.within_tolerance);
+        open_loop.iter().all(|x| x.within_tolerance != Some(false)) && closed_loop.iter().all(|c| c.passes());
     let provenance = Provenance::new(&(setup, scenario, duration_s, "compare"), None);
     Ok(CompareReport {
         tolerances: TOLERANCES,

@@ -91,6 +91,28 @@ pub fn markdown(r: &CompareReport) -> String {
         let _ = writeln!(s);
     }
     let _ = writeln!(s, "## Closed loop\n");
+    let sensitive: Vec<String> = r
+        .closed_loop
+        .iter()
+        .filter(|c| c.sensitive)
+        .map(|c| {
+            format!(
+                "`{} {} {}`{}",
+                c.scheme.name(),
+                c.scenario,
+                c.coupling.name(),
+                if c.within_tolerance { "" } else { " (outside the tolerance)" }
+            )
+        })
+        .collect();
+    if !sensitive.is_empty() {
+        let _ = writeln!(
+            s,
+            "Sensitive cases, left out of the verdict: {}. In each, the analytic plant started {} m further north ends with metrics beyond the tolerance from its unmoved run: the closed loop amplifies any difference (typically a saturated limit cycle), so the two plants' metrics differ for the same reason and are no plant check (the open loop is).\n",
+            sensitive.join(", "),
+            super::closed_loop::NUDGE_M
+        );
+    }
     let _ = writeln!(
         s,
         "| scheme | scenario | coupling | metric | analytic | MuJoCo | difference | within tolerance |\n|---|---|---|---|---|---|---|---|"

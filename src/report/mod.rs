@@ -6,14 +6,14 @@ pub mod noise_report;
 pub mod paper_figures;
 pub mod paper_report;
 pub mod sampling_report;
-pub mod thruster_report;
 mod summary;
 mod table;
+pub mod thruster_report;
 mod timeseries;
 
 pub use figures::{error_norms, trajectory_3d};
 pub use summary::{RunInfo, Summary};
-pub use table::{chatter_warning, feasibility_line, thruster_line, markdown_summary, print_gains, summary_table};
+pub use table::{chatter_warning, feasibility_line, markdown_summary, print_gains, summary_table, thruster_line};
 pub use timeseries::write_timeseries;
 
 use std::path::Path;
