@@ -81,6 +81,65 @@ fn sensors(c: &mut Criterion) {
     }
 }
 
+/// Actuation per plant step: an 8-thruster allocation (QP and pseudo-inverse, on a reachable and
+/// on an out-of-reach wrench), the thrusters' response (set, thrusts at a stage, finish), and the
+/// current's flow at a stage; and one analytic plant step in a current against one in still water.
+fn actuation(c: &mut Criterion) {
+    use ftauv::actuation::{AllocationMethod, Allocator, MAX_THRUSTERS, Priority, ThrusterBank, ThrusterModel, from_mjcf};
+    let layout = from_mjcf::load(std::path::Path::new("models/kambara-thrusters.xml")).unwrap();
+    let reachable = Wrench::new(Vector3::new(600.0, -300.0, 150.0), Vector3::new(60.0, -40.0, 30.0));
+    let beyond = Wrench::new(Vector3::new(1500.0, -1300.0, 1200.0), Vector3::new(300.0, -250.0, 220.0));
+    for (m, mname) in [(AllocationMethod::Qp, "qp"), (AllocationMethod::PseudoInverse, "pseudo-inverse")] {
+        let a = Allocator::new(&layout, m, Priority::Attitude);
+        for (w, wname) in [(reachable, "reachable"), (beyond, "out of reach")] {
+            c.bench_function(&format!("allocation {mname}, 8 thrusters, {wname}"), |b| {
+                b.iter(|| black_box(a.allocate(black_box(&w))))
+            });
+        }
+    }
+    for model in [ThrusterModel::FirstOrder, ThrusterModel::Propeller] {
+        let mut bank = ThrusterBank::new(&layout, model);
+        let mut u = [0.0; MAX_THRUSTERS];
+        for (i, x) in u.iter_mut().take(8).enumerate() {
+            *x = 100.0 * (i as f64 - 3.5);
+        }
+        c.bench_function(&format!("thrusters {model:?}: set + 4 stage wrenches + finish"), |b| {
+            b.iter(|| {
+                bank.set(black_box(&u));
+                let mut w = Wrench::zero();
+                for s in [0.0, 5e-4, 5e-4, 1e-3] {
+                    w += layout.wrench(&bank.thrusts_at(s));
+                }
+                bank.finish(1e-3);
+                black_box(w)
+            })
+        });
+    }
+    let sc = Scenario::paper_thrusters_current();
+    let current = sc.current_from(0.0).unwrap().unwrap();
+    let q = sc.initial_state().q;
+    c.bench_function("current flow at a stage (Gauss-Markov, piecewise linear)", |b| {
+        b.iter(|| black_box(current.flow(black_box(12.345), &q)))
+    });
+    let p = sc.uncertainty.apply(&VehicleParams::kambara()).unwrap();
+    let mut input = HeldForces(StageForces {
+        control: Wrench::new(Vector3::new(300.0, -200.0, 50.0), Vector3::new(10.0, -5.0, 8.0)),
+        disturbance: Wrench::zero(),
+    });
+    for (name, cur) in [("still water", None), ("in a current", Some(current.clone()))] {
+        let mut plant = AnalyticPlant::new(p.clone(), 1e-3, 0.0, sc.initial_state()).unwrap().with_current(cur);
+        let x0 = plant.state();
+        c.bench_function(&format!("analytic plant RK4 step, {name}"), |b| {
+            b.iter(|| {
+                plant.step(black_box(&mut input)).unwrap();
+                if plant.time() > 50.0 {
+                    plant.set_state(0.0, &x0).unwrap();
+                }
+            })
+        });
+    }
+}
+
 fn whole_scenario(c: &mut Criterion) {
     use ftauv::control::Discretization;
     let mut g = c.benchmark_group("paper scenario 100 s at 1 ms (ft-output, analytic)");
@@ -102,8 +161,22 @@ fn whole_scenario(c: &mut Criterion) {
         });
         g.bench_function(format!("{name}: + metrics + feasibility"), |b| b.iter(|| black_box(experiment::run(&spec).unwrap())));
     }
+    // the same run on the eight thrusters, and on them in a current (continuous control)
+    let model = ftauv::experiment::PlantSetup::new(
+        ftauv::experiment::PlantKind::Analytic,
+        ftauv::plant::Coupling::Callback,
+        Some(std::path::Path::new("models/kambara-thrusters.xml")),
+    )
+    .unwrap();
+    for sc in [Scenario::paper_thrusters(), Scenario::paper_thrusters_current()] {
+        let name = sc.name.clone();
+        let spec = RunSpec::new(model.clone(), SchemeKind::FtOutput, sc).unwrap();
+        g.bench_function(format!("continuous, {name}: + metrics + feasibility"), |b| {
+            b.iter(|| black_box(experiment::run(&spec).unwrap()))
+        });
+    }
     g.finish();
 }
 
-criterion_group!(benches, plant_step, scheme_eval, sensors, whole_scenario);
+criterion_group!(benches, plant_step, scheme_eval, sensors, actuation, whole_scenario);
 criterion_main!(benches);

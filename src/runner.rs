@@ -103,7 +103,7 @@ struct CoIntegrated<'s, S: Scheme> {
     sensors: &'s Sensors,
     comb: StageCombiner<S::State>,
     /// The commanded and applied wrench of the first stage (and its thrust set-points).
-    first: Option<(Wrench, Wrench, Thrusts)>,
+    first: Option<(Wrench, Wrench, Option<Thrusts>)>,
     /// The thrusters' states and the step's start time.
     bank: Option<(&'s mut ThrusterBank, f64)>,
 }
@@ -134,8 +134,8 @@ impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
         self.comb.push(self.scheme.rate(&e.y, &xc, &e.target, &e.app));
         if stage == 0 {
             self.first = Some((e.cmd, e.app, e.u));
-            if let Some((b, _)) = &mut self.bank {
-                b.set(&e.u);
+            if let (Some((b, _)), Some(u)) = (&mut self.bank, &e.u) {
+                b.set(u);
             }
         }
         StageForces { control: plant_control(self.cfg, &self.bank, t, e.app), disturbance: self.cfg.disturbance.at(t) }
@@ -166,8 +166,8 @@ struct Evaluation<M> {
     cmd: Wrench,
     /// The applied wrench: saturated, and allocated when there are thrusters.
     app: Wrench,
-    /// The thrust set-points (zero without thrusters).
-    u: Thrusts,
+    /// The thrust set-points (none without thrusters).
+    u: Option<Thrusts>,
 }
 
 impl LoopConfig<'_> {
@@ -201,10 +201,10 @@ impl LoopConfig<'_> {
         };
         let sat = self.saturation.apply(&cmd);
         let (app, u) = match self.thrusters {
-            None => (sat, [0.0; crate::actuation::MAX_THRUSTERS]),
+            None => (sat, None),
             Some(th) => {
                 let a = th.allocator.allocate(&sat);
-                (a.achieved, a.u)
+                (a.achieved, Some(a.u))
             }
         };
         Evaluation { y, target, cmd, app, u }
@@ -247,8 +247,8 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
         log.thrusters = Some(crate::log::ThrusterLog::new(th.layout(), cfg.steps + 1));
     }
     // the thrusters' set-points and thrusts at a record's time
-    let record_thrust = |log: &mut Log, bank: &Option<ThrusterBank>, u: &Thrusts| {
-        if let (Some(tl), Some(b)) = (&mut log.thrusters, bank) {
+    let record_thrust = |log: &mut Log, bank: &Option<ThrusterBank>, u: &Option<Thrusts>| {
+        if let (Some(tl), Some(b), Some(u)) = (&mut log.thrusters, bank, u) {
             tl.push(u, &b.thrusts_at(0.0));
         }
     };
@@ -309,7 +309,7 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
             let every = m.round() as usize;
             let ts = every as f64 * dt;
             final_law = Some((ts, discretization));
-            let (mut cmd, mut app, mut u) = (Wrench::zero(), Wrench::zero(), [0.0; crate::actuation::MAX_THRUSTERS]);
+            let (mut cmd, mut app, mut u) = (Wrench::zero(), Wrench::zero(), None);
             // The controller's state as of its last sample (held between samples for the log).
             let mut xc_logged = xc;
             for k in 0..cfg.steps {
@@ -326,8 +326,8 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
                     let rate = scheme.rate(&e.y, &xc, &e.target, &e.app);
                     xc = integrate::step(&EULER, t, &xc, ts, |_, _, _| rate);
                 }
-                if let Some(b) = &mut bank {
-                    b.set(&u);
+                if let (Some(b), Some(u)) = (&mut bank, &u) {
+                    b.set(u);
                 }
                 record_thrust(log, &bank, &u);
                 let stepped = plant.step(&mut Held { control: app, cfg, bank: bank.as_mut().map(|b| (b, t)) });

@@ -27,6 +27,9 @@
 //!
 //! Units: N and N m for `tau`, N for `u`; frames: the paper's body frame B ([`super::layout`]).
 
+// dense kernels over the first n of fixed-size arrays: indices read as the algebra does
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 

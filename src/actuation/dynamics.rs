@@ -18,6 +18,9 @@
 //! `[-reverse, forward]` because the set-points do ([`super::allocation`]); the propeller's
 //! speed limit is the one that gives the forward (reverse) limit.
 
+// dense kernels over the first n of fixed-size arrays: indices read as the algebra does
+#![allow(clippy::needless_range_loop)]
+
 use serde::{Deserialize, Serialize};
 
 use super::layout::{MAX_THRUSTERS, ThrusterLayout, Thrusts};

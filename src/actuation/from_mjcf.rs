@@ -7,8 +7,8 @@
 //! site's position and z axis are converted from the file's forward-left-up body frame to the
 //! paper's forward-right-down one ([`crate::frames::flip`]).
 //!
-//! The MuJoCo plant leaves these actuators at zero control: the thrust reaches both plants as the
-//! same body wrench `B u` ([`super`]). MuJoCo's own transmission is used to check `B`
+//! The MuJoCo plant does not run these actuators (its own copy of the model drops them): the
+//! thrust reaches both plants as the same body wrench `B u` ([`super`]). MuJoCo's own transmission is used to check `B`
 //! (`tests/thrusters.rs`: the generalized force MuJoCo computes for a control equals `B u`).
 
 use nalgebra::{UnitQuaternion, Vector3};
@@ -42,7 +42,7 @@ pub fn read(m: &Model, body: usize) -> Result<ThrusterLayout, MjError> {
         if a.gear != [0.0, 0.0, 1.0, 0.0, 0.0, 0.0] {
             return bad(format!("gear = {:?}: a thruster pushes along its site's z axis, gear=\"0 0 1 0 0 0\"", a.gear));
         }
-        if !a.ctrl_limited || !(a.ctrl_range[0] < 0.0 && a.ctrl_range[1] > 0.0) {
+        if !(a.ctrl_limited && a.ctrl_range[0] < 0.0 && a.ctrl_range[1] > 0.0) {
             return bad(format!(
                 "needs ctrllimited=\"true\" and ctrlrange=\"-REVERSE FORWARD\" in N with both limits nonzero (got {:?})",
                 a.ctrl_range

@@ -32,10 +32,11 @@ pub use dynamics::{ThrusterBank, ThrusterModel};
 pub use layout::{MAX_THRUSTERS, Thruster, ThrusterLayout, Thrusts};
 
 /// The `[actuation]` table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(tag = "mode", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ActuationConfig {
     /// The paper's body wrench at the CG, clipped per axis (the default).
+    #[default]
     Paper,
     /// The model file's thrusters.
     Thrusters {
@@ -46,12 +47,6 @@ pub enum ActuationConfig {
         /// The thrusters' response.
         response: ThrusterModel,
     },
-}
-
-impl Default for ActuationConfig {
-    fn default() -> Self {
-        ActuationConfig::Paper
-    }
 }
 
 impl ActuationConfig {

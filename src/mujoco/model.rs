@@ -315,6 +315,27 @@ impl Model {
         unsafe { *self.raw().dof_parentid.add(i) }
     }
 
+    /// Make this model copy actuator-free for simulation: `nu = 0`, so that MuJoCo neither
+    /// computes the actuators' transmissions nor allocates their data. Only for a copy that no
+    /// `Data` has been made from yet, and only when no sensor could refer to an actuator (the model
+    /// has no sensors); returns whether it was done. The actuators' arrays stay in the model's
+    /// buffer (read before, by [`Model::actuator`]) and are freed with it.
+    pub fn drop_actuators(&mut self) -> bool {
+        let ptr = self.ptr.as_ptr();
+        // SAFETY: &mut self excludes readers, and the caller makes no Data from this copy before
+        // (Data::new takes the model by Arc after configuration); every engine loop over actuators
+        // (transmission, actuation, ctrl/act arrays in mj_makeData) is bounded by nu, and with no
+        // sensors nothing else indexes actuator arrays; the buffer itself is unchanged.
+        unsafe {
+            let m = &mut *ptr;
+            if m.nsensor != 0 || m.na != 0 {
+                return false;
+            }
+            m.nu = 0;
+        }
+        true
+    }
+
     /// Replace the mass (kg) and principal inertia (kg m^2) of body `id`, then recompute the
     /// model's derived constants (`mj_setConst`) so that nothing cached from the old values
     /// remains.

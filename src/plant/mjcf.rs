@@ -9,8 +9,9 @@
 //! (`density = viscosity = 0`); a site `NAME/cob` (centre of buoyancy) on the body; custom
 //! numerics `NAME/added_mass` (6), `NAME/damping_linear` (6), `NAME/damping_quadratic` (6),
 //! `NAME/buoyancy` (1). The control wrench is applied by the plugin at the body origin;
-//! actuators in the file, if any, are left at zero control, and other sites (such as the BlueROV2's
-//! thruster sites) are not read.
+//! actuators in the file, if any, are thrusters read by [`crate::actuation::from_mjcf`] (the
+//! MuJoCo plant's own copy of the model drops them: their thrust arrives through the plugin), and
+//! other sites are not read.
 //!
 //! Frames: see [`crate::frames`]; the file's body frame is forward-left-up (`T = diag(1,-1,-1)`
 //! from the paper's), which changes `r_B`'s sign in y and z only.

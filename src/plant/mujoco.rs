@@ -152,6 +152,9 @@ impl MujocoPlant {
         own.set_timestep(dt);
         own.set_integrator(Integrator::Rk4);
         own.disable_simple_dofs();
+        // the model's actuators (thrusters) are data for ftauv, whose thrust reaches MuJoCo
+        // through the plugin: MuJoCo need not compute their transmissions (27 % of a BlueROV2 step)
+        own.drop_actuators();
         let data = Data::new(Arc::new(own)).map_err(bad)?;
         let mut p = MujocoPlant {
             data,
