@@ -81,7 +81,8 @@ pub struct Allocation {
     pub u: Thrusts,
     /// The wrench they deliver, `B u`.
     pub achieved: Wrench,
-    /// Active-set iterations (0 for the pseudo-inverse).
+    /// Active-set iterations (0 for the pseudo-inverse, and for a QP whose optimum without
+    /// bounds is inside them).
     pub iterations: u32,
 }
 
@@ -99,6 +100,8 @@ pub struct Allocator {
     g: [[f64; 6]; MAX_THRUSTERS],
     /// `B^+` (n x 6).
     pinv: [[f64; 6]; MAX_THRUSTERS],
+    /// `K = H^-1 gamma B^T W^2` (n x 6): the QP's optimum without bounds is `K tau`.
+    k: [[f64; 6]; MAX_THRUSTERS],
 }
 
 impl Allocator {
@@ -126,8 +129,17 @@ impl Allocator {
                 *x = p[(i, k)];
             }
         }
+        let hm = DMatrix::from_fn(n, n, |r, c| h[r][c]);
+        let gm = DMatrix::from_fn(n, 6, |r, c| g[r][c]);
+        let km = hm.cholesky().expect("H = I + gamma B^T W^2 B is positive definite").solve(&gm);
+        let mut k = [[0.0; 6]; MAX_THRUSTERS];
+        for (i, row) in k.iter_mut().enumerate().take(n) {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = km[(i, j)];
+            }
+        }
         let (lo, hi) = layout.bounds();
-        Allocator { layout: layout.clone(), method, n, lo, hi, h, g, pinv }
+        Allocator { layout: layout.clone(), method, n, lo, hi, h, g, pinv, k }
     }
 
     /// The layout.
@@ -145,11 +157,11 @@ impl Allocator {
     pub fn allocate(&self, tau: &Wrench) -> Allocation {
         let t = tau.to_vector6();
         let mut u = [0.0; MAX_THRUSTERS];
-        for i in 0..self.n {
-            u[i] = (0..6).map(|k| self.pinv[i][k] * t[k]).sum();
-        }
         let iterations = match self.method {
             AllocationMethod::PseudoInverse => {
+                for i in 0..self.n {
+                    u[i] = (0..6).map(|k| self.pinv[i][k] * t[k]).sum();
+                }
                 let s = (0..self.n).map(|i| if u[i] > 0.0 { u[i] / self.hi[i] } else { u[i] / self.lo[i] }).fold(0.0, f64::max);
                 if s > 1.0 {
                     u.iter_mut().take(self.n).for_each(|x| *x /= s);
@@ -157,11 +169,19 @@ impl Allocator {
                 0
             }
             AllocationMethod::Qp => {
-                let mut c = [0.0; MAX_THRUSTERS];
+                // the optimum without bounds; when it is inside them it is the optimum
                 for i in 0..self.n {
-                    c[i] = (0..6).map(|k| self.g[i][k] * t[k]).sum();
+                    u[i] = (0..6).map(|k| self.k[i][k] * t[k]).sum();
                 }
-                self.active_set(&c, &mut u)
+                if (0..self.n).all(|i| u[i] >= self.lo[i] && u[i] <= self.hi[i]) {
+                    0
+                } else {
+                    let mut c = [0.0; MAX_THRUSTERS];
+                    for i in 0..self.n {
+                        c[i] = (0..6).map(|k| self.g[i][k] * t[k]).sum();
+                    }
+                    self.active_set(&c, &mut u)
+                }
             }
         };
         Allocation { u, achieved: self.layout.wrench(&u), iterations }
@@ -179,8 +199,8 @@ impl Allocator {
         j
     }
 
-    /// Primal active set from the clipped `u` (see the module documentation); returns the
-    /// iterations.
+    /// Primal active set from `u` clipped into the bounds (see the module documentation);
+    /// returns the iterations.
     fn active_set(&self, c: &Thrusts, u: &mut Thrusts) -> u32 {
         let n = self.n;
         // 0: free, -1: at its lower bound, +1: at its upper bound
@@ -365,8 +385,14 @@ mod tests {
                 let want = brute_force(&a, &tau);
                 let (jg, jw) = (a.objective(&tau, &got.u), a.objective(&tau, &want));
                 let du = (0..8).map(|i| (got.u[i] - want[i]).abs()).fold(0.0, f64::max);
-                assert!(du < 1e-6, "{priority:?} seed {seed}: thrusts differ by {du} N ({jg} vs {jw})");
+                // H's condition number is 1e8 to 1e10 (gamma w^2): the two computations agree in the
+                // objective to rounding, and in the thrusts to 1e-4 N (2e-6 of the limits)
+                assert!(jg - jw <= 1e-12 * jw.abs(), "{priority:?} seed {seed}: objective {jg} > {jw}");
+                assert!(du < 1e-4, "{priority:?} seed {seed}: thrusts differ by {du} N ({jg} vs {jw})");
                 assert!(got.iterations < 4 * 8 + 10, "the guard was reached");
+                if seed % 2 == 1 {
+                    assert!(got.iterations > 0, "seed {seed}: a wrench 3x the typical size should need the active set");
+                }
             }
         }
     }
