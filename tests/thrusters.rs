@@ -186,3 +186,20 @@ fn compare_marks_the_limit_cycle_as_sensitive() {
     assert!(ft.within_tolerance && !ft.sensitive, "{ft:?}");
     assert!(st.sensitive && st.passes(), "{st:?}");
 }
+
+/// The BlueROV2 Heavy on its T200 in a current (`scenarios/bluerov2-heavy-thrusters.toml`): both
+/// plants agree, and the thrusters stay inside their limits.
+#[test]
+fn the_bluerov2_flies_on_its_thrusters_on_both_plants() {
+    let mut s = Scenario::load("scenarios/bluerov2-heavy-thrusters.toml").unwrap();
+    s.duration_s = 30.0;
+    let run = |kind| experiment::run(&RunSpec::new(setup(kind, BLUEROV), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap();
+    let (a, m) = (run(PlantKind::Analytic), run(PlantKind::Mujoco));
+    let c = ftauv::compare::closed_loop::compare_outcomes(&a, &m);
+    assert!(c.within_tolerance, "{c:?}");
+    let tl = a.log.thrusters.as_ref().unwrap();
+    for (k, t) in tl.thrust.iter().enumerate() {
+        let [lo, hi] = tl.limits[k % 8];
+        assert!(*t >= lo - 1e-9 && *t <= hi + 1e-9, "{t} outside [{lo}, {hi}]");
+    }
+}
