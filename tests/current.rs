@@ -129,3 +129,22 @@ fn both_plants_agree_in_a_varying_current() {
     assert!(r.max_pos_err_m <= TOLERANCES.callback_pos_m, "{}", r.max_pos_err_m);
     assert!(r.max_att_err_rad <= TOLERANCES.callback_att_rad, "{}", r.max_att_err_rad);
 }
+
+/// A bad `[current]` in a scenario file names the field; an unknown field is refused.
+#[test]
+fn bad_currents_are_named() {
+    let base = Scenario::paper_thrusters_current().to_toml();
+    for (from, to, what) in [
+        ("speed_mps = 0.5", "speed_mps = -0.5", "current.speed_mps"),
+        ("speed_tau_s = 300.0", "speed_tau_s = 0.0", "current.variation.speed_tau_s"),
+        ("set_deg = 45.0", "set_deg = 45.0\nbogus = 1", "bogus"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let text = base.replacen(from, to, 1);
+        let msg = match Scenario::from_toml(&text) {
+            Err(e) => e.to_string(),
+            Ok(s) => s.validate().unwrap_err().to_string(),
+        };
+        assert!(msg.contains(what), "{what}: {msg}");
+    }
+}

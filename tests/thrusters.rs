@@ -193,7 +193,9 @@ fn compare_marks_the_limit_cycle_as_sensitive() {
 fn the_bluerov2_flies_on_its_thrusters_on_both_plants() {
     let mut s = Scenario::load("scenarios/bluerov2-heavy-thrusters.toml").unwrap();
     s.duration_s = 30.0;
-    let run = |kind| experiment::run(&RunSpec::new(setup(kind, BLUEROV), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap();
+    let run = |kind| {
+        experiment::run(&RunSpec::new(setup(kind, BLUEROV), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap()
+    };
     let (a, m) = (run(PlantKind::Analytic), run(PlantKind::Mujoco));
     let c = ftauv::compare::closed_loop::compare_outcomes(&a, &m);
     assert!(c.within_tolerance, "{c:?}");
@@ -202,4 +204,42 @@ fn the_bluerov2_flies_on_its_thrusters_on_both_plants() {
         let [lo, hi] = tl.limits[k % 8];
         assert!(*t >= lo - 1e-9 && *t <= hi + 1e-9, "{t} outside [{lo}, {hi}]");
     }
+}
+
+/// A thruster the file describes badly is refused with a message naming the actuator and what is
+/// wrong, and `run` exits 2 (a user's error) without writing a result.
+#[test]
+fn bad_thrusters_are_named() {
+    let text = std::fs::read_to_string(BLUEROV).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("gear=\"0 0 1 0 0 0\" ctrllimited", "gear=\"0 0 2 0 0 0\" ctrllimited", "gear"),
+        ("ctrlrange=\"-40.2 51.5\"", "ctrlrange=\"0 51.5\"", "ctrlrange"),
+        ("user=\"0.1 400 0.1 0 3.84e-4 3.00e-4 20 1.055\"", "user=\"0.1 400 0.1 0 3.84e-4 3.00e-4 20\"", "user values"),
+        ("user=\"0.1 400 0.1 0 3.84e-4 3.00e-4 20 1.055\"", "user=\"0.1 400 0.1 0 -3.84e-4 3.00e-4 20 1.055\"", "k_forward"),
+    ];
+    for (i, (from, to, what)) in cases.iter().enumerate() {
+        assert!(text.contains(from), "{from}");
+        let mut bad = text.replacen(from, to, 1);
+        if *what == "user values" {
+            bad = bad.replace("<size nuser_actuator=\"8\"/>", "<size nuser_actuator=\"7\"/>");
+        }
+        let path = dir.path().join(format!("bad{i}.xml"));
+        std::fs::write(&path, bad).unwrap();
+        let e = from_mjcf::load(&path).unwrap_err().to_string();
+        assert!(e.contains(what), "{what}: {e}");
+        let out = dir.path().join(format!("out{i}"));
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_ftauv"))
+            .args(["run", "--scenario", "paper-thrusters", "--model", path.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(what));
+        assert!(!out.join("manifest.json").exists());
+    }
+    // no model at all
+    let o =
+        std::process::Command::new(env!("CARGO_BIN_EXE_ftauv")).args(["run", "--scenario", "paper-thrusters"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--model"), "{}", String::from_utf8_lossy(&o.stderr));
 }
