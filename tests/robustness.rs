@@ -281,6 +281,65 @@ proptest! {
     }
 }
 
+#[cfg(feature = "mujoco")]
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, ..config() })]
+
+    /// Mutated thruster models (the BlueROV2 Heavy's eight T200 as MJCF actuators): a clear
+    /// error, or thrusters both plants fly briefly in a current (or fail cleanly).
+    #[test]
+    fn mutated_thruster_models_error_clearly_or_run(ms in proptest::collection::vec(mutation(), 1..3)) {
+        use ftauv::experiment::{PlantKind, PlantSetup};
+        use ftauv::plant::Coupling;
+        let mut text = std::fs::read("models/bluerov2-heavy.xml").unwrap();
+        for m in &ms {
+            text = apply(&text, m, b'"');
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("m.xml");
+        std::fs::write(&path, &text).unwrap();
+        let mut s = Scenario::load("scenarios/bluerov2-heavy-thrusters.toml").unwrap();
+        s.duration_s = 0.05;
+        for kind in [PlantKind::Analytic, PlantKind::Mujoco] {
+            let r = PlantSetup::new(kind, Coupling::Callback, Some(std::path::Path::new(&path)))
+                .and_then(|p| RunSpec::new(p, SchemeKind::FtOutput, s.clone()))
+                .and_then(|spec| experiment::run(&spec).map(|_| ()));
+            if let Err(e) = r {
+                assert_clear(&format!("{:#}", anyhow::Error::from(e)));
+            }
+        }
+    }
+
+    /// Mutated thruster-and-current scenarios (`paper-thrusters-current` as a file): a clear
+    /// error, or a scenario that round-trips and runs briefly on the thrusters (or fails cleanly).
+    #[test]
+    fn mutated_thruster_scenarios_error_clearly_or_run(ms in proptest::collection::vec(mutation(), 1..4)) {
+        use ftauv::experiment::{PlantKind, PlantSetup};
+        use ftauv::plant::Coupling;
+        let mut text = Scenario::paper_thrusters_current().to_toml().into_bytes();
+        for m in &ms {
+            text = apply(&text, m, b'=');
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.toml");
+        std::fs::write(&path, &text).unwrap();
+        match Scenario::load(path.to_str().unwrap()) {
+            Err(e) => assert_clear(&e.to_string()),
+            Ok(s) => {
+                let back = Scenario::from_toml(&s.to_toml()).expect("the echo parses");
+                prop_assert_eq!(&back, &s);
+                if let Some(q) = short(&s) {
+                    let p = PlantSetup::new(PlantKind::Analytic, Coupling::Callback, Some(std::path::Path::new("models/kambara-thrusters.xml"))).unwrap();
+                    let r = RunSpec::new(p, SchemeKind::FtOutput, q).and_then(|spec| experiment::run(&spec).map(|_| ()));
+                    if let Err(e) = r {
+                        assert_clear(&format!("{:#}", anyhow::Error::from(e)));
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// Every fixed-length array of a scenario file rejects an extra element, naming the field.
 #[test]
 fn every_fixed_length_array_rejects_extra_elements() {
