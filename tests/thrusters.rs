@@ -243,3 +243,35 @@ fn bad_thrusters_are_named() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--model"), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// The propeller response in the closed loop (BlueROV2 Heavy, T200 with a 20 rad/s dead band):
+/// both plants agree, and the dead zone shows in the log: no thrust is ever between zero and the
+/// dead band's (k n0^2: 0.154 N forward, 0.120 N reverse), and nonzero set-points do meet zero
+/// thrust.
+#[test]
+fn the_propeller_model_flies_with_its_dead_zone() {
+    let mut s = Scenario::load("scenarios/bluerov2-heavy-thrusters.toml").unwrap();
+    s.duration_s = 30.0;
+    s.actuation = ftauv::actuation::ActuationConfig::Thrusters {
+        allocation: AllocationMethod::Qp,
+        priority: Priority::Attitude,
+        response: ftauv::actuation::ThrusterModel::Propeller,
+    };
+    let run = |kind| {
+        experiment::run(&RunSpec::new(setup(kind, BLUEROV), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap()
+    };
+    let (a, m) = (run(PlantKind::Analytic), run(PlantKind::Mujoco));
+    assert!(ftauv::compare::closed_loop::compare_outcomes(&a, &m).within_tolerance);
+    let tl = a.log.thrusters.as_ref().unwrap();
+    let (fwd, rev) = (3.84e-4 * 20.0 * 20.0, 3.00e-4 * 20.0 * 20.0);
+    let mut silent = 0;
+    for (&set, &thrust) in tl.set.iter().zip(&tl.thrust) {
+        assert!(
+            thrust == 0.0 || thrust >= fwd * (1.0 - 1e-9) || thrust <= -rev * (1.0 - 1e-9),
+            "{thrust} N inside the dead band"
+        );
+        silent += (thrust == 0.0 && set != 0.0) as usize;
+    }
+    eprintln!("{silent} thruster-records with a set-point and no thrust");
+    assert!(silent > 0, "the dead band was never exercised");
+}
