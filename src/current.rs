@@ -217,10 +217,12 @@ impl Current {
         self.knots[k] * (1.0 - f) + self.knots[k + 1] * f
     }
 
-    /// `a_c^n(t) = d v_c^n / dt` (m/s^2, NED; the slope of the piece, right-continuous).
+    /// `a_c^n(t) = d v_c^n / dt` (m/s^2, NED; the slope of the piece, right-continuous; zero
+    /// before the first knot and after the last, where the velocity is held).
     #[inline]
     pub fn acceleration(&self, t: f64) -> Vector3<f64> {
-        if self.knots.len() == 1 {
+        let s = (t - self.t0) / self.h;
+        if self.knots.len() == 1 || s < 0.0 || s >= (self.knots.len() - 1) as f64 {
             return Vector3::zeros();
         }
         let (k, _) = self.piece(t);
@@ -274,6 +276,10 @@ mod tests {
         other.variation.as_mut().unwrap().seed = 4;
         assert_ne!(a, Current::new(&other, 0.0, 100.0).unwrap());
         assert!((a.velocity(0.0) - direction(30.0, 5.0) * 0.5).norm() < 1e-15, "starts at the mean");
+        // past the last knot the velocity is held and the acceleration is zero
+        let end = a.t0 + a.h * (a.knots.len() - 1) as f64;
+        assert_eq!(a.velocity(end + 5.0), a.velocity(end + 1.0));
+        assert_eq!(a.acceleration(end + 1.0), Vector3::zeros());
         for i in 0..1000 {
             let t = i as f64 * 0.1 + 1e-9;
             let s = a.velocity(t).norm();
