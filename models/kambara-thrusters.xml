@@ -36,9 +36,11 @@
     geom (no floor: the vehicle is submerged). The geoms are visual only: the explicit <inertial>
     element defines the mass properties.
 
-    THRUSTERS: NOT THE PUBLISHED VEHICLE'S. The real Kambara has five thrusters and no sway
-      thruster (its developers' descriptions); no source with their positions, axes or limits was
-      found, so this file does not model them. It is instead a documented, fully actuated variant,
+    THRUSTERS: NOT THE PUBLISHED VEHICLE'S. The real Kambara's thrusters are described by its
+      developers (Wettergreen, Gaskett and Zelinsky, "Autonomous Guidance and Control for an
+      Underwater Robotic Vehicle", FSR 1999, sec. 1.1; models/kambara.xml's comment counts five),
+      but only the opening of that text was readable here: no positions, axes or limits, so this
+      file does not model them. It is instead a documented, fully actuated variant,
       sized so that the paper's study is feasible: eight thrusters in the BlueROV2 Heavy's pattern
       at Kambara's scale, all in the CG's horizontal plane (no coupling of the horizontal thrust
       into roll or pitch):
