@@ -81,10 +81,9 @@ fn sensors(c: &mut Criterion) {
     }
 }
 
-/// Actuation per plant step: an 8-thruster allocation (QP and pseudo-inverse, on a reachable and
-/// on an out-of-reach wrench), the thrusters' response (set, thrusts at a stage, finish), and the
-/// current's flow at a stage; and one analytic plant step in a current against one in still water.
-fn actuation(c: &mut Criterion) {
+/// The 8 thrusters of `models/kambara-thrusters.xml` (read through MuJoCo): allocation and response.
+#[cfg(feature = "mujoco")]
+fn thrusters(c: &mut Criterion) {
     use ftauv::actuation::{AllocationMethod, Allocator, MAX_THRUSTERS, Priority, ThrusterBank, ThrusterModel, from_mjcf};
     let layout = from_mjcf::load(std::path::Path::new("models/kambara-thrusters.xml")).unwrap();
     let reachable = Wrench::new(Vector3::new(600.0, -300.0, 150.0), Vector3::new(60.0, -40.0, 30.0));
@@ -115,6 +114,14 @@ fn actuation(c: &mut Criterion) {
             })
         });
     }
+}
+
+/// Actuation per plant step: an 8-thruster allocation (QP and pseudo-inverse, on a reachable and
+/// on an out-of-reach wrench), the thrusters' response (set, thrusts at a stage, finish), and the
+/// current's flow at a stage; and one analytic plant step in a current against one in still water.
+fn actuation(c: &mut Criterion) {
+    #[cfg(feature = "mujoco")]
+    thrusters(c);
     let sc = Scenario::paper_thrusters_current();
     let current = sc.current_from(0.0).unwrap().unwrap();
     let q = sc.initial_state().q;
@@ -162,12 +169,14 @@ fn whole_scenario(c: &mut Criterion) {
         g.bench_function(format!("{name}: + metrics + feasibility"), |b| b.iter(|| black_box(experiment::run(&spec).unwrap())));
     }
     // the same run on the eight thrusters, and on them in a current (continuous control)
+    #[cfg(feature = "mujoco")]
     let model = ftauv::experiment::PlantSetup::new(
         ftauv::experiment::PlantKind::Analytic,
         ftauv::plant::Coupling::Callback,
         Some(std::path::Path::new("models/kambara-thrusters.xml")),
     )
     .unwrap();
+    #[cfg(feature = "mujoco")]
     for sc in [Scenario::paper_thrusters(), Scenario::paper_thrusters_current()] {
         let name = sc.name.clone();
         let spec = RunSpec::new(model.clone(), SchemeKind::FtOutput, sc).unwrap();

@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 
-use ftauv::current::{Current, CurrentConfig, Variation};
+use ftauv::current::{Current, CurrentConfig};
 use ftauv::plant::{AnalyticPlant, HeldForces, Plant, PlantState, StageForces};
 use ftauv::scenario::Scenario;
 use ftauv::vehicle::VehicleParams;
@@ -103,6 +103,7 @@ fn still_water_is_the_paper_model() {
 #[test]
 fn both_plants_agree_in_a_varying_current() {
     use ftauv::compare::{TOLERANCES, open_loop};
+    use ftauv::current::Variation;
     use ftauv::experiment::{PlantKind, PlantSetup};
     use ftauv::plant::Coupling;
     let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(std::path::Path::new("models/kambara.xml"))).unwrap();

@@ -104,6 +104,11 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     let mut thruster_outcomes = vec![];
     let dir = if a.no_thrusters {
         dir
+    } else if !cfg!(feature = "mujoco") {
+        // the thrusters are read from the MJCF through MuJoCo
+        md.push_str("## On thrusters, and in a current\n\nLeft out: this build has no MuJoCo (built with --no-default-features), which reads the thrusters from the model file.\n");
+        eprintln!("note: the thruster section is left out: this build has no MuJoCo to read the thrusters' model file");
+        dir
     } else {
         let (dir, outcomes, section) = thrusters(a, dir)?;
         md.push_str(&section);
