@@ -250,6 +250,32 @@ proptest! {
     }
 }
 
+/// The model file `model` after the mutations `ms`: a clear error, or `s` runs briefly with the
+/// ft-output scheme on each of `setups` (or fails cleanly).
+#[cfg(feature = "mujoco")]
+fn mutated_model_runs(
+    model: &str,
+    ms: &[Mutation],
+    s: &Scenario,
+    setups: &[(ftauv::experiment::PlantKind, ftauv::plant::Coupling)],
+) {
+    let mut text = std::fs::read(model).unwrap();
+    for m in ms {
+        text = apply(&text, m, b'"');
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("m.xml");
+    std::fs::write(&path, &text).unwrap();
+    for &(kind, coupling) in setups {
+        let r = ftauv::experiment::PlantSetup::new(kind, coupling, Some(std::path::Path::new(&path)))
+            .and_then(|p| RunSpec::new(p, SchemeKind::FtOutput, s.clone()))
+            .and_then(|spec| experiment::run(&spec).map(|_| ()));
+        if let Err(e) = r {
+            assert_clear(&format!("{:#}", anyhow::Error::from(e)));
+        }
+    }
+}
+
 #[cfg(feature = "mujoco")]
 proptest! {
     #![proptest_config(ProptestConfig { cases: 300, ..config() })]
@@ -258,26 +284,12 @@ proptest! {
     /// built from that runs briefly on MuJoCo (or fails cleanly), with either coupling.
     #[test]
     fn mutated_models_error_clearly_or_run(ms in proptest::collection::vec(mutation(), 1..3)) {
-        use ftauv::experiment::{PlantKind, PlantSetup};
+        use ftauv::experiment::PlantKind;
         use ftauv::plant::Coupling;
-        let mut text = std::fs::read("models/kambara.xml").unwrap();
-        for m in &ms {
-            text = apply(&text, m, b'"');
-        }
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("m.xml");
-        std::fs::write(&path, &text).unwrap();
         let mut s = Scenario::paper();
         s.duration_s = 0.05;
         s.control = ftauv::scenario::ControlTiming::Sampled { rate_hz: 1000.0, discretization: Default::default() };
-        for coupling in [Coupling::Callback, Coupling::Xfrc] {
-            let r = PlantSetup::new(PlantKind::Mujoco, coupling, Some(std::path::Path::new(&path)))
-                .and_then(|p| RunSpec::new(p, SchemeKind::FtOutput, s.clone()))
-                .and_then(|spec| experiment::run(&spec).map(|_| ()));
-            if let Err(e) = r {
-                assert_clear(&format!("{:#}", anyhow::Error::from(e)));
-            }
-        }
+        mutated_model_runs("models/kambara.xml", &ms, &s, &[(PlantKind::Mujoco, Coupling::Callback), (PlantKind::Mujoco, Coupling::Xfrc)]);
     }
 }
 
@@ -289,25 +301,11 @@ proptest! {
     /// error, or thrusters both plants fly briefly in a current (or fail cleanly).
     #[test]
     fn mutated_thruster_models_error_clearly_or_run(ms in proptest::collection::vec(mutation(), 1..3)) {
-        use ftauv::experiment::{PlantKind, PlantSetup};
+        use ftauv::experiment::PlantKind;
         use ftauv::plant::Coupling;
-        let mut text = std::fs::read("models/bluerov2-heavy.xml").unwrap();
-        for m in &ms {
-            text = apply(&text, m, b'"');
-        }
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("m.xml");
-        std::fs::write(&path, &text).unwrap();
         let mut s = Scenario::load("scenarios/bluerov2-heavy-thrusters.toml").unwrap();
         s.duration_s = 0.05;
-        for kind in [PlantKind::Analytic, PlantKind::Mujoco] {
-            let r = PlantSetup::new(kind, Coupling::Callback, Some(std::path::Path::new(&path)))
-                .and_then(|p| RunSpec::new(p, SchemeKind::FtOutput, s.clone()))
-                .and_then(|spec| experiment::run(&spec).map(|_| ()));
-            if let Err(e) = r {
-                assert_clear(&format!("{:#}", anyhow::Error::from(e)));
-            }
-        }
+        mutated_model_runs("models/bluerov2-heavy.xml", &ms, &s, &[(PlantKind::Analytic, Coupling::Callback), (PlantKind::Mujoco, Coupling::Callback)]);
     }
 
     /// Mutated thruster-and-current scenarios (`paper-thrusters-current` as a file): a clear
