@@ -68,7 +68,8 @@ enum Command {
     Schemes,
     /// Print a scenario (preset or file) as a complete TOML file.
     Scenario {
-        /// `paper`, `paper-disturbed`, or a .toml path.
+        /// A preset (`paper`, `paper-disturbed`, `paper-realistic`, `paper-thrusters`,
+        /// `paper-thrusters-current`) or a .toml path.
         #[arg(default_value = "paper")]
         scenario: String,
     },

@@ -21,7 +21,8 @@ pub struct RunArgs {
     /// Control scheme, by its registered name (`ftauv schemes` lists them).
     #[arg(long, default_value = "ft-output")]
     pub scheme: SchemeName,
-    /// `paper`, `paper-disturbed`, or a scenario .toml file.
+    /// A preset (`paper`, `paper-disturbed`, `paper-realistic`, `paper-thrusters`,
+    /// `paper-thrusters-current`) or a scenario .toml file.
     #[arg(long, default_value = "paper")]
     pub scenario: String,
     /// Output directory (default: results/<scenario>-<plant>-<scheme>).
