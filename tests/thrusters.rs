@@ -275,3 +275,18 @@ fn the_propeller_model_flies_with_its_dead_zone() {
     eprintln!("{silent} thruster-records with a set-point and no thrust");
     assert!(silent > 0, "the dead band was never exercised");
 }
+
+/// `paper`'s thruster section flies only a thruster model of the studied vehicle: another
+/// vehicle's is refused (exit 2) before anything runs.
+#[test]
+fn paper_refuses_another_vehicles_thrusters() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_ftauv"))
+        .args(["paper", "--vehicle", "vehicles/bluerov2-heavy.toml", "--thruster-model", KAMBARA, "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another vehicle"));
+    assert!(!out.join("manifest.json").exists());
+}

@@ -26,10 +26,11 @@ pub struct PaperArgs {
     /// The feasible force limit compared with the paper's 500 N (N), in (0, 1e6].
     #[arg(long, default_value_t = 1000.0)]
     pub feasible_force: f64,
-    /// The vehicle model with thrusters for the report's thruster section (its hydrodynamics
-    /// must be the studied vehicle's).
-    #[arg(long, default_value = "models/kambara-thrusters.xml")]
-    pub thruster_model: PathBuf,
+    /// The vehicle model with thrusters for the report's thruster section: its vehicle must be
+    /// the studied one (default `models/kambara-thrusters.xml` when the studied vehicle is
+    /// Kambara; for another vehicle without this option the section is left out, with a note).
+    #[arg(long)]
+    pub thruster_model: Option<PathBuf>,
     /// Leave the thruster section out.
     #[arg(long)]
     pub no_thrusters: bool,
@@ -38,13 +39,40 @@ pub struct PaperArgs {
     pub overrides: Overrides,
 }
 
+/// The default thruster model (Kambara's fully actuated variant).
+const KAMBARA_THRUSTERS: &str = "models/kambara-thrusters.xml";
+
+/// The model the thruster section flies: `--thruster-model` (whose vehicle must be the studied
+/// one: a usage error otherwise), or Kambara's variant when the studied vehicle is Kambara and the
+/// file is there; `Ok(Err(why))` when the section is left out.
+fn thruster_model(a: &PaperArgs, plant: &crate::experiment::PlantSetup) -> Result<Result<PathBuf, String>, Failure> {
+    use crate::experiment::{PlantKind, PlantSetup};
+    let studied = plant.nominal().map_err(super::experiment_failure)?;
+    let explicit = a.thruster_model.is_some();
+    let path = a.thruster_model.clone().unwrap_or_else(|| PathBuf::from(KAMBARA_THRUSTERS));
+    let theirs =
+        match PlantSetup::new(PlantKind::Analytic, crate::plant::Coupling::Callback, Some(&path)).and_then(|s| s.nominal()) {
+            Ok(p) => p,
+            Err(e) if explicit => return Err(super::experiment_failure(e)),
+            Err(e) => return Ok(Err(format!("the default thruster model could not be read ({e}); give --thruster-model FILE"))),
+        };
+    if theirs != studied {
+        let why = format!(
+            "the thruster model {} describes another vehicle than the studied one; give --thruster-model with the studied vehicle's thrusters",
+            path.display()
+        );
+        return if explicit { Err(Failure::Usage(anyhow::anyhow!(why))) } else { Ok(Err(why)) };
+    }
+    Ok(Ok(path))
+}
+
 /// The thruster section: its runs (on the plant of `a` with the thruster model), their files,
 /// `thrusters/thrusters.json`, the figure, and the markdown.
-fn thrusters(a: &PaperArgs, dir: OutDir) -> Result<(OutDir, Vec<crate::experiment::Outcome>, String), Failure> {
+fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<crate::experiment::Outcome>, String), Failure> {
     use crate::report::thruster_report;
     let cases = super::thruster_cases(&a.overrides, a.plant.needs_sampled_control())?;
     let mut args = a.plant.clone();
-    args.model = Some(a.thruster_model.clone());
+    args.model = Some(model.to_path_buf());
     args.vehicle = None;
     let plant = args.setup()?;
     eprintln!("running the thruster section ({} cases) on the {} plant ...", cases.len(), plant.name());
@@ -54,7 +82,7 @@ fn thrusters(a: &PaperArgs, dir: OutDir) -> Result<(OutDir, Vec<crate::experimen
     let rows = thruster_report::rows(&labels, &outcomes);
     let json = serde_json::json!({
         "plant": plant.name(),
-        "model": a.thruster_model.display().to_string(),
+        "model": model.display().to_string(),
         "rows": rows,
         "provenance": outcomes.first().map(|o| &o.provenance),
     });
@@ -69,7 +97,7 @@ fn thrusters(a: &PaperArgs, dir: OutDir) -> Result<(OutDir, Vec<crate::experimen
                 .map_err(Failure::Runtime)?;
         }
     }
-    let md = thruster_report::markdown(plant.name(), &a.thruster_model.display().to_string(), &rows);
+    let md = thruster_report::markdown(plant.name(), &model.display().to_string(), &rows);
     Ok((dir, outcomes, md))
 }
 
@@ -77,6 +105,15 @@ fn thrusters(a: &PaperArgs, dir: OutDir) -> Result<(OutDir, Vec<crate::experimen
 pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     let cases = super::paper_cases(a.feasible_force, &a.overrides, a.plant.needs_sampled_control())?;
     let plant = a.plant.setup()?;
+    // the thruster section's model, checked before anything runs
+    let thruster_plan = if a.no_thrusters {
+        None
+    } else if !cfg!(feature = "mujoco") {
+        Some(Err("this build has no MuJoCo (built with --no-default-features), which reads the thrusters from the model file"
+            .to_string()))
+    } else {
+        Some(thruster_model(a, &plant)?)
+    };
     let schemes = [
         SchemeKind::FtOutput,
         SchemeKind::Backstepping,
@@ -102,18 +139,19 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     }
     let mut md = paper_report::markdown(plant.name(), &pairs, &figures);
     let mut thruster_outcomes = vec![];
-    let dir = if a.no_thrusters {
-        dir
-    } else if !cfg!(feature = "mujoco") {
-        // the thrusters are read from the MJCF through MuJoCo
-        md.push_str("## On thrusters, and in a current\n\nLeft out: this build has no MuJoCo (built with --no-default-features), which reads the thrusters from the model file.\n");
-        eprintln!("note: the thruster section is left out: this build has no MuJoCo to read the thrusters' model file");
-        dir
-    } else {
-        let (dir, outcomes, section) = thrusters(a, dir)?;
-        md.push_str(&section);
-        thruster_outcomes = outcomes;
-        dir
+    let dir = match thruster_plan {
+        None => dir,
+        Some(Ok(model)) => {
+            let (dir, outcomes, section) = thrusters(a, &model, dir)?;
+            md.push_str(&section);
+            thruster_outcomes = outcomes;
+            dir
+        }
+        Some(Err(why)) => {
+            md.push_str(&format!("## On thrusters, and in a current\n\nLeft out: {why}.\n"));
+            eprintln!("note: the thruster section is left out: {why}");
+            dir
+        }
     };
     dir.put_bytes("report.md", md.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
