@@ -128,22 +128,23 @@ impl PlantSetup {
         }
     }
 
-    /// The thrusters of the model file, configured by `cfg` (`None` in the paper's mode). Both
-    /// plants take them from the same file.
-    pub fn thrusters(
+    /// The nominal vehicle ([`PlantSetup::nominal`]) and the thrusters of the model file,
+    /// configured by `cfg` (`None` in the paper's mode), from one load of the file. Both plants
+    /// take them from the same file.
+    pub fn nominal_and_thrusters(
         &self,
         cfg: &crate::actuation::ActuationConfig,
-    ) -> Result<Option<crate::actuation::Thrusters>, ExperimentError> {
+    ) -> Result<(VehicleParams, Option<crate::actuation::Thrusters>), ExperimentError> {
         if cfg.is_paper() {
-            return Ok(None);
+            return Ok((self.nominal()?, None));
         }
         let Some(_file) = &self.model else {
             return Err(ExperimentError::NeedsThrusterModel);
         };
         #[cfg(feature = "mujoco")]
         {
-            let layout = crate::actuation::from_mjcf::load(&_file.path).map_err(ExperimentError::Model)?;
-            Ok(crate::actuation::Thrusters::new(cfg, &layout))
+            let (nominal, layout) = crate::actuation::from_mjcf::load_vehicle(&_file.path).map_err(ExperimentError::Model)?;
+            Ok((nominal, crate::actuation::Thrusters::new(cfg, &layout)))
         }
         #[cfg(not(feature = "mujoco"))]
         Err(ExperimentError::NoMujoco)
@@ -227,8 +228,7 @@ impl RunSpec {
         {
             return Err(ExperimentError::XfrcNeedsSampledControl);
         }
-        let nominal = plant.nominal()?;
-        let thrusters = plant.thrusters(&scenario.actuation)?;
+        let (nominal, thrusters) = plant.nominal_and_thrusters(&scenario.actuation)?;
         Ok(RunSpec { plant, scheme, scenario, nominal, thrusters })
     }
 

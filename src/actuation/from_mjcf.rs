@@ -76,7 +76,13 @@ pub fn read(m: &Model, body: usize) -> Result<ThrusterLayout, MjError> {
 
 /// Load `path` and read its thrusters.
 pub fn load(path: &std::path::Path) -> Result<ThrusterLayout, MjError> {
+    Ok(load_vehicle(path)?.1)
+}
+
+/// Load `path` once and read its nominal vehicle parameters ([`crate::plant::mjcf::read`]) and its
+/// thrusters.
+pub fn load_vehicle(path: &std::path::Path) -> Result<(crate::vehicle::VehicleParams, ThrusterLayout), MjError> {
     let m = Model::load(path)?;
-    let (layout, _) = crate::plant::mjcf::read(&m)?;
-    read(&m, layout.body)
+    let (layout, params) = crate::plant::mjcf::read(&m)?;
+    Ok((params, read(&m, layout.body)?))
 }
