@@ -347,26 +347,56 @@ pub fn run_on(plant: &mut dyn Plant, spec: &RunSpec) -> Result<Log, RunError> {
 /// As [`run_on`], returning the log up to a failure too.
 pub fn run_on_keeping_log(plant: &mut dyn Plant, spec: &RunSpec) -> (Log, Result<(), RunError>) {
     let reference: Arc<dyn Reference> = Arc::new(spec.scenario.reference.clone());
+    let mut log = Log::new(spec.scenario.steps() + 1, reference.clone(), spec.scenario.disturbance);
+    let r = run_into(plant, spec, &reference, &mut log);
+    (log, r)
+}
+
+/// Run the scheme of `spec` on `plant` (in its initial state), handing every record to `rec`.
+pub fn run_into(
+    plant: &mut dyn Plant,
+    spec: &RunSpec,
+    reference: &Arc<dyn Reference>,
+    rec: &mut dyn crate::runner::Recorder,
+) -> Result<(), RunError> {
     let sc = &spec.scenario;
     // the water the run happens in (set on the plant, so both plants see the same flow)
-    let current = sc.current_from(plant.time()).map_err(|e| PlantError::Setup(e.to_string()));
-    if let Err(e) = current.and_then(|c| plant.set_current(c)) {
-        return (Log::new(0, reference.clone(), sc.disturbance), Err(e.into()));
-    }
+    let current = sc.current_from(plant.time()).map_err(|e| PlantError::Setup(e.to_string()))?;
+    plant.set_current(current)?;
     let cfg = LoopConfig {
         steps: sc.steps(),
         timing: sc.control,
         saturation: sc.limits,
         disturbance: sc.disturbance,
         observer_init: sc.observer_init(),
-        reference: &reference,
+        reference,
         nominal_m1: spec.nominal.m1,
         sensors: &sc.sensors,
         thrusters: spec.thrusters.as_ref(),
     };
-    match registry::find(spec.scheme.name()) {
-        Ok(def) => def.run(plant, spec, &cfg),
-        Err(e) => (Log::new(0, reference.clone(), sc.disturbance), Err(RunError::UnknownScheme(e))),
+    registry::find(spec.scheme.name()).map_err(RunError::UnknownScheme)?.run(plant, spec, &cfg, rec)
+}
+
+/// Run a specification keeping only its metrics, computed as it runs
+/// ([`crate::metrics::online`]): what a sweep runs. The true parameters are `spec`'s scenario's
+/// uncertainty applied to its nominal vehicle, as in [`run`].
+pub fn run_metrics(spec: &RunSpec) -> Result<Metrics, ExperimentError> {
+    let sc = &spec.scenario;
+    let true_params = sc.uncertainty.apply(&spec.nominal)?;
+    let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
+    let x0 = sc.initial_state();
+    let mut plant = spec.plant.build(&true_params, sc.dt_s, 0.0, &x0)?;
+    let end = plant.time() + sc.steps() as f64 * sc.dt_s;
+    let mut online = crate::metrics::online::OnlineMetrics::new(reference.clone(), &sc.limits, sc.steps_per_sample(), end);
+    match run_into(plant.as_mut(), spec, &reference, &mut online) {
+        Ok(()) => Ok(online.finish()),
+        Err(source) => Err(ExperimentError::Run {
+            scheme: spec.scheme.name().to_string(),
+            plant: spec.plant.name(),
+            scenario: sc.name.clone(),
+            source,
+            log: None,
+        }),
     }
 }
 

@@ -284,6 +284,28 @@ impl Log {
     }
 }
 
+/// The log keeps every record.
+impl crate::runner::Recorder for Log {
+    fn thrusters(&mut self, layout: &crate::actuation::ThrusterLayout, records: usize) {
+        self.thrusters = Some(ThrusterLog::new(layout, records));
+    }
+
+    #[inline]
+    fn thrust(&mut self, set: &crate::actuation::Thrusts, thrust: &crate::actuation::Thrusts) {
+        if let Some(tl) = &mut self.thrusters {
+            tl.push(set, thrust);
+        }
+    }
+
+    #[inline]
+    fn record(&mut self, rec: Record, seen: &PlantState, ideal: bool) {
+        self.records.push(rec);
+        if !ideal {
+            self.measured.push(*seen);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

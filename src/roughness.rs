@@ -18,7 +18,6 @@
 
 use serde::Serialize;
 
-use crate::metrics::TAIL_S;
 use crate::wrench::Wrench;
 
 /// The roughness of one 3-vector signal.
@@ -47,7 +46,7 @@ pub struct Roughness {
     pub moment: SignalRoughness,
 }
 
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Sums {
     tv: f64,
     flips: usize,
@@ -77,20 +76,70 @@ impl Roughness {
     /// From the applied wrench at the control instants `(t_k, tau_k)`, in time order.
     pub fn of(samples: impl IntoIterator<Item = (f64, Wrench)>) -> Self {
         let v: Vec<(f64, Wrench)> = samples.into_iter().collect();
-        let (Some(first), Some(last)) = (v.first(), v.last()) else { return Roughness::default() };
-        let (t0, t_end) = (first.0, last.0);
-        let tail_from = v.partition_point(|(t, _)| *t < t_end - TAIL_S - 1e-9);
-        let t_tail = v.get(tail_from).map_or(t_end, |x| x.0);
-        let (mut f, mut m, mut ft, mut mt) = (Sums::default(), Sums::default(), Sums::default(), Sums::default());
-        for k in 1..v.len() {
-            let (a, b) = (&v[k - 1].1, &v[k].1);
-            f.add(&a.force, &b.force);
-            m.add(&a.moment, &b.moment);
-            if k > tail_from {
-                ft.add(&a.force, &b.force);
-                mt.add(&a.moment, &b.moment);
+        let Some(last) = v.last() else { return Roughness::default() };
+        let mut acc = RoughnessAcc::new(last.0);
+        for (t, w) in v {
+            acc.push(t, w);
+        }
+        acc.finish()
+    }
+    /// Whether the command chatters: its sign reverses at more than 1 % of the tail's samples
+    /// on some axis (a smooth command: about 1e-4).
+    pub fn chatters(&self) -> bool {
+        self.force.sign_change_share_tail > 0.01 || self.moment.sign_change_share_tail > 0.01
+    }
+}
+
+/// [`Roughness::of`] one control instant at a time, for a signal that ends at a known time
+/// (the tail is its last 20 s).
+#[derive(Clone, Copy, Debug)]
+pub struct RoughnessAcc {
+    tail_from: f64,
+    first: Option<f64>,
+    prev: Option<(f64, Wrench)>,
+    /// The time of the first sample in the tail.
+    tail_t: Option<f64>,
+    sums: [Sums; 4],
+}
+
+impl RoughnessAcc {
+    /// For a signal whose last sample is at `end` (s).
+    pub fn new(end: f64) -> Self {
+        RoughnessAcc {
+            tail_from: crate::metrics::tail_from(end),
+            first: None,
+            prev: None,
+            tail_t: None,
+            sums: [Sums::default(); 4],
+        }
+    }
+
+    /// The next control instant.
+    #[inline]
+    pub fn push(&mut self, t: f64, w: Wrench) {
+        if self.first.is_none() {
+            self.first = Some(t);
+        }
+        if self.tail_t.is_none() && t >= self.tail_from {
+            self.tail_t = Some(t);
+        }
+        if let Some((tp, a)) = self.prev {
+            let [f, m, ft, mt] = &mut self.sums;
+            f.add(&a.force, &w.force);
+            m.add(&a.moment, &w.moment);
+            if tp >= self.tail_from {
+                ft.add(&a.force, &w.force);
+                mt.add(&a.moment, &w.moment);
             }
         }
+        self.prev = Some((t, w));
+    }
+
+    /// The roughness of the instants pushed.
+    pub fn finish(&self) -> Roughness {
+        let (Some(t0), Some((t_end, _))) = (self.first, self.prev) else { return Roughness::default() };
+        let t_tail = self.tail_t.unwrap_or(t_end);
+        let [f, m, ft, mt] = self.sums;
         let signal = |all: Sums, tail: Sums| SignalRoughness {
             tv_per_s: per_s(all.tv, t_end - t0),
             tv_per_s_tail: per_s(tail.tv, t_end - t_tail),
@@ -100,12 +149,6 @@ impl Roughness {
             max_step_tail: tail.max_step,
         };
         Roughness { force: signal(f, ft), moment: signal(m, mt) }
-    }
-
-    /// Whether the command chatters: its sign reverses at more than 1 % of the tail's samples
-    /// on some axis (a smooth command: about 1e-4).
-    pub fn chatters(&self) -> bool {
-        self.force.sign_change_share_tail > 0.01 || self.moment.sign_change_share_tail > 0.01
     }
 }
 

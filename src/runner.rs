@@ -211,6 +211,21 @@ impl LoopConfig<'_> {
     }
 }
 
+/// Where the loop's records go, in time order: a [`Log`] keeps every one; a
+/// [`crate::metrics::online::OnlineMetrics`] reduces them to the run's metrics as they come
+/// (what a sweep uses: nothing of the run is kept).
+///
+/// Per instant the loop calls [`Recorder::thrust`] (runs with thrusters only) and then
+/// [`Recorder::record`].
+pub trait Recorder {
+    /// The run has these thrusters (called once, before the first record), and `records` records.
+    fn thrusters(&mut self, layout: &crate::actuation::ThrusterLayout, records: usize);
+    /// The thrusters' set-points and thrusts at the next record's time.
+    fn thrust(&mut self, set: &Thrusts, thrust: &Thrusts);
+    /// One record, with what the scheme saw (`seen`; `ideal`: it is the true state).
+    fn record(&mut self, rec: Record, seen: &PlantState, ideal: bool);
+}
+
 /// Run the closed loop for `cfg.steps` plant steps from the plant's current state.
 pub fn run_loop<P: Plant + ?Sized, S: Scheme>(plant: &mut P, scheme: &mut S, cfg: &LoopConfig) -> Result<Log, RunError> {
     let (log, result) = run_loop_keeping_log(plant, scheme, cfg);
@@ -225,15 +240,17 @@ pub fn run_loop_keeping_log<P: Plant + ?Sized, S: Scheme>(
     cfg: &LoopConfig,
 ) -> (Log, Result<(), RunError>) {
     let mut log = Log::new(cfg.steps + 1, cfg.reference.clone(), cfg.disturbance);
-    let r = fill_log(plant, scheme, cfg, &mut log);
+    let r = run_loop_into(plant, scheme, cfg, &mut log);
     (log, r)
 }
 
-fn fill_log<P: Plant + ?Sized, S: Scheme>(
+/// Run the closed loop, handing every record to `rec` (the records up to a failure, then the
+/// error).
+pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     plant: &mut P,
     scheme: &mut S,
     cfg: &LoopConfig,
-    log: &mut Log,
+    log: &mut R,
 ) -> Result<(), RunError> {
     let dt = plant.dt();
     let mut sensors = Sensors::new(cfg.sensors, dt, plant.time(), &plant.state());
@@ -244,21 +261,18 @@ fn fill_log<P: Plant + ?Sized, S: Scheme>(
     let ideal = sensors.is_ideal();
     let mut bank = cfg.thrusters.map(|th| ThrusterBank::new(th.layout(), th.response));
     if let Some(th) = cfg.thrusters {
-        log.thrusters = Some(crate::log::ThrusterLog::new(th.layout(), cfg.steps + 1));
+        log.thrusters(th.layout(), cfg.steps + 1);
     }
     // the thrusters' set-points and thrusts at a record's time
-    let record_thrust = |log: &mut Log, bank: &Option<ThrusterBank>, u: &Option<Thrusts>| {
-        if let (Some(tl), Some(b), Some(u)) = (&mut log.thrusters, bank, u) {
-            tl.push(u, &b.thrusts_at(0.0));
+    let record_thrust = |log: &mut R, bank: &Option<ThrusterBank>, u: &Option<Thrusts>| {
+        if let (Some(b), Some(u)) = (bank, u) {
+            log.thrust(u, &b.thrusts_at(0.0));
         }
     };
     // one record: the true state, what the scheme saw (`seen`, the sensors' reading), its
     // estimate from that, and the wrenches
-    let record = |log: &mut Log, t: f64, x: &PlantState, seen: &PlantState, xc: &S::State, cmd: Wrench, app: Wrench| {
-        log.records.push(Record::new(t, x, scheme.estimate(&S::Meas::sense(seen), xc), cmd, app));
-        if !ideal {
-            log.measured.push(*seen);
-        }
+    let record = |log: &mut R, t: f64, x: &PlantState, seen: &PlantState, xc: &S::State, cmd: Wrench, app: Wrench| {
+        log.record(Record::new(t, x, scheme.estimate(&S::Meas::sense(seen), xc), cmd, app), seen, ideal);
     };
     // the law of the final instant's evaluation: the continuous one, or the sampled one
     let mut final_law = None;

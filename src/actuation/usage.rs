@@ -6,7 +6,9 @@
 use serde::Serialize;
 
 use super::power::electrical_power;
+use crate::actuation::{MAX_THRUSTERS, Thrusts};
 use crate::log::Log;
+use crate::wrench::Wrench;
 
 /// One thruster's use.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -47,49 +49,139 @@ impl ThrusterUsage {
     /// thrusters).
     pub fn of(log: &Log, saturation: &crate::control::Saturation) -> Option<Self> {
         let tl = log.thrusters.as_ref()?;
-        let (n, records) = (tl.n(), log.len());
-        let mut stats: Vec<ThrusterStats> = tl
-            .names
-            .iter()
-            .map(|name| ThrusterStats { name: name.clone(), peak_n: 0.0, mean_abs_n: 0.0, at_limit_share: 0.0, energy_j: 0.0 })
-            .collect();
-        let (mut unreachable, mut rf, mut rm) = (0usize, 0f64, 0f64);
-        for k in 0..records.min(tl.thrust.len() / n.max(1)) {
-            let (thrust, set) = (tl.thrust_at(k), tl.set_at(k));
-            let dt = if k + 1 < records { log.records[k + 1].t - log.records[k].t } else { 0.0 };
-            for (i, s) in stats.iter_mut().enumerate() {
-                let t = thrust[i];
-                let [lo, hi] = tl.limits[i];
-                s.peak_n = s.peak_n.max(t.abs());
-                s.mean_abs_n += t.abs();
-                s.at_limit_share += (set[i] >= hi * (1.0 - 1e-6) || set[i] <= lo * (1.0 - 1e-6)) as u8 as f64;
-                s.energy_j += electrical_power(tl.power_coefficient[i], t) * dt;
+        let mut acc = UsageAcc::from_log(tl);
+        let n = tl.n();
+        for (k, rec) in log.records.iter().enumerate() {
+            if (k + 1) * n > tl.thrust.len() {
+                break;
             }
-            let rec = &log.records[k];
-            let sat = saturation.apply(&rec.tau_cmd);
-            let r = sat - rec.tau_app;
-            let (f, m) = (r.force.norm(), r.moment.norm());
-            rf = rf.max(f);
-            rm = rm.max(m);
-            unreachable += (f > 1e-3 * sat.force.norm().max(1.0) || m > 1e-3 * sat.moment.norm().max(1.0)) as usize;
+            acc.thrust(tl.set_at(k), tl.thrust_at(k));
+            acc.record(rec.t, &saturation.apply(&rec.tau_cmd), &rec.tau_app);
+        }
+        Some(acc.finish(log.records.len()))
+    }
+}
+
+/// [`ThrusterUsage`] one record at a time: [`UsageAcc::thrust`] then [`UsageAcc::record`] for
+/// each record, in time order (what [`ThrusterUsage::of`] and the online metrics both use).
+#[derive(Clone, Debug)]
+pub struct UsageAcc {
+    stats: Vec<ThrusterStats>,
+    limits: Vec<[f64; 2]>,
+    power_coefficient: Vec<f64>,
+    /// The set-points and thrusts given for the next record.
+    next: Option<(Thrusts, Thrusts)>,
+    /// The previous record's time and electrical power per thruster (its energy is added when
+    /// the next record gives the interval).
+    prev_power: Option<(f64, Thrusts)>,
+    unreachable: usize,
+    max_residual: (f64, f64),
+    span: (Option<f64>, f64),
+}
+
+impl UsageAcc {
+    fn with(names: &[String], limits: Vec<[f64; 2]>, power_coefficient: Vec<f64>) -> Self {
+        UsageAcc {
+            stats: names
+                .iter()
+                .map(|name| ThrusterStats {
+                    name: name.clone(),
+                    peak_n: 0.0,
+                    mean_abs_n: 0.0,
+                    at_limit_share: 0.0,
+                    energy_j: 0.0,
+                })
+                .collect(),
+            limits,
+            power_coefficient,
+            next: None,
+            prev_power: None,
+            unreachable: 0,
+            max_residual: (0.0, 0.0),
+            span: (None, 0.0),
+        }
+    }
+
+    /// For the thrusters of `layout`.
+    pub fn new(layout: &crate::actuation::ThrusterLayout) -> Self {
+        let names: Vec<String> = layout.thrusters.iter().map(|t| t.name.clone()).collect();
+        Self::with(
+            &names,
+            layout.thrusters.iter().map(|t| [-t.reverse_n, t.forward_n]).collect(),
+            layout.thrusters.iter().map(|t| t.dynamics.power_coefficient).collect(),
+        )
+    }
+
+    /// For the thrusters of a log.
+    pub fn from_log(tl: &crate::log::ThrusterLog) -> Self {
+        Self::with(&tl.names, tl.limits.clone(), tl.power_coefficient.clone())
+    }
+
+    /// The set-points and thrusts (N) at the next record's time.
+    #[inline]
+    pub fn thrust(&mut self, set: &[f64], thrust: &[f64]) {
+        let (mut s, mut t) = ([0.0; MAX_THRUSTERS], [0.0; MAX_THRUSTERS]);
+        let n = self.stats.len();
+        s[..n].copy_from_slice(&set[..n]);
+        t[..n].copy_from_slice(&thrust[..n]);
+        self.next = Some((s, t));
+    }
+
+    /// The next record: its time, the saturated command and the applied (allocated) wrench.
+    #[inline]
+    pub fn record(&mut self, t: f64, sat: &Wrench, app: &Wrench) {
+        if self.span.0.is_none() {
+            self.span.0 = Some(t);
+        }
+        self.span.1 = t;
+        if let Some((t0, p)) = self.prev_power.take() {
+            for (s, p) in self.stats.iter_mut().zip(p) {
+                s.energy_j += p * (t - t0);
+            }
+        }
+        let Some((set, thrust)) = self.next.take() else { return };
+        let mut power = [0.0; MAX_THRUSTERS];
+        for (i, s) in self.stats.iter_mut().enumerate() {
+            let th = thrust[i];
+            let [lo, hi] = self.limits[i];
+            s.peak_n = s.peak_n.max(th.abs());
+            s.mean_abs_n += th.abs();
+            s.at_limit_share += (set[i] >= hi * (1.0 - 1e-6) || set[i] <= lo * (1.0 - 1e-6)) as u8 as f64;
+            power[i] = electrical_power(self.power_coefficient[i], th);
+        }
+        self.prev_power = Some((t, power));
+        let r = *sat - *app;
+        let (f, m) = (r.force.norm(), r.moment.norm());
+        self.max_residual.0 = self.max_residual.0.max(f);
+        self.max_residual.1 = self.max_residual.1.max(m);
+        self.unreachable += (f > 1e-3 * sat.force.norm().max(1.0) || m > 1e-3 * sat.moment.norm().max(1.0)) as usize;
+    }
+
+    /// The usage over `records` records.
+    pub fn finish(mut self, records: usize) -> ThrusterUsage {
+        // the last record's interval is empty
+        if let Some((_, p)) = self.prev_power.take() {
+            for (s, p) in self.stats.iter_mut().zip(p) {
+                s.energy_j += p * 0.0;
+            }
         }
         let count = records.max(1) as f64;
-        for s in &mut stats {
+        for s in &mut self.stats {
             s.mean_abs_n /= count;
             s.at_limit_share /= count;
         }
-        let energy_j: f64 = stats.iter().map(|s| s.energy_j).sum();
-        let span = match (log.records.first(), log.records.last()) {
-            (Some(a), Some(b)) if b.t > a.t => b.t - a.t,
+        let energy_j: f64 = self.stats.iter().map(|s| s.energy_j).sum();
+        let span = match self.span {
+            (Some(a), b) if b > a => b - a,
             _ => f64::NAN,
         };
-        Some(ThrusterUsage {
-            thrusters: stats,
+        ThrusterUsage {
+            thrusters: self.stats,
             energy_j,
             mean_power_w: energy_j / span,
-            unreachable_share: unreachable as f64 / count,
-            max_residual_force_n: rf,
-            max_residual_moment_nm: rm,
-        })
+            unreachable_share: self.unreachable as f64 / count,
+            max_residual_force_n: self.max_residual.0,
+            max_residual_moment_nm: self.max_residual.1,
+        }
     }
 }

@@ -11,9 +11,8 @@ use std::sync::{Arc, OnceLock, RwLock};
 use serde::{Serialize, Serializer};
 
 use crate::experiment::RunSpec;
-use crate::log::Log;
 use crate::plant::Plant;
-use crate::runner::{LoopConfig, RunError, run_loop_keeping_log};
+use crate::runner::{LoopConfig, Recorder, RunError, run_loop_into};
 use crate::scenario::Scenario;
 use crate::vehicle::VehicleParams;
 
@@ -26,8 +25,9 @@ pub trait SchemeDef: Send + Sync {
     /// One line for listings.
     fn about(&self) -> &str;
     /// Build the scheme for `spec` (its scenario's gains, its nominal vehicle) and run the closed
-    /// loop on `plant`; the log is returned up to a failure too.
-    fn run(&self, plant: &mut dyn Plant, spec: &RunSpec, cfg: &LoopConfig) -> (Log, Result<(), RunError>);
+    /// loop on `plant`, handing every record to `rec` (a [`crate::log::Log`], or the online
+    /// metrics of a sweep), up to a failure too.
+    fn run(&self, plant: &mut dyn Plant, spec: &RunSpec, cfg: &LoopConfig, rec: &mut dyn Recorder) -> Result<(), RunError>;
     /// Whether it reads a `[scheme.custom.NAME]` table of its own.
     fn reads_table(&self) -> bool {
         false
@@ -79,13 +79,13 @@ where
         self.gains(scenario).map(|_| ())
     }
 
-    fn run(&self, plant: &mut dyn Plant, spec: &RunSpec, cfg: &LoopConfig) -> (Log, Result<(), RunError>) {
+    fn run(&self, plant: &mut dyn Plant, spec: &RunSpec, cfg: &LoopConfig, rec: &mut dyn Recorder) -> Result<(), RunError> {
         match self.gains(&spec.scenario) {
             Ok(g) => {
                 let mut scheme = (self.make)(&g, &spec.scenario, &spec.nominal);
-                run_loop_keeping_log(plant, &mut scheme, cfg)
+                run_loop_into(plant, &mut scheme, cfg, rec)
             }
-            Err(e) => (Log::new(0, cfg.reference.clone(), cfg.disturbance), Err(RunError::SchemeGains(Box::new(e)))),
+            Err(e) => Err(RunError::SchemeGains(Box::new(e))),
         }
     }
 }
@@ -133,9 +133,9 @@ where
         &self.about
     }
 
-    fn run(&self, plant: &mut dyn Plant, spec: &RunSpec, cfg: &LoopConfig) -> (Log, Result<(), RunError>) {
+    fn run(&self, plant: &mut dyn Plant, spec: &RunSpec, cfg: &LoopConfig, rec: &mut dyn Recorder) -> Result<(), RunError> {
         let mut scheme = (self.make)(&spec.scenario, &spec.nominal);
-        run_loop_keeping_log(plant, &mut scheme, cfg)
+        run_loop_into(plant, &mut scheme, cfg, rec)
     }
 }
 

@@ -1,0 +1,64 @@
+//! The metrics of a run computed while it runs: a [`Recorder`] that turns each record into its
+//! [`Sample`] and hands it to a [`MetricsAcc`], keeping nothing else. What a sweep runs with: the
+//! memory of a run does not grow with its length (the full [`crate::log::Log`] holds 256 bytes a
+//! step, 25.6 MB for the paper's 100 s at 1 ms), and the numbers equal [`Metrics::from_log`] of
+//! the same run to the bit (the same accumulator reads the same samples; tested in
+//! `tests/sweep.rs`).
+//!
+//! The tail window is placed from the run's planned end (`t0 + steps dt`), known before it
+//! starts; the log's version takes the last record's time, which equals it up to the rounding of
+//! the plant's clock (1e-11 s after 10^5 steps, against the window's 1e-9 s margin).
+
+use std::sync::Arc;
+
+use super::{Metrics, MetricsAcc};
+use crate::actuation::{ThrusterLayout, Thrusts};
+use crate::log::{Record, Sample};
+use crate::plant::PlantState;
+use crate::reference::Reference;
+use crate::runner::Recorder;
+use crate::wrench::Wrench;
+
+/// A run's metrics, accumulated as the loop produces its records.
+pub struct OnlineMetrics {
+    acc: MetricsAcc,
+    reference: Arc<dyn Reference>,
+    records: usize,
+}
+
+impl OnlineMetrics {
+    /// For a run that ends at `end` (s) under `saturation` with `control_every` plant steps per
+    /// control sample, tracking `reference`.
+    pub fn new(reference: Arc<dyn Reference>, saturation: &crate::control::Saturation, control_every: usize, end: f64) -> Self {
+        OnlineMetrics { acc: MetricsAcc::new(saturation, control_every, end), reference, records: 0 }
+    }
+
+    /// Records seen so far.
+    pub fn records(&self) -> usize {
+        self.records
+    }
+
+    /// The metrics of the records seen.
+    pub fn finish(self) -> Metrics {
+        self.acc.finish()
+    }
+}
+
+impl Recorder for OnlineMetrics {
+    fn thrusters(&mut self, layout: &ThrusterLayout, _: usize) {
+        self.acc.with_thrusters(layout);
+    }
+
+    #[inline]
+    fn thrust(&mut self, set: &Thrusts, thrust: &Thrusts) {
+        self.acc.thrust(set, thrust);
+    }
+
+    #[inline]
+    fn record(&mut self, rec: Record, _: &PlantState, _: bool) {
+        // the disturbance is not a metric: it is left out of the sample
+        let s = Sample::new(&rec, &self.reference.at(rec.t), Wrench::zero());
+        self.acc.push(&s);
+        self.records += 1;
+    }
+}
