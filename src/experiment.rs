@@ -20,7 +20,7 @@ use crate::scheme::{SchemeName, registry};
 use crate::vehicle::{UncertaintyError, VehicleParams};
 
 /// Which plant to simulate.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum PlantKind {
     /// Pure-Rust RK4 integration of (24)-(25).
@@ -267,6 +267,9 @@ pub enum ExperimentError {
     /// Bad uncertainty.
     #[error(transparent)]
     Uncertainty(#[from] UncertaintyError),
+    /// A scenario that cannot be run.
+    #[error(transparent)]
+    Scenario(Box<crate::scenario::ScenarioError>),
     /// The model file cannot be read.
     #[error("model file {path}: {message}")]
     ModelFile {
@@ -335,6 +338,12 @@ pub enum ExperimentError {
         "the xfrc coupling holds the wrench over each MuJoCo step, so the control cannot run continuously (at every integrator stage): give a sampled rate (e.g. --control-rate 1000) or use --coupling callback"
     )]
     XfrcNeedsSampledControl,
+}
+
+impl From<crate::scenario::ScenarioError> for ExperimentError {
+    fn from(e: crate::scenario::ScenarioError) -> Self {
+        ExperimentError::Scenario(Box::new(e))
+    }
 }
 
 /// Run the scheme of `spec` (looked up by name in [`crate::scheme::registry`]) on `plant`

@@ -76,5 +76,6 @@ pub mod sensing;
 pub mod sensors;
 pub mod state;
 pub mod study;
+pub mod sweep;
 pub mod vehicle;
 pub mod wrench;

@@ -29,6 +29,9 @@ use crate::vehicle::{Uncertainty, UncertaintyError, VehicleParams};
 /// The most plant steps a run may take (the log keeps 256 bytes a step: 2.6 GB).
 pub const MAX_STEPS: usize = 10_000_000;
 
+/// The presets' names.
+pub const PRESETS: [&str; 5] = ["paper", "paper-disturbed", "paper-realistic", "paper-thrusters", "paper-thrusters-current"];
+
 /// When the control system is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "mode", rename_all = "kebab-case", deny_unknown_fields)]
@@ -275,7 +278,7 @@ impl Scenario {
         Scenario { name: "paper-thrusters-current".into(), current: Some(current), ..Scenario::paper_thrusters() }
     }
 
-    /// A preset by name, or a TOML file by path (validated).
+    /// A preset by name ([`PRESETS`]), or a TOML file by path (validated).
     pub fn load(spec: &str) -> Result<Self, ScenarioError> {
         let s = match spec {
             "paper" => Scenario::paper(),
@@ -380,6 +383,11 @@ impl Scenario {
         self.scheme.pid.validate()?;
         if !(self.disturbance.scale.is_finite() && (0.0..=100.0).contains(&self.disturbance.scale)) {
             return Err(self.invalid(format!("disturbance.scale = {} must lie in [0, 100]", num(self.disturbance.scale))));
+        }
+        if !(self.disturbance.phase_s.is_finite() && self.disturbance.phase_s.abs() <= 1e6) {
+            return Err(
+                self.invalid(format!("disturbance.phase_s = {} must lie in [-1e6, 1e6] s", num(self.disturbance.phase_s)))
+            );
         }
         if let Err(e) = self.initial.state() {
             let m = match e {

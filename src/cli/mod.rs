@@ -15,6 +15,7 @@ mod plant_args;
 mod replay;
 mod run;
 mod sampling;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -64,6 +65,11 @@ enum Command {
     Sampling(sampling::SamplingArgs),
     /// What the realistic sensors do to each scheme, at noise scales 0 to 3.
     Noise(noise::NoiseArgs),
+    /// A Monte Carlo sweep: every scheme on the same N draws (parameters, initial state,
+    /// disturbance, noise, current), streamed to runs.csv, resumable, shardable, aggregated.
+    Sweep(sweep::SweepArgs),
+    /// Merge the shards of a sweep (`sweep --shard k/N`) into what the unsharded sweep writes.
+    Merge(sweep::MergeArgs),
     /// List the registered schemes.
     Schemes,
     /// Print a scenario (preset or file) as a complete TOML file.
@@ -330,6 +336,8 @@ pub fn main() -> ExitCode {
         Some(Command::Paper(a)) => paper::paper(&a),
         Some(Command::Sampling(a)) => sampling::sampling(&a),
         Some(Command::Noise(a)) => noise::noise(&a),
+        Some(Command::Sweep(a)) => sweep::sweep(&a),
+        Some(Command::Merge(a)) => sweep::merge(&a),
         Some(Command::Schemes) => {
             for name in crate::scheme::registry::names() {
                 if let Ok(d) = crate::scheme::registry::find(&name) {

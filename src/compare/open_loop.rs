@@ -44,7 +44,7 @@ impl MultiSine {
         MultiSine {
             force_scale: s.limits.force_n.map_or(1.0, |f| f / 500.0),
             moment_scale: s.limits.moment_nm.map_or(1.0, |m| m / 200.0),
-            disturbance: Disturbance { enabled: true, scale: s.disturbance.scale },
+            disturbance: Disturbance { enabled: true, ..s.disturbance },
         }
     }
 

@@ -119,6 +119,12 @@ pub struct OutDir {
 impl OutDir {
     /// Create (if needed) and lock `root`, and clear what an earlier run left there.
     pub fn open(root: &Path) -> Result<OutDir, OutputError> {
+        Self::open_keeping(root, &[])
+    }
+
+    /// As [`OutDir::open`], but the earlier run's files named in `keep` (relative paths) stay:
+    /// what a resumed command continues (a sweep's `runs.csv`).
+    pub fn open_keeping(root: &Path, keep: &[&str]) -> Result<OutDir, OutputError> {
         if root.exists() && !root.is_dir() {
             return Err(OutputError::NotADirectory(root.display().to_string()));
         }
@@ -132,7 +138,7 @@ impl OutDir {
             Err(std::fs::TryLockError::Error(e)) => return Err(io("cannot lock", &lock_path)(e)),
         }
         let dir = OutDir { root: root.to_path_buf(), _lock: lock, written: Mutex::new(vec![]), closed: false };
-        dir.clear_stale()?;
+        dir.clear_stale(keep)?;
         signals::register(&dir.root);
         Ok(dir)
     }
@@ -157,7 +163,7 @@ impl OutDir {
         names
     }
 
-    fn clear_stale(&self) -> Result<(), OutputError> {
+    fn clear_stale(&self, keep: &[&str]) -> Result<(), OutputError> {
         // a result this module did not write (an older ftauv, another tool): neither trusted
         // nor deleted
         if !self.root.join(MANIFEST).exists()
@@ -168,6 +174,9 @@ impl OutDir {
         }
         let mut dirs = vec![self.root.clone()];
         for name in self.earlier_files() {
+            if keep.contains(&name.as_str()) {
+                continue;
+            }
             let Ok(rel) = checked_rel(Path::new(&name)) else { continue };
             let p = self.root.join(rel);
             if p.symlink_metadata().is_ok_and(|m| m.is_file()) {
@@ -228,6 +237,16 @@ impl OutDir {
             f.write_all(bytes).map_err(io("cannot write", p))?;
             Ok(())
         })
+    }
+
+    /// Open `rel` for appending (created if missing), recorded in the in-progress list: a file
+    /// that grows as the command runs (a sweep's `runs.csv`), written in place rather than
+    /// renamed into place; `manifest.json` lists it with its final size and hash.
+    pub fn append(&self, rel: impl AsRef<Path>) -> anyhow::Result<File> {
+        let rel = checked_rel(rel.as_ref())?;
+        self.note(&rel.to_string_lossy().replace('\\', "/"))?;
+        let p = self.root.join(rel);
+        Ok(File::options().create(true).append(true).open(&p).map_err(io("cannot open", &p))?)
     }
 
     /// Record `name` in the in-progress list before it is written.

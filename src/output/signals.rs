@@ -19,6 +19,50 @@ struct State {
 
 static STATE: Mutex<State> = Mutex::new(State { temps: vec![], roots: vec![] });
 
+/// A graceful stop: on a signal, `stop` is set and the handler waits (up to [`GRACE_S`]) for the
+/// work in flight to be drained ([`Grace::drained`]) before it does the rest.
+pub struct Grace {
+    stop: std::sync::atomic::AtomicBool,
+    drained: Mutex<bool>,
+    cv: std::sync::Condvar,
+}
+
+/// The longest the handler waits for a graceful stop (s).
+pub const GRACE_S: u64 = 60;
+
+static GRACE: Mutex<Option<std::sync::Arc<Grace>>> = Mutex::new(None);
+
+impl Grace {
+    /// Register a graceful stop for this process (a sweep: finished rows are written before the
+    /// process exits). Without [`install`] no signal ever sets it.
+    pub fn register() -> std::sync::Arc<Grace> {
+        let g = std::sync::Arc::new(Grace {
+            stop: std::sync::atomic::AtomicBool::new(false),
+            drained: Mutex::new(false),
+            cv: std::sync::Condvar::new(),
+        });
+        *GRACE.lock().unwrap_or_else(|e| e.into_inner()) = Some(g.clone());
+        g
+    }
+
+    /// The flag a signal sets.
+    pub fn stop_flag(&self) -> &std::sync::atomic::AtomicBool {
+        &self.stop
+    }
+
+    /// The work in flight is written: let the handler finish (it exits the process).
+    pub fn drained(&self) {
+        *self.drained.lock().unwrap_or_else(|e| e.into_inner()) = true;
+        self.cv.notify_all();
+    }
+
+    fn wait(&self) {
+        self.stop.store(true, std::sync::atomic::Ordering::SeqCst);
+        let g = self.drained.lock().unwrap_or_else(|e| e.into_inner());
+        let _ = self.cv.wait_timeout_while(g, std::time::Duration::from_secs(GRACE_S), |d| !*d);
+    }
+}
+
 fn state() -> std::sync::MutexGuard<'static, State> {
     STATE.lock().unwrap_or_else(|e| e.into_inner())
 }
@@ -59,6 +103,10 @@ pub fn install() -> std::io::Result<()> {
     let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])?;
     std::thread::Builder::new().name("ftauv-signals".into()).spawn(move || {
         if let Some(sig) = signals.forever().next() {
+            let grace = GRACE.lock().unwrap_or_else(|e| e.into_inner()).clone();
+            if let Some(g) = grace {
+                g.wait();
+            }
             // held until the process exits: no file is renamed into place after this point
             let s = state();
             for t in &s.temps {

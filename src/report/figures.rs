@@ -56,7 +56,7 @@ pub fn thin(log: &Log, n: usize) -> Vec<Sample> {
     v
 }
 
-fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")
 }
 
@@ -75,6 +75,7 @@ macro_rules! render {
         r.with_context(|| format!("cannot draw {}", path.display()))
     }};
 }
+pub(crate) use render;
 
 /// The 3-D trajectory (NED, height `-z` up) of each run against the reference over `[0, t_end]`.
 pub fn trajectory_3d(

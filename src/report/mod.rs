@@ -7,6 +7,7 @@ pub mod paper_figures;
 pub mod paper_report;
 pub mod sampling_report;
 mod summary;
+pub mod sweep_report;
 mod table;
 pub mod thruster_report;
 mod timeseries;

@@ -8,7 +8,10 @@
 //! - [`UncertaintyMode::Signs`]: `delta_p = s_p delta` with a sign `s_p in {-1, 0, +1}` per named
 //!   parameter (unnamed ones get `+1`);
 //! - [`UncertaintyMode::Random`]: `delta_p` uniform in `[-delta, +delta]`, drawn from a ChaCha8
-//!   stream seeded by `seed` (the same seed gives the same vehicle on every machine).
+//!   stream seeded by `seed` (the same seed gives the same vehicle on every machine);
+//! - [`UncertaintyMode::Given`]: `delta_p` given per named parameter (unnamed ones 0), each
+//!   within `[-delta, delta]`: a vehicle drawn elsewhere (a sweep's draw, `ftauv sweep --draw`),
+//!   written down exactly.
 //!
 //! Zero parameters (`r_G`, `y_B`) stay zero under every mode.
 
@@ -44,6 +47,9 @@ pub enum UncertaintyMode {
         /// Seed of the ChaCha8 stream.
         seed: u64,
     },
+    /// Parameter `p` scaled by `1 + d_p` with `d_p` given (0 for parameters not named), each
+    /// `|d_p| <= delta`.
+    Given(BTreeMap<String, f64>),
 }
 
 /// An uncertainty specification that cannot be applied.
@@ -58,6 +64,16 @@ pub enum UncertaintyError {
     /// A seed TOML cannot hold.
     #[error("uncertainty seed {0} is too large: it must be at most {max} (scenario files hold 64-bit signed integers)", max = i64::MAX)]
     Seed(u64),
+    /// A given perturbation beyond `delta` (or not finite).
+    #[error("uncertainty for `{name}` is {}; it must lie in [-delta, delta] = [-{}, {}]", crate::input::num(*.value), crate::input::num(*.delta), crate::input::num(*.delta))]
+    Given {
+        /// Parameter.
+        name: String,
+        /// The given perturbation.
+        value: f64,
+        /// The bound.
+        delta: f64,
+    },
     /// A sign other than -1, 0, 1.
     #[error("uncertainty sign for `{name}` is {sign}; it must be -1, 0 or 1")]
     Sign {
@@ -98,6 +114,16 @@ impl Uncertainty {
         {
             return Err(UncertaintyError::Seed(seed));
         }
+        if let UncertaintyMode::Given(given) = &self.mode {
+            for (name, &value) in given {
+                if !VehicleParams::NAMES.contains(&name.as_str()) {
+                    return Err(UncertaintyError::UnknownParameter(name.clone()));
+                }
+                if !(value.abs() <= self.delta) {
+                    return Err(UncertaintyError::Given { name: name.clone(), value, delta: self.delta });
+                }
+            }
+        }
         if let UncertaintyMode::Signs(signs) = &self.mode {
             for (name, &sign) in signs {
                 if !VehicleParams::NAMES.contains(&name.as_str()) {
@@ -121,6 +147,7 @@ impl Uncertainty {
                 let d = match &self.mode {
                     UncertaintyMode::AllPositive => self.delta,
                     UncertaintyMode::Signs(s) => f64::from(*s.get(name).unwrap_or(&1)) * self.delta,
+                    UncertaintyMode::Given(g) => *g.get(name).unwrap_or(&0.0),
                     UncertaintyMode::Random { .. } => {
                         let r = rng.as_mut().expect("seeded for random mode");
                         r.gen_range(-1.0..=1.0) * self.delta

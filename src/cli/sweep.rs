@@ -1,0 +1,290 @@
+//! `ftauv sweep --spec FILE.toml --out DIR [--shard k/N] [--resume] [--threads N]`: a Monte
+//! Carlo sweep ([`crate::sweep`]); `ftauv sweep --spec FILE.toml --draw I`: print draw `I`'s
+//! complete scenario (to re-run it with `ftauv run --scenario`); `ftauv merge --spec FILE.toml
+//! --out DIR SHARD_DIR...`: the shards' outputs merged into what the unsharded sweep writes.
+//!
+//! Exit codes as everywhere ([`super`]): 2 for a bad spec, a bad shard set or a resume of a
+//! different sweep; 130 when interrupted (the finished rows are kept; `--resume` completes it).
+//! Runs that fail (diverge) are rows with their failure, not errors.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use anyhow::anyhow;
+use clap::Args;
+
+use super::Failure;
+use crate::output::OutDir;
+use crate::sweep::{self, Ended, Shard, Sweep};
+
+/// Arguments of `sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// The sweep specification (e.g. `sweeps/paper-robustness.toml`).
+    #[arg(long)]
+    pub spec: PathBuf,
+    /// Output directory (default: results/sweep-<name>, or results/sweep-<name>-shard-k-of-N).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run only part `k` of `N` (draws k-1, k-1+N, ...); `ftauv merge` combines the parts.
+    #[arg(long)]
+    pub shard: Option<Shard>,
+    /// Complete an interrupted sweep in `--out`: its finished rows are kept, the rest run.
+    #[arg(long)]
+    pub resume: bool,
+    /// Worker threads (default: one per core). The output does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print draw `I`'s complete scenario as TOML and exit (nothing runs).
+    #[arg(long, value_name = "I")]
+    pub draw: Option<usize>,
+}
+
+/// Arguments of `merge`.
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The sweep specification the shards ran.
+    #[arg(long)]
+    pub spec: PathBuf,
+    /// Output directory of the merged sweep.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// The shards' output directories (each complete, each part once).
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+}
+
+fn usage(e: impl std::fmt::Display) -> Failure {
+    Failure::Usage(anyhow!("{e}"))
+}
+
+fn open(spec: &std::path::Path) -> Result<Sweep, Failure> {
+    Sweep::open(spec).map_err(|e| usage(format!("{e:#}")))
+}
+
+/// `ftauv sweep`.
+pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
+    let sw = open(&a.spec)?;
+    if let Some(i) = a.draw {
+        if i >= sw.spec.draws {
+            return Err(usage(format!("--draw {i}: the sweep has draws 0 to {}", sw.spec.draws - 1)));
+        }
+        print!("{}", sw.scenario(i).to_toml());
+        return Ok(());
+    }
+    if a.threads == Some(0) {
+        return Err(usage("--threads must be at least 1"));
+    }
+    let out = a.out.clone().unwrap_or_else(|| {
+        let name = match a.shard {
+            None => format!("sweep-{}", sw.spec.name),
+            Some(Shard { k, n }) => format!("sweep-{}-shard-{k}-of-{n}", sw.spec.name),
+        };
+        PathBuf::from("results").join(name)
+    });
+    let keep: &[&str] = if a.resume { &["runs.csv", "sweep.json"] } else { &[] };
+    let dir = OutDir::open_keeping(&out, keep).map_err(super::output_failure)?;
+    let json = sw.sweep_json(a.shard);
+    let runs_path = out.join("runs.csv");
+    let ids = sw.ids(a.shard);
+    let mut from = 0;
+    if a.resume {
+        let old = std::fs::read(out.join("sweep.json")).unwrap_or_default();
+        if !old.is_empty() && old != json.as_bytes() {
+            return Err(usage(format!(
+                "--resume: {} holds a different sweep (its sweep.json differs: another spec, shard, model or ftauv build); run it without --resume into another --out",
+                out.display()
+            )));
+        }
+        if let Ok(bytes) = std::fs::read(&runs_path) {
+            match sweep::kept_prefix(&sw, &ids, &bytes) {
+                Ok((n, len)) => {
+                    let f = std::fs::OpenOptions::new().write(true).open(&runs_path).map_err(|e| Failure::Runtime(e.into()))?;
+                    f.set_len(len as u64).map_err(|e| Failure::Runtime(e.into()))?;
+                    from = n;
+                }
+                Err(e) => {
+                    return Err(usage(format!("--resume: {}: {e}; run it without --resume", runs_path.display())));
+                }
+            }
+        }
+    } else {
+        let _ = std::fs::remove_file(&runs_path);
+    }
+    dir.put_bytes("sweep.json", json.as_bytes()).map_err(Failure::Runtime)?;
+    let mut file = dir.append("runs.csv").map_err(Failure::Runtime)?;
+    if from == 0 && std::fs::metadata(&runs_path).map_or(0, |m| m.len()) == 0 {
+        std::io::Write::write_all(&mut file, &sw.header()).map_err(|e| Failure::Runtime(e.into()))?;
+    }
+    let total = ids.len() * sw.spec.schemes.len();
+    eprintln!(
+        "sweep `{}`: {} draws x {} schemes{} on the {} plant ({} rows{})",
+        sw.spec.name,
+        ids.len(),
+        sw.spec.schemes.len(),
+        a.shard.map_or(String::new(), |s| format!(" (shard {}/{})", s.k, s.n)),
+        sw.plant.name(),
+        total,
+        if from > 0 { format!(", {from} kept from the interrupted sweep") } else { String::new() }
+    );
+    let grace = crate::output::signals::Grace::register();
+    let t0 = Instant::now();
+    let ended = {
+        let mut bar = Progress::new(total as u64, from as u64);
+        let mut work = |stop: &AtomicBool| sweep::run(&sw, &ids, from, &mut file, stop, |n| bar.set(n as u64));
+        let r = match a.threads {
+            Some(n) => rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| Failure::Runtime(e.into()))?
+                .install(|| work(grace.stop_flag())),
+            None => work(grace.stop_flag()),
+        };
+        bar.finish();
+        r.map_err(|e| Failure::Runtime(anyhow!("writing {}: {e}", runs_path.display())))?
+    };
+    let elapsed = t0.elapsed().as_secs_f64();
+    if let Ended::Stopped(n) = ended {
+        eprintln!(
+            "stopped: {n} of {total} rows are in {}; run the same command with --resume to complete it",
+            runs_path.display()
+        );
+        grace.drained();
+        // the signal handler records the interruption and exits; nothing else is written
+        loop {
+            std::thread::park();
+        }
+    }
+    let ran = total - from;
+    eprintln!("{ran} runs in {elapsed:.1} s ({:.0} runs/min)", ran as f64 / elapsed * 60.0);
+    if a.shard.is_none() {
+        finalize(&sw, &dir, &std::fs::read(&runs_path).map_err(|e| Failure::Runtime(e.into()))?)?;
+    }
+    dir.finish().map_err(Failure::Runtime)?;
+    println!(
+        "wrote {}/runs.csv{}, sweep.json, manifest.json",
+        out.display(),
+        if a.shard.is_none() { ", aggregate.json, report.md, settle_ecdf/tail_error_box/failure_driver .svg/.png" } else { "" }
+    );
+    Ok(())
+}
+
+/// `aggregate.json`, `report.md` and the figures from `runs.csv`'s bytes; a summary on stdout.
+fn finalize(sw: &Sweep, dir: &OutDir, runs: &[u8]) -> Result<(), Failure> {
+    let schemes: Vec<String> = sw.schemes().map(String::from).collect();
+    let table = sweep::aggregate::Table::read(runs, &schemes).map_err(|e| Failure::Runtime(anyhow!(e)))?;
+    let agg = sweep::aggregate::aggregate(
+        &table,
+        &sw.spec.name,
+        &sw.config_sha256,
+        sw.spec.seed,
+        sw.spec.bootstrap(),
+        sw.spec.claims(),
+    );
+    let footer =
+        format!("ftauv {} (git {}), sweep config {}.", env!("CARGO_PKG_VERSION"), crate::provenance::GIT, sw.config_sha256);
+    crate::report::sweep_report::write(dir, &agg, &table, sw.base.duration_s, &footer).map_err(Failure::Runtime)?;
+    for s in &agg.schemes {
+        let p50 = s.metrics.iter().find(|(k, _)| k == "tail20_mean.e_r").and_then(|(_, p)| p.p50);
+        println!(
+            "{:<26} settles in {:5.1} % of {} draws, {} failed, median tail e_r {}",
+            s.scheme,
+            100.0 * s.settled.share,
+            s.runs,
+            s.failed,
+            p50.map_or("-".into(), |v| format!("{v:.2e} m"))
+        );
+    }
+    for c in &agg.claims {
+        let (lo, hi) = c.holds.interval.unwrap_or((f64::NAN, f64::NAN));
+        println!("{}: holds in {:.1} % of draws [{:.1}, {:.1}]", c.claim, 100.0 * c.holds.share, 100.0 * lo, 100.0 * hi);
+    }
+    Ok(())
+}
+
+/// `ftauv merge`.
+pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
+    let sw = open(&a.spec)?;
+    let mut shards = vec![];
+    for d in &a.shards {
+        crate::output::verify(d).map_err(|e| usage(format!("shard {}: {e:#}", d.display())))?;
+        let json = std::fs::read_to_string(d.join("sweep.json"))
+            .map_err(|e| usage(format!("shard {}: sweep.json: {e}", d.display())))?;
+        let shard: Option<Shard> = serde_json::from_str::<serde_json::Value>(&json)
+            .ok()
+            .and_then(|v| serde_json::from_value(v.get("shard")?.clone()).ok());
+        let Some(shard) = shard else {
+            return Err(usage(format!("{} is not a shard of a sweep (its sweep.json names no shard)", d.display())));
+        };
+        if json != sw.sweep_json(Some(shard)) {
+            return Err(usage(format!(
+                "shard {} ({}/{}) is not of this sweep: its sweep.json differs from the spec's (another spec, model or ftauv build)",
+                d.display(),
+                shard.k,
+                shard.n
+            )));
+        }
+        let rows = std::fs::read(d.join("runs.csv")).map_err(|e| usage(format!("shard {}: runs.csv: {e}", d.display())))?;
+        shards.push((shard, rows));
+    }
+    let merged = sweep::merge_rows(&sw, &shards).map_err(usage)?;
+    let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
+    dir.put_bytes("sweep.json", sw.sweep_json(None).as_bytes()).map_err(Failure::Runtime)?;
+    dir.put_bytes("runs.csv", &merged).map_err(Failure::Runtime)?;
+    finalize(&sw, &dir, &merged)?;
+    dir.finish().map_err(Failure::Runtime)?;
+    println!("merged {} shards into {}", shards.len(), a.out.display());
+    Ok(())
+}
+
+/// Progress: an indicatif bar on a terminal; otherwise a plain line every 10 s.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    total: u64,
+    start: u64,
+    t0: Instant,
+    last: Instant,
+}
+
+impl Progress {
+    fn new(total: u64, start: u64) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new(total);
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, ETA {eta}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b.set_position(start);
+            b
+        });
+        Progress { bar, total, start, t0: Instant::now(), last: Instant::now() }
+    }
+
+    fn set(&mut self, n: u64) {
+        if let Some(b) = &self.bar {
+            b.set_position(n);
+            return;
+        }
+        if self.last.elapsed().as_secs_f64() >= 10.0 || n == self.total {
+            self.last = Instant::now();
+            let dt = self.t0.elapsed().as_secs_f64();
+            let rate = (n - self.start) as f64 / dt.max(1e-9);
+            let eta = (self.total - n) as f64 / rate.max(1e-9);
+            eprintln!(
+                "sweep: {n}/{} runs ({:.0} %), {:.1} runs/s, ETA {:.0} s",
+                self.total,
+                100.0 * n as f64 / self.total.max(1) as f64,
+                rate,
+                eta
+            );
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish();
+        }
+    }
+}

@@ -1,0 +1,293 @@
+//! A sweep's report: `report.md` (the tables of [`crate::sweep::aggregate`]) and three figures,
+//! each as SVG and PNG:
+//! - `settle_ecdf`: the empirical distribution of the settle time per scheme (share of draws
+//!   settled by time `t`; a curve that ends below 1 is the share that never settles);
+//! - `tail_error_box`: the tail error per scheme on a log axis: box from the 25th to the 75th
+//!   percentile, the median, whiskers to the 5th and 95th (failed runs left out, counted);
+//! - `failure_driver`: the tail error against the drawn quantity that goes most strongly with
+//!   failing to settle (or, when every run settles, with the tail error), for the scheme that
+//!   fails most, settled and unsettled draws marked apart.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Context;
+use plotters::prelude::*;
+
+use super::figures::{PALETTE, ensure_font, plot_err, render};
+use crate::output::OutDir;
+use crate::sweep::aggregate::{Aggregate, KEY_METRICS, Percentiles, Share, Table};
+
+fn pct(s: &Share) -> String {
+    match s.interval {
+        Some((lo, hi)) => format!("{:.1} % [{:.1}, {:.1}]", 100.0 * s.share, 100.0 * lo, 100.0 * hi),
+        None => "-".into(),
+    }
+}
+
+fn g(x: Option<f64>) -> String {
+    x.map_or("not settled".into(), |v| format!("{v:.3e}"))
+}
+
+/// `report.md`.
+pub fn markdown(a: &Aggregate, footer: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Sweep `{}`: {} draws\n", a.sweep, a.draws);
+    let _ = writeln!(s, "Every scheme ran on the same draws (paired). Definitions: {}.\n", a.definitions);
+    if !a.claims.is_empty() {
+        let _ = writeln!(s, "## The paper's claims\n\n| claim | holds in | of draws |\n|---|---|---|");
+        for c in &a.claims {
+            let _ = writeln!(s, "| {} | {} | {} |", c.claim, pct(&c.holds), c.holds.n);
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(s, "## Per scheme\n\n| scheme | runs | failed | settle (0.05 m) |\n|---|---|---|---|");
+    for sc in &a.schemes {
+        let _ = writeln!(s, "| {} | {} | {} | {} |", sc.scheme, sc.runs, sc.failed, pct(&sc.settled));
+    }
+    let _ = writeln!(
+        s,
+        "\nPercentiles 5 / 50 / 95 (n = values that exist):\n\n| scheme | metric | n | p5 | p50 | p95 |\n|---|---|---|---|---|---|"
+    );
+    for sc in &a.schemes {
+        for (m, p) in &sc.metrics {
+            let Percentiles { n, p5, p50, p95 } = p;
+            let unit = KEY_METRICS.iter().find(|(k, _)| k == m).map_or("", |(_, u)| u);
+            let m = if unit.is_empty() { m.clone() } else { format!("{m} ({unit})") };
+            let _ = writeln!(s, "| {} | `{m}` | {n} | {} | {} | {} |", sc.scheme, g(*p5), g(*p50), g(*p95));
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n## Paired differences `a - b`\n\nOver the draws where both have the metric; 95 % bootstrap intervals ({} resamples).\n\n| a | b | metric | n | mean [95 %] | median [95 %] | a smaller in |\n|---|---|---|---|---|---|---|",
+        a.bootstrap
+    );
+    let est = |e: &Option<crate::sweep::aggregate::Estimate>| {
+        e.as_ref().map_or("-".into(), |e| match e.interval {
+            Some((lo, hi)) => format!("{:.3e} [{:.3e}, {:.3e}]", e.value, lo, hi),
+            None => format!("{:.3e}", e.value),
+        })
+    };
+    for d in &a.paired {
+        let _ = writeln!(
+            s,
+            "| {} | {} | `{}` | {} | {} | {} | {} |",
+            d.a,
+            d.b,
+            d.metric,
+            d.n,
+            est(&d.mean),
+            est(&d.median),
+            pct(&d.a_smaller)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n## What goes with failing\n\nSpearman's rank correlation of each drawn quantity with not settling (1 = did not settle or failed) and with the tail error; the five strongest per scheme.\n\n| scheme | not settled | quantity | rho (not settled) | rho (tail error) |\n|---|---|---|---|---|"
+    );
+    let r = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:+.3}"));
+    for f in &a.failures {
+        for c in f.correlations.iter().take(5) {
+            let _ = writeln!(
+                s,
+                "| {} | {} | `{}` | {} | {} |",
+                f.scheme,
+                f.not_settled,
+                c.quantity,
+                r(c.rho_not_settled),
+                r(c.rho_tail_error)
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\nFigures: `settle_ecdf.svg` (settle-time distribution), `tail_error_box.svg` (tail error), `failure_driver.svg` (the strongest quantity against the tail error); PNG beside each. Numbers: `aggregate.json`; every run: `runs.csv`.\n\n{footer}"
+    );
+    s
+}
+
+fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64) -> anyhow::Result<()> {
+    render!(path, (900, 560), |root| {
+        root.fill(&WHITE).map_err(plot_err)?;
+        let mut c = ChartBuilder::on(&root)
+            .caption(format!("settle time (||e_r|| < 0.05 m to the end), {} draws: {}", a.draws, a.sweep), ("sans-serif", 18))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..horizon, 0.0..1.0)
+            .map_err(plot_err)?;
+        c.configure_mesh()
+            .x_desc("settle time (s)")
+            .y_desc("share of draws settled")
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(plot_err)?;
+        for (s, name) in t.schemes.iter().enumerate() {
+            let v = crate::sweep::stats::sorted(
+                t.runs.iter().map(|r| if r[s].0 { r[s].1[0].unwrap_or(f64::INFINITY) } else { f64::INFINITY }),
+            );
+            let n = v.len().max(1) as f64;
+            let mut pts = vec![(0.0, 0.0)];
+            for (k, x) in v.iter().enumerate().filter(|(_, x)| x.is_finite()) {
+                pts.push((*x, pts.last().map_or(0.0, |p| p.1)));
+                pts.push((*x, (k + 1) as f64 / n));
+            }
+            pts.push((horizon, pts.last().map_or(0.0, |p| p.1)));
+            let col = PALETTE[s % PALETTE.len()];
+            c.draw_series(LineSeries::new(pts, col.stroke_width(2)))
+                .map_err(plot_err)?
+                .label(name.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        }
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(plot_err)
+    })
+}
+
+fn log_range(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for x in v.filter(|x| x.is_finite() && *x > 0.0) {
+        lo = lo.min(x);
+        hi = hi.max(x);
+    }
+    if !lo.is_finite() {
+        return (1e-6, 1.0);
+    }
+    (lo / 2.0, (hi * 2.0).max(lo * 10.0))
+}
+
+fn tail_box(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
+    let cols: Vec<Vec<f64>> = (0..t.schemes.len())
+        .map(|s| crate::sweep::stats::sorted(t.runs.iter().filter(|r| r[s].0).filter_map(|r| r[s].1[2]).filter(|x| *x > 0.0)))
+        .collect();
+    let (lo, hi) = log_range(cols.iter().flatten().copied());
+    let n = t.schemes.len();
+    render!(path, (900, 560), |root| {
+        root.fill(&WHITE).map_err(plot_err)?;
+        let mut c = ChartBuilder::on(&root)
+            .caption(format!("tail error (mean ||e_r||, last 20 s), {} draws: {}", a.draws, a.sweep), ("sans-serif", 18))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(-0.5..(n as f64 - 0.5), (lo..hi).log_scale())
+            .map_err(plot_err)?;
+        let labels: Vec<String> = t
+            .schemes
+            .iter()
+            .zip(&a.schemes)
+            .map(|(s, sc)| if sc.failed > 0 { format!("{s} ({} failed)", sc.failed) } else { s.clone() })
+            .collect();
+        c.configure_mesh()
+            .x_labels(n)
+            .x_label_formatter(&|x| {
+                let i = x.round();
+                if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < n { labels[i as usize].clone() } else { String::new() }
+            })
+            .disable_x_mesh()
+            .y_desc("tail mean ||e_r|| (m)")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(plot_err)?;
+        for (s, v) in cols.iter().enumerate() {
+            let q = |p| crate::sweep::stats::percentile(v, p);
+            let (Some(p5), Some(p25), Some(p50), Some(p75), Some(p95)) = (q(5.0), q(25.0), q(50.0), q(75.0), q(95.0)) else {
+                continue;
+            };
+            let col = PALETTE[s % PALETTE.len()];
+            let x = s as f64;
+            c.draw_series([Rectangle::new([(x - 0.25, p25), (x + 0.25, p75)], col.mix(0.25).filled())]).map_err(plot_err)?;
+            c.draw_series([Rectangle::new([(x - 0.25, p25), (x + 0.25, p75)], col.stroke_width(2))]).map_err(plot_err)?;
+            c.draw_series([PathElement::new(vec![(x - 0.25, p50), (x + 0.25, p50)], col.stroke_width(3))]).map_err(plot_err)?;
+            for (a0, a1) in [(p5, p25), (p75, p95)] {
+                c.draw_series([PathElement::new(vec![(x, a0), (x, a1)], col.stroke_width(2))]).map_err(plot_err)?;
+            }
+            for w in [p5, p95] {
+                c.draw_series([PathElement::new(vec![(x - 0.1, w), (x + 0.1, w)], col.stroke_width(2))]).map_err(plot_err)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+fn failure_driver(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
+    // the scheme that fails most (the first on a tie), and its strongest quantity
+    let Some(f) =
+        a.failures.iter().max_by_key(|f| (f.not_settled, std::cmp::Reverse(t.schemes.iter().position(|s| *s == f.scheme))))
+    else {
+        return Ok(());
+    };
+    let s = t.schemes.iter().position(|x| *x == f.scheme).unwrap_or(0);
+    let Some(top) = f.correlations.first() else { return Ok(()) };
+    let q = t.drawn.iter().position(|d| *d == top.quantity).unwrap_or(0);
+    let pts: Vec<(f64, f64, bool)> = t
+        .draws
+        .iter()
+        .zip(&t.runs)
+        .filter(|(_, r)| r[s].0)
+        .filter_map(|(d, r)| Some((d.1[q], r[s].1[2]?, r[s].1[0].is_some())))
+        .filter(|p| p.0.is_finite() && p.1 > 0.0)
+        .collect();
+    let (lo, hi) = log_range(pts.iter().map(|p| p.1));
+    let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
+    if !(x0 < x1) {
+        (x0, x1) = (x0 - 1.0, x0 + 1.0);
+    }
+    let pad = 0.05 * (x1 - x0);
+    let rho = if f.not_settled > 0 { top.rho_not_settled } else { top.rho_tail_error };
+    render!(path, (900, 560), |root| {
+        root.fill(&WHITE).map_err(plot_err)?;
+        let mut c = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "{}: tail error against {} (rho = {})",
+                    f.scheme,
+                    top.quantity,
+                    rho.map_or("-".into(), |r| format!("{r:+.2}"))
+                ),
+                ("sans-serif", 18),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d((x0 - pad)..(x1 + pad), (lo..hi).log_scale())
+            .map_err(plot_err)?;
+        c.configure_mesh()
+            .x_desc(top.quantity.as_str())
+            .y_desc("tail mean ||e_r|| (m)")
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(plot_err)?;
+        for (settled, col, label) in [(true, PALETTE[0], "settles"), (false, PALETTE[1], "does not settle")] {
+            c.draw_series(pts.iter().filter(|p| p.2 == settled).map(|p| Circle::new((p.0, p.1), 3, col.filled())))
+                .map_err(plot_err)?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
+        }
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(plot_err)
+    })
+}
+
+/// Write `aggregate.json`, `report.md` and the figures into `dir`.
+pub fn write(dir: &OutDir, a: &Aggregate, t: &Table, horizon: f64, footer: &str) -> anyhow::Result<()> {
+    ensure_font()?;
+    for ext in ["svg", "png"] {
+        dir.put(format!("settle_ecdf.{ext}"), |p| settle_ecdf(p, a, t, horizon))?;
+        dir.put(format!("tail_error_box.{ext}"), |p| tail_box(p, a, t))?;
+        dir.put(format!("failure_driver.{ext}"), |p| failure_driver(p, a, t))?;
+    }
+    dir.put_bytes("aggregate.json", (serde_json::to_string_pretty(a).context("aggregate")? + "\n").as_bytes())?;
+    dir.put_bytes("report.md", markdown(a, footer).as_bytes())
+}

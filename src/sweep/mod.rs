@@ -1,0 +1,416 @@
+//! Monte Carlo sweeps: every scheme on the same `N` draws of the plant's parameters, initial
+//! state, disturbance, sensor noise and current (common random numbers, so that the comparison
+//! of two schemes is paired), run in parallel, streamed into `runs.csv` as they finish,
+//! resumable, shardable, and reduced to aggregates with confidence intervals.
+//!
+//! - [`spec`]: the specification file; [`draw`]: draw `i` as a pure function of `(seed, i)`;
+//! - [`rows`]: the rows of `runs.csv`; [`stats`]: percentiles, bootstrap, Wilson, Spearman;
+//! - [`aggregate`]: `aggregate.json` from `runs.csv`; the report is
+//!   [`crate::report::sweep_report`].
+//!
+//! **Runs.** Each run computes its metrics online ([`crate::metrics::online`]): nothing of it is
+//! kept but its row, so the memory of a sweep does not grow with `N`. The model file is read
+//! once per sweep (the nominal vehicle and the thrusters), not once per run.
+//!
+//! **Order and bytes.** Rows are written in unit order (draw-major, scheme-minor over the
+//! shard's draws): units run in parallel in blocks of a few per thread, and each block's
+//! finished prefix is appended and flushed before the next block starts. A row depends only on
+//! the spec and its unit, so the file's bytes do not depend on the thread count.
+//!
+//! **Resume.** `sweep.json` (written first) records everything that determines the rows; a
+//! resumed sweep must produce the same `sweep.json`, keeps the complete rows of `runs.csv`
+//! that are the expected units in order, cuts anything after them (a line a kill cut short),
+//! and runs the rest. The result equals an uninterrupted sweep's, byte for byte.
+//!
+//! **Shards.** `k/N` runs draws `k-1, k-1+N, k-1+2N, ...` and writes `runs.csv` and
+//! `sweep.json` only; [`merge`] checks that the shards are the `N` parts of one sweep, each
+//! complete, and writes what the unsharded sweep writes (`manifest.json` aside, which records
+//! the command).
+
+pub mod aggregate;
+pub mod draw;
+pub mod rows;
+pub mod spec;
+pub mod stats;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::experiment::{self, ExperimentError, PlantSetup, RunSpec};
+use crate::scenario::{ControlTiming, Scenario};
+use crate::scheme::SchemeName;
+pub use draw::Draw;
+pub use spec::{SpecError, SweepSpec};
+
+/// A shard `k/N` (`1 <= k <= N`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub struct Shard {
+    /// Which part (1-based).
+    pub k: usize,
+    /// Of how many.
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("--shard `{}` must be k/N with 1 <= k <= N (e.g. 2/3)", crate::input::shown(s));
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if k == 0 || k > n {
+            return Err(bad());
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// A sweep that cannot be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// The spec.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    /// The base scenario.
+    #[error("sweep spec: scenario: {0}")]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    /// A run that cannot be specified (model, scheme gains, plant).
+    #[error("sweep spec: {0}")]
+    Run(#[from] ExperimentError),
+}
+
+/// What determines a sweep's rows (hashed; `sweep.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Identity {
+    /// The spec, with its paths left out (the files' contents are below).
+    pub spec: SweepSpec,
+    /// The base scenario after the spec's `[base]` changes.
+    pub base: Scenario,
+    /// The plant.
+    pub plant: crate::experiment::PlantKind,
+    /// The coupling (MuJoCo).
+    pub coupling: Option<crate::plant::Coupling>,
+    /// SHA-256 of the model file, if any.
+    pub model_sha256: Option<String>,
+    /// The toolkit that runs it.
+    pub version: &'static str,
+    /// Its git commit.
+    pub git: &'static str,
+}
+
+/// A sweep ready to run.
+pub struct Sweep {
+    /// The spec.
+    pub spec: SweepSpec,
+    /// The base scenario.
+    pub base: Scenario,
+    /// The plant.
+    pub plant: PlantSetup,
+    /// One run specification per scheme, on the base scenario (nominal vehicle and thrusters
+    /// read once).
+    templates: Vec<RunSpec>,
+    /// The metric columns of `runs.csv`.
+    pub metric_columns: Vec<String>,
+    /// What determines the rows.
+    pub identity: Identity,
+    /// SHA-256 of the identity's JSON.
+    pub config_sha256: String,
+}
+
+fn resolve(dir: &Path, p: &Path) -> PathBuf {
+    if p.is_absolute() { p.to_path_buf() } else { dir.join(p) }
+}
+
+impl Sweep {
+    /// Read, check and set up the sweep of the spec file `path`.
+    pub fn open(path: &Path) -> Result<Self, SweepError> {
+        let spec = SweepSpec::from_file(path)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Sweep::new(spec, dir)
+    }
+
+    /// Set up `spec`, whose relative paths are relative to `dir`.
+    pub fn new(spec: SweepSpec, dir: &Path) -> Result<Self, SweepError> {
+        spec.validate()?;
+        let field = |f: &str, v: String, why: &str| SpecError::Field { field: f.into(), value: v, why: why.into() };
+        // a preset by name, else a file relative to the spec
+        let mut base = if crate::scenario::PRESETS.contains(&spec.scenario.as_str()) {
+            Scenario::load(&spec.scenario)?
+        } else {
+            let p = resolve(dir, Path::new(&spec.scenario));
+            let s = Scenario::from_file(&p)?;
+            s.validate()?;
+            s
+        };
+        let b = &spec.base;
+        if let Some(x) = b.duration_s {
+            base.duration_s = x;
+        }
+        if let Some(x) = b.dt_s {
+            base.dt_s = x;
+        }
+        match b.control {
+            Some(spec::ControlRate::Word(_)) => base.control = ControlTiming::Continuous,
+            Some(spec::ControlRate::Hz(rate_hz)) => {
+                base.control = ControlTiming::Sampled { rate_hz, discretization: b.discretization.unwrap_or_default() }
+            }
+            None => {}
+        }
+        if let (Some(d), ControlTiming::Sampled { discretization, .. }) = (b.discretization, &mut base.control) {
+            *discretization = d;
+        }
+        if let Some(x) = b.limit_force_n {
+            base.limits.force_n = Some(x);
+        }
+        if let Some(x) = b.limit_moment_nm {
+            base.limits.moment_nm = Some(x);
+        }
+        base.validate()?;
+        if spec.sensors.is_some() && base.sensors.is_ideal() {
+            return Err(field(
+                "sensors",
+                "(a table)".into(),
+                "the base scenario's sensors are ideal: there is no noise to vary (use e.g. scenario = \"paper-realistic\")",
+            )
+            .into());
+        }
+        if let Some(c) = &spec.current {
+            let Some(bc) = &base.current else {
+                return Err(field("current", "(a table)".into(), "the base scenario has no [current] to vary").into());
+            };
+            if c.seed == spec::SeedChoice::PerDraw && bc.variation.is_none() {
+                return Err(field(
+                    "current.seed",
+                    "\"per-draw\"".into(),
+                    "the base scenario's current has no [current.variation]: its flow has no random stream",
+                )
+                .into());
+            }
+        }
+        let model = spec.model.as_ref().map(|m| resolve(dir, m));
+        let coupling = spec.coupling.unwrap_or(crate::plant::Coupling::Callback);
+        let plant = PlantSetup::new(spec.plant, coupling, model.as_deref())?;
+        let mut templates = vec![];
+        for s in &spec.schemes {
+            let name = SchemeName::new(s).map_err(|e| SweepError::Run(ExperimentError::UnknownScheme(e)))?;
+            match templates.first() {
+                None => templates.push(RunSpec::new(plant.clone(), name, base.clone())?),
+                Some(t) => {
+                    // the model file was read for the first scheme: check the others the same
+                    // way without reading it again
+                    let def = crate::scheme::registry::find(name.name()).map_err(ExperimentError::UnknownScheme)?;
+                    def.check(&base).map_err(|e| ExperimentError::SchemeGains(Box::new(e)))?;
+                    templates.push(RunSpec { scheme: name, ..t.clone() });
+                }
+            }
+        }
+        // a draw must give a valid scenario (e.g. a drawn sensor scale): check draw 0
+        Draw::new(&spec, &base, &templates[0].nominal, 0).apply(&base).validate()?;
+        let has_thrusters = templates[0].thrusters.as_ref().map(|t| t.layout().clone());
+        let metric_columns = metric_columns(&base, has_thrusters.as_ref());
+        let mut anonymous = spec.clone();
+        anonymous.model = None;
+        if Path::new(&anonymous.scenario).extension().is_some() {
+            anonymous.scenario = "(file)".into();
+        }
+        let identity = Identity {
+            spec: anonymous,
+            base: base.clone(),
+            plant: plant.kind,
+            coupling: spec.coupling,
+            model_sha256: plant.model.as_ref().map(|m| m.sha256.clone()),
+            version: env!("CARGO_PKG_VERSION"),
+            git: crate::provenance::GIT,
+        };
+        let config_sha256 = crate::provenance::sha256_hex(&serde_json::to_vec(&identity).expect("serialises"));
+        Ok(Sweep { spec, base, plant, templates, metric_columns, identity, config_sha256 })
+    }
+
+    /// The schemes, in the spec's order.
+    pub fn schemes(&self) -> impl Iterator<Item = &str> {
+        self.templates.iter().map(|t| t.scheme.name())
+    }
+
+    /// Draw `i`.
+    pub fn draw(&self, i: usize) -> Draw {
+        Draw::new(&self.spec, &self.base, &self.templates[0].nominal, i)
+    }
+
+    /// The complete scenario of draw `i` (what `ftauv run --scenario` needs to re-run it).
+    pub fn scenario(&self, i: usize) -> Scenario {
+        self.draw(i).apply(&self.base)
+    }
+
+    /// The run specification of draw `i` with scheme number `s`.
+    pub fn run_spec(&self, i: usize, s: usize) -> RunSpec {
+        RunSpec { scenario: self.scenario(i), ..self.templates[s].clone() }
+    }
+
+    /// The draw ids of `shard` (all of them without one).
+    pub fn ids(&self, shard: Option<Shard>) -> Vec<usize> {
+        match shard {
+            None => (0..self.spec.draws).collect(),
+            Some(Shard { k, n }) => (k - 1..self.spec.draws).step_by(n).collect(),
+        }
+    }
+
+    /// `runs.csv`'s header line.
+    pub fn header(&self) -> Vec<u8> {
+        let mut c: Vec<String> = ["draw", "seed", "scheme"].map(String::from).into();
+        c.extend(self.draw(0).values().into_iter().map(|(k, _)| k));
+        c.extend(["status", "failure"].map(String::from));
+        c.extend(self.metric_columns.iter().cloned());
+        rows::line(&c)
+    }
+
+    /// The row of unit `(i, s)`: draw `i` with scheme number `s`, run.
+    pub fn unit(&self, i: usize, s: usize) -> Vec<u8> {
+        let draw = self.draw(i);
+        let spec = RunSpec { scenario: draw.apply(&self.base), ..self.templates[s].clone() };
+        let result = spec
+            .scenario
+            .validate()
+            .map_err(ExperimentError::from)
+            .and_then(|()| experiment::run_metrics(&spec))
+            .map_err(|e| format!("{:#}", anyhow::Error::from(e)));
+        rows::row(&draw, spec.scheme.name(), &result, &self.metric_columns)
+    }
+
+    /// The `sweep.json` of this sweep (of `shard`, if any).
+    pub fn sweep_json(&self, shard: Option<Shard>) -> String {
+        #[derive(Serialize)]
+        struct J<'a> {
+            sweep: &'a str,
+            config_sha256: &'a str,
+            draws: usize,
+            shard: Option<Shard>,
+            schemes: Vec<&'a str>,
+            identity: &'a Identity,
+        }
+        let j = J {
+            sweep: &self.spec.name,
+            config_sha256: &self.config_sha256,
+            draws: self.spec.draws,
+            shard,
+            schemes: self.schemes().collect(),
+            identity: &self.identity,
+        };
+        serde_json::to_string_pretty(&j).expect("serialises") + "\n"
+    }
+}
+
+/// The metric columns of a run of `base` (with thrusters: their per-thruster columns).
+fn metric_columns(base: &Scenario, thrusters: Option<&crate::actuation::ThrusterLayout>) -> Vec<String> {
+    let mut acc = crate::metrics::MetricsAcc::new(&base.limits, 1, base.duration_s);
+    if let Some(l) = thrusters {
+        acc.with_thrusters(l);
+    }
+    rows::metric_values(&acc.finish()).into_iter().map(|(k, _)| k).collect()
+}
+
+/// How a call to [`run`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// Every unit has its row.
+    Complete,
+    /// Stopped on request; this many rows are in the file.
+    Stopped(usize),
+}
+
+/// Run units `from..` of the draws `ids` (unit `u` is draw `ids[u / S]` with scheme `u % S`),
+/// appending each row to `out` in unit order; `progress(rows written)` after each block; stop
+/// before the next unit once `stop` is set (the rows of the finished prefix are written).
+pub fn run(
+    sweep: &Sweep,
+    ids: &[usize],
+    from: usize,
+    out: &mut dyn Write,
+    stop: &AtomicBool,
+    mut progress: impl FnMut(usize),
+) -> std::io::Result<Ended> {
+    let s = sweep.templates.len();
+    let total = ids.len() * s;
+    let block = (4 * rayon::current_num_threads()).max(8);
+    let mut next = from;
+    while next < total {
+        if stop.load(Ordering::SeqCst) {
+            return Ok(Ended::Stopped(next));
+        }
+        let end = (next + block).min(total);
+        let done: Vec<Option<Vec<u8>>> =
+            (next..end).into_par_iter().map(|u| (!stop.load(Ordering::SeqCst)).then(|| sweep.unit(ids[u / s], u % s))).collect();
+        let mut bytes = vec![];
+        for r in done.iter().map_while(|r| r.as_ref()) {
+            bytes.extend_from_slice(r);
+            next += 1;
+        }
+        out.write_all(&bytes)?;
+        out.flush()?;
+        progress(next);
+    }
+    Ok(Ended::Complete)
+}
+
+/// The rows of `runs.csv` already there that are units `0..` of `ids` in order: the number of
+/// them and the byte length they take (header included). A line that is not the next unit's
+/// row (a cut line, a different sweep) ends the prefix.
+pub fn kept_prefix(sweep: &Sweep, ids: &[usize], bytes: &[u8]) -> Result<(usize, usize), String> {
+    let header = sweep.header();
+    if !bytes.starts_with(&header) {
+        return Err("its header is not this sweep's".into());
+    }
+    let s = sweep.templates.len();
+    let schemes: Vec<&str> = sweep.schemes().collect();
+    let (mut n, mut len) = (0, header.len());
+    for line in rows::complete_lines(&bytes[header.len()..]) {
+        let Some(c) = rows::cells(line) else { break };
+        let want_draw = ids.get(n / s).map(|i| i.to_string());
+        if c.len() < 3 || Some(&c[0]) != want_draw.as_ref() || c[2] != schemes[n % s] {
+            break;
+        }
+        n += 1;
+        len += line.len();
+    }
+    Ok((n, len))
+}
+
+/// The rows of the shards' `runs.csv` files merged into unit order of the unsharded sweep.
+/// Every shard must be one of `1..=N` of this sweep, complete, and present once.
+pub fn merge_rows(sweep: &Sweep, shards: &[(Shard, Vec<u8>)]) -> Result<Vec<u8>, String> {
+    let Some(n) = shards.first().map(|(s, _)| s.n) else { return Err("no shard given".into()) };
+    let mut have = vec![None; n];
+    for (i, (sh, bytes)) in shards.iter().enumerate() {
+        if sh.n != n {
+            return Err(format!("shard {}/{} is of a {}-way split, the first of a {n}-way split", sh.k, sh.n, sh.n));
+        }
+        if have[sh.k - 1].is_some() {
+            return Err(format!("shard {}/{} is given twice", sh.k, sh.n));
+        }
+        have[sh.k - 1] = Some(i);
+        let ids = sweep.ids(Some(*sh));
+        let (rows, _) = kept_prefix(sweep, &ids, bytes).map_err(|e| format!("shard {}/{n}: runs.csv: {e}", sh.k))?;
+        let want = ids.len() * sweep.templates.len();
+        if rows != want || rows::complete_lines(bytes).count() != want + 1 {
+            return Err(format!("shard {}/{n}: runs.csv has {} of its {want} rows in order", sh.k, rows));
+        }
+    }
+    if let Some(k) = have.iter().position(Option::is_none) {
+        return Err(format!("shard {}/{n} is missing", k + 1));
+    }
+    let header = sweep.header();
+    let s = sweep.templates.len();
+    // each shard's rows, in its own order
+    let mut lines: Vec<std::iter::Skip<_>> =
+        have.iter().map(|i| rows::complete_lines(&shards[i.expect("checked")].1).skip(1)).collect();
+    let mut out = header;
+    for i in 0..sweep.spec.draws {
+        let it = &mut lines[i % n];
+        for _ in 0..s {
+            out.extend_from_slice(it.next().ok_or("a shard ran out of rows")?);
+        }
+    }
+    Ok(out)
+}
