@@ -223,7 +223,13 @@ fn failure_driver(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
         return Ok(());
     };
     let s = t.schemes.iter().position(|x| *x == f.scheme).unwrap_or(0);
-    let Some(top) = f.correlations.first() else { return Ok(()) };
+    let Some(top) = f.correlations.first() else {
+        // the spec draws nothing: a panel that says so
+        return render!(path, (900, 560), |root| {
+            root.fill(&WHITE).map_err(plot_err)?;
+            root.draw(&Text::new("the sweep draws no quantity to correlate", (250, 270), ("sans-serif", 18))).map_err(plot_err)
+        });
+    };
     let q = t.drawn.iter().position(|d| *d == top.quantity).unwrap_or(0);
     let pts: Vec<(f64, f64, bool)> = t
         .draws
@@ -235,7 +241,10 @@ fn failure_driver(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
         .collect();
     let (lo, hi) = log_range(pts.iter().map(|p| p.1));
     let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
-    if !(x0 < x1) {
+    if !x0.is_finite() {
+        // no run finished: an empty panel
+        (x0, x1) = (0.0, 1.0);
+    } else if !(x0 < x1) {
         (x0, x1) = (x0 - 1.0, x0 + 1.0);
     }
     let pad = 0.05 * (x1 - x0);

@@ -1,0 +1,447 @@
+//! Monte Carlo sweeps (`ftauv sweep`, `ftauv merge`): online metrics equal the log's, the same
+//! spec gives the same bytes at any thread count, shards merge into the unsharded sweep, a
+//! killed or interrupted sweep resumes into the uninterrupted one, every scheme runs on the same
+//! draws, a draw re-runs from its values, the aggregates match a direct computation, and bad
+//! specs are refused naming the field.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::sync::atomic::AtomicBool;
+
+use ftauv::experiment::{self, RunSpec};
+use ftauv::metrics::Metrics;
+use ftauv::scenario::{ControlTiming, Scenario};
+use ftauv::sweep::{self, Sweep, SweepSpec};
+
+fn ftauv(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ftauv")).args(args).output().expect("runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A short sweep spec: 5 s runs, every kind of draw the paper scenario allows.
+fn spec_text(draws: usize, schemes: &str) -> String {
+    format!(
+        r#"name = "t"
+scenario = "paper"
+schemes = [{schemes}]
+draws = {draws}
+seed = 11
+[base]
+duration_s = 5.0
+control = 1000.0
+discretization = "explicit"
+limit_force_n = 1000.0
+[parameters]
+distribution = "normal"
+relative = 0.05
+per_parameter = {{ W = 0.0 }}
+[initial]
+position_m = [0.5, 0.5, 0.5]
+attitude_deg = [10.0, 10.0, 20.0]
+velocity_mps = [0.1, 0.1, 0.1]
+angular_velocity_radps = [0.05, 0.05, 0.05]
+[disturbance]
+scale = [0.0, 1.0]
+phase_s = [0.0, 6.283185307179586]
+[analysis]
+bootstrap = 200
+"#
+    )
+}
+
+fn write_spec(dir: &Path, text: &str) -> PathBuf {
+    let p = dir.join("spec.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn sweep_in(dir: &Path, text: &str) -> Sweep {
+    Sweep::new(ftauv::input::parse_toml::<SweepSpec>(text).unwrap(), dir).unwrap()
+}
+
+const TWO: &str = r#""ft-output", "backstepping""#;
+
+#[test]
+fn online_metrics_equal_the_logs_to_the_bit() {
+    let mut cases = vec![];
+    let mut sampled = Scenario::paper_disturbed();
+    sampled.duration_s = 30.0;
+    sampled.limits.force_n = Some(1000.0);
+    sampled.control = ControlTiming::Sampled { rate_hz: 250.0, discretization: ftauv::control::Discretization::Explicit };
+    cases.push(("ft-output", sampled.clone()));
+    cases.push(("backstepping", sampled));
+    let mut continuous = Scenario::paper();
+    continuous.duration_s = 25.5;
+    cases.push(("ft-output", continuous.clone()));
+    cases.push(("pid", continuous));
+    let mut realistic = Scenario::paper_realistic();
+    realistic.duration_s = 22.0;
+    cases.push(("ft-state-differentiated", realistic));
+    for (scheme, sc) in cases {
+        let spec = RunSpec::analytic(ftauv::scheme::SchemeName::new(scheme).unwrap(), sc);
+        let full = experiment::run(&spec).unwrap().metrics;
+        let online: Metrics = experiment::run_metrics(&spec).unwrap();
+        assert_eq!(online, full, "{scheme} in {}", spec.scenario.name);
+    }
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn online_metrics_with_thrusters_equal_the_logs() {
+    let plant = experiment::PlantSetup::new(
+        experiment::PlantKind::Analytic,
+        ftauv::plant::Coupling::Callback,
+        Some(Path::new("models/kambara-thrusters.xml")),
+    )
+    .unwrap();
+    let mut sc = Scenario::paper_thrusters_current();
+    sc.duration_s = 24.0;
+    let spec = RunSpec::new(plant, ftauv::scheme::SchemeKind::FtOutput, sc).unwrap();
+    let full = experiment::run(&spec).unwrap().metrics;
+    assert!(full.thrusters.is_some());
+    assert_eq!(experiment::run_metrics(&spec).unwrap(), full);
+}
+
+fn rows_with(sw: &Sweep, threads: usize) -> Vec<u8> {
+    let ids = sw.ids(None);
+    let mut out = sw.header();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let ended = pool.install(|| sweep::run(sw, &ids, 0, &mut out, &AtomicBool::new(false), |_| {})).unwrap();
+    assert_eq!(ended, sweep::Ended::Complete);
+    out
+}
+
+#[test]
+fn same_spec_same_bytes_at_any_thread_count_and_paired_draws() {
+    let dir = tempfile::tempdir().unwrap();
+    let sw = sweep_in(dir.path(), &spec_text(12, TWO));
+    let one = rows_with(&sw, 1);
+    let three = rows_with(&sw, 3);
+    assert_eq!(one, three, "1 thread against 3");
+    assert_eq!(one, rows_with(&sweep_in(dir.path(), &spec_text(12, TWO)), 2), "a second set-up");
+    // one header and 24 rows; the two schemes of a draw share every drawn value
+    let text = String::from_utf8(one).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 25);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let status = header.iter().position(|c| *c == "status").unwrap();
+    for pair in lines[1..].chunks(2) {
+        let (a, b): (Vec<&str>, Vec<&str>) = (pair[0].split(',').collect(), pair[1].split(',').collect());
+        assert_eq!(a[..2], b[..2]);
+        assert_eq!((a[2], b[2]), ("ft-output", "backstepping"));
+        assert_eq!(a[3..status], b[3..status], "paired: the same drawn values");
+    }
+    // the run specifications of a draw differ only in the scheme
+    let (x, y) = (sw.run_spec(5, 0), sw.run_spec(5, 1));
+    assert_eq!(x.scenario, y.scenario);
+    assert_ne!(x.scenario, sw.run_spec(6, 0).scenario);
+    // draw i depends on (seed, i) only: the same draw in a sweep of another size
+    let big = sweep_in(dir.path(), &spec_text(1000, TWO));
+    assert_eq!(big.draw(7), sw.draw(7));
+    // drawn values lie in their boxes; zero parameters (r_G) are not drawn
+    let d = sw.draw(3);
+    let (params, bound) = d.parameters.clone().unwrap();
+    assert!((bound - 0.15).abs() < 1e-15);
+    assert!(params.iter().all(|(_, x)| x.abs() <= 0.15));
+    assert!(params.iter().all(|(n, _)| !["xG", "yG", "zG", "W"].contains(n)), "{params:?}");
+    let r0 = d.r0.unwrap();
+    let base = Scenario::paper().initial.r;
+    assert!((0..3).all(|k| (r0[k] - base[k]).abs() <= 0.5));
+}
+
+#[test]
+fn a_draw_re_runs_from_its_scenario_and_gives_its_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), &spec_text(6, TWO));
+    let out = dir.path().join("out");
+    let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let mut rd = csv::Reader::from_reader(runs.as_bytes());
+    let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<Vec<String>> = rd.records().map(|r| r.unwrap().iter().map(String::from).collect()).collect();
+    // draw 4 with backstepping: row 9; its scenario from `--draw 4`, run by `ftauv run`
+    let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--draw", "4"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let toml = dir.path().join("draw4.toml");
+    std::fs::write(&toml, &o.stdout).unwrap();
+    let run_out = dir.path().join("run4");
+    let o = ftauv(&["run", "--scenario", toml.to_str().unwrap(), "--scheme", "backstepping", "--out", run_out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(run_out.join("summary.json")).unwrap()).unwrap();
+    let row = &rows[9];
+    assert_eq!(row[0], "4");
+    assert_eq!(row[2], "backstepping");
+    let col = |name: &str| &row[header.iter().position(|c| c == name).unwrap()];
+    for (k, path) in [
+        ("tail20_mean.e_r", "/tail20_mean/e_r"),
+        ("settle_s.e_r<0.05", "/settle_s/e_r<0.05"),
+        ("peak_commanded.force_N", "/peak_commanded/force_N"),
+        ("roughness.moment.tv_per_s", "/roughness/moment/tv_per_s"),
+    ] {
+        let want = summary.pointer(path).unwrap_or_else(|| panic!("{path}"));
+        let got = col(k);
+        match want.as_f64() {
+            Some(w) => assert_eq!(got.parse::<f64>().unwrap(), w, "{k}"),
+            None => assert_eq!(got, "", "{k}"),
+        }
+    }
+    // and the drawn values are the scenario's: the initial position, the disturbance
+    let sc: Scenario = ftauv::input::parse_toml(&String::from_utf8(std::fs::read(&toml).unwrap()).unwrap()).unwrap();
+    assert_eq!(col("r0_x").parse::<f64>().unwrap(), sc.initial.r[0]);
+    assert_eq!(col("disturbance_phase_s").parse::<f64>().unwrap(), sc.disturbance.phase_s);
+    assert_eq!(
+        col("d_m11").parse::<f64>().unwrap(),
+        match &sc.uncertainty.mode {
+            ftauv::vehicle::UncertaintyMode::Given(g) => g["m11"],
+            m => panic!("{m:?}"),
+        }
+    );
+}
+
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap()))
+        .filter(|(n, _)| !n.starts_with('.') && n != "manifest.json")
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), &spec_text(10, TWO));
+    let s = spec.to_str().unwrap();
+    let whole = dir.path().join("whole");
+    assert!(ftauv(&["sweep", "--spec", s, "--out", whole.to_str().unwrap(), "--threads", "2"]).status.success());
+    let mut shard_dirs = vec![];
+    // the shards one after another, as the Slurm script's array tasks would run them
+    for k in [3, 1, 2] {
+        let d = dir.path().join(format!("shard{k}"));
+        let o = ftauv(&["sweep", "--spec", s, "--out", d.to_str().unwrap(), "--shard", &format!("{k}/3"), "--threads", "1"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(!d.join("aggregate.json").exists(), "a shard writes rows only");
+        shard_dirs.push(d.to_str().unwrap().to_string());
+    }
+    let merged = dir.path().join("merged");
+    let mut args = vec!["merge", "--spec", s, "--out", merged.to_str().unwrap()];
+    args.extend(shard_dirs.iter().map(String::as_str));
+    let o = ftauv(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (files(&whole), files(&merged));
+    assert_eq!(a.iter().map(|f| &f.0).collect::<Vec<_>>(), b.iter().map(|f| &f.0).collect::<Vec<_>>());
+    for ((n, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{n} differs between the unsharded and the merged sweep");
+    }
+    ftauv::output::verify(&merged).unwrap();
+    // a missing shard, a shard twice, a shard of another sweep: refused (exit 2)
+    let o = ftauv(&["merge", "--spec", s, "--out", dir.path().join("m2").to_str().unwrap(), &shard_dirs[0], &shard_dirs[1]]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
+    let o = ftauv(&[
+        "merge",
+        "--spec",
+        s,
+        "--out",
+        dir.path().join("m3").to_str().unwrap(),
+        &shard_dirs[0],
+        &shard_dirs[0],
+        &shard_dirs[1],
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("twice"), "{}", stderr(&o));
+    let other = write_spec(&dir.path().join("whole"), &spec_text(10, TWO).replace("seed = 11", "seed = 12"));
+    let m4 = dir.path().join("m4");
+    let o = ftauv(&["merge", "--spec", other.to_str().unwrap(), "--out", m4.to_str().unwrap(), &shard_dirs[0]]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not of this sweep"), "{}", stderr(&o));
+}
+
+fn wait_for_rows(path: &Path, rows: usize) {
+    let t0 = std::time::Instant::now();
+    while std::fs::read(path).map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count()) < rows + 1 {
+        assert!(t0.elapsed().as_secs() < 120, "the sweep wrote no rows");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn a_killed_or_interrupted_sweep_resumes_into_the_uninterrupted_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), &spec_text(300, TWO));
+    let s = spec.to_str().unwrap();
+    let whole = dir.path().join("whole");
+    assert!(ftauv(&["sweep", "--spec", s, "--out", whole.to_str().unwrap()]).status.success());
+    for (signal, name) in [(9, "SIGKILL"), (2, "SIGINT")] {
+        let out = dir.path().join(format!("cut-{name}"));
+        let child = Command::new(env!("CARGO_BIN_EXE_ftauv"))
+            .args(["sweep", "--spec", s, "--out", out.to_str().unwrap()])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        wait_for_rows(&out.join("runs.csv"), 40);
+        assert!(Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status().unwrap().success());
+        let o = child.wait_with_output().unwrap();
+        let kept = std::fs::read(out.join("runs.csv")).unwrap();
+        let rows = kept.iter().filter(|&&c| c == b'\n').count() - 1;
+        assert!(rows < 600, "{name}: the sweep finished before it was stopped");
+        assert!(!out.join("manifest.json").exists(), "{name}: an interrupted sweep is not complete");
+        assert!(!out.join("aggregate.json").exists());
+        if signal == 2 {
+            assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+            assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
+            let f: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("failure.json")).unwrap()).unwrap();
+            assert_eq!(f["status"], "interrupted");
+            // after SIGINT the rows written are complete lines
+            assert_eq!(kept.last(), Some(&b'\n'));
+        }
+        // a cut line at the end (what a kill in the middle of a write leaves) is dropped
+        let mut f = std::fs::OpenOptions::new().append(true).open(out.join("runs.csv")).unwrap();
+        std::io::Write::write_all(&mut f, b"123,45,ft-out").unwrap();
+        let o = ftauv(&["sweep", "--spec", s, "--out", out.to_str().unwrap(), "--resume"]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        assert!(stderr(&o).contains("kept from the interrupted sweep"), "{}", stderr(&o));
+        let (a, b) = (files(&whole), files(&out));
+        assert_eq!(a.len(), b.len());
+        for ((n, x), (_, y)) in a.iter().zip(&b) {
+            assert!(x == y, "{name}: {n} differs between the resumed and the uninterrupted sweep");
+        }
+    }
+    // resuming with another spec is refused
+    let other = write_spec(&whole, &spec_text(300, TWO).replace("seed = 11", "seed = 5"));
+    let o = ftauv(&["sweep", "--spec", other.to_str().unwrap(), "--out", whole.to_str().unwrap(), "--resume"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("different sweep"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_diverging_run_is_a_row_not_the_end_of_the_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    // 50 ms steps without effective limits diverge (tests/cli.rs)
+    let text = "name = \"div\"\nscenario = \"paper\"\nschemes = [\"ft-output\", \"backstepping\"]\ndraws = 3\nseed = 3\n[base]\nduration_s = 20.0\ndt_s = 0.05\nlimit_force_n = 1e9\nlimit_moment_nm = 1e9\n";
+    let spec = write_spec(dir.path(), text);
+    let out = dir.path().join("out");
+    let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert_eq!(runs.lines().count(), 7);
+    assert!(runs.lines().skip(1).all(|l| l.contains(",failed,") && l.contains("diverged")), "{runs}");
+    let agg: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("aggregate.json")).unwrap()).unwrap();
+    assert_eq!(agg["schemes"][0]["failed"], 3);
+    assert_eq!(agg["schemes"][0]["settled"]["k"], 0);
+}
+
+#[test]
+fn aggregates_match_a_direct_computation() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), &spec_text(40, TWO));
+    let out = dir.path().join("out");
+    assert!(ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]).status.success());
+    let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let header: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<Vec<String>> = rd.records().map(|r| r.unwrap().iter().map(String::from).collect()).collect();
+    let col = |name: &str| header.iter().position(|c| c == name).unwrap();
+    let agg: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("aggregate.json")).unwrap()).unwrap();
+    let value = |r: &Vec<String>, c: &str| r[col(c)].parse::<f64>().unwrap_or(f64::INFINITY);
+    // type-7 percentiles, written out here independently
+    let pct = |mut v: Vec<f64>, p: f64| {
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let h = (v.len() - 1) as f64 * p / 100.0;
+        let (i, f) = (h.floor() as usize, h - h.floor());
+        if i + 1 < v.len() { v[i] + f * (v[i + 1] - v[i]) } else { v[i] }
+    };
+    let (ft, bs): (Vec<&Vec<String>>, Vec<&Vec<String>>) =
+        (rows.iter().filter(|r| r[2] == "ft-output").collect(), rows.iter().filter(|r| r[2] == "backstepping").collect());
+    for (s, rs) in [(0, &ft), (1, &bs)] {
+        let tails: Vec<f64> = rs.iter().map(|r| value(r, "tail20_mean.e_r")).collect();
+        let m = agg["schemes"][s]["metrics"].as_array().unwrap();
+        let entry = m.iter().find(|e| e[0] == "tail20_mean.e_r").unwrap();
+        for (p, key) in [(5.0, "p5"), (50.0, "p50"), (95.0, "p95")] {
+            let got = entry[1][key].as_f64().unwrap();
+            let want = pct(tails.clone(), p);
+            assert!((got - want).abs() <= 1e-15 * want.abs(), "scheme {s} {key}: {got} against {want}");
+        }
+        let settled = rs.iter().filter(|r| !r[col("settle_s.e_r<0.05")].is_empty()).count();
+        assert_eq!(agg["schemes"][s]["settled"]["k"], settled);
+    }
+    // the claims: counted directly; the Wilson interval from its formula
+    let holds = ft.iter().zip(&bs).filter(|(a, b)| value(a, "tail20_mean.e_r") < value(b, "tail20_mean.e_r")).count();
+    let claim = &agg["claims"][1];
+    assert_eq!(claim["holds"]["k"], holds);
+    let (n, p, z) = (40.0, holds as f64 / 40.0, 1.959963984540054f64);
+    let centre = (p + z * z / (2.0 * n)) / (1.0 + z * z / n);
+    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / (1.0 + z * z / n);
+    let iv = claim["holds"]["interval"].as_array().unwrap();
+    assert!((iv[0].as_f64().unwrap() - (centre - half).max(0.0)).abs() < 1e-12);
+    assert!((iv[1].as_f64().unwrap() - (centre + half).min(1.0)).abs() < 1e-12);
+    // the paired tail difference: its mean directly, and the bootstrap interval around it
+    let d: Vec<f64> = ft.iter().zip(&bs).map(|(a, b)| value(a, "tail20_mean.e_r") - value(b, "tail20_mean.e_r")).collect();
+    let pair = agg["paired"].as_array().unwrap().iter().find(|p| p["metric"] == "tail20_mean.e_r").unwrap();
+    let mean = d.iter().sum::<f64>() / d.len() as f64;
+    assert!((pair["mean"]["value"].as_f64().unwrap() - mean).abs() <= 1e-15 * mean.abs().max(1e-300) * 40.0);
+    let ci = pair["mean"]["interval"].as_array().unwrap();
+    let (lo, hi) = (ci[0].as_f64().unwrap(), ci[1].as_f64().unwrap());
+    assert!(lo <= mean && mean <= hi, "{lo} {mean} {hi}");
+    // about mean +- 1.96 sd/sqrt(n): within a factor 1.5 either way at n = 40, B = 200
+    let sd = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (d.len() - 1) as f64).sqrt();
+    let half = z * sd / (d.len() as f64).sqrt();
+    assert!((hi - lo) > 2.0 * half / 1.5 && (hi - lo) < 2.0 * half * 1.5, "{lo} {hi} {half}");
+    // the report states the claims
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("ft-output has a smaller tail error"), "{md}");
+    for f in ["settle_ecdf.svg", "tail_error_box.png", "failure_driver.svg"] {
+        assert!(std::fs::metadata(out.join(f)).unwrap().len() > 1000, "{f}");
+    }
+}
+
+#[test]
+fn bad_specs_are_refused_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = spec_text(5, TWO);
+    for (from, to, field) in [
+        ("draws = 5", "draws = 0", "draws"),
+        ("seed = 11", "seed = -1", "seed"),
+        (r#""ft-output", "backstepping""#, r#""ft-output", "nope""#, "schemes[1]"),
+        (r#""ft-output", "backstepping""#, r#""ft-output", "ft-output""#, "schemes[1]"),
+        ("relative = 0.05", "relative = 0.9", "parameters.relative"),
+        ("relative = 0.05", "relative = 0.3", "parameters.relative"),
+        ("W = 0.0", "mass = 0.1", "parameters.per_parameter.mass"),
+        ("position_m = [0.5, 0.5, 0.5]", "position_m = [0.5, -1.0, 0.5]", "initial.position_m"),
+        ("position_m = [0.5, 0.5, 0.5]", "position_m = [0.5, 0.5]", "initial.position_m"),
+        ("scale = [0.0, 1.0]", "scale = [2.0, 1.0]", "disturbance.scale"),
+        ("control = 1000.0", "control = \"often\"", "base.control"),
+        ("control = 1000.0", "control = 333.0", "control period"),
+        ("distribution = \"normal\"", "distribution = \"cauchy\"", "parameters.distribution"),
+        ("[analysis]", "[analysis]\nclaims_baseline = \"pid\"", "analysis.claims_baseline"),
+        ("[analysis]", "[sensors]\nseed = \"per-draw\"\n[analysis]", "sensors"),
+        ("[analysis]", "[current]\nseed = \"per-draw\"\n[analysis]", "current"),
+        ("[analysis]", "[analysis]\ncolour = 1", "colour"),
+        ("scenario = \"paper\"", "scenario = \"nowhere.toml\"", "nowhere.toml"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let spec = write_spec(dir.path(), &base.replace(from, to));
+        let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", dir.path().join("o").to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        assert!(err.contains(field), "{to}: `{field}` not named in: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let spec = write_spec(dir.path(), &base);
+    for args in
+        [vec!["--shard", "0/3"], vec!["--shard", "4/3"], vec!["--shard", "x"], vec!["--threads", "0"], vec!["--draw", "5"]]
+    {
+        let o2 = dir.path().join("o2");
+        let mut a = vec!["sweep", "--spec", spec.to_str().unwrap(), "--out", o2.to_str().unwrap()];
+        a.extend(args.iter());
+        let o = ftauv(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    }
+}
