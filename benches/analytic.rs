@@ -187,5 +187,53 @@ fn whole_scenario(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, plant_step, scheme_eval, sensors, actuation, whole_scenario);
+/// A sweep's runs (issue 13's target: 5000 paper-length finite-time runs a minute on the 2-core
+/// machine): `experiment::run_metrics` (the metrics online, no log) against `experiment::run`
+/// (log, then metrics) for one run, and a block of runs through `sweep::run` on every core, whose
+/// throughput criterion reports (elements/s; x 60 for runs per minute).
+fn sweep_runs(c: &mut Criterion) {
+    use criterion::Throughput;
+    use ftauv::control::Discretization;
+    let mut g = c.benchmark_group("sweep run: paper 100 s at 1 ms, 1 kHz explicit, ft-output, analytic");
+    g.sample_size(10);
+    let mut sc = Scenario::paper();
+    sc.limits.force_n = Some(1000.0);
+    sc.control = ControlTiming::Sampled { rate_hz: 1000.0, discretization: Discretization::Explicit };
+    let spec = RunSpec::analytic(SchemeKind::FtOutput, sc);
+    g.bench_function("one run, metrics online", |b| b.iter(|| black_box(experiment::run_metrics(&spec).unwrap())));
+    g.bench_function("one run, log then metrics", |b| b.iter(|| black_box(experiment::run(&spec).unwrap().metrics)));
+    let text = r#"name = "bench"
+scenario = "paper"
+schemes = ["ft-output"]
+draws = 1000
+seed = 1
+[base]
+control = 1000.0
+discretization = "explicit"
+limit_force_n = 1000.0
+[parameters]
+distribution = "uniform"
+relative = 0.03
+[initial]
+position_m = [0.5, 0.5, 0.5]
+"#;
+    let sw = ftauv::sweep::Sweep::new(ftauv::input::parse_toml(text).unwrap(), std::path::Path::new(".")).unwrap();
+    let ids = sw.ids(None);
+    let block = 4 * rayon::current_num_threads();
+    g.throughput(Throughput::Elements(block as u64));
+    let mut from = 0;
+    g.bench_function(format!("{block} runs on {} threads (sweep::run)", rayon::current_num_threads()), |b| {
+        b.iter(|| {
+            let mut out = vec![];
+            let stop = std::sync::atomic::AtomicBool::new(false);
+            let ids = &ids[from..from + block];
+            from = (from + block) % (ids.len().max(1) * 0 + 900);
+            black_box(ftauv::sweep::run(&sw, ids, 0, &mut out, &stop, |_| {}).unwrap());
+            black_box(out)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, plant_step, scheme_eval, sensors, actuation, whole_scenario, sweep_runs);
 criterion_main!(benches);

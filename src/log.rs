@@ -79,7 +79,13 @@ impl Sample {
     /// acting then.
     pub fn new(rec: &Record, rs: &RefSample, tau_d: Wrench) -> Self {
         let x = &rec.x;
-        let des = Tracking::new(rs, &x.q, &x.q.rot(), &x.w);
+        Self::with_tracking(rec, rs, &Tracking::new(rs, &x.q, &x.q.rot(), &x.w), tau_d)
+    }
+
+    /// As [`Sample::new`], with the desired motion already derived at the record's state
+    /// (`Tracking::new(rs, q, R(q), omega)`, e.g. by the scheme: [`crate::reference::Target`]).
+    pub fn with_tracking(rec: &Record, rs: &RefSample, des: &Tracking, tau_d: Wrench) -> Self {
+        let x = &rec.x;
         let est = (!rec.r_hat.x.is_nan()).then_some(Estimate { r_hat: rec.r_hat, v_hat: rec.v_hat });
         Sample {
             t: rec.t,
@@ -298,7 +304,7 @@ impl crate::runner::Recorder for Log {
     }
 
     #[inline]
-    fn record(&mut self, rec: Record, seen: &PlantState, ideal: bool) {
+    fn record(&mut self, rec: Record, seen: &PlantState, ideal: bool, _: Option<&crate::reference::Target>) {
         self.records.push(rec);
         if !ideal {
             self.measured.push(*seen);

@@ -104,6 +104,9 @@ struct CoIntegrated<'s, S: Scheme> {
     comb: StageCombiner<S::State>,
     /// The commanded and applied wrench of the first stage (and its thrust set-points).
     first: Option<(Wrench, Wrench, Option<Thrusts>)>,
+    /// The first stage's time, state and target, when the scheme saw that state itself (ideal
+    /// sensors): the record of the step's start can reuse the target.
+    first_target: Option<(f64, PlantState, Target)>,
     /// The thrusters' states and the step's start time.
     bank: Option<(&'s mut ThrusterBank, f64)>,
 }
@@ -134,6 +137,9 @@ impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
         self.comb.push(self.scheme.rate(&e.y, &xc, &e.target, &e.app));
         if stage == 0 {
             self.first = Some((e.cmd, e.app, e.u));
+            if self.sensors.is_ideal() {
+                self.first_target = Some((t, *x, e.target));
+            }
             if let (Some((b, _)), Some(u)) = (&mut self.bank, &e.u) {
                 b.set(u);
             }
@@ -222,8 +228,11 @@ pub trait Recorder {
     fn thrusters(&mut self, layout: &crate::actuation::ThrusterLayout, records: usize);
     /// The thrusters' set-points and thrusts at the next record's time.
     fn thrust(&mut self, set: &Thrusts, thrust: &Thrusts);
-    /// One record, with what the scheme saw (`seen`; `ideal`: it is the true state).
-    fn record(&mut self, rec: Record, seen: &PlantState, ideal: bool);
+    /// One record, with what the scheme saw (`seen`; `ideal`: it is the true state), and the
+    /// desired motion the scheme evaluated at the record's time and state, when it did (with
+    /// ideal sensors, at a control instant): equal to what the record's [`crate::log::Sample`]
+    /// derives, so a recorder may use it instead.
+    fn record(&mut self, rec: Record, seen: &PlantState, ideal: bool, target: Option<&Target>);
 }
 
 /// Run the closed loop for `cfg.steps` plant steps from the plant's current state.
@@ -271,8 +280,15 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     };
     // one record: the true state, what the scheme saw (`seen`, the sensors' reading), its
     // estimate from that, and the wrenches
-    let record = |log: &mut R, t: f64, x: &PlantState, seen: &PlantState, xc: &S::State, cmd: Wrench, app: Wrench| {
-        log.record(Record::new(t, x, scheme.estimate(&S::Meas::sense(seen), xc), cmd, app), seen, ideal);
+    let record = |log: &mut R,
+                  t: f64,
+                  x: &PlantState,
+                  seen: &PlantState,
+                  xc: &S::State,
+                  cmd: Wrench,
+                  app: Wrench,
+                  target: Option<&Target>| {
+        log.record(Record::new(t, x, scheme.estimate(&S::Meas::sense(seen), xc), cmd, app), seen, ideal, target);
     };
     // the law of the final instant's evaluation: the continuous one, or the sampled one
     let mut final_law = None;
@@ -291,10 +307,13 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                     sensors: &sensors,
                     comb: StageCombiner::new(tableau, xc, dt),
                     first: None,
+                    first_target: None,
                     bank: bank.as_mut().map(|b| (b, t)),
                 };
                 let stepped = plant.step(&mut input);
-                let CoIntegrated { first, comb, .. } = input;
+                let CoIntegrated { first, comb, first_target, .. } = input;
+                // the first stage's target, if it was evaluated at this record's time and state
+                let target = first_target.filter(|(t1, x1, _)| *t1 == t && *x1 == x).map(|f| f.2);
                 if let Some((_, _, u)) = &first {
                     record_thrust(log, &bank, u);
                 }
@@ -304,14 +323,14 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 if let Err(e) = stepped {
                     // keep the last valid state (the start of the failed step) in the log
                     if let Some((cmd, app, _)) = first {
-                        record(log, t, &x, &seen, &xc, cmd, app);
+                        record(log, t, &x, &seen, &xc, cmd, app, target.as_ref());
                     }
                     return Err(e.into());
                 }
                 let (Some((cmd, app, _)), true) = (first, comb.is_complete()) else {
                     return Err(RunError::StageMismatch { plant: plant.name(), got: comb.next_stage(), want: tableau.stages });
                 };
-                record(log, t, &x, &seen, &xc, cmd, app);
+                record(log, t, &x, &seen, &xc, cmd, app, target.as_ref());
                 xc = comb.finish();
             }
         }
@@ -332,8 +351,12 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                     sensors.update(t, &x);
                 }
                 let seen = sensors.read(&x);
+                let mut target = None;
                 if k % every == 0 {
                     let e = cfg.evaluate(scheme, t, &seen, &xc, Some((ts, discretization)));
+                    if ideal {
+                        target = Some(e.target);
+                    }
                     xc_logged = xc;
                     (cmd, app, u) = (e.cmd, e.app, e.u);
                     // one forward-Euler step of the sample period, with the measurement held
@@ -348,7 +371,7 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 if let Some(b) = &mut bank {
                     b.finish(dt);
                 }
-                record(log, t, &x, &seen, &xc_logged, cmd, app);
+                record(log, t, &x, &seen, &xc_logged, cmd, app, target.as_ref());
                 stepped?;
             }
         }
@@ -359,6 +382,6 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     let seen = sensors.read(&x);
     let e = cfg.evaluate(scheme, t, &seen, &xc, final_law);
     record_thrust(log, &bank, &e.u);
-    record(log, t, &x, &seen, &xc, e.cmd, e.app);
+    record(log, t, &x, &seen, &xc, e.cmd, e.app, ideal.then_some(&e.target));
     Ok(())
 }

@@ -77,6 +77,14 @@ fn online_metrics_equal_the_logs_to_the_bit() {
     continuous.duration_s = 25.5;
     cases.push(("ft-output", continuous.clone()));
     cases.push(("pid", continuous));
+    // every registered built-in scheme with ideal sensors, continuous and sampled
+    for scheme in ftauv::scheme::registry::names() {
+        let mut sc = Scenario::paper_disturbed();
+        sc.duration_s = 21.0;
+        cases.push((Box::leak(scheme.clone().into_boxed_str()) as &str, sc.clone()));
+        sc.control = ControlTiming::Sampled { rate_hz: 1000.0, discretization: ftauv::control::Discretization::Implicit };
+        cases.push((Box::leak(scheme.into_boxed_str()) as &str, sc));
+    }
     let mut realistic = Scenario::paper_realistic();
     realistic.duration_s = 22.0;
     cases.push(("ft-state-differentiated", realistic));

@@ -15,7 +15,7 @@ use super::{Metrics, MetricsAcc};
 use crate::actuation::{ThrusterLayout, Thrusts};
 use crate::log::{Record, Sample};
 use crate::plant::PlantState;
-use crate::reference::Reference;
+use crate::reference::{Reference, Target, Tracking};
 use crate::runner::Recorder;
 use crate::wrench::Wrench;
 
@@ -55,9 +55,17 @@ impl Recorder for OnlineMetrics {
     }
 
     #[inline]
-    fn record(&mut self, rec: Record, _: &PlantState, _: bool) {
-        // the disturbance is not a metric: it is left out of the sample
-        let s = Sample::new(&rec, &self.reference.at(rec.t), Wrench::zero());
+    fn record(&mut self, rec: Record, _: &PlantState, _: bool, target: Option<&Target>) {
+        // the disturbance is not a metric: it is left out of the sample; the scheme's own
+        // evaluation of the desired motion at this state, when there is one, is the sample's
+        let s = match target {
+            Some(tg) => {
+                let d = &tg.des;
+                let tracking = Tracking { e_q: d.e_q, v_d: d.v_d, omega_d: d.omega_d, omega_d_dot: d.omega_d_dot };
+                Sample::with_tracking(&rec, &tg.rs, &tracking, Wrench::zero())
+            }
+            None => Sample::new(&rec, &self.reference.at(rec.t), Wrench::zero()),
+        };
         self.acc.push(&s);
         self.records += 1;
     }
