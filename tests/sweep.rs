@@ -453,3 +453,48 @@ fn bad_specs_are_refused_naming_the_field() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn the_slurm_script_runs_the_shards_and_merges_them_into_the_unsharded_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), &spec_text(7, TWO));
+    let s = spec.to_str().unwrap();
+    let whole = dir.path().join("whole");
+    assert!(ftauv(&["sweep", "--spec", s, "--out", whole.to_str().unwrap()]).status.success());
+    let out = dir.path().join("cluster");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm-sweep.sh");
+    let run = |mode: &str, extra_path: Option<&Path>| {
+        let mut c = Command::new("bash");
+        c.args([script.to_str().unwrap(), mode, s, "3", out.to_str().unwrap()]).env("FTAUV", env!("CARGO_BIN_EXE_ftauv"));
+        if let Some(p) = extra_path {
+            c.env("PATH", format!("{}:{}", p.display(), std::env::var("PATH").unwrap()));
+        }
+        c.output().unwrap()
+    };
+    // the array tasks one after another, then the merge: what the cluster runs
+    let o = run("local", None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (files(&whole), files(&out.join("merged")));
+    assert_eq!(a.len(), b.len());
+    for ((n, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{n} differs between the unsharded sweep and the script's merge");
+    }
+    // submitting: an array of 3 tasks and a merge that waits for all of them (a stand-in sbatch
+    // records what it is asked)
+    let bin = dir.path().join("bin");
+    std::fs::create_dir(&bin).unwrap();
+    let log = dir.path().join("sbatch.log");
+    std::fs::write(bin.join("sbatch"), format!("#!/bin/sh\necho \"$@\" >> {}\necho 4242\n", log.display())).unwrap();
+    assert!(Command::new("chmod").args(["+x", bin.join("sbatch").to_str().unwrap()]).status().unwrap().success());
+    let o = run("submit", Some(&bin));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let calls = std::fs::read_to_string(&log).unwrap();
+    let lines: Vec<&str> = calls.lines().collect();
+    assert_eq!(lines.len(), 2, "{calls}");
+    assert!(lines[0].contains("--array=1-3") && lines[0].contains(" task "), "{calls}");
+    assert!(lines[1].contains("--dependency=afterok:4242") && lines[1].contains(" merge "), "{calls}");
+    // a task outside Slurm, and a bad N, are refused
+    assert_eq!(run("task", None).status.code(), Some(2));
+    let o = Command::new("bash").args([script.to_str().unwrap(), "local", s, "x", out.to_str().unwrap()]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
