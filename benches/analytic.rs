@@ -226,9 +226,10 @@ position_m = [0.5, 0.5, 0.5]
         b.iter(|| {
             let mut out = vec![];
             let stop = std::sync::atomic::AtomicBool::new(false);
-            let ids = &ids[from..from + block];
-            from = (from + block) % (ids.len().max(1) * 0 + 900);
-            black_box(ftauv::sweep::run(&sw, ids, 0, &mut out, &stop, |_| {}).unwrap());
+            // a fresh block of draws each time (the first 992 of 1000, cycled)
+            let block_ids = &ids[from..from + block];
+            from = (from + block) % (ids.len() - ids.len() % block);
+            black_box(ftauv::sweep::run(&sw, block_ids, 0, &mut out, &stop, |_| {}).unwrap());
             black_box(out)
         })
     });

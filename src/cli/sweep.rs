@@ -160,7 +160,8 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     let ran = total - from;
     eprintln!("{ran} runs in {elapsed:.1} s ({:.0} runs/min)", ran as f64 / elapsed * 60.0);
     if a.shard.is_none() {
-        finalize(&sw, &dir, &std::fs::read(&runs_path).map_err(|e| Failure::Runtime(e.into()))?)?;
+        let f = std::fs::File::open(&runs_path).map_err(|e| Failure::Runtime(e.into()))?;
+        finalize(&sw, &dir, std::io::BufReader::new(f))?;
     }
     dir.finish().map_err(Failure::Runtime)?;
     println!(
@@ -171,8 +172,8 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `aggregate.json`, `report.md` and the figures from `runs.csv`'s bytes; a summary on stdout.
-fn finalize(sw: &Sweep, dir: &OutDir, runs: &[u8]) -> Result<(), Failure> {
+/// `aggregate.json`, `report.md` and the figures from `runs.csv`; a summary on stdout.
+fn finalize(sw: &Sweep, dir: &OutDir, runs: impl std::io::BufRead) -> Result<(), Failure> {
     let schemes: Vec<String> = sw.schemes().map(String::from).collect();
     let table = sweep::aggregate::Table::read(runs, &schemes).map_err(|e| Failure::Runtime(anyhow!(e)))?;
     let agg = sweep::aggregate::aggregate(
@@ -233,7 +234,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
     let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
     dir.put_bytes("sweep.json", sw.sweep_json(None).as_bytes()).map_err(Failure::Runtime)?;
     dir.put_bytes("runs.csv", &merged).map_err(Failure::Runtime)?;
-    finalize(&sw, &dir, &merged)?;
+    finalize(&sw, &dir, &merged[..])?;
     dir.finish().map_err(Failure::Runtime)?;
     println!("merged {} shards into {}", shards.len(), a.out.display());
     Ok(())

@@ -240,9 +240,9 @@ impl MetricsAcc {
             s.push(x.t, n[j]);
         }
         if x.t >= self.tail_from {
-            for j in 0..6 {
-                self.tail.sum[j] += n[j];
-                self.tail.max[j] = self.tail.max[j].max(n[j]);
+            for (j, v) in n.iter().enumerate() {
+                self.tail.sum[j] += v;
+                self.tail.max[j] = self.tail.max[j].max(*v);
             }
             self.tail.n += 1;
         }
@@ -254,7 +254,7 @@ impl MetricsAcc {
         self.peak_app.force_n = self.peak_app.force_n.max(x.tau_app.force.amax());
         self.peak_app.moment_nm = self.peak_app.moment_nm.max(x.tau_app.moment.amax());
         self.final_e_eta = x.e_q.eta;
-        if k % self.every == 0 {
+        if k.is_multiple_of(self.every) {
             self.rough.push(x.t, x.tau_app);
             self.pending_rough = None;
         } else {

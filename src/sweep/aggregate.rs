@@ -49,10 +49,12 @@ pub struct Table {
 }
 
 impl Table {
-    /// Read `runs.csv` (bytes) of a sweep of `schemes`.
-    pub fn read(bytes: &[u8], schemes: &[String]) -> Result<Self, String> {
-        let mut lines = super::rows::complete_lines(bytes);
-        let header = lines.next().and_then(super::rows::cells).ok_or("runs.csv has no header")?;
+    /// Read `runs.csv` of a sweep of `schemes`, a line at a time (the file is not held in
+    /// memory: only the drawn values and the key metrics, about 0.5 kB a draw).
+    pub fn read(runs: impl std::io::BufRead, schemes: &[String]) -> Result<Self, String> {
+        let mut lines = runs.split(b'\n');
+        let mut next = || -> Result<Option<Vec<u8>>, String> { lines.next().transpose().map_err(|e| format!("runs.csv: {e}")) };
+        let header = next()?.and_then(|l| super::rows::cells(&l)).ok_or("runs.csv has no header")?;
         let col = |name: &str| header.iter().position(|c| c == name);
         let status = col("status").ok_or("runs.csv has no status column")?;
         let drawn: Vec<(usize, String)> = header[3..status]
@@ -65,8 +67,12 @@ impl Table {
         let num = |s: &str| if s.is_empty() { None } else { s.parse::<f64>().ok() };
         let s = schemes.len();
         let (mut draws, mut runs) = (vec![], vec![]);
-        for (n, line) in lines.enumerate() {
-            let c = super::rows::cells(line).ok_or_else(|| format!("runs.csv row {} is not a CSV record", n + 1))?;
+        let mut n = 0;
+        while let Some(line) = next()? {
+            if line.is_empty() {
+                continue;
+            }
+            let c = super::rows::cells(&line).ok_or_else(|| format!("runs.csv row {} is not a CSV record", n + 1))?;
             if c.len() != header.len() || c[2] != schemes[n % s] {
                 return Err(format!("runs.csv row {} is not the expected scheme {}", n + 1, schemes[n % s]));
             }
@@ -78,6 +84,10 @@ impl Table {
             let ok = c[status] == "ok";
             let vals = std::array::from_fn(|j| key[j].and_then(|i| num(&c[i])));
             runs.last_mut().expect("pushed").push((ok, vals));
+            n += 1;
+        }
+        if n % s != 0 {
+            return Err(format!("runs.csv ends inside draw {}: {n} rows for {s} schemes", draws.len()));
         }
         Ok(Table { schemes: schemes.to_vec(), drawn: drawn.into_iter().map(|(_, c)| c).collect(), draws, runs })
     }

@@ -23,7 +23,7 @@
 //! and runs the rest. The result equals an uninterrupted sweep's, byte for byte.
 //!
 //! **Shards.** `k/N` runs draws `k-1, k-1+N, k-1+2N, ...` and writes `runs.csv` and
-//! `sweep.json` only; [`merge`] checks that the shards are the `N` parts of one sweep, each
+//! `sweep.json` only; [`merge_rows`] checks that the shards are the `N` parts of one sweep, each
 //! complete, and writes what the unsharded sweep writes (`manifest.json` aside, which records
 //! the command).
 
