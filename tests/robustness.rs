@@ -366,3 +366,41 @@ fn every_fixed_length_array_rejects_extra_elements() {
     let e = ftauv::replay::InitialState::from_file(&p).unwrap_err().to_string();
     assert!(e.contains("r: invalid length 4"), "{e}");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..config() })]
+
+    /// Mutated sweep specs (`sweeps/paper-robustness.toml`): a clear one-line error naming what
+    /// is wrong, or a sweep whose first draws give valid scenarios that round-trip and run
+    /// briefly with every scheme of the spec (or fail cleanly, as a row would).
+    #[test]
+    fn mutated_sweep_specs_error_clearly_or_draw_and_run(ms in proptest::collection::vec(mutation(), 1..4)) {
+        let mut text = std::fs::read("sweeps/paper-robustness.toml").unwrap();
+        for m in &ms {
+            text = apply(&text, m, b'=');
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("spec.toml");
+        std::fs::write(&path, &text).unwrap();
+        match ftauv::sweep::Sweep::open(&path) {
+            Err(e) => assert_clear(&format!("{e:#}")),
+            Ok(sw) => {
+                let n = sw.spec.draws.min(3);
+                for i in 0..n {
+                    let sc = sw.scenario(i);
+                    prop_assert!(sc.validate().is_ok(), "draw {} is not a valid scenario", i);
+                    prop_assert_eq!(Scenario::from_toml(&sc.to_toml()).expect("the draw's TOML parses"), sc);
+                }
+                for s in 0..sw.spec.schemes.len() {
+                    let mut spec = sw.run_spec(0, s);
+                    if let Some(q) = short(&spec.scenario) {
+                        spec.scenario = q;
+                        if let Err(e) = experiment::run_metrics(&spec) {
+                            assert_clear(&format!("{:#}", anyhow::Error::from(e)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
