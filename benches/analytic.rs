@@ -229,7 +229,7 @@ position_m = [0.5, 0.5, 0.5]
             // a fresh block of draws each time (the first 992 of 1000, cycled)
             let block_ids = &ids[from..from + block];
             from = (from + block) % (ids.len() - ids.len() % block);
-            black_box(ftauv::sweep::run(&sw, block_ids, 0, &mut out, &stop, |_| {}).unwrap());
+            black_box(ftauv::sweep::run(&sw, block_ids, 0, &mut out, &stop, None, |_| {}).unwrap());
             black_box(out)
         })
     });

@@ -117,7 +117,7 @@ fn rows_with(sw: &Sweep, threads: usize) -> Vec<u8> {
     let ids = sw.ids(None);
     let mut out = sw.header();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-    let ended = pool.install(|| sweep::run(sw, &ids, 0, &mut out, &AtomicBool::new(false), |_| {})).unwrap();
+    let ended = pool.install(|| sweep::run(sw, &ids, 0, &mut out, &AtomicBool::new(false), None, |_| {})).unwrap();
     assert_eq!(ended, sweep::Ended::Complete);
     out
 }
@@ -497,4 +497,33 @@ fn the_slurm_script_runs_the_shards_and_merges_them_into_the_unsharded_sweep() {
     assert_eq!(run("task", None).status.code(), Some(2));
     let o = Command::new("bash").args([script.to_str().unwrap(), "local", s, "x", out.to_str().unwrap()]).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn logs_when_asked_for_and_the_same_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), &spec_text(6, TWO));
+    let s = spec.to_str().unwrap();
+    let (plain, logged) = (dir.path().join("plain"), dir.path().join("logged"));
+    assert!(ftauv(&["sweep", "--spec", s, "--out", plain.to_str().unwrap()]).status.success());
+    let o = ftauv(&["sweep", "--spec", s, "--out", logged.to_str().unwrap(), "--log-draws", "1,4"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read(plain.join("runs.csv")).unwrap(), std::fs::read(logged.join("runs.csv")).unwrap());
+    for d in [1, 4] {
+        for scheme in ["ft-output", "backstepping"] {
+            let sub = logged.join(format!("logs/draw-{d}/{scheme}"));
+            let csv = std::fs::read_to_string(sub.join("timeseries.csv")).unwrap();
+            assert!(csv.lines().count() > 100, "{}", sub.display());
+            assert!(sub.join("summary.json").exists() && sub.join("scenario.toml").exists());
+        }
+    }
+    assert!(!logged.join("logs/draw-0").exists());
+    // the logs are listed in the manifest; a draw outside the sweep or the shard is refused
+    let files: Vec<String> = ftauv::output::verify(&logged).unwrap().into_iter().map(|f| f.path).collect();
+    assert!(files.contains(&"logs/draw-4/ft-output/timeseries.csv".to_string()), "{files:?}");
+    let o = ftauv(&["sweep", "--spec", s, "--out", dir.path().join("x").to_str().unwrap(), "--log-draws", "6"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = ftauv(&["sweep", "--spec", s, "--out", dir.path().join("y").to_str().unwrap(), "--shard", "1/2", "--log-draws", "1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not in shard 1/2"), "{}", stderr(&o));
 }

@@ -40,7 +40,15 @@ pub struct SweepArgs {
     /// Print draw `I`'s complete scenario as TOML and exit (nothing runs).
     #[arg(long, value_name = "I")]
     pub draw: Option<usize>,
+    /// Keep the whole log of these draws (at most 100; e.g. `--log-draws 3,17`): every scheme's
+    /// run files in `logs/draw-<I>/<scheme>/` (`timeseries.csv`, `summary.json`, `scenario.toml`;
+    /// a failed run's trajectory up to its failure). The rows are the same as without.
+    #[arg(long, value_delimiter = ',', value_name = "I,J,..")]
+    pub log_draws: Vec<usize>,
 }
+
+/// The most draws `--log-draws` may name.
+const MAX_LOG_DRAWS: usize = 100;
 
 /// Arguments of `merge`.
 #[derive(Args, Debug)]
@@ -84,11 +92,22 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         };
         PathBuf::from("results").join(name)
     });
-    let keep: &[&str] = if a.resume { &["runs.csv", "sweep.json"] } else { &[] };
+    let log_draws: std::collections::BTreeSet<usize> = a.log_draws.iter().copied().collect();
+    if log_draws.len() > MAX_LOG_DRAWS {
+        return Err(usage(format!("--log-draws names {} draws; at most {MAX_LOG_DRAWS}", log_draws.len())));
+    }
+    let shard_ids = sw.ids(a.shard);
+    if let Some(i) = log_draws.iter().find(|i| shard_ids.binary_search(i).is_err()) {
+        return Err(usage(match a.shard {
+            None => format!("--log-draws {i}: the sweep has draws 0 to {}", sw.spec.draws - 1),
+            Some(Shard { k, n }) => format!("--log-draws {i}: draw {i} is not in shard {k}/{n}"),
+        }));
+    }
+    let keep: &[&str] = if a.resume { &["runs.csv", "sweep.json", "logs/"] } else { &[] };
     let dir = OutDir::open_keeping(&out, keep).map_err(super::output_failure)?;
     let json = sw.sweep_json(a.shard);
     let runs_path = out.join("runs.csv");
-    let ids = sw.ids(a.shard);
+    let ids = shard_ids;
     let mut from = 0;
     if a.resume {
         let old = std::fs::read(out.join("sweep.json")).unwrap_or_default();
@@ -131,9 +150,27 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     );
     let grace = crate::output::signals::Grace::register();
     let t0 = Instant::now();
+    let write_log = |draw: usize,
+                     spec: &crate::experiment::RunSpec,
+                     r: &Result<crate::experiment::Outcome, crate::experiment::ExperimentError>| {
+        let sub = std::path::Path::new("logs").join(format!("draw-{draw}")).join(spec.scheme.name());
+        match r {
+            Ok(o) => crate::report::write_run(o, &dir, &sub),
+            Err(e) => {
+                let log = match e {
+                    crate::experiment::ExperimentError::Run { log, .. } => log.as_deref(),
+                    _ => None,
+                };
+                let details = crate::report::write_failed_run(spec, log, &dir, &sub)?;
+                dir.put_failure(&sub, &format!("{:#}", anyhow!("{e}")), details)
+            }
+        }
+    };
+    let logs = sweep::Logs { draws: log_draws, write: &write_log };
     let ended = {
         let mut bar = Progress::new(total as u64, from as u64);
-        let mut work = |stop: &AtomicBool| sweep::run(&sw, &ids, from, &mut file, stop, |n| bar.set(n as u64));
+        let logs = (!logs.draws.is_empty()).then_some(&logs);
+        let mut work = |stop: &AtomicBool| sweep::run(&sw, &ids, from, &mut file, stop, logs, |n| bar.set(n as u64));
         let r = match a.threads {
             Some(n) => rayon::ThreadPoolBuilder::new()
                 .num_threads(n)

@@ -122,8 +122,9 @@ impl OutDir {
         Self::open_keeping(root, &[])
     }
 
-    /// As [`OutDir::open`], but the earlier run's files named in `keep` (relative paths) stay:
-    /// what a resumed command continues (a sweep's `runs.csv`).
+    /// As [`OutDir::open`], but the earlier run's files named in `keep` (relative paths; one
+    /// ending in `/` keeps everything under it) stay: what a resumed command continues (a
+    /// sweep's `runs.csv` and its logs).
     pub fn open_keeping(root: &Path, keep: &[&str]) -> Result<OutDir, OutputError> {
         if root.exists() && !root.is_dir() {
             return Err(OutputError::NotADirectory(root.display().to_string()));
@@ -174,7 +175,7 @@ impl OutDir {
         }
         let mut dirs = vec![self.root.clone()];
         for name in self.earlier_files() {
-            if keep.contains(&name.as_str()) {
+            if keep.iter().any(|k| *k == name || (k.ends_with('/') && name.starts_with(k))) {
                 continue;
             }
             let Ok(rel) = checked_rel(Path::new(&name)) else { continue };

@@ -266,17 +266,22 @@ impl Sweep {
         rows::line(&c)
     }
 
-    /// The row of unit `(i, s)`: draw `i` with scheme number `s`, run.
-    pub fn unit(&self, i: usize, s: usize) -> Vec<u8> {
+    /// The row of unit `(i, s)`: draw `i` with scheme number `s`, run (with its log, handed to
+    /// `logs`, when `logs` asks for draw `i`; the row is the same either way).
+    pub fn unit(&self, i: usize, s: usize, logs: Option<&Logs<'_>>) -> std::io::Result<Vec<u8>> {
         let draw = self.draw(i);
         let spec = RunSpec { scenario: draw.apply(&self.base), ..self.templates[s].clone() };
-        let result = spec
-            .scenario
-            .validate()
-            .map_err(ExperimentError::from)
-            .and_then(|()| experiment::run_metrics(&spec))
-            .map_err(|e| format!("{:#}", anyhow::Error::from(e)));
-        rows::row(&draw, spec.scheme.name(), &result, &self.metric_columns)
+        let checked = spec.scenario.validate().map_err(ExperimentError::from);
+        let result = match logs.filter(|l| l.draws.contains(&i)) {
+            None => checked.and_then(|()| experiment::run_metrics(&spec)),
+            Some(l) => {
+                let r = checked.and_then(|()| experiment::run(&spec));
+                (l.write)(i, &spec, &r).map_err(|e| std::io::Error::other(format!("the log of draw {i}: {e:#}")))?;
+                r.map(|o| o.metrics)
+            }
+        };
+        let result = result.map_err(|e| format!("{:#}", anyhow::Error::from(e)));
+        Ok(rows::row(&draw, spec.scheme.name(), &result, &self.metric_columns))
     }
 
     /// The `sweep.json` of this sweep (of `shard`, if any).
@@ -311,6 +316,16 @@ fn metric_columns(base: &Scenario, thrusters: Option<&crate::actuation::Thruster
     rows::metric_values(&acc.finish()).into_iter().map(|(k, _)| k).collect()
 }
 
+/// The draws whose runs keep their whole log, and what to do with it (a run's files, or a
+/// failed run's trajectory up to its failure).
+pub struct Logs<'a> {
+    /// Draw ids.
+    pub draws: std::collections::BTreeSet<usize>,
+    /// Called with each such run's draw id, specification, and how it ended.
+    #[allow(clippy::type_complexity)]
+    pub write: &'a (dyn Fn(usize, &RunSpec, &Result<experiment::Outcome, ExperimentError>) -> anyhow::Result<()> + Sync),
+}
+
 /// How a call to [`run`] ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ended {
@@ -322,13 +337,15 @@ pub enum Ended {
 
 /// Run units `from..` of the draws `ids` (unit `u` is draw `ids[u / S]` with scheme `u % S`),
 /// appending each row to `out` in unit order; `progress(rows written)` after each block; stop
-/// before the next unit once `stop` is set (the rows of the finished prefix are written).
+/// before the next unit once `stop` is set (the rows of the finished prefix are written). The
+/// draws `logs` names keep their logs.
 pub fn run(
     sweep: &Sweep,
     ids: &[usize],
     from: usize,
     out: &mut dyn Write,
     stop: &AtomicBool,
+    logs: Option<&Logs<'_>>,
     mut progress: impl FnMut(usize),
 ) -> std::io::Result<Ended> {
     let s = sweep.templates.len();
@@ -340,8 +357,10 @@ pub fn run(
             return Ok(Ended::Stopped(next));
         }
         let end = (next + block).min(total);
-        let done: Vec<Option<Vec<u8>>> =
-            (next..end).into_par_iter().map(|u| (!stop.load(Ordering::SeqCst)).then(|| sweep.unit(ids[u / s], u % s))).collect();
+        let done: Vec<Option<Vec<u8>>> = (next..end)
+            .into_par_iter()
+            .map(|u| (!stop.load(Ordering::SeqCst)).then(|| sweep.unit(ids[u / s], u % s, logs)).transpose())
+            .collect::<std::io::Result<_>>()?;
         let mut bytes = vec![];
         for r in done.iter().map_while(|r| r.as_ref()) {
             bytes.extend_from_slice(r);
