@@ -30,9 +30,10 @@
 //!   [`frames`]), [`integrate`]; the MuJoCo C API behind safe wrappers: `mujoco` (feature
 //!   `mujoco`, the only `unsafe` code);
 //! - experiments: [`scenario`] (Sec. V as data), [`experiment`] (one run), [`study`] (several runs
-//!   in parallel), [`sampling`] (every scheme across control rates and plant steps), [`input`] (capped, strictly parsed input files), [`compare`] (the two plants against each other), [`replay`] (a recorded wrench
+//!   in parallel), [`sweep`] (Monte Carlo sweeps: paired draws, streamed rows, resume, shards,
+//!   aggregates), [`sampling`] (every scheme across control rates and plant steps), [`input`] (capped, strictly parsed input files), [`compare`] (the two plants against each other), [`replay`] (a recorded wrench
 //!   through a plant), [`feasibility`], [`provenance`];
-//! - outputs: [`log`], [`metrics`] (with the control's [`roughness`]), [`report`] (CSV, JSON, tables, figures, the paper's report),
+//! - outputs: [`log`], [`metrics`] (from a log, or online as a run goes; with the control's [`roughness`]), [`report`] (CSV, JSON, tables, figures, the paper's report),
 //!   [`output`] (locked, atomically written output directories with a completion manifest);
 //!   the command line: [`cli`].
 #![warn(missing_docs)]

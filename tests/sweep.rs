@@ -222,6 +222,15 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v
 }
 
+/// Every file of `a` but the manifest equals the same file of `b`, and they have the same files.
+fn assert_same_files(a: &Path, b: &Path, what: &str) {
+    let (x, y) = (files(a), files(b));
+    assert_eq!(x.iter().map(|f| &f.0).collect::<Vec<_>>(), y.iter().map(|f| &f.0).collect::<Vec<_>>(), "{what}");
+    for ((n, p), (_, q)) in x.iter().zip(&y) {
+        assert!(p == q, "{what}: {n} differs");
+    }
+}
+
 #[test]
 fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
@@ -243,11 +252,7 @@ fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
     args.extend(shard_dirs.iter().map(String::as_str));
     let o = ftauv(&args);
     assert!(o.status.success(), "{}", stderr(&o));
-    let (a, b) = (files(&whole), files(&merged));
-    assert_eq!(a.iter().map(|f| &f.0).collect::<Vec<_>>(), b.iter().map(|f| &f.0).collect::<Vec<_>>());
-    for ((n, x), (_, y)) in a.iter().zip(&b) {
-        assert!(x == y, "{n} differs between the unsharded and the merged sweep");
-    }
+    assert_same_files(&whole, &merged, "the unsharded against the merged sweep");
     ftauv::output::verify(&merged).unwrap();
     // a missing shard, a shard twice, a shard of another sweep: refused (exit 2)
     let o = ftauv(&["merge", "--spec", s, "--out", dir.path().join("m2").to_str().unwrap(), &shard_dirs[0], &shard_dirs[1]]);
@@ -317,11 +322,7 @@ fn a_killed_or_interrupted_sweep_resumes_into_the_uninterrupted_one() {
         let o = ftauv(&["sweep", "--spec", s, "--out", out.to_str().unwrap(), "--resume"]);
         assert!(o.status.success(), "{name}: {}", stderr(&o));
         assert!(stderr(&o).contains("kept from the interrupted sweep"), "{}", stderr(&o));
-        let (a, b) = (files(&whole), files(&out));
-        assert_eq!(a.len(), b.len());
-        for ((n, x), (_, y)) in a.iter().zip(&b) {
-            assert!(x == y, "{name}: {n} differs between the resumed and the uninterrupted sweep");
-        }
+        assert_same_files(&whole, &out, &format!("{name}: the uninterrupted against the resumed sweep"));
     }
     // resuming with another spec is refused
     let other = write_spec(&whole, &spec_text(300, TWO).replace("seed = 11", "seed = 5"));
@@ -474,11 +475,7 @@ fn the_slurm_script_runs_the_shards_and_merges_them_into_the_unsharded_sweep() {
     // the array tasks one after another, then the merge: what the cluster runs
     let o = run("local", None);
     assert!(o.status.success(), "{}", stderr(&o));
-    let (a, b) = (files(&whole), files(&out.join("merged")));
-    assert_eq!(a.len(), b.len());
-    for ((n, x), (_, y)) in a.iter().zip(&b) {
-        assert!(x == y, "{n} differs between the unsharded sweep and the script's merge");
-    }
+    assert_same_files(&whole, &out.join("merged"), "the unsharded sweep against the script's merge");
     // submitting: an array of 3 tasks and a merge that waits for all of them (a stand-in sbatch
     // records what it is asked)
     let bin = dir.path().join("bin");
