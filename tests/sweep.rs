@@ -329,6 +329,15 @@ fn a_killed_or_interrupted_sweep_resumes_into_the_uninterrupted_one() {
     let o = ftauv(&["sweep", "--spec", other.to_str().unwrap(), "--out", whole.to_str().unwrap(), "--resume"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("different sweep"), "{}", stderr(&o));
+    // and leaves the finished sweep as it was
+    ftauv::output::verify(&whole).unwrap();
+    assert!(!whole.join("failure.json").exists());
+    // resuming a finished sweep runs nothing and writes the same result
+    let before = files(&whole);
+    let o = ftauv(&["sweep", "--spec", s, "--out", whole.to_str().unwrap(), "--resume"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("nothing to run"), "{}", stderr(&o));
+    assert_eq!(files(&whole), before);
 }
 
 #[test]

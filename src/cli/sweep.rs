@@ -103,12 +103,11 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
             Some(Shard { k, n }) => format!("--log-draws {i}: draw {i} is not in shard {k}/{n}"),
         }));
     }
-    let keep: &[&str] = if a.resume { &["runs.csv", "sweep.json", "logs/"] } else { &[] };
-    let dir = OutDir::open_keeping(&out, keep).map_err(super::output_failure)?;
     let json = sw.sweep_json(a.shard);
     let runs_path = out.join("runs.csv");
     let ids = shard_ids;
-    let mut from = 0;
+    // a resume is checked before the directory is touched: a refused one changes nothing
+    let mut kept = None;
     if a.resume {
         let old = std::fs::read(out.join("sweep.json")).unwrap_or_default();
         if !old.is_empty() && old != json.as_bytes() {
@@ -118,19 +117,24 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
             )));
         }
         if let Ok(bytes) = std::fs::read(&runs_path) {
-            match sweep::kept_prefix(&sw, &ids, &bytes) {
-                Ok((n, len)) => {
-                    let f = std::fs::OpenOptions::new().write(true).open(&runs_path).map_err(|e| Failure::Runtime(e.into()))?;
-                    f.set_len(len as u64).map_err(|e| Failure::Runtime(e.into()))?;
-                    from = n;
-                }
-                Err(e) => {
-                    return Err(usage(format!("--resume: {}: {e}; run it without --resume", runs_path.display())));
-                }
-            }
+            let k = sweep::kept_prefix(&sw, &ids, &bytes)
+                .map_err(|e| usage(format!("--resume: {}: {e}; run it without --resume", runs_path.display())))?;
+            kept = Some(k);
         }
-    } else {
-        let _ = std::fs::remove_file(&runs_path);
+    }
+    let keep: &[&str] = if a.resume { &["runs.csv", "sweep.json", "logs/"] } else { &[] };
+    let dir = OutDir::open_keeping(&out, keep).map_err(super::output_failure)?;
+    let mut from = 0;
+    match kept {
+        Some((n, len)) => {
+            let f = std::fs::OpenOptions::new().write(true).open(&runs_path).map_err(|e| Failure::Runtime(e.into()))?;
+            f.set_len(len as u64).map_err(|e| Failure::Runtime(e.into()))?;
+            from = n;
+        }
+        None if !a.resume => {
+            let _ = std::fs::remove_file(&runs_path);
+        }
+        None => {}
     }
     dir.put_bytes("sweep.json", json.as_bytes()).map_err(Failure::Runtime)?;
     let mut file = dir.append("runs.csv").map_err(Failure::Runtime)?;
@@ -183,6 +187,8 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         r.map_err(|e| Failure::Runtime(anyhow!("writing {}: {e}", runs_path.display())))?
     };
     let elapsed = t0.elapsed().as_secs_f64();
+    // a signal during the last block stops here too; after this point one is handled at once
+    let ended = if grace.leave() && ended == Ended::Complete { Ended::Stopped(total) } else { ended };
     if let Ended::Stopped(n) = ended {
         eprintln!(
             "stopped: {n} of {total} rows are in {}; run the same command with --resume to complete it",
@@ -195,7 +201,11 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         }
     }
     let ran = total - from;
-    eprintln!("{ran} runs in {elapsed:.1} s ({:.0} runs/min)", ran as f64 / elapsed * 60.0);
+    if ran > 0 {
+        eprintln!("{ran} runs in {elapsed:.1} s ({:.0} runs/min)", ran as f64 / elapsed.max(1e-9) * 60.0);
+    } else {
+        eprintln!("every row was already there: nothing to run");
+    }
     if a.shard.is_none() {
         let f = std::fs::File::open(&runs_path).map_err(|e| Failure::Runtime(e.into()))?;
         finalize(&sw, &dir, std::io::BufReader::new(f))?;

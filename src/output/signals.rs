@@ -56,9 +56,24 @@ impl Grace {
         self.cv.notify_all();
     }
 
+    /// Leave the graceful mode (the work that can stop early is done): from now on a signal is
+    /// handled at once, as for any command. Returns `true` if a signal has already asked to stop:
+    /// the caller then stops and calls [`Grace::drained`].
+    pub fn leave(&self) -> bool {
+        let mut d = self.drained.lock().unwrap_or_else(|e| e.into_inner());
+        if self.stop.load(std::sync::atomic::Ordering::SeqCst) {
+            return true;
+        }
+        *d = true;
+        *GRACE.lock().unwrap_or_else(|e| e.into_inner()) = None;
+        false
+    }
+
     fn wait(&self) {
-        self.stop.store(true, std::sync::atomic::Ordering::SeqCst);
+        // the flag is set under the same lock as `leave` reads it: either `leave` sees it, or the
+        // handler sees the work already left the graceful mode
         let g = self.drained.lock().unwrap_or_else(|e| e.into_inner());
+        self.stop.store(true, std::sync::atomic::Ordering::SeqCst);
         let _ = self.cv.wait_timeout_while(g, std::time::Duration::from_secs(GRACE_S), |d| !*d);
     }
 }
