@@ -109,6 +109,8 @@ struct CoIntegrated<'s, S: Scheme> {
     first_target: Option<(f64, PlantState, Target)>,
     /// The thrusters' states and the step's start time.
     bank: Option<(&'s mut ThrusterBank, f64)>,
+    /// The disturbance at the latest stage time.
+    disturbance: &'s mut DisturbanceCache,
 }
 
 /// The wrench the plant gets at time `t` of a step that started at `t0`: the applied wrench
@@ -144,7 +146,33 @@ impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
                 b.set(u);
             }
         }
-        StageForces { control: plant_control(self.cfg, &self.bank, t, e.app), disturbance: self.cfg.disturbance.at(t) }
+        StageForces {
+            control: plant_control(self.cfg, &self.bank, t, e.app),
+            disturbance: self.disturbance.at(&self.cfg.disturbance, t),
+        }
+    }
+}
+
+/// The disturbance at a stage time, remembered for the next stage at the same time (RK4's
+/// second and third stages share `t + h/2`, and a step's last stage is often the next step's
+/// first): the same value, computed once. Off, it costs nothing.
+#[derive(Clone, Copy, Default)]
+struct DisturbanceCache(Option<(f64, Wrench)>);
+
+impl DisturbanceCache {
+    #[inline]
+    fn at(&mut self, d: &Disturbance, t: f64) -> Wrench {
+        if !d.enabled {
+            return Wrench::zero();
+        }
+        match self.0 {
+            Some((t0, w)) if t0 == t => w,
+            _ => {
+                let w = d.at(t);
+                self.0 = Some((t, w));
+                w
+            }
+        }
     }
 }
 
@@ -153,12 +181,16 @@ struct Held<'a> {
     control: Wrench,
     cfg: &'a LoopConfig<'a>,
     bank: Option<(&'a mut ThrusterBank, f64)>,
+    disturbance: &'a mut DisturbanceCache,
 }
 
 impl StageInput for Held<'_> {
     #[inline]
     fn forces(&mut self, _: usize, t: f64, _: &PlantState) -> StageForces {
-        StageForces { control: plant_control(self.cfg, &self.bank, t, self.control), disturbance: self.cfg.disturbance.at(t) }
+        StageForces {
+            control: plant_control(self.cfg, &self.bank, t, self.control),
+            disturbance: self.disturbance.at(&self.cfg.disturbance, t),
+        }
     }
 }
 
@@ -292,6 +324,7 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     };
     // the law of the final instant's evaluation: the continuous one, or the sampled one
     let mut final_law = None;
+    let mut dist = DisturbanceCache::default();
     match cfg.timing {
         ControlTiming::Continuous => {
             let tableau = plant.stage_tableau().ok_or(RunError::NeedsStages { plant: plant.name() })?;
@@ -309,6 +342,7 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                     first: None,
                     first_target: None,
                     bank: bank.as_mut().map(|b| (b, t)),
+                    disturbance: &mut dist,
                 };
                 let stepped = plant.step(&mut input);
                 let CoIntegrated { first, comb, first_target, .. } = input;
@@ -367,7 +401,8 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                     b.set(u);
                 }
                 record_thrust(log, &bank, &u);
-                let stepped = plant.step(&mut Held { control: app, cfg, bank: bank.as_mut().map(|b| (b, t)) });
+                let stepped =
+                    plant.step(&mut Held { control: app, cfg, bank: bank.as_mut().map(|b| (b, t)), disturbance: &mut dist });
                 if let Some(b) = &mut bank {
                     b.finish(dt);
                 }
