@@ -228,8 +228,12 @@ pub struct Failures {
 pub struct Aggregate {
     /// The sweep's name.
     pub sweep: String,
-    /// Its configuration hash (`sweep.json`).
+    /// Its configuration hash (`sweep.json`: the spec, the base scenario, the model, the build).
     pub config_sha256: String,
+    /// The ftauv version that aggregated it.
+    pub version: &'static str,
+    /// Its git commit.
+    pub git: &'static str,
     /// Draws.
     pub draws: usize,
     /// Bootstrap resamples.
@@ -334,6 +338,8 @@ pub fn aggregate(t: &Table, name: &str, config_sha256: &str, seed: u64, b: usize
     Aggregate {
         sweep: name.into(),
         config_sha256: config_sha256.into(),
+        version: env!("CARGO_PKG_VERSION"),
+        git: crate::provenance::GIT,
         draws: t.runs.len(),
         bootstrap: b,
         definitions: DEFINITIONS,
