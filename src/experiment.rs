@@ -399,13 +399,18 @@ pub fn run_metrics(spec: &RunSpec) -> Result<Metrics, ExperimentError> {
     let mut online = crate::metrics::online::OnlineMetrics::new(reference.clone(), &sc.limits, sc.steps_per_sample(), end);
     match run_into(plant.as_mut(), spec, &reference, &mut online) {
         Ok(()) => Ok(online.finish()),
-        Err(source) => Err(ExperimentError::Run {
-            scheme: spec.scheme.name().to_string(),
-            plant: spec.plant.name(),
-            scenario: sc.name.clone(),
-            source,
-            log: None,
-        }),
+        Err(source) => Err(run_failed(spec, source, None)),
+    }
+}
+
+/// A run of `spec` that failed with `source`, with its log up to the failure if kept.
+fn run_failed(spec: &RunSpec, source: RunError, log: Option<Box<Log>>) -> ExperimentError {
+    ExperimentError::Run {
+        scheme: spec.scheme.name().to_string(),
+        plant: spec.plant.name(),
+        scenario: spec.scenario.name.clone(),
+        source,
+        log,
     }
 }
 
@@ -415,13 +420,7 @@ pub fn run(spec: &RunSpec) -> Result<Outcome, ExperimentError> {
     let true_params = sc.uncertainty.apply(&spec.nominal)?;
     let (log, result) = spec.plant.with(&true_params, sc.dt_s, 0.0, &sc.initial_state(), |p| run_on_keeping_log(p, spec))?;
     if let Err(source) = result {
-        return Err(ExperimentError::Run {
-            scheme: spec.scheme.name().to_string(),
-            plant: spec.plant.name(),
-            scenario: sc.name.clone(),
-            source,
-            log: Some(Box::new(log)),
-        });
+        return Err(run_failed(spec, source, Some(Box::new(log))));
     }
     let metrics = Metrics::from_log(&log, &sc.limits, sc.steps_per_sample());
     let reference = sc.reference.clone();

@@ -60,6 +60,6 @@ pub fn run(plant: &PlantSetup, schemes: &[SchemeName], base: &Scenario) -> Resul
         .collect::<Result<_, _>>()?;
     Ok(specs
         .into_par_iter()
-        .map(|(scheme, scale, spec)| NoiseRow { scheme, scale, run: Reduced::of(experiment::run(&spec)) })
+        .map(|(scheme, scale, spec)| NoiseRow { scheme, scale, run: Reduced::of(experiment::run_metrics(&spec)) })
         .collect())
 }

@@ -156,7 +156,7 @@ pub fn run(plant: &PlantSetup, schemes: &[SchemeName], base: &Scenario) -> Resul
         .map(|(scheme, variant, spec)| Row {
             scheme,
             variant,
-            run: Reduced::of(experiment::run(&spec)),
+            run: Reduced::of(experiment::run_metrics(&spec)),
             verdict: Verdict::default(),
         })
         .collect();

@@ -140,22 +140,20 @@ pub struct Reduced {
 }
 
 impl Reduced {
-    /// From how the run ended.
-    pub fn of(r: Result<Outcome, ExperimentError>) -> Self {
+    /// From how the run ended (its metrics, e.g. [`experiment::run_metrics`]: the run keeps
+    /// no log).
+    pub fn of(r: Result<crate::metrics::Metrics, ExperimentError>) -> Self {
         match r {
-            Ok(o) => {
-                let m = &o.metrics;
-                Reduced {
-                    failure: None,
-                    settle_005_s: m.settle_s.e_r_005,
-                    settle_001_s: m.settle_s.e_r_001,
-                    tail_e_r_m: Some(m.tail20_mean.e_r),
-                    tail_r_tilde_m: m.tail20_mean.r_tilde,
-                    tail_v_tilde_m_s: m.tail20_mean.v_tilde,
-                    saturated_force: Some(m.saturated_fraction.force),
-                    roughness: Some(m.roughness),
-                }
-            }
+            Ok(m) => Reduced {
+                failure: None,
+                settle_005_s: m.settle_s.e_r_005,
+                settle_001_s: m.settle_s.e_r_001,
+                tail_e_r_m: Some(m.tail20_mean.e_r),
+                tail_r_tilde_m: m.tail20_mean.r_tilde,
+                tail_v_tilde_m_s: m.tail20_mean.v_tilde,
+                saturated_force: Some(m.saturated_fraction.force),
+                roughness: Some(m.roughness),
+            },
             Err(e) => Reduced { failure: Some(format!("{:#}", anyhow::Error::from(e))), ..Reduced::default() },
         }
     }
