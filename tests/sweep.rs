@@ -324,6 +324,13 @@ fn a_killed_or_interrupted_sweep_resumes_into_the_uninterrupted_one() {
         assert!(stderr(&o).contains("kept from the interrupted sweep"), "{}", stderr(&o));
         assert_same_files(&whole, &out, &format!("{name}: the uninterrupted against the resumed sweep"));
     }
+    // a file cut inside its header (a kill before the first row) resumes from the start
+    let cut = dir.path().join("cut-header");
+    std::fs::create_dir(&cut).unwrap();
+    std::fs::write(cut.join("runs.csv"), b"draw,seed,sch").unwrap();
+    let o = ftauv(&["sweep", "--spec", s, "--out", cut.to_str().unwrap(), "--resume"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read(cut.join("runs.csv")).unwrap(), std::fs::read(whole.join("runs.csv")).unwrap());
     // resuming with another spec is refused
     let other = write_spec(&whole, &spec_text(300, TWO).replace("seed = 11", "seed = 5"));
     let o = ftauv(&["sweep", "--spec", other.to_str().unwrap(), "--out", whole.to_str().unwrap(), "--resume"]);

@@ -378,6 +378,10 @@ pub fn run(
 /// row (a cut line, a different sweep) ends the prefix.
 pub fn kept_prefix(sweep: &Sweep, ids: &[usize], bytes: &[u8]) -> Result<(usize, usize), String> {
     let header = sweep.header();
+    if header.starts_with(bytes) {
+        // empty, or a header cut short: nothing to keep
+        return Ok((0, 0));
+    }
     if !bytes.starts_with(&header) {
         return Err("its header is not this sweep's".into());
     }
