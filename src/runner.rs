@@ -21,7 +21,7 @@ use nalgebra::Vector3;
 use crate::actuation::{ThrusterBank, ThrusterModel, Thrusters, Thrusts};
 use crate::control::{Discretization, Saturation};
 use crate::disturbance::Disturbance;
-use crate::integrate::{self, EULER, StageCombiner};
+use crate::integrate::{OdeState, StageCombiner};
 use crate::log::{Log, Record};
 use crate::plant::{Plant, PlantError, PlantState, StageForces, StageInput};
 use std::sync::Arc;
@@ -393,9 +393,11 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                     }
                     xc_logged = xc;
                     (cmd, app, u) = (e.cmd, e.app, e.u);
-                    // one forward-Euler step of the sample period, with the measurement held
+                    // one forward-Euler step of the sample period, with the measurement held:
+                    // `xc + ts rate` (what `integrate::step(&EULER, ..)` gives, to the bit,
+                    // without the stage bookkeeping)
                     let rate = scheme.rate(&e.y, &xc, &e.target, &e.app);
-                    xc = integrate::step(&EULER, t, &xc, ts, |_, _, _| rate);
+                    xc = xc.add_scaled(&rate, ts);
                 }
                 if let (Some(b), Some(u)) = (&mut bank, &u) {
                     b.set(u);
