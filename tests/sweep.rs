@@ -540,3 +540,67 @@ fn logs_when_asked_for_and_the_same_rows() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("not in shard 1/2"), "{}", stderr(&o));
 }
+
+/// Runs `ftauv sweep` on `text` (in `dir`) and returns runs.csv's header and rows.
+fn sweep_rows(dir: &Path, text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let spec = write_spec(dir, text);
+    let out = dir.join("out");
+    let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut rd = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let header = rd.headers().unwrap().iter().map(String::from).collect();
+    (header, rd.records().map(|r| r.unwrap().iter().map(String::from).collect()).collect())
+}
+
+#[test]
+fn sensor_noise_draws_and_their_re_runs() {
+    // each draw's own noise stream and scale on the realistic sensors
+    let dir = tempfile::tempdir().unwrap();
+    let text = "name = \"noise\"\nscenario = \"paper-realistic\"\nschemes = [\"ft-output\", \"pid\"]\ndraws = 3\nseed = 4\n[base]\nduration_s = 8.0\n[sensors]\nseed = \"per-draw\"\nscale = [0.5, 2.0]\n";
+    let (h, rows) = sweep_rows(dir.path(), text);
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let (seed, scale, tail) = (col("sensor_seed"), col("sensor_scale"), col("tail20_mean.e_r"));
+    assert_eq!(rows.len(), 6);
+    for pair in rows.chunks(2) {
+        assert_eq!(pair[0][seed], pair[1][seed], "both schemes see the same noise stream");
+        assert_eq!(pair[0][scale], pair[1][scale]);
+        assert!(pair.iter().all(|r| r[col("status")] == "ok"));
+    }
+    assert!(rows[0][seed] != rows[2][seed] && rows[2][seed] != rows[4][seed], "each draw its own stream");
+    let s: f64 = rows[2][scale].parse().unwrap();
+    assert!((0.5..=2.0).contains(&s));
+    // the draw re-runs to its row with the noisy sensors too (no shared desired motion there)
+    let spec = dir.path().join("spec.toml");
+    let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--draw", "1"]);
+    let toml = dir.path().join("d1.toml");
+    std::fs::write(&toml, &o.stdout).unwrap();
+    let run = dir.path().join("run1");
+    let o = ftauv(&["run", "--scenario", toml.to_str().unwrap(), "--scheme", "pid", "--out", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(run.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(rows[3][tail].parse::<f64>().unwrap(), summary["tail20_mean"]["e_r"].as_f64().unwrap());
+}
+
+#[cfg(feature = "mujoco")]
+#[test]
+fn current_draws_on_thrusters() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/kambara-thrusters.xml");
+    let text = format!(
+        "name = \"water\"\nscenario = \"paper-thrusters-current\"\nschemes = [\"ft-output\"]\nmodel = \"{}\"\ndraws = 3\nseed = 9\n[base]\nduration_s = 5.0\n[current]\nseed = \"per-draw\"\nspeed_scale = [0.5, 1.5]\nset_deg = [0.0, 360.0]\n",
+        model.display()
+    );
+    let (h, rows) = sweep_rows(dir.path(), &text);
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let base = Scenario::paper_thrusters_current().current.unwrap().speed_mps;
+    for r in &rows {
+        assert_eq!(r[col("status")], "ok", "{r:?}");
+        let v: f64 = r[col("current_speed_mps")].parse().unwrap();
+        assert!(v >= 0.5 * base && v <= 1.5 * base, "{v}");
+        let set: f64 = r[col("current_set_deg")].parse().unwrap();
+        assert!((0.0..360.0).contains(&set));
+        // the thrusters' metrics are columns
+        assert!(!r[col("thrusters.energy_j")].is_empty());
+    }
+    assert_ne!(rows[0][col("current_seed")], rows[1][col("current_seed")]);
+}

@@ -50,8 +50,8 @@ pub struct Draw {
     pub sensor_scale: Option<f64>,
     /// Current variation seed.
     pub current_seed: Option<u64>,
-    /// Current speed (m/s).
-    pub current_speed_mps: Option<f64>,
+    /// The factor on the current's speed, and the resulting mean speed (m/s).
+    pub current_speed: Option<(f64, f64)>,
     /// Current set (deg).
     pub current_set_deg: Option<f64>,
 }
@@ -149,12 +149,15 @@ impl Draw {
             sensor_seed = (s.seed == SeedChoice::PerDraw).then(|| sub_seed(seed, "sensors"));
             sensor_scale = s.scale.map(|r| uniform(&mut rng, r));
         }
-        let (mut current_seed, mut current_speed_mps, mut current_set_deg) = (None, None, None);
+        let (mut current_seed, mut current_speed, mut current_set_deg) = (None, None, None);
         if let Some(c) = &spec.current {
             let mut rng = stream(seed, "current");
             current_seed = (c.seed == SeedChoice::PerDraw).then(|| sub_seed(seed, "current"));
             let base_speed = base.current.as_ref().map_or(0.0, |c| c.speed_mps);
-            current_speed_mps = c.speed_scale.map(|r| base_speed * uniform(&mut rng, r));
+            current_speed = c.speed_scale.map(|r| {
+                let k = uniform(&mut rng, r);
+                (k, base_speed * k)
+            });
             current_set_deg = c.set_deg.map(|r| uniform(&mut rng, r));
         }
         Draw {
@@ -170,7 +173,7 @@ impl Draw {
             sensor_seed,
             sensor_scale,
             current_seed,
-            current_speed_mps,
+            current_speed,
             current_set_deg,
         }
     }
@@ -214,8 +217,13 @@ impl Draw {
             if let (Some(x), Some(v)) = (self.current_seed, &mut c.variation) {
                 v.seed = x;
             }
-            if let Some(x) = self.current_speed_mps {
+            // the factor scales the whole speed: its mean, and its variation's spread and range
+            if let Some((k, x)) = self.current_speed {
                 c.speed_mps = x;
+                if let Some(v) = &mut c.variation {
+                    v.speed_sigma_mps *= k;
+                    v.speed_range_mps = v.speed_range_mps.map(|b| b * k);
+                }
             }
             if let Some(x) = self.current_set_deg {
                 c.set_deg = x;
@@ -263,7 +271,8 @@ impl Draw {
         one("sensor_seed", self.sensor_seed.map(|s| s.to_string()));
         one("sensor_scale", self.sensor_scale.map(f));
         one("current_seed", self.current_seed.map(|s| s.to_string()));
-        one("current_speed_mps", self.current_speed_mps.map(f));
+        one("current_speed_scale", self.current_speed.map(|c| f(c.0)));
+        one("current_speed_mps", self.current_speed.map(|c| f(c.1)));
         one("current_set_deg", self.current_set_deg.map(f));
         v
     }

@@ -207,8 +207,23 @@ impl Sweep {
                 }
             }
         }
-        // a draw must give a valid scenario (e.g. a drawn sensor scale): check draw 0
-        Draw::new(&spec, &base, &templates[0].nominal, 0).apply(&base).validate()?;
+        // a draw must give a valid scenario (e.g. a drawn sensor scale): check draw 0, and the
+        // current at both ends of its speed factor's range
+        let d0 = Draw::new(&spec, &base, &templates[0].nominal, 0);
+        d0.apply(&base).validate()?;
+        if let (Some(r), Some((_, _))) = (spec.current.as_ref().and_then(|c| c.speed_scale), d0.current_speed) {
+            for k in r {
+                let speed = base.current.as_ref().map_or(0.0, |c| c.speed_mps) * k;
+                let end = Draw { current_speed: Some((k, speed)), ..d0.clone() }.apply(&base);
+                end.validate().map_err(|e| {
+                    field(
+                        "current.speed_scale",
+                        format!("[{}, {}]", crate::input::num(r[0]), crate::input::num(r[1])),
+                        &format!("at {}: {e}", crate::input::num(k)),
+                    )
+                })?;
+            }
+        }
         let has_thrusters = templates[0].thrusters.as_ref().map(|t| t.layout().clone());
         let metric_columns = metric_columns(&base, has_thrusters.as_ref());
         let mut anonymous = spec.clone();

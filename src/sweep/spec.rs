@@ -16,8 +16,9 @@
 //!   `[lo, hi]` ranges (a draw turns the disturbance on);
 //! - `[sensors]`: each draw's own noise stream (`seed = "per-draw"`) and a noise scale range
 //!   (the base scenario must have non-ideal sensors);
-//! - `[current]`: each draw's own Gauss-Markov stream, a factor on the speed, and the set (deg)
-//!   (the base scenario must have a `[current]`).
+//! - `[current]`: each draw's own Gauss-Markov stream, a factor on the speed (on its mean, its
+//!   variation's spread and its range alike), and the set (deg) (the base scenario must have a
+//!   `[current]`; both ends of the factor's range must give a valid current).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -228,7 +229,8 @@ pub struct SensorDraw {
 pub struct CurrentDraw {
     /// The Gauss-Markov stream (needs `[current.variation]` in the base scenario when per-draw).
     pub seed: SeedChoice,
-    /// A factor on the base speed (uniform range), if varied.
+    /// A factor on the base speed (uniform range), if varied: it scales the mean speed and the
+    /// variation's spread and range alike.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_scale: Option<[f64; 2]>,
     /// The set (deg, uniform range), if varied.
