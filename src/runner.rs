@@ -105,8 +105,10 @@ struct CoIntegrated<'s, S: Scheme> {
     /// The commanded and applied wrench of the first stage (and its thrust set-points).
     first: Option<(Wrench, Wrench, Option<Thrusts>)>,
     /// The first stage's time, state and target, when the scheme saw that state itself (ideal
-    /// sensors): the record of the step's start can reuse the target.
+    /// sensors) and the recorder reads it: the record of the step's start can reuse the target.
     first_target: Option<(f64, PlantState, Target)>,
+    /// Whether to keep it.
+    keep_target: bool,
     /// The thrusters' states and the step's start time.
     bank: Option<(&'s mut ThrusterBank, f64)>,
     /// The disturbance at the latest stage time.
@@ -139,7 +141,7 @@ impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
         self.comb.push(self.scheme.rate(&e.y, &xc, &e.target, &e.app));
         if stage == 0 {
             self.first = Some((e.cmd, e.app, e.u));
-            if self.sensors.is_ideal() {
+            if self.keep_target {
                 self.first_target = Some((t, *x, e.target));
             }
             if let (Some((b, _)), Some(u)) = (&mut self.bank, &e.u) {
@@ -260,6 +262,11 @@ pub trait Recorder {
     fn thrusters(&mut self, layout: &crate::actuation::ThrusterLayout, records: usize);
     /// The thrusters' set-points and thrusts at the next record's time.
     fn thrust(&mut self, set: &Thrusts, thrust: &Thrusts);
+    /// Whether [`Recorder::record`] reads the scheme's desired motion (else the loop does not
+    /// keep it for the record).
+    fn uses_target(&self) -> bool {
+        false
+    }
     /// One record, with what the scheme saw (`seen`; `ideal`: it is the true state), and the
     /// desired motion the scheme evaluated at the record's time and state, when it did (with
     /// ideal sensors, at a control instant): equal to what the record's [`crate::log::Sample`]
@@ -300,6 +307,8 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     let mut xc = scheme.init(&y0, &cfg.target(plant.time(), &y0), &cfg.observer_init);
     let scheme: &S = scheme;
     let ideal = sensors.is_ideal();
+    // the scheme's desired motion at a record's own state, for a recorder that reads it
+    let keep_target = ideal && log.uses_target();
     let mut bank = cfg.thrusters.map(|th| ThrusterBank::new(th.layout(), th.response));
     if let Some(th) = cfg.thrusters {
         log.thrusters(th.layout(), cfg.steps + 1);
@@ -341,6 +350,7 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                     comb: StageCombiner::new(tableau, xc, dt),
                     first: None,
                     first_target: None,
+                    keep_target,
                     bank: bank.as_mut().map(|b| (b, t)),
                     disturbance: &mut dist,
                 };
@@ -388,7 +398,7 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 let mut target = None;
                 if k % every == 0 {
                     let e = cfg.evaluate(scheme, t, &seen, &xc, Some((ts, discretization)));
-                    if ideal {
+                    if keep_target {
                         target = Some(e.target);
                     }
                     xc_logged = xc;
@@ -419,6 +429,6 @@ pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     let seen = sensors.read(&x);
     let e = cfg.evaluate(scheme, t, &seen, &xc, final_law);
     record_thrust(log, &bank, &e.u);
-    record(log, t, &x, &seen, &xc, e.cmd, e.app, ideal.then_some(&e.target));
+    record(log, t, &x, &seen, &xc, e.cmd, e.app, keep_target.then_some(&e.target));
     Ok(())
 }

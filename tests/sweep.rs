@@ -231,13 +231,21 @@ fn assert_same_files(a: &Path, b: &Path, what: &str) {
     }
 }
 
+/// A spec of `draws` draws in `dir` and its whole (unsharded, uninterrupted) sweep in
+/// `dir/whole`.
+fn whole_sweep(dir: &Path, draws: usize) -> (PathBuf, PathBuf) {
+    let spec = write_spec(dir, &spec_text(draws, TWO));
+    let whole = dir.join("whole");
+    let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", whole.to_str().unwrap(), "--threads", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (spec, whole)
+}
+
 #[test]
 fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = write_spec(dir.path(), &spec_text(10, TWO));
+    let (spec, whole) = whole_sweep(dir.path(), 10);
     let s = spec.to_str().unwrap();
-    let whole = dir.path().join("whole");
-    assert!(ftauv(&["sweep", "--spec", s, "--out", whole.to_str().unwrap(), "--threads", "2"]).status.success());
     let mut shard_dirs = vec![];
     // the shards one after another, as the Slurm script's array tasks would run them
     for k in [3, 1, 2] {
@@ -288,10 +296,8 @@ fn wait_for_rows(path: &Path, rows: usize) {
 #[test]
 fn a_killed_or_interrupted_sweep_resumes_into_the_uninterrupted_one() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = write_spec(dir.path(), &spec_text(300, TWO));
+    let (spec, whole) = whole_sweep(dir.path(), 300);
     let s = spec.to_str().unwrap();
-    let whole = dir.path().join("whole");
-    assert!(ftauv(&["sweep", "--spec", s, "--out", whole.to_str().unwrap()]).status.success());
     for (signal, name) in [(9, "SIGKILL"), (2, "SIGINT")] {
         let out = dir.path().join(format!("cut-{name}"));
         let child = Command::new(env!("CARGO_BIN_EXE_ftauv"))
@@ -474,10 +480,8 @@ fn bad_specs_are_refused_naming_the_field() {
 #[test]
 fn the_slurm_script_runs_the_shards_and_merges_them_into_the_unsharded_sweep() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = write_spec(dir.path(), &spec_text(7, TWO));
+    let (spec, whole) = whole_sweep(dir.path(), 7);
     let s = spec.to_str().unwrap();
-    let whole = dir.path().join("whole");
-    assert!(ftauv(&["sweep", "--spec", s, "--out", whole.to_str().unwrap()]).status.success());
     let out = dir.path().join("cluster");
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm-sweep.sh");
     let run = |mode: &str, extra_path: Option<&Path>| {

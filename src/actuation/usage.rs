@@ -1,4 +1,4 @@
-//! What the thrusters did over a run, from the log ([`crate::log::ThrusterLog`]): per thruster
+//! What the thrusters did over a run, record by record ([`crate::log::ThrusterLog`]): per thruster
 //! the peak and mean absolute thrust, the share of records at a limit and the electrical energy
 //! ([`super::power`]); in total the energy and mean power; and how often the allocation could not
 //! deliver the (saturated) command, with the largest residual.
@@ -7,7 +7,6 @@ use serde::Serialize;
 
 use super::power::electrical_power;
 use crate::actuation::{MAX_THRUSTERS, Thrusts};
-use crate::log::Log;
 use crate::wrench::Wrench;
 
 /// One thruster's use.
@@ -44,26 +43,9 @@ pub struct ThrusterUsage {
     pub max_residual_moment_nm: f64,
 }
 
-impl ThrusterUsage {
-    /// From a log with thrusters, `saturation` giving the saturated command (`None` without
-    /// thrusters).
-    pub fn of(log: &Log, saturation: &crate::control::Saturation) -> Option<Self> {
-        let tl = log.thrusters.as_ref()?;
-        let mut acc = UsageAcc::from_log(tl);
-        let n = tl.n();
-        for (k, rec) in log.records.iter().enumerate() {
-            if (k + 1) * n > tl.thrust.len() {
-                break;
-            }
-            acc.thrust(tl.set_at(k), tl.thrust_at(k));
-            acc.record(rec.t, &saturation.apply(&rec.tau_cmd), &rec.tau_app);
-        }
-        Some(acc.finish(log.records.len()))
-    }
-}
-
 /// [`ThrusterUsage`] one record at a time: [`UsageAcc::thrust`] then [`UsageAcc::record`] for
-/// each record, in time order (what [`ThrusterUsage::of`] and the online metrics both use).
+/// each record, in time order (what [`crate::metrics::Metrics::from_log`] and the online metrics
+/// both use).
 #[derive(Clone, Debug)]
 pub struct UsageAcc {
     stats: Vec<ThrusterStats>,

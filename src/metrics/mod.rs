@@ -106,7 +106,7 @@ fn norms(s: &Sample) -> [f64; 6] {
 
 /// The earliest time after which `values` stays below `threshold` to the end; `None` if it is
 /// not below it at the end (NaN counts as not below). `t` and `values` have equal length.
-pub fn settle_time(t: &[f64], values: impl DoubleEndedIterator<Item = f64> + ExactSizeIterator, threshold: f64) -> Option<f64> {
+pub fn settle_time(t: &[f64], values: impl IntoIterator<Item = f64>, threshold: f64) -> Option<f64> {
     let mut s = Settle::new(threshold);
     for (&t, v) in t.iter().zip(values) {
         s.push(t, v);

@@ -23,19 +23,13 @@ use crate::wrench::Wrench;
 pub struct OnlineMetrics {
     acc: MetricsAcc,
     reference: Arc<dyn Reference>,
-    records: usize,
 }
 
 impl OnlineMetrics {
     /// For a run that ends at `end` (s) under `saturation` with `control_every` plant steps per
     /// control sample, tracking `reference`.
     pub fn new(reference: Arc<dyn Reference>, saturation: &crate::control::Saturation, control_every: usize, end: f64) -> Self {
-        OnlineMetrics { acc: MetricsAcc::new(saturation, control_every, end), reference, records: 0 }
-    }
-
-    /// Records seen so far.
-    pub fn records(&self) -> usize {
-        self.records
+        OnlineMetrics { acc: MetricsAcc::new(saturation, control_every, end), reference }
     }
 
     /// The metrics of the records seen.
@@ -45,6 +39,10 @@ impl OnlineMetrics {
 }
 
 impl Recorder for OnlineMetrics {
+    fn uses_target(&self) -> bool {
+        true
+    }
+
     fn thrusters(&mut self, layout: &ThrusterLayout, _: usize) {
         self.acc.with_thrusters(layout);
     }
@@ -67,6 +65,5 @@ impl Recorder for OnlineMetrics {
             None => Sample::new(&rec, &self.reference.at(rec.t), Wrench::zero()),
         };
         self.acc.push(&s);
-        self.records += 1;
     }
 }

@@ -59,10 +59,8 @@ pub fn row(draw: &super::draw::Draw, scheme: &str, result: &Result<Metrics, Stri
         Ok(m) => {
             cells.push("ok".into());
             cells.push(String::new());
-            let vals = metric_values(m);
-            for c in metric_columns {
-                cells.push(vals.iter().find(|(k, _)| k == c).map(|(_, v)| v.clone()).unwrap_or_default());
-            }
+            let mut vals: std::collections::HashMap<String, String> = metric_values(m).into_iter().collect();
+            cells.extend(metric_columns.iter().map(|c| vals.remove(c).unwrap_or_default()));
         }
         Err(e) => {
             cells.push("failed".into());
