@@ -9,14 +9,13 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use anyhow::anyhow;
 use clap::Args;
 
 use super::Failure;
-use crate::output::OutDir;
+use crate::sweep::job::{Job, JobError};
 use crate::sweep::{self, Ended, Shard, Sweep};
 
 /// Arguments of `sweep`.
@@ -46,9 +45,6 @@ pub struct SweepArgs {
     #[arg(long, value_delimiter = ',', value_name = "I,J,..")]
     pub log_draws: Vec<usize>,
 }
-
-/// The most draws `--log-draws` may name.
-const MAX_LOG_DRAWS: usize = 100;
 
 /// Arguments of `merge`.
 #[derive(Args, Debug)]
@@ -92,60 +88,14 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         };
         PathBuf::from("results").join(name)
     });
-    let log_draws: std::collections::BTreeSet<usize> = a.log_draws.iter().copied().collect();
-    if log_draws.len() > MAX_LOG_DRAWS {
-        return Err(usage(format!("--log-draws names {} draws; at most {MAX_LOG_DRAWS}", log_draws.len())));
-    }
-    let shard_ids = sw.ids(a.shard);
-    if let Some(i) = log_draws.iter().find(|i| shard_ids.binary_search(i).is_err()) {
-        return Err(usage(match a.shard {
-            None => format!("--log-draws {i}: the sweep has draws 0 to {}", sw.spec.draws - 1),
-            Some(Shard { k, n }) => format!("--log-draws {i}: draw {i} is not in shard {k}/{n}"),
-        }));
-    }
-    let json = sw.sweep_json(a.shard);
+    let opts = sweep::job::Options { shard: a.shard, resume: a.resume, log_draws: a.log_draws.iter().copied().collect() };
     let runs_path = out.join("runs.csv");
-    let ids = shard_ids;
-    // a resume is checked before the directory is touched: a refused one changes nothing
-    let mut kept = None;
-    if a.resume {
-        let old = std::fs::read(out.join("sweep.json")).unwrap_or_default();
-        if !old.is_empty() && old != json.as_bytes() {
-            return Err(usage(format!(
-                "--resume: {} holds a different sweep (its sweep.json differs: another spec, shard, model or ftauv build); run it without --resume into another --out",
-                out.display()
-            )));
-        }
-        if let Ok(bytes) = std::fs::read(&runs_path) {
-            let k = sweep::kept_prefix(&sw, &ids, &bytes)
-                .map_err(|e| usage(format!("--resume: {}: {e}; run it without --resume", runs_path.display())))?;
-            kept = Some(k);
-        }
-    }
-    let keep: &[&str] = if a.resume { &["runs.csv", "sweep.json", "logs/"] } else { &[] };
-    let dir = OutDir::open_keeping(&out, keep).map_err(super::output_failure)?;
-    let mut from = 0;
-    match kept {
-        Some((n, len)) => {
-            let f = std::fs::OpenOptions::new().write(true).open(&runs_path).map_err(|e| Failure::Runtime(e.into()))?;
-            f.set_len(len as u64).map_err(|e| Failure::Runtime(e.into()))?;
-            from = n;
-        }
-        None if !a.resume => {
-            let _ = std::fs::remove_file(&runs_path);
-        }
-        None => {}
-    }
-    dir.put_bytes("sweep.json", json.as_bytes()).map_err(Failure::Runtime)?;
-    let mut file = dir.append("runs.csv").map_err(Failure::Runtime)?;
-    if from == 0 && std::fs::metadata(&runs_path).map_or(0, |m| m.len()) == 0 {
-        std::io::Write::write_all(&mut file, &sw.header()).map_err(|e| Failure::Runtime(e.into()))?;
-    }
-    let total = ids.len() * sw.spec.schemes.len();
+    let mut job = Job::open(&sw, &out, opts).map_err(job_failure)?;
+    let (total, from) = (job.total(), job.kept());
     eprintln!(
         "sweep `{}`: {} draws x {} schemes{} on the {} plant ({} rows{})",
         sw.spec.name,
-        ids.len(),
+        job.draws(),
         sw.spec.schemes.len(),
         a.shard.map_or(String::new(), |s| format!(" (shard {}/{})", s.k, s.n)),
         sw.plant.name(),
@@ -154,37 +104,11 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     );
     let grace = crate::output::signals::Grace::register();
     let t0 = Instant::now();
-    let write_log = |draw: usize,
-                     spec: &crate::experiment::RunSpec,
-                     r: &Result<crate::experiment::Outcome, crate::experiment::ExperimentError>| {
-        let sub = std::path::Path::new("logs").join(format!("draw-{draw}")).join(spec.scheme.name());
-        match r {
-            Ok(o) => crate::report::write_run(o, &dir, &sub),
-            Err(e) => {
-                let log = match e {
-                    crate::experiment::ExperimentError::Run { log, .. } => log.as_deref(),
-                    _ => None,
-                };
-                let details = crate::report::write_failed_run(spec, log, &dir, &sub)?;
-                dir.put_failure(&sub, &format!("{:#}", anyhow!("{e}")), details)
-            }
-        }
-    };
-    let logs = sweep::Logs { draws: log_draws, write: &write_log };
     let ended = {
         let mut bar = Progress::new(total as u64, from as u64);
-        let logs = (!logs.draws.is_empty()).then_some(&logs);
-        let mut work = |stop: &AtomicBool| sweep::run(&sw, &ids, from, &mut file, stop, logs, |n| bar.set(n as u64));
-        let r = match a.threads {
-            Some(n) => rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map_err(|e| Failure::Runtime(e.into()))?
-                .install(|| work(grace.stop_flag())),
-            None => work(grace.stop_flag()),
-        };
+        let r = job.run(a.threads, grace.stop_flag(), |n| bar.set(n as u64));
         bar.finish();
-        r.map_err(|e| Failure::Runtime(anyhow!("writing {}: {e}", runs_path.display())))?
+        r.map_err(job_failure)?
     };
     let elapsed = t0.elapsed().as_secs_f64();
     // a signal during the last block stops here too; after this point one is handled at once
@@ -194,6 +118,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
             "stopped: {n} of {total} rows are in {}; run the same command with --resume to complete it",
             runs_path.display()
         );
+        let _dir = job.into_dir();
         grace.drained();
         // the signal handler records the interruption and exits; nothing else is written
         loop {
@@ -206,11 +131,9 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     } else {
         eprintln!("every row was already there: nothing to run");
     }
-    if a.shard.is_none() {
-        let f = std::fs::File::open(&runs_path).map_err(|e| Failure::Runtime(e.into()))?;
-        finalize(&sw, &dir, std::io::BufReader::new(f))?;
+    if let Some(agg) = job.finish().map_err(job_failure)? {
+        print_summary(&agg);
     }
-    dir.finish().map_err(Failure::Runtime)?;
     println!(
         "wrote {}/runs.csv{}, sweep.json, manifest.json",
         out.display(),
@@ -219,21 +142,16 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `aggregate.json`, `report.md` and the figures from `runs.csv`; a summary on stdout.
-fn finalize(sw: &Sweep, dir: &OutDir, runs: impl std::io::BufRead) -> Result<(), Failure> {
-    let schemes: Vec<String> = sw.schemes().map(String::from).collect();
-    let table = sweep::aggregate::Table::read(runs, &schemes).map_err(|e| Failure::Runtime(anyhow!(e)))?;
-    let agg = sweep::aggregate::aggregate(
-        &table,
-        &sw.spec.name,
-        &sw.config_sha256,
-        sw.spec.seed,
-        sw.spec.bootstrap(),
-        sw.spec.claims(),
-    );
-    let footer =
-        format!("ftauv {} (git {}), sweep config {}.", env!("CARGO_PKG_VERSION"), crate::provenance::GIT, sw.config_sha256);
-    crate::report::sweep_report::write(dir, &agg, &table, sw.base.duration_s, &footer).map_err(Failure::Runtime)?;
+fn job_failure(e: JobError) -> Failure {
+    match e {
+        JobError::Usage(m) => usage(m),
+        JobError::Output(e) => super::output_failure(e),
+        JobError::Io(e) => Failure::Runtime(e),
+    }
+}
+
+/// The aggregates' summary on stdout.
+fn print_summary(agg: &sweep::aggregate::Aggregate) {
     for s in &agg.schemes {
         let p50 = s.metrics.iter().find(|(k, _)| k == "tail20_mean.e_r").and_then(|(_, p)| p.p50);
         println!(
@@ -249,7 +167,6 @@ fn finalize(sw: &Sweep, dir: &OutDir, runs: impl std::io::BufRead) -> Result<(),
         let (lo, hi) = c.holds.interval.unwrap_or((f64::NAN, f64::NAN));
         println!("{}: holds in {:.1} % of draws [{:.1}, {:.1}]", c.claim, 100.0 * c.holds.share, 100.0 * lo, 100.0 * hi);
     }
-    Ok(())
 }
 
 /// `ftauv merge`.
@@ -260,29 +177,12 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
         crate::output::verify(d).map_err(|e| usage(format!("shard {}: {e:#}", d.display())))?;
         let json = std::fs::read_to_string(d.join("sweep.json"))
             .map_err(|e| usage(format!("shard {}: sweep.json: {e}", d.display())))?;
-        let shard: Option<Shard> = serde_json::from_str::<serde_json::Value>(&json)
-            .ok()
-            .and_then(|v| serde_json::from_value(v.get("shard")?.clone()).ok());
-        let Some(shard) = shard else {
-            return Err(usage(format!("{} is not a shard of a sweep (its sweep.json names no shard)", d.display())));
-        };
-        if json != sw.sweep_json(Some(shard)) {
-            return Err(usage(format!(
-                "shard {} ({}/{}) is not of this sweep: its sweep.json differs from the spec's (another spec, model or ftauv build)",
-                d.display(),
-                shard.k,
-                shard.n
-            )));
-        }
+        let shard = sweep::job::check_shard(&sw, &json).map_err(|e| usage(format!("{}: {e}", d.display())))?;
         let rows = std::fs::read(d.join("runs.csv")).map_err(|e| usage(format!("shard {}: runs.csv: {e}", d.display())))?;
         shards.push((shard, rows));
     }
-    let merged = sweep::merge_rows(&sw, &shards).map_err(usage)?;
-    let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
-    dir.put_bytes("sweep.json", sw.sweep_json(None).as_bytes()).map_err(Failure::Runtime)?;
-    dir.put_bytes("runs.csv", &merged).map_err(Failure::Runtime)?;
-    finalize(&sw, &dir, &merged[..])?;
-    dir.finish().map_err(Failure::Runtime)?;
+    let agg = sweep::job::merge(&sw, &a.out, &shards).map_err(job_failure)?;
+    print_summary(&agg);
     println!("merged {} shards into {}", shards.len(), a.out.display());
     Ok(())
 }

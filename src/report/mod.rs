@@ -10,7 +10,7 @@ mod summary;
 pub mod sweep_report;
 mod table;
 pub mod thruster_report;
-mod timeseries;
+pub mod timeseries;
 
 pub use figures::{error_norms, trajectory_3d};
 pub use summary::{RunInfo, Summary};

@@ -29,6 +29,7 @@
 
 pub mod aggregate;
 pub mod draw;
+pub mod job;
 pub mod rows;
 pub mod spec;
 pub mod stats;
@@ -127,17 +128,31 @@ fn resolve(dir: &Path, p: &Path) -> PathBuf {
 impl Sweep {
     /// Read, check and set up the sweep of the spec file `path`.
     pub fn open(path: &Path) -> Result<Self, SweepError> {
-        let spec = SweepSpec::from_file(path)?;
-        let dir = path.parent().unwrap_or(Path::new("."));
-        Sweep::new(spec, dir)
+        Sweep::from_source(&job::Source::read(path)?)
+    }
+
+    /// Set up the sweep of `source` (the spec's and the scenario file's text, as
+    /// [`job::Source::read`] read them, here or in another process).
+    pub fn from_source(source: &job::Source) -> Result<Self, SweepError> {
+        let spec = SweepSpec::from_toml(&source.spec_toml)
+            .map_err(|message| SpecError::File { path: "(the spec's text)".into(), message })?;
+        let base = match &source.scenario_toml {
+            None => Scenario::load(&spec.scenario)?,
+            Some(text) => {
+                let path = resolve(&source.dir, Path::new(&spec.scenario)).display().to_string();
+                let s = Scenario::from_toml(text).map_err(|error| crate::scenario::ScenarioError::Parse { path, error })?;
+                s.validate()?;
+                s
+            }
+        };
+        Sweep::assemble(spec, base, &source.dir)
     }
 
     /// Set up `spec`, whose relative paths are relative to `dir`.
     pub fn new(spec: SweepSpec, dir: &Path) -> Result<Self, SweepError> {
         spec.validate()?;
-        let field = |f: &str, v: String, why: &str| SpecError::Field { field: f.into(), value: v, why: why.into() };
         // a preset by name, else a file relative to the spec
-        let mut base = if crate::scenario::PRESETS.contains(&spec.scenario.as_str()) {
+        let base = if crate::scenario::PRESETS.contains(&spec.scenario.as_str()) {
             Scenario::load(&spec.scenario)?
         } else {
             let p = resolve(dir, Path::new(&spec.scenario));
@@ -145,6 +160,13 @@ impl Sweep {
             s.validate()?;
             s
         };
+        Sweep::assemble(spec, base, dir)
+    }
+
+    /// Set up `spec` on its base scenario `base` (as read, before the spec's `[base]` changes).
+    fn assemble(spec: SweepSpec, mut base: Scenario, dir: &Path) -> Result<Self, SweepError> {
+        spec.validate()?;
+        let field = |f: &str, v: String, why: &str| SpecError::Field { field: f.into(), value: v, why: why.into() };
         let b = &spec.base;
         if let Some(x) = b.duration_s {
             base.duration_s = x;

@@ -308,9 +308,14 @@ impl SweepSpec {
         let err = |message: String| SpecError::File { path: path.display().to_string(), message };
         let text =
             crate::input::files::read_text(path, crate::input::MAX_TOML_BYTES, "sweep spec").map_err(|e| err(e.message))?;
-        let s: SweepSpec = crate::input::parse_toml(&text).map_err(|e| err(e.0))?;
+        let s = SweepSpec::from_toml(&text).map_err(err)?;
         s.validate()?;
         Ok(s)
+    }
+
+    /// Parse a spec's TOML text (not yet validated); the error names the field.
+    pub fn from_toml(text: &str) -> Result<Self, String> {
+        crate::input::parse_toml(text).map_err(|e: crate::input::TomlError| e.0)
     }
 
     /// The schemes' names, checked against the registry.
