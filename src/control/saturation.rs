@@ -46,7 +46,8 @@ pub struct SaturationError {
     pub value: f64,
 }
 
-/// A limit in a file: a number, or the string `"none"`; the field is required either way.
+/// A limit in a file: a number, or the string `"none"`; the field is required either way. (A
+/// null, which TOML cannot write, is also none: the Python package's `None`.)
 mod limit_serde {
     use serde::{Deserialize, Deserializer, Serializer};
 
@@ -63,10 +64,12 @@ mod limit_serde {
         enum Raw {
             Number(f64),
             Text(String),
+            Null(()),
         }
         match Raw::deserialize(d)? {
             Raw::Number(v) => Ok(Some(v)),
             Raw::Text(t) if t == "none" => Ok(None),
+            Raw::Null(()) => Ok(None),
             Raw::Text(t) => Err(serde::de::Error::custom(format!("limit `{t}`: expected a number or \"none\""))),
         }
     }

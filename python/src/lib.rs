@@ -1,0 +1,34 @@
+//! `ftauv._native`: the Python bindings of ftauv (pyo3, abi3 for Python >= 3.9), built by
+//! maturin into the `ftauv` package (`python/ftauv/`), which wraps them in the documented API.
+//!
+//! - [`objects`]: `Scenario` and `Vehicle` (edited by field path, [`doc`]);
+//! - [`run`]: one run, its summary and time series;
+//! - [`sweep`]: Monte Carlo sweeps, locally or shard by shard for any executor.
+//!
+//! Every call that simulates releases the GIL. No Rust panic or MuJoCo error reaches Python as
+//! anything but an exception (`ValueError` for bad input, `OSError` for the output directory).
+#![deny(unsafe_code)]
+
+mod doc;
+mod objects;
+mod run;
+mod sweep;
+
+use pyo3::prelude::*;
+
+/// The native module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("GIT", ftauv::provenance::GIT)?;
+    m.add("MUJOCO", cfg!(feature = "mujoco"))?;
+    m.add_class::<objects::Scenario>()?;
+    m.add_class::<objects::Vehicle>()?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::schemes, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_info, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_local, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_shard, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_merge, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,107 @@
+"""Sweeps from Python: locally on Rust threads, and shard by shard on executors, each equal to
+the command line's sweep byte for byte; bad specs and arguments; Ctrl-C and resume."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import threading
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import pytest
+
+import ftauv
+from conftest import assert_same_dirs, write_spec
+
+
+def test_a_local_sweep_equals_the_command_lines(tmp_path, cli_sweep):
+    seen = []
+    res = ftauv.sweep(cli_sweep["spec"], out=tmp_path / "py", threads=2, progress=lambda n, total: seen.append((n, total)))
+    assert_same_dirs(tmp_path / "py", cli_sweep["out"])
+    assert res.aggregate == json.loads((cli_sweep["out"] / "aggregate.json").read_text())
+    assert seen[-1] == (24, 24) and all(t == 24 for _, t in seen)
+    assert [c["claim"] for c in res.claims()] and len(res.runs()) == 24
+    pd = pytest.importorskip("pandas")
+    df = res.to_pandas()
+    assert len(df) == 24 and set(df["scheme"]) == {"ft-output", "backstepping"}
+    # numbers parsed exactly: a row's drawn value is the float its text says
+    first = res.runs()[0]
+    col = next(c for c in df.columns if c.startswith("d_"))
+    assert df[col][0] == float(first[col])
+
+
+def test_a_process_pool_gives_the_command_lines_bytes(tmp_path, cli_sweep):
+    with ProcessPoolExecutor(2) as ex:
+        done = []
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "pool", executor=ex, shards=5, progress=lambda k, n: done.append(k))
+    assert_same_dirs(tmp_path / "pool", cli_sweep["out"])
+    assert done == [1, 2, 3, 4, 5]
+
+
+@pytest.mark.parametrize("shards", [1, 12])
+def test_any_shard_count_on_threads_gives_the_same_bytes(tmp_path, cli_sweep, shards):
+    with ThreadPoolExecutor(3) as ex:
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "t", executor=ex, shards=shards)
+    assert_same_dirs(tmp_path / "t", cli_sweep["out"])
+
+
+def test_a_worker_of_another_sweep_is_refused(tmp_path, cli_sweep):
+    from ftauv import _native
+
+    other = write_spec(tmp_path, draws=12, text=open(cli_sweep["spec"]).read().replace("seed = 7", "seed = 8"))
+    src = _native.sweep_info(str(other))["source"]
+    parts = [_native.sweep_shard(src, k, 2, 1) for k in (1, 2)]
+    with pytest.raises(ValueError, match="not of this sweep"):
+        _native.sweep_merge(str(cli_sweep["spec"]), str(tmp_path / "m"), parts)
+    mine = _native.sweep_info(str(cli_sweep["spec"]))["source"]
+    one = _native.sweep_shard(mine, 1, 2, 1)
+    with pytest.raises(ValueError, match="missing"):
+        _native.sweep_merge(str(cli_sweep["spec"]), str(tmp_path / "m"), [one])
+    with pytest.raises(ValueError, match="twice"):
+        _native.sweep_merge(str(cli_sweep["spec"]), str(tmp_path / "m"), [one, one])
+
+
+def test_bad_specs_and_arguments(tmp_path, cli_sweep):
+    bad = write_spec(tmp_path, draws=0)
+    with pytest.raises(ValueError, match="draws"):
+        ftauv.sweep(bad, out=tmp_path / "x")
+    typo = write_spec(tmp_path, text=open(cli_sweep["spec"]).read().replace("relative = 0.03", "relativ = 0.03"))
+    with pytest.raises(ValueError, match="relativ"):
+        ftauv.sweep(typo, out=tmp_path / "x")
+    with pytest.raises(ValueError, match="none.toml: no such file"):
+        ftauv.sweep(tmp_path / "none.toml", out=tmp_path / "x")
+    with ThreadPoolExecutor(1) as ex:
+        with pytest.raises(ValueError, match="shards"):
+            ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", executor=ex, shards=13)
+        with pytest.raises(ValueError, match="resume"):
+            ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", executor=ex, resume=True)
+    with pytest.raises(TypeError, match="Executor"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", executor=object())  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="threads"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", threads=0)
+    f = tmp_path / "a-file"
+    f.write_text("")
+    with pytest.raises(OSError, match="not a directory"):
+        ftauv.sweep(cli_sweep["spec"], out=f)
+
+
+def test_ctrl_c_keeps_the_finished_rows_and_resume_completes_them(tmp_path, cli_sweep):
+    # a longer sweep, interrupted by SIGINT from a timer: KeyboardInterrupt, the finished rows
+    # kept, no manifest; resume=True completes it into what an uninterrupted sweep writes
+    text = open(cli_sweep["spec"]).read().replace("duration_s = 5.0", "duration_s = 100.0")
+    spec = write_spec(tmp_path, draws=40, text=text)
+    out = tmp_path / "out"
+    rows = []
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        ftauv.sweep(spec, out=out, threads=2, progress=lambda n, t: rows.append(n))
+    timer.cancel()
+    kept = (out / "runs.csv").read_text().count("\n") - 1
+    assert 0 < kept < 80, kept
+    assert not (out / "manifest.json").exists() and (out / "failure.json").exists()
+    ftauv.sweep(spec, out=out, threads=2, resume=True)
+    whole = tmp_path / "whole"
+    ftauv.sweep(spec, out=whole, threads=1)
+    assert_same_dirs(out, whole)
