@@ -42,7 +42,10 @@ class RunResult:
         self.series: Dict[str, np.ndarray] = {c: self.data[:, j] for j, c in enumerate(self.columns)}
 
     def __getitem__(self, column: str) -> np.ndarray:
-        return self.series[column]
+        try:
+            return self.series[column]
+        except KeyError:
+            raise KeyError(f"no column {column!r}; the columns are {', '.join(self.columns)}") from None
 
     @property
     def t(self) -> np.ndarray:
