@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The Python package's tests, as CI runs them (after `cargo test --release`, which builds the
+# `ftauv` binary they compare against): a virtual environment in .venv, the abi3 wheel built by
+# maturin into target/wheels and installed with its test extras (pytest, pandas,
+# dask[distributed], nbclient, nbformat, ipykernel, matplotlib, mypy), then pytest on
+# python/tests. The executed example notebook is kept in target/python-artifacts.
+#
+# Environment: VENV (default .venv), PYTHON (default python3).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+VENV=${VENV:-.venv}
+PYTHON=${PYTHON:-python3}
+if [ ! -x "$VENV/bin/python" ]; then
+  "$PYTHON" -m venv "$VENV"
+fi
+"$VENV/bin/python" -m pip install -q --upgrade pip
+"$VENV/bin/python" -m pip install -q "maturin>=1.5,<2"
+rm -rf target/wheels
+"$VENV/bin/maturin" build --release -m python/Cargo.toml -o target/wheels
+wheel=$(ls target/wheels/ftauv-*.whl)
+"$VENV/bin/python" -m pip install -q "${wheel}[test]"
+# the wheel itself again, in case an older build of the same version is installed
+"$VENV/bin/python" -m pip install -q --force-reinstall --no-deps "$wheel"
+mkdir -p target/python-artifacts
+# the tests compare with the command line built from this same tree
+cargo build --release --bin ftauv
+FTAUV="$PWD/target/release/ftauv" FTAUV_ARTIFACTS="$PWD/target/python-artifacts" \
+  "$VENV/bin/python" -m pytest -q -p no:cacheprovider python/tests
