@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The Python package's tests, as CI runs them (after `cargo test --release`, which builds the
-# `ftauv` binary they compare against): a virtual environment in .venv, the abi3 wheel built by
+# `ftauv` binary they compare against; build both from the same state of the tree, or the git
+# commit each records, and so the bytes compared, may differ): a virtual environment in .venv, the abi3 wheel built by
 # maturin into target/wheels and installed with its test extras (pytest, pandas,
 # dask[distributed], nbclient, nbformat, ipykernel, matplotlib, mypy), then pytest on
 # python/tests. The executed example notebook is kept in target/python-artifacts.
@@ -22,7 +23,8 @@ wheel=$(ls target/wheels/ftauv-*.whl)
 # the wheel itself again, in case an older build of the same version is installed
 "$VENV/bin/python" -m pip install -q --force-reinstall --no-deps "$wheel"
 mkdir -p target/python-artifacts
-# the tests compare with the command line built from this same tree
-cargo build --release --bin ftauv
+# the tests compare with the command line built from this same tree: the binary of
+# `cargo test --release` (nothing is compiled when that has just run)
+cargo test --release --no-run -q
 FTAUV="$PWD/target/release/ftauv" FTAUV_ARTIFACTS="$PWD/target/python-artifacts" \
   "$VENV/bin/python" -m pytest -q -p no:cacheprovider python/tests

@@ -255,6 +255,24 @@ fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
         assert!(!d.join("aggregate.json").exists(), "a shard writes rows only");
         shard_dirs.push(d.to_str().unwrap().to_string());
     }
+    // the same shards in memory, from the spec's text carried to another place (what a Python
+    // worker does): the bytes of the shards' files, and merged, the unsharded sweep's
+    let source = ftauv::sweep::job::Source::read(&spec).unwrap();
+    let carried: ftauv::sweep::job::Source = serde_json::from_str(&serde_json::to_string(&source).unwrap()).unwrap();
+    let sw = Sweep::from_source(&carried).unwrap();
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let mut parts = vec![];
+    for (k, d) in [3, 1, 2].into_iter().zip(&shard_dirs) {
+        let shard = ftauv::sweep::Shard { k, n: 3 };
+        let (json, rows) = ftauv::sweep::job::shard_rows(&sw, shard, Some(2), &never).unwrap().unwrap();
+        assert_eq!(json.as_bytes(), std::fs::read(Path::new(d).join("sweep.json")).unwrap(), "shard {k}'s sweep.json");
+        assert_eq!(rows, std::fs::read(Path::new(d).join("runs.csv")).unwrap(), "shard {k}'s rows");
+        assert_eq!(ftauv::sweep::job::check_shard(&sw, &json).unwrap(), shard);
+        parts.push((shard, rows));
+    }
+    let in_memory = dir.path().join("in-memory");
+    ftauv::sweep::job::merge(&sw, &in_memory, &parts).unwrap();
+    assert_same_files(&whole, &in_memory, "the unsharded sweep against the in-memory shards merged");
     let merged = dir.path().join("merged");
     let mut args = vec!["merge", "--spec", s, "--out", merged.to_str().unwrap()];
     args.extend(shard_dirs.iter().map(String::as_str));

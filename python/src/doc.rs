@@ -49,14 +49,7 @@ fn no_field(v: &Value, key: &str, at: &str) -> String {
 
 /// The value at `path` in `x`, as Python objects (tables as dicts, arrays as lists).
 pub fn get<'py, T: Serialize>(py: Python<'py>, x: &T, path: &str) -> PyResult<Bound<'py, PyAny>> {
-    let root = serde_json::to_value(x).map_err(value_error)?;
-    let mut v = &root;
-    let mut at = String::new();
-    for k in keys(path)? {
-        v = step(v, k, &at)?;
-        at = if at.is_empty() { k.to_string() } else { format!("{at}.{k}") };
-    }
-    pythonize::pythonize(py, v).map_err(|e| value_error(format!("{path}: {e}")))
+    pythonize::pythonize(py, &root_at(x, path)?).map_err(|e| value_error(format!("{path}: {e}")))
 }
 
 /// `x` with the value at each path replaced by its Python value, deserialised back and
@@ -109,6 +102,7 @@ pub fn set<T: Serialize + DeserializeOwned>(
     Ok(y)
 }
 
+/// The value at `path` in `x` (a copy).
 fn root_at<T: Serialize>(x: &T, path: &str) -> PyResult<Value> {
     let root = serde_json::to_value(x).map_err(value_error)?;
     let mut v = &root;

@@ -105,24 +105,6 @@ pub struct Vehicle {
     pub inner: VehicleFile,
 }
 
-fn file_of(name: &str, source: &str, p: &VehicleParams) -> VehicleFile {
-    let a = |v: &nalgebra::Vector3<f64>| [v[0], v[1], v[2]];
-    VehicleFile {
-        name: name.into(),
-        source: source.into(),
-        m1: a(&p.m1),
-        m2: a(&p.m2),
-        d1_lin: a(&p.d1_lin),
-        d1_quad: a(&p.d1_quad),
-        d2_lin: a(&p.d2_lin),
-        d2_quad: a(&p.d2_quad),
-        weight: p.weight,
-        buoyancy: p.buoyancy,
-        r_g: a(&p.r_g),
-        r_b: a(&p.r_b),
-    }
-}
-
 fn check(f: &VehicleFile) -> Result<(), String> {
     ftauv::scenario::check_name(&f.name).map_err(|e| format!("name: {}", e.0))?;
     f.params().validate().map_err(|e| e.to_string())
@@ -140,7 +122,7 @@ impl Vehicle {
     /// Kambara with the paper's Sec. V values (those of `models/kambara.xml`).
     #[staticmethod]
     fn kambara() -> Self {
-        Vehicle { inner: file_of("kambara", "the paper's Sec. V (built into ftauv)", &VehicleParams::kambara()) }
+        Vehicle { inner: VehicleFile::of("kambara", "the paper's Sec. V (built into ftauv)", &VehicleParams::kambara()) }
     }
 
     /// Read and check a vehicle file (`vehicles/bluerov2-heavy.toml`).
@@ -172,7 +154,7 @@ impl Vehicle {
         let name = path.file_stem().map_or("model".into(), |s| s.to_string_lossy().into_owned());
         let name: String =
             name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
-        Ok(Vehicle { inner: file_of(&name, &format!("MJCF model {}", path.display()), &p) })
+        Ok(Vehicle { inner: VehicleFile::of(&name, &format!("MJCF model {}", path.display()), &p) })
     }
 
     /// As TOML text (what `--vehicle FILE` reads).

@@ -105,3 +105,20 @@ def test_ctrl_c_keeps_the_finished_rows_and_resume_completes_them(tmp_path, cli_
     whole = tmp_path / "whole"
     ftauv.sweep(spec, out=whole, threads=1)
     assert_same_dirs(out, whole)
+
+
+def test_a_spec_with_a_scenario_file_on_a_process_pool(tmp_path):
+    # the workers get the scenario file's text with the spec's (they need not see the file)
+    from conftest import SPEC, cli
+
+    base = ftauv.Scenario.preset("paper-disturbed")
+    base.name = "my-base"
+    (tmp_path / "cases").mkdir()
+    base.save(tmp_path / "cases" / "base.toml")
+    text = SPEC.replace('scenario = "paper"', 'scenario = "cases/base.toml"').replace("[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]\n", "")
+    spec = write_spec(tmp_path, draws=4, text=text)
+    cli("sweep", "--spec", str(spec), "--out", str(tmp_path / "cli"))
+    with ProcessPoolExecutor(2) as ex:
+        ftauv.sweep(spec, out=tmp_path / "pool", executor=ex, shards=2)
+    assert_same_dirs(tmp_path / "pool", tmp_path / "cli")
+    assert '"name": "my-base"' in (tmp_path / "pool" / "sweep.json").read_text()

@@ -79,6 +79,26 @@ fn v3(a: &[f64; 3]) -> Vector3<f64> {
 }
 
 impl VehicleFile {
+    /// The file of parameters `p`, named `name`, from `source` (the inverse of
+    /// [`VehicleFile::params`]).
+    pub fn of(name: &str, source: &str, p: &VehicleParams) -> Self {
+        let a = |v: &Vector3<f64>| [v[0], v[1], v[2]];
+        VehicleFile {
+            name: name.into(),
+            source: source.into(),
+            m1: a(&p.m1),
+            m2: a(&p.m2),
+            d1_lin: a(&p.d1_lin),
+            d1_quad: a(&p.d1_quad),
+            d2_lin: a(&p.d2_lin),
+            d2_quad: a(&p.d2_quad),
+            weight: p.weight,
+            buoyancy: p.buoyancy,
+            r_g: a(&p.r_g),
+            r_b: a(&p.r_b),
+        }
+    }
+
     /// The parameters (not yet validated).
     pub fn params(&self) -> VehicleParams {
         VehicleParams {
