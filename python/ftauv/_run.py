@@ -81,7 +81,8 @@ def run(
       ``backstepping`` (48)-(50), ...;
     - ``vehicle``: the nominal vehicle of the analytic plant (default Kambara, or the model's).
 
-    The GIL is released while it runs, so runs in Python threads go in parallel.  Raises
+    The GIL is released while it runs, so runs in Python threads go in parallel (and a Ctrl-C
+    takes effect when the run has ended: a 100 s paper run takes a fifth of a second).  Raises
     ``ValueError`` for a run that cannot be set up (naming the cause) and :class:`RunError` for
     one that fails (with the trajectory up to the failure).  The summary and series equal what
     ``ftauv run`` writes for the same inputs (``summary.json`` aside from its command line).
