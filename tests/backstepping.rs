@@ -90,19 +90,23 @@ fn finite_time_beats_backstepping_at_a_feasible_limit() {
 }
 
 /// The paper's schemes taken apart (observer and law swapped, `src/scheme/compose.rs`): at the
-/// feasible limit the settling time follows the law, not the observer (within 5 %), and the
-/// finite-time observer (42) gives a smaller tail error than the passive (50) under either law.
+/// feasible limit the settling follows the law, not the observer (the finite-time laws settle
+/// within 5 % of each other with either observer, the backstepping laws too without disturbances;
+/// with them the backstepping laws do not settle within the 100 s with either observer: their
+/// error keeps coming back above 5 cm within the last 10 s, the hold), and the finite-time
+/// observer (42) gives a smaller tail error than the passive (50) under either law.
 #[test]
 fn the_laws_set_the_convergence_time_the_observer_part_of_the_accuracy() {
     for sc in [Scenario::paper(), Scenario::paper_disturbed()] {
         let name = sc.name.clone();
+        let disturbed = sc.disturbance.enabled;
         let run = |k| common::run(k, feasible(sc.clone()));
         let (ft, bs) = (run(SchemeKind::FtOutput), run(SchemeKind::Backstepping));
         let (pft, ftbs) = (run(SchemeKind::PassiveObserverFt), run(SchemeKind::FtObserverBackstepping));
-        let settle = |o: &ftauv::experiment::Outcome| o.metrics.settle_s.e_r_005.expect("settles at the feasible limit");
+        let settle = |o: &ftauv::experiment::Outcome| o.metrics.settle_s.e_r_005;
         let tail = |o: &ftauv::experiment::Outcome| o.metrics.tail20_mean.e_r;
         eprintln!(
-            "{name}: FT laws settle {:.2} / {:.2} s, backstepping laws {:.2} / {:.2} s (observer 42 / 50); tail {:.3e} / {:.3e}, {:.3e} / {:.3e} m",
+            "{name}: FT laws settle {:?} / {:?} s, backstepping laws {:?} / {:?} s (observer 42 / 50); tail {:.3e} / {:.3e}, {:.3e} / {:.3e} m",
             settle(&ft),
             settle(&pft),
             settle(&ftbs),
@@ -112,9 +116,16 @@ fn the_laws_set_the_convergence_time_the_observer_part_of_the_accuracy() {
             tail(&ftbs),
             tail(&bs)
         );
-        assert!((settle(&pft) / settle(&ft) - 1.0).abs() < 0.05, "{name}");
-        assert!((settle(&ftbs) / settle(&bs) - 1.0).abs() < 0.05, "{name}");
-        assert!(settle(&pft) < settle(&ftbs), "{name}: the finite-time laws are the faster with any observer");
+        let (a, b) = (settle(&ft).expect("the FT laws settle"), settle(&pft).expect("the FT laws settle"));
+        assert!((b / a - 1.0).abs() < 0.05, "{name}");
+        match (settle(&ftbs), settle(&bs)) {
+            (Some(x), Some(y)) if !disturbed => {
+                assert!((x / y - 1.0).abs() < 0.05, "{name}");
+                assert!(b < x, "{name}: the finite-time laws are the faster with any observer");
+            }
+            (None, None) if disturbed => {}
+            other => panic!("{name}: the backstepping laws settle (observer 42, 50) {other:?}"),
+        }
         assert!(tail(&ft) < tail(&pft) && tail(&ftbs) < tail(&bs), "{name}: observer (42) is the more accurate");
     }
 }

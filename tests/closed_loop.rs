@@ -4,7 +4,7 @@ mod common;
 
 use ftauv::control::FiniteTimeGains;
 use ftauv::math::{sgn_nonzero, sig_v};
-use ftauv::metrics::settle_time;
+use ftauv::metrics::{settle_hold, settle_time};
 use ftauv::plant::state_rate;
 use ftauv::reference::{Reference, Spiral};
 use ftauv::scenario::Scenario;
@@ -75,8 +75,8 @@ fn state_feedback_settles_in_finite_time_to_the_nearer_equilibrium() {
     let o = common::run(SchemeKind::FtState, common::ideal(30.0));
     let s: Vec<_> = o.log.samples().collect();
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
-    let e_r = settle_time(&t, s.iter().map(|x| x.e_r.norm()), 1e-6).expect("e_r settles");
-    let e_eps = settle_time(&t, s.iter().map(|x| x.e_q.eps.norm()), 1e-6).expect("e_eps settles");
+    let e_r = settle_time(&t, s.iter().map(|x| x.e_r.norm()), 1e-6, settle_hold(t[t.len() - 1])).expect("e_r settles");
+    let e_eps = settle_time(&t, s.iter().map(|x| x.e_q.eps.norm()), 1e-6, settle_hold(t[t.len() - 1])).expect("e_eps settles");
     assert!(e_r < 3.0 && e_eps < 3.0, "settle times e_r {e_r} s, e_eps {e_eps} s");
     let eta0 = s[0].e_q.eta;
     assert!(eta0 < 0.0, "Sec. V's q(0) has e_eta(0) = {eta0} < 0");
@@ -109,8 +109,8 @@ fn output_feedback_settles_with_exact_model() {
     let o = common::run(SchemeKind::FtOutput, sc);
     let s: Vec<_> = o.log.samples().collect();
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
-    let e_r = settle_time(&t, s.iter().map(|x| x.e_r.norm()), 1e-6).expect("e_r settles");
-    let e_eps = settle_time(&t, s.iter().map(|x| x.e_q.eps.norm()), 1e-6).expect("e_eps settles");
+    let e_r = settle_time(&t, s.iter().map(|x| x.e_r.norm()), 1e-6, settle_hold(t[t.len() - 1])).expect("e_r settles");
+    let e_eps = settle_time(&t, s.iter().map(|x| x.e_q.eps.norm()), 1e-6, settle_hold(t[t.len() - 1])).expect("e_eps settles");
     assert!(e_r < 15.0 && e_eps < 15.0, "settle e_r {e_r} s, e_eps {e_eps} s");
 }
 

@@ -5,7 +5,7 @@ mod common;
 
 use ftauv::control::{FiniteTimeGains, Saturation};
 use ftauv::experiment::{RunSpec, run_on};
-use ftauv::metrics::settle_time;
+use ftauv::metrics::{settle_hold, settle_time};
 use ftauv::observer::FtObserver;
 use ftauv::plant::AnalyticPlant;
 use ftauv::scenario::Scenario;
@@ -36,7 +36,7 @@ fn observer_converges_in_finite_time_and_v_ob_decreases() {
         let (a, b) = z(x);
         (a.norm_squared() + b.norm_squared()).sqrt()
     };
-    let settle = settle_time(&t, s.iter().map(norm), 1e-8).expect("observer error reaches 1e-8");
+    let settle = settle_time(&t, s.iter().map(norm), 1e-8, settle_hold(t[t.len() - 1])).expect("observer error reaches 1e-8");
     assert!(settle < 20.0, "observer settles at {settle} s");
     let v: Vec<f64> = s
         .iter()

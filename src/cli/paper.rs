@@ -39,6 +39,9 @@ pub struct PaperArgs {
     pub overrides: Overrides,
 }
 
+/// The longer horizon the feasible cases run again for (s): twice the paper's 100 s.
+const LONG_HORIZON_S: f64 = 200.0;
+
 /// The default thruster model (Kambara's fully actuated variant).
 const KAMBARA_THRUSTERS: &str = "models/kambara-thrusters.xml";
 
@@ -138,6 +141,30 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         figures.push(format!("`{}/figures/`: Figs. {} (PNG and SVG)", c.label, if c.disturbed { "8-14" } else { "2-7 and 10" }));
     }
     let mut md = paper_report::markdown(plant.name(), &pairs, &figures);
+    // the feasible cases again over a longer horizon: does a late "settling" of the baseline
+    // hold, and do the claims' verdicts change?
+    let long: Vec<study::Case> = cases
+        .iter()
+        .filter(|c| c.scenario.limits.force_n == Some(a.feasible_force) && c.scenario.duration_s < LONG_HORIZON_S)
+        .map(|c| {
+            let mut scenario = c.scenario.clone();
+            scenario.duration_s = LONG_HORIZON_S;
+            study::Case { label: format!("{}-{}s", c.label, LONG_HORIZON_S), scenario }
+        })
+        .collect();
+    for c in &long {
+        c.scenario.validate().map_err(|e| Failure::Usage(e.into()))?;
+    }
+    eprintln!("running the {} feasible cases again for {LONG_HORIZON_S} s ...", long.len());
+    let (dir, long_outcomes) =
+        super::run_study(dir, &plant, &[SchemeKind::FtOutput, SchemeKind::Backstepping], &long, a.overrides.strict_gains)?;
+    let long_labels: Vec<(String, bool)> = long.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
+    let long_pairs = paper_report::pair(&long_labels, &long_outcomes);
+    let short: Vec<&paper_report::CaseResult> = long
+        .iter()
+        .filter_map(|l| pairs.iter().find(|p| format!("{}-{}s", p.label, LONG_HORIZON_S) == l.label))
+        .collect();
+    md.push_str(&paper_report::longer_horizon(&short, &long_pairs));
     let mut thruster_outcomes = vec![];
     let dir = match thruster_plan {
         None => dir,
@@ -158,6 +185,9 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     let refs: Vec<_> = outcomes.iter().collect();
     print!("{}", crate::report::summary_table(&refs));
     for c in &pairs {
+        println!("{}", paper_report::claims(c));
+    }
+    for c in &long_pairs {
         println!("{}", paper_report::claims(c));
     }
     if !thruster_outcomes.is_empty() {

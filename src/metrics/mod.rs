@@ -1,7 +1,10 @@
 //! Summary metrics of a run, computed from the [`Log`] alone.
 //!
 //! - settle time of a norm for a threshold: the earliest time after which the norm stays below the
-//!   threshold until the end of the run (`None` if it is above it at the end);
+//!   threshold until the end of the run, counted only if it has stayed below for at least the
+//!   hold `min(HOLD_S, HOLD_SHARE * T)` (10 s of a 100 s run) when the run ends; `None`, "not
+//!   settled within T", otherwise (an error that first stays below 5 cm 0.5 s before the end of
+//!   a run has not shown that it settled);
 //! - tail statistics: mean and maximum of each norm over the last `tail_s` seconds;
 //! - peak commanded/applied force and moment: `max_t max_i |tau_i|` (body axes);
 //! - saturated fraction: share of samples where the commanded force (moment) exceeded its limit;
@@ -16,7 +19,8 @@ use crate::log::{Log, Sample};
 pub mod online;
 use crate::roughness::Roughness;
 
-/// Settle times (s) for the issue's thresholds; `None` = never settled.
+/// Settle times (s) for the issue's thresholds; `None` = not settled within the run (not below
+/// the threshold for the last [`Metrics::settle_hold_s`] of it).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SettleTimes {
     /// `||e_r|| < 0.05 m`.
@@ -75,6 +79,9 @@ pub struct SaturatedFraction {
 pub struct Metrics {
     /// Settle times.
     pub settle_s: SettleTimes,
+    /// The hold a settle time needs (s): the norm must have stayed below its threshold for at
+    /// least this long when the run ends ([`settle_hold`]).
+    pub settle_hold_s: f64,
     /// Mean over the tail.
     pub tail20_mean: TailStats,
     /// Maximum over the tail.
@@ -97,6 +104,18 @@ pub struct Metrics {
 /// Length of the tail window (s).
 pub const TAIL_S: f64 = 20.0;
 
+/// The longest hold a settle time needs (s).
+pub const HOLD_S: f64 = 10.0;
+
+/// The hold as a share of the run, for runs shorter than `HOLD_S / HOLD_SHARE`.
+pub const HOLD_SHARE: f64 = 0.1;
+
+/// The hold a settle time needs in a run of `horizon` seconds: `min(HOLD_S, HOLD_SHARE *
+/// horizon)` (10 s of a 100 s or 200 s run, 0.5 s of a 5 s one).
+pub fn settle_hold(horizon: f64) -> f64 {
+    HOLD_S.min(HOLD_SHARE * horizon)
+}
+
 /// The error norms of one sample: `||e_r||, ||e_v||, ||e_eps||, ||e_omega||, ||r~||, ||v~||`
 /// (observer errors NaN without observer).
 fn norms(s: &Sample) -> [f64; 6] {
@@ -104,14 +123,15 @@ fn norms(s: &Sample) -> [f64; 6] {
     [s.e_r.norm(), s.e_v.norm(), s.e_q.eps.norm(), s.e_w.norm(), rt, vt]
 }
 
-/// The earliest time after which `values` stays below `threshold` to the end; `None` if it is
-/// not below it at the end (NaN counts as not below). `t` and `values` have equal length.
-pub fn settle_time(t: &[f64], values: impl IntoIterator<Item = f64>, threshold: f64) -> Option<f64> {
+/// The earliest time after which `values` stays below `threshold` to the end, if it has stayed
+/// below for at least `hold` at the last sample; `None` otherwise (NaN counts as not below). `t`
+/// and `values` have equal length.
+pub fn settle_time(t: &[f64], values: impl IntoIterator<Item = f64>, threshold: f64, hold: f64) -> Option<f64> {
     let mut s = Settle::new(threshold);
     for (&t, v) in t.iter().zip(values) {
         s.push(t, v);
     }
-    s.time()
+    s.time(t.last().copied().unwrap_or(f64::NAN), hold)
 }
 
 /// [`settle_time`] one sample at a time.
@@ -137,8 +157,10 @@ impl Settle {
         }
     }
 
-    fn time(&self) -> Option<f64> {
-        self.since
+    /// The settle time, for a run whose last sample is at `end`, with the hold `hold` (a
+    /// nanosecond's slack for the sum of steps).
+    fn time(&self, end: f64, hold: f64) -> Option<f64> {
+        self.since.filter(|s| end - s >= hold - 1e-9)
     }
 }
 
@@ -176,6 +198,8 @@ pub struct MetricsAcc {
     saturation: Saturation,
     every: usize,
     tail_from: f64,
+    hold: f64,
+    last_t: f64,
     count: usize,
     has_est: Option<bool>,
     settle: [Settle; 4],
@@ -200,6 +224,8 @@ impl MetricsAcc {
             saturation: *saturation,
             every: control_every.max(1),
             tail_from: tail_from(end),
+            hold: settle_hold(end),
+            last_t: f64::NAN,
             count: 0,
             has_est: None,
             settle: [Settle::new(0.05), Settle::new(0.01), Settle::new(0.01), Settle::new(0.01)],
@@ -236,6 +262,7 @@ impl MetricsAcc {
             self.has_est = Some(x.est.is_some());
         }
         let n = norms(x);
+        self.last_t = x.t;
         for (s, j) in self.settle.iter_mut().zip([0, 0, 4, 5]) {
             s.push(x.t, n[j]);
         }
@@ -276,11 +303,12 @@ impl MetricsAcc {
         let n = self.count.max(1) as f64;
         Metrics {
             settle_s: SettleTimes {
-                e_r_005: self.settle[0].time(),
-                e_r_001: self.settle[1].time(),
-                r_tilde_001: self.settle[2].time(),
-                v_tilde_001: self.settle[3].time(),
+                e_r_005: self.settle[0].time(self.last_t, self.hold),
+                e_r_001: self.settle[1].time(self.last_t, self.hold),
+                r_tilde_001: self.settle[2].time(self.last_t, self.hold),
+                v_tilde_001: self.settle[3].time(self.last_t, self.hold),
             },
+            settle_hold_s: self.hold,
             tail20_mean: tail.stats(has_est, |j| if tail.n == 0 { f64::NAN } else { tail.sum[j] / tail.n as f64 }),
             tail20_max: tail.stats(has_est, |j| tail.max[j]),
             peak_commanded: self.peak_cmd,
@@ -322,10 +350,19 @@ mod tests {
     #[test]
     fn settle_time_definition() {
         let t = [0.0, 1.0, 2.0, 3.0, 4.0];
-        assert_eq!(settle_time(&t, [1.0, 0.5, 0.01, 0.2, 0.01].into_iter(), 0.1), Some(4.0));
-        assert_eq!(settle_time(&t, [1.0, 0.05, 0.01, 0.02, 0.01].into_iter(), 0.1), Some(1.0));
-        assert_eq!(settle_time(&t, [0.0; 5].into_iter(), 0.1), Some(0.0));
-        assert_eq!(settle_time(&t, [0.0, 0.0, 0.0, 0.0, 1.0].into_iter(), 0.1), None);
-        assert_eq!(settle_time(&t, [0.0, 0.0, f64::NAN, 0.0, 0.0].into_iter(), 0.1), Some(3.0));
+        // without a hold: the first time after which the norm stays below
+        assert_eq!(settle_time(&t, [1.0, 0.5, 0.01, 0.2, 0.01].into_iter(), 0.1, 0.0), Some(4.0));
+        assert_eq!(settle_time(&t, [1.0, 0.05, 0.01, 0.02, 0.01].into_iter(), 0.1, 0.0), Some(1.0));
+        assert_eq!(settle_time(&t, [0.0; 5].into_iter(), 0.1, 0.0), Some(0.0));
+        assert_eq!(settle_time(&t, [0.0, 0.0, 0.0, 0.0, 1.0].into_iter(), 0.1, 0.0), None);
+        assert_eq!(settle_time(&t, [0.0, 0.0, f64::NAN, 0.0, 0.0].into_iter(), 0.1, 0.0), Some(3.0));
+        // with one: only if it has stayed below for at least the hold at the end
+        assert_eq!(settle_time(&t, [1.0, 0.05, 0.01, 0.02, 0.01].into_iter(), 0.1, 3.0), Some(1.0));
+        assert_eq!(settle_time(&t, [1.0, 0.05, 0.01, 0.02, 0.01].into_iter(), 0.1, 3.5), None);
+        assert_eq!(settle_time(&t, [1.0, 0.5, 0.01, 0.2, 0.01].into_iter(), 0.1, 1.0), None);
+        assert_eq!(settle_time(&t, [1.0, 0.5, 0.01, 0.01, 0.01].into_iter(), 0.1, 2.0), Some(2.0));
+        assert_eq!(settle_hold(100.0), 10.0);
+        assert_eq!(settle_hold(200.0), 10.0);
+        assert_eq!(settle_hold(5.0), 0.5);
     }
 }

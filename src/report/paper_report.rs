@@ -8,7 +8,7 @@ use crate::experiment::Outcome;
 use crate::scheme::SchemeKind;
 
 fn t(x: Option<f64>) -> String {
-    x.map_or("never".into(), |v| format!("{v:.2}"))
+    x.map_or("not settled".into(), |v| format!("{v:.2}"))
 }
 
 fn e(x: f64) -> String {
@@ -34,25 +34,105 @@ pub struct CaseResult<'a> {
     pub pairings: Vec<&'a Outcome>,
 }
 
+/// What a claim comes to in one case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// It holds.
+    Holds,
+    /// It does not.
+    Fails,
+    /// Neither scheme settles within the run.
+    Undecided,
+}
+
+impl Verdict {
+    fn word(self) -> &'static str {
+        match self {
+            Verdict::Holds => "holds",
+            Verdict::Fails => "does NOT hold",
+            Verdict::Undecided => "cannot be decided",
+        }
+    }
+}
+
+/// The two claims in one case: faster convergence (`||e_r|| < 0.05 m` settled sooner, with the
+/// hold of [`crate::metrics::settle_hold`]) and higher accuracy (smaller tail mean `||e_r||`).
+pub fn verdicts(c: &CaseResult) -> (Verdict, Verdict) {
+    let faster = match (c.ft.metrics.settle_s.e_r_005, c.bs.metrics.settle_s.e_r_005) {
+        (Some(f), Some(b)) if f < b => Verdict::Holds,
+        (Some(_), None) => Verdict::Holds,
+        (None, None) => Verdict::Undecided,
+        _ => Verdict::Fails,
+    };
+    let accurate = if c.ft.metrics.tail20_mean.e_r < c.bs.metrics.tail20_mean.e_r { Verdict::Holds } else { Verdict::Fails };
+    (faster, accurate)
+}
+
 /// The claims as checked in one case.
 pub fn claims(c: &CaseResult) -> String {
     let (sf, sb) = (c.ft.metrics.settle_s.e_r_005, c.bs.metrics.settle_s.e_r_005);
-    let faster = match (sf, sb) {
-        (Some(f), Some(b)) => {
-            format!("{}: finite-time {f:.2} s, backstepping {b:.2} s", if f < b { "holds" } else { "does NOT hold" })
-        }
-        (Some(f), None) => format!("holds: finite-time {f:.2} s, backstepping never"),
-        (None, Some(b)) => format!("does NOT hold: finite-time never, backstepping {b:.2} s"),
-        (None, None) => "cannot be decided: neither settles (the limits are infeasible, see above)".into(),
+    let (vf, va) = verdicts(c);
+    let horizon = c.ft.spec.scenario.duration_s;
+    let within = |x: Option<f64>| x.map_or(format!("not settled within {horizon} s"), |v| format!("{v:.2} s"));
+    let faster = match vf {
+        Verdict::Undecided => format!(
+            "cannot be decided: neither settles within {horizon} s (for the last {} s of the run)",
+            c.ft.metrics.settle_hold_s
+        ),
+        v => format!("{}: finite-time {}, backstepping {}", v.word(), within(sf), within(sb)),
     };
     let (tf, tb) = (c.ft.metrics.tail20_mean.e_r, c.bs.metrics.tail20_mean.e_r);
-    let accuracy = format!(
-        "{}: tail mean ||e_r|| finite-time {} m, backstepping {} m",
-        if tf < tb { "holds" } else { "does NOT hold" },
-        e(tf),
-        e(tb)
-    );
+    let accuracy = format!("{}: tail mean ||e_r|| finite-time {} m, backstepping {} m", va.word(), e(tf), e(tb));
     format!("- `{}`: faster convergence (||e_r|| < 0.05 m sooner) {faster}; higher accuracy {accuracy}.", c.label)
+}
+
+/// The section on a longer horizon: the feasible cases run again for `long` (their
+/// [`CaseResult`]s), beside the same cases at the report's horizon (`short`, matched by label
+/// order), and whether the claims' verdicts change.
+pub fn longer_horizon(short: &[&CaseResult], long: &[CaseResult]) -> String {
+    let mut s = String::new();
+    let Some(first) = long.first() else { return s };
+    let (h, hold) = (first.ft.spec.scenario.duration_s, first.ft.metrics.settle_hold_s);
+    let _ = writeln!(s, "## A longer horizon: {h} s
+");
+    let _ = writeln!(
+        s,
+        "A settle time counts only if ||e_r|| has stayed below 0.05 m for at least the last {hold} s of the run (the hold: `settle_hold_s` in each `summary.json`); otherwise the run has \"not settled\". A baseline that first stays below the threshold near the end of a 100 s run has not shown that it settled, so the feasible cases run again for {h} s:\n"
+    );
+    let _ = writeln!(s, "| case | scheme | settle e_r<0.05 (s), {h} s run | tail mean e_r (m), {h} s run | same, at the report's horizon |");
+    let _ = writeln!(s, "|---|---|---|---|---|");
+    for (c, b) in long.iter().zip(short) {
+        for (o, o0) in [(c.ft, b.ft), (c.bs, b.bs)] {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {}, {} |",
+                b.label,
+                o.spec.scheme.name(),
+                t(o.metrics.settle_s.e_r_005),
+                e(o.metrics.tail20_mean.e_r),
+                t(o0.metrics.settle_s.e_r_005),
+                e(o0.metrics.tail20_mean.e_r)
+            );
+        }
+    }
+    let _ = writeln!(s);
+    for (c, b) in long.iter().zip(short) {
+        let (before, after) = (verdicts(b), verdicts(c));
+        let change = if before == after {
+            "the verdicts do not change".to_string()
+        } else {
+            format!(
+                "the verdicts change: faster convergence {} -> {}, higher accuracy {} -> {}",
+                before.0.word(),
+                after.0.word(),
+                before.1.word(),
+                after.1.word()
+            )
+        };
+        let _ = writeln!(s, "{}; against the {} s runs, {change}.", claims(c).trim_end_matches('.'), b.ft.spec.scenario.duration_s);
+    }
+    let _ = writeln!(s);
+    s
 }
 
 /// The markdown report.

@@ -1,6 +1,6 @@
 //! `summary.json`: the metrics of a run, the feasibility of its limits, its configuration and its
-//! provenance. Times in s, distances in m, forces in N, moments in N m; `null` = never reached or
-//! not applicable (no observer).
+//! provenance. Times in s, distances in m, forces in N, moments in N m; `null` = not settled
+//! within the run (a settle time needs the hold `settle_hold_s`) or not applicable (no observer).
 
 use serde::Serialize;
 

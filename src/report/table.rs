@@ -6,11 +6,11 @@ use crate::control::FiniteTimeGains;
 use crate::control::gains::Bounds;
 use crate::experiment::Outcome;
 
-/// `x` with `digits` decimals, or `never` when absent or not finite (a settle time).
+/// `x` with `digits` decimals, or `not settled` when absent or not finite (a settle time).
 pub(crate) fn opt(x: Option<f64>, digits: usize) -> String {
     match x {
         Some(v) if v.is_finite() => format!("{v:.digits$}"),
-        _ => "never".into(),
+        _ => "not settled".into(),
     }
 }
 
@@ -56,7 +56,7 @@ const COLUMNS: [(&str, &str); 16] = [
 ];
 
 /// Console column widths (negative: left-aligned).
-const WIDTHS: [i32; 16] = [-9, -25, -16, 11, 8, 8, 9, 9, 9, 9, 9, 10, 7, 9, 6, 7];
+const WIDTHS: [i32; 16] = [-9, -25, -16, 11, 11, 11, 9, 9, 9, 9, 9, 10, 7, 9, 6, 7];
 
 /// The cells of one run's row, in [`COLUMNS`] order.
 fn cells(o: &Outcome) -> [String; 16] {
@@ -239,7 +239,7 @@ pub fn markdown_summary(outcomes: &[&Outcome]) -> String {
         let _ = writeln!(s, "| {} |", cells(o).join(" | "));
     }
     let _ =
-        writeln!(s, "\nTail statistics cover the last 20 s. `never`: the norm is above the threshold at the end of the run.\n");
+        writeln!(s, "\nTail statistics cover the last 20 s. `not settled`: the norm has not stayed below the threshold for the last 10 s of the run (10 % of a run shorter than 100 s: the hold, `settle_hold_s` in `summary.json`).\n");
     let _ = writeln!(s, "## Feasibility of the limits\n");
     let mut seen: Vec<(Option<f64>, Option<f64>)> = vec![];
     for o in outcomes {

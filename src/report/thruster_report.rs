@@ -71,7 +71,7 @@ pub fn scenario_name(label: &str) -> String {
 }
 
 fn t(x: Option<f64>) -> String {
-    x.map_or("never".into(), |v| format!("{v:.2}"))
+    x.map_or("not settled".into(), |v| format!("{v:.2}"))
 }
 
 /// The markdown section.

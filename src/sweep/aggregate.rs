@@ -251,7 +251,7 @@ pub struct Aggregate {
 }
 
 /// The definitions, as written into `aggregate.json`.
-pub const DEFINITIONS: &str = "settles: ‖e_r‖ < 0.05 m from some time to the end of the run; tail: mean over the last 20 s; a failed run neither settles nor has a tail error; percentiles: linear interpolation (type 7), never-settled as +inf (null when a percentile falls on one); intervals: 95 %, Wilson for shares, bootstrap percentile for means and medians; paired differences a - b over the draws where both have the metric";
+pub const DEFINITIONS: &str = "settles: ‖e_r‖ < 0.05 m from some time to the end of the run, for at least the hold (the last 10 s, or 10 % of a shorter run); tail: mean over the last 20 s; a failed run neither settles nor has a tail error; percentiles: linear interpolation (type 7), never-settled as +inf (null when a percentile falls on one); intervals: 95 %, Wilson for shares, bootstrap percentile for means and medians; paired differences a - b over the draws where both have the metric";
 
 fn estimate(d: &[f64], stat: fn(&[f64]) -> f64, b: usize, seed: u64, name: &str) -> Option<Estimate> {
     (!d.is_empty()).then(|| Estimate { value: stat(d), interval: bootstrap(d, stat, b, seed, name) })
