@@ -150,9 +150,15 @@ fn paper_command_writes_the_report() {
         "| paper-1000N | ft-output |",
         "| paper-disturbed-1000N | backstepping |",
         "faster convergence",
+        // the feasible cases again over twice the 20 s horizon, with the verdicts compared
+        "## A longer horizon: 40 s",
+        "| paper-disturbed-1000N | backstepping | not settled |",
+        "`paper-1000N-40s`: faster convergence",
+        "against the 20 s runs, the verdicts",
     ] {
         assert!(md.contains(s), "`{s}` missing from report.md");
     }
+    assert!(out.join("paper-1000N-40s/backstepping/summary.json").exists());
     for (case, figs) in [
         (
             "paper-1000N",

@@ -39,8 +39,13 @@ pub struct PaperArgs {
     pub overrides: Overrides,
 }
 
-/// The longer horizon the feasible cases run again for (s): twice the paper's 100 s.
-const LONG_HORIZON_S: f64 = 200.0;
+/// How much longer the feasible cases run again: 200 s for the paper's 100 s.
+const LONGER: f64 = 2.0;
+
+/// The directory of a case run again for `horizon` seconds (`paper-1000N-200s`).
+fn long_label(label: &str, horizon: f64) -> String {
+    format!("{label}-{horizon}s")
+}
 
 /// The default thruster model (Kambara's fully actuated variant).
 const KAMBARA_THRUSTERS: &str = "models/kambara-thrusters.xml";
@@ -145,24 +150,24 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     // hold, and do the claims' verdicts change?
     let long: Vec<study::Case> = cases
         .iter()
-        .filter(|c| c.scenario.limits.force_n == Some(a.feasible_force) && c.scenario.duration_s < LONG_HORIZON_S)
+        .filter(|c| c.scenario.limits.force_n == Some(a.feasible_force))
         .map(|c| {
             let mut scenario = c.scenario.clone();
-            scenario.duration_s = LONG_HORIZON_S;
-            study::Case { label: format!("{}-{}s", c.label, LONG_HORIZON_S), scenario }
+            scenario.duration_s *= LONGER;
+            study::Case { label: long_label(&c.label, scenario.duration_s), scenario }
         })
         .collect();
     for c in &long {
         c.scenario.validate().map_err(|e| Failure::Usage(e.into()))?;
     }
-    eprintln!("running the {} feasible cases again for {LONG_HORIZON_S} s ...", long.len());
+    eprintln!("running the {} feasible cases again over {LONGER} times the horizon ...", long.len());
     let (dir, long_outcomes) =
         super::run_study(dir, &plant, &[SchemeKind::FtOutput, SchemeKind::Backstepping], &long, a.overrides.strict_gains)?;
     let long_labels: Vec<(String, bool)> = long.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
     let long_pairs = paper_report::pair(&long_labels, &long_outcomes);
     let short: Vec<&paper_report::CaseResult> = long
         .iter()
-        .filter_map(|l| pairs.iter().find(|p| format!("{}-{}s", p.label, LONG_HORIZON_S) == l.label))
+        .filter_map(|l| pairs.iter().find(|p| long_label(p.label, LONGER * p.ft.spec.scenario.duration_s) == l.label))
         .collect();
     md.push_str(&paper_report::longer_horizon(&short, &long_pairs));
     let mut thruster_outcomes = vec![];

@@ -76,7 +76,7 @@ pub fn claims(c: &CaseResult) -> String {
     let within = |x: Option<f64>| x.map_or(format!("not settled within {horizon} s"), |v| format!("{v:.2} s"));
     let faster = match vf {
         Verdict::Undecided => format!(
-            "cannot be decided: neither settles within {horizon} s (for the last {} s of the run)",
+            "cannot be decided: neither settles within {horizon} s (neither stays below 0.05 m for the last {} s)",
             c.ft.metrics.settle_hold_s
         ),
         v => format!("{}: finite-time {}, backstepping {}", v.word(), within(sf), within(sb)),
@@ -93,13 +93,19 @@ pub fn longer_horizon(short: &[&CaseResult], long: &[CaseResult]) -> String {
     let mut s = String::new();
     let Some(first) = long.first() else { return s };
     let (h, hold) = (first.ft.spec.scenario.duration_s, first.ft.metrics.settle_hold_s);
-    let _ = writeln!(s, "## A longer horizon: {h} s
-");
+    let _ = writeln!(
+        s,
+        "## A longer horizon: {h} s
+"
+    );
     let _ = writeln!(
         s,
         "A settle time counts only if ||e_r|| has stayed below 0.05 m for at least the last {hold} s of the run (the hold: `settle_hold_s` in each `summary.json`); otherwise the run has \"not settled\". A baseline that first stays below the threshold near the end of a 100 s run has not shown that it settled, so the feasible cases run again for {h} s:\n"
     );
-    let _ = writeln!(s, "| case | scheme | settle e_r<0.05 (s), {h} s run | tail mean e_r (m), {h} s run | same, at the report's horizon |");
+    let _ = writeln!(
+        s,
+        "| case | scheme | settle e_r<0.05 (s), {h} s run | tail mean e_r (m), {h} s run | same, at the report's horizon |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|");
     for (c, b) in long.iter().zip(short) {
         for (o, o0) in [(c.ft, b.ft), (c.bs, b.bs)] {
@@ -129,7 +135,8 @@ pub fn longer_horizon(short: &[&CaseResult], long: &[CaseResult]) -> String {
                 after.1.word()
             )
         };
-        let _ = writeln!(s, "{}; against the {} s runs, {change}.", claims(c).trim_end_matches('.'), b.ft.spec.scenario.duration_s);
+        let _ =
+            writeln!(s, "{}; against the {} s runs, {change}.", claims(c).trim_end_matches('.'), b.ft.spec.scenario.duration_s);
     }
     let _ = writeln!(s);
     s

@@ -238,8 +238,10 @@ pub fn markdown_summary(outcomes: &[&Outcome]) -> String {
     for o in outcomes {
         let _ = writeln!(s, "| {} |", cells(o).join(" | "));
     }
-    let _ =
-        writeln!(s, "\nTail statistics cover the last 20 s. `not settled`: the norm has not stayed below the threshold for the last 10 s of the run (10 % of a run shorter than 100 s: the hold, `settle_hold_s` in `summary.json`).\n");
+    let _ = writeln!(
+        s,
+        "\nTail statistics cover the last 20 s. `not settled`: the norm has not stayed below the threshold for the last 10 s of the run (10 % of a run shorter than 100 s: the hold, `settle_hold_s` in `summary.json`).\n"
+    );
     let _ = writeln!(s, "## Feasibility of the limits\n");
     let mut seen: Vec<(Option<f64>, Option<f64>)> = vec![];
     for o in outcomes {
