@@ -10,7 +10,7 @@ import json
 import os
 from concurrent.futures import Executor, Future
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterable, List, Optional, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
 from . import _native
 from ._objects import PathLike
@@ -77,6 +77,7 @@ def sweep(
     worker_threads: Optional[int] = 1,
     resume: bool = False,
     progress: Optional[Callable[[int, int], None]] = None,
+    log_draws: Sequence[int] = (),
 ) -> SweepResult:
     """Run the sweep of the spec file ``spec`` (``sweeps/paper-robustness.toml``) into ``out``
     (default ``results/sweep-<name>``) and return its :class:`SweepResult`.
@@ -84,7 +85,8 @@ def sweep(
     - Without ``executor``: on ``threads`` Rust threads (default one per core), as
       ``ftauv sweep`` does: rows stream into ``runs.csv``; ``resume=True`` completes an
       interrupted sweep; Ctrl-C (``KeyboardInterrupt``) stops it keeping every finished row.
-      ``progress(rows_done, rows_total)`` is called as rows are written.
+      ``progress(rows_done, rows_total)`` is called as rows are written; ``log_draws`` keeps
+      the whole log of those draws (at most 100) in ``out/logs/draw-<I>/<scheme>/``.
     - With ``executor`` (any ``concurrent.futures.Executor``): the draws are split into
       ``shards`` parts (default ``min(draws, 16)``); each is submitted as one task that runs it
       on ``worker_threads`` threads where the executor runs it and returns its rows; the rows
@@ -101,10 +103,14 @@ def sweep(
     if executor is None:
         if shards is not None:
             raise ValueError("shards: only with an executor (a local sweep runs on threads)")
-        _native.sweep_local(spec, os.fspath(out_path), threads=threads, resume=resume, progress=progress)
+        _native.sweep_local(
+            spec, os.fspath(out_path), threads=threads, resume=resume, log_draws=list(log_draws), progress=progress
+        )
         return load(out_path)
     if resume:
         raise ValueError("resume: only for a local sweep (with an executor, every shard runs again)")
+    if log_draws:
+        raise ValueError("log_draws: only for a local sweep (a worker returns its rows, not its logs)")
     if not hasattr(executor, "submit"):
         raise TypeError(f"executor must be a concurrent.futures.Executor (with submit), not {type(executor).__name__}")
     n = int(shards) if shards is not None else min(int(info["draws"]), 16)

@@ -153,3 +153,16 @@ def test_the_gil_is_released_while_a_run_runs():
         par = list(ex.map(ftauv.run, scenarios))
     seq = [ftauv.run(sc) for sc in scenarios]
     assert all(np.array_equal(a.data, b.data, equal_nan=True) for a, b in zip(par, seq))
+
+
+def test_runs_in_worker_processes_pickle_both_ways():
+    # scenarios go to the workers as their TOML, results come back as numpy arrays and dicts
+    from concurrent.futures import ProcessPoolExecutor
+
+    scenarios = [short(seconds=2.0), short("paper-disturbed", seconds=2.0)]
+    with ProcessPoolExecutor(2) as ex:
+        remote = list(ex.map(ftauv.run, scenarios))
+    for r, s in zip(remote, scenarios):
+        here = ftauv.run(s)
+        assert np.array_equal(r.data, here.data, equal_nan=True) and r.columns == here.columns
+        assert r.summary["scenario"] == here.summary["scenario"]

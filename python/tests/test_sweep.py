@@ -31,6 +31,16 @@ def test_a_local_sweep_equals_the_command_lines(tmp_path, cli_sweep):
     assert df[col][0] == float(first[col])
 
 
+def test_logs_of_chosen_draws_and_the_same_rows(tmp_path, cli_sweep):
+    res = ftauv.sweep(cli_sweep["spec"], out=tmp_path / "logs", log_draws=[3, 5])
+    assert (res.out / "runs.csv").read_bytes() == (cli_sweep["out"] / "runs.csv").read_bytes()
+    for d in (3, 5):
+        for scheme in ("ft-output", "backstepping"):
+            assert (res.out / "logs" / f"draw-{d}" / scheme / "timeseries.csv").exists()
+    with pytest.raises(ValueError, match="--log-draws 99"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "bad", log_draws=[99])
+
+
 def test_a_process_pool_gives_the_command_lines_bytes(tmp_path, cli_sweep):
     with ProcessPoolExecutor(2) as ex:
         done = []

@@ -136,6 +136,7 @@ impl Sweep {
     pub fn from_source(source: &job::Source) -> Result<Self, SweepError> {
         let spec = SweepSpec::from_toml(&source.spec_toml)
             .map_err(|message| SpecError::File { path: "(the spec's text)".into(), message })?;
+        spec.validate()?;
         let base = match &source.scenario_toml {
             None => Scenario::load(&spec.scenario)?,
             Some(text) => {
@@ -163,9 +164,9 @@ impl Sweep {
         Sweep::assemble(spec, base, dir)
     }
 
-    /// Set up `spec` on its base scenario `base` (as read, before the spec's `[base]` changes).
+    /// Set up `spec` (validated) on its base scenario `base` (as read, before the spec's `[base]`
+    /// changes).
     fn assemble(spec: SweepSpec, mut base: Scenario, dir: &Path) -> Result<Self, SweepError> {
-        spec.validate()?;
         let field = |f: &str, v: String, why: &str| SpecError::Field { field: f.into(), value: v, why: why.into() };
         let b = &spec.base;
         if let Some(x) = b.duration_s {
