@@ -7,7 +7,7 @@ Output Feedback Tracking Control for Autonomous Underwater Vehicles*, on Kambara
 >>> s = ftauv.Scenario.preset("paper")          # Sec. V-A as data
 >>> s.duration_s = 20.0
 >>> r = ftauv.run(s, scheme="ft-output")        # the GIL is released while it runs
->>> r.summary["settle_time_s"]["e_r"]           # what summary.json holds
+>>> r.summary["settle_s"]["e_r<0.05"]        # what summary.json holds
 >>> r["e_r_norm"]                               # numpy arrays; r.to_pandas() a DataFrame
 >>> res = ftauv.sweep("sweeps/paper-robustness.toml", executor=client.get_executor())
 

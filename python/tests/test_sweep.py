@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import os
 import signal
-import threading
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import pytest
@@ -96,18 +95,23 @@ def test_bad_specs_and_arguments(tmp_path, cli_sweep):
         ftauv.sweep(cli_sweep["spec"], out=f)
 
 
-def test_ctrl_c_keeps_the_finished_rows_and_resume_completes_them(tmp_path, cli_sweep):
-    # a longer sweep, interrupted by SIGINT from a timer: KeyboardInterrupt, the finished rows
-    # kept, no manifest; resume=True completes it into what an uninterrupted sweep writes
-    text = open(cli_sweep["spec"]).read().replace("duration_s = 5.0", "duration_s = 100.0")
-    spec = write_spec(tmp_path, draws=40, text=text)
+def test_ctrl_c_keeps_the_finished_rows_and_resume_completes_them(tmp_path):
+    # a SIGINT once the first rows are written (sent from the progress callback, so that it
+    # lands while the sweep runs, however fast the machine): KeyboardInterrupt, the finished
+    # rows kept, no manifest; resume=True completes it into what an uninterrupted sweep writes
+    from conftest import SPEC
+
+    spec = write_spec(tmp_path, draws=40, text=SPEC.replace("duration_s = 5.0", "duration_s = 20.0"))
     out = tmp_path / "out"
-    rows = []
-    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
+    seen = []
+
+    def progress(n: int, total: int) -> None:
+        seen.append(n)
+        if n > 0 and len(seen) < 100:
+            os.kill(os.getpid(), signal.SIGINT)
+
     with pytest.raises(KeyboardInterrupt):
-        ftauv.sweep(spec, out=out, threads=2, progress=lambda n, t: rows.append(n))
-    timer.cancel()
+        ftauv.sweep(spec, out=out, threads=2, progress=progress)
     kept = (out / "runs.csv").read_text().count("\n") - 1
     assert 0 < kept < 80, kept
     assert not (out / "manifest.json").exists() and (out / "failure.json").exists()
