@@ -192,4 +192,19 @@ fn paper_command_writes_the_report() {
             }
         }
     }
+    // every PNG is its SVG's picture, rasterised (anti-aliased; none of the bitmap backend's
+    // strokes past a panel's clip): the force figure with its 500 N limit, for one
+    let dir = out.join("paper-500N").join("figures");
+    let svg = std::fs::read_to_string(dir.join("fig07_control.svg")).unwrap();
+    let png = std::fs::read(dir.join("fig07_control.png")).unwrap();
+    assert!(png == ftauv::report::raster::png(&svg).unwrap(), "fig07_control.png is not its SVG rasterised");
+    let pix = resvg::tiny_skia::Pixmap::decode_png(&png).unwrap();
+    let attr = |name: &str| -> u32 {
+        let at = svg.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+        svg[at..].split('"').next().unwrap().parse().unwrap()
+    };
+    assert_eq!((pix.width(), pix.height()), (attr("width"), attr("height")));
+    let colours: std::collections::BTreeSet<[u8; 4]> =
+        pix.pixels().iter().map(|p| [p.red(), p.green(), p.blue(), p.alpha()]).collect();
+    assert!(colours.len() > 200, "{} colours: not anti-aliased", colours.len());
 }

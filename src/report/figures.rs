@@ -1,4 +1,4 @@
-//! Figures (plotters, PNG): the 3-D trajectory against the reference, and the error norms over
+//! Figures (plotters; SVG, and PNG rasterised from it by resvg): the 3-D trajectory against the reference, and the error norms over
 //! time on a log scale, for one or several runs of the same scenario.
 //!
 //! Text is drawn with DejaVu Sans, read at run time from Debian's `fonts-dejavu-core`
@@ -19,17 +19,23 @@ use crate::reference::Reference;
 
 const FONT_PATHS: [&str; 2] = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/dejavu/DejaVuSans.ttf"];
 
-static FONT: OnceLock<Result<(), String>> = OnceLock::new();
+static FONT: OnceLock<Result<&'static [u8], String>> = OnceLock::new();
 
-/// Register the font once.
+/// Register the font once (for plotters' text layout, and for the rasteriser of the PNGs).
 pub fn ensure_font() -> anyhow::Result<()> {
+    font_bytes().map(|_| ())
+}
+
+/// The font file's bytes (read and registered once).
+pub(crate) fn font_bytes() -> anyhow::Result<&'static [u8]> {
     FONT.get_or_init(|| {
         let candidates: Vec<String> = std::env::var("FTAUV_FONT").ok().into_iter().chain(FONT_PATHS.iter().map(|s| s.to_string())).collect();
         let bytes = candidates.iter().find_map(|p| std::fs::read(p).ok()).ok_or_else(|| {
             format!("figures need the DejaVu Sans font: apt-get install -y fonts-dejavu-core (or set FTAUV_FONT to a .ttf file); looked in {}", candidates.join(", "))
         })?;
         let font: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-        plotters::style::register_font("sans-serif", FontStyle::Normal, font).map_err(|_| "the font file is not a usable TrueType font".to_string())
+        plotters::style::register_font("sans-serif", FontStyle::Normal, font).map_err(|_| "the font file is not a usable TrueType font".to_string())?;
+        Ok(font)
     })
     .clone()
     .map_err(|e| anyhow!(e))
@@ -60,19 +66,26 @@ pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")
 }
 
-/// Draw with the backend the file name asks for: `.svg` (vector) or anything else (PNG).
+/// Draw a figure into `path`: always as SVG (plotters' SVG backend), written as it is for `.svg`
+/// and rasterised by resvg for anything else (PNG, anti-aliased, [`super::raster`]): the PNG is
+/// the SVG's picture, with none of plotters' bitmap artefacts (thick strokes drawn past their
+/// panel's clip, jagged spurs at sharp turns).
 macro_rules! render {
     ($path:expr, $size:expr, |$root:ident| $draw:expr) => {{
         let path: &Path = $path;
-        let svg = path.extension().is_some_and(|e| e == "svg");
-        let r: anyhow::Result<()> = if svg {
-            let $root = SVGBackend::new(path, $size).into_drawing_area();
-            $draw.and_then(|_| $root.present().map_err(plot_err))
-        } else {
-            let $root = BitMapBackend::new(path, $size).into_drawing_area();
+        let mut text = String::new();
+        let r: anyhow::Result<()> = {
+            let $root = SVGBackend::with_string(&mut text, $size).into_drawing_area();
             $draw.and_then(|_| $root.present().map_err(plot_err))
         };
-        r.with_context(|| format!("cannot draw {}", path.display()))
+        r.and_then(|()| {
+            if path.extension().is_some_and(|e| e == "svg") {
+                std::fs::write(path, text.as_bytes()).map_err(anyhow::Error::from)
+            } else {
+                crate::report::raster::write_png(&text, path)
+            }
+        })
+        .with_context(|| format!("cannot draw {}", path.display()))
     }};
 }
 pub(crate) use render;

@@ -5,6 +5,7 @@ pub mod figures;
 pub mod noise_report;
 pub mod paper_figures;
 pub mod paper_report;
+pub mod raster;
 pub mod sampling_report;
 mod summary;
 pub mod sweep_report;

@@ -15,6 +15,8 @@
 
 use std::path::Path;
 
+use anyhow::Context;
+
 use super::figures::{SeriesPanel, paths_3d, series_panels, thin};
 use crate::experiment::Outcome;
 use crate::log::Sample;
@@ -51,11 +53,12 @@ pub fn write(out: &OutDir, dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, d
         [("finite-time", ft), ("backstepping", bs)].iter().map(|(n, o)| (*n, thin(&o.log, 3000))).collect();
     let sc = &ft.spec.scenario;
     let nums = if disturbed { [8, 9, 10, 11, 12, 13, 14] } else { [2, 3, 10, 4, 5, 6, 7] };
+    // each figure drawn once, as SVG; the PNG is that SVG rasterised
     let both = |stem: &str, f: &dyn Fn(&Path) -> anyhow::Result<()>| -> anyhow::Result<()> {
-        for ext in ["png", "svg"] {
-            out.put(dir.join(format!("{stem}.{ext}")), f)?;
-        }
-        Ok(())
+        let svg = dir.join(format!("{stem}.svg"));
+        out.put(&svg, f)?;
+        let text = std::fs::read_to_string(out.root().join(&svg)).with_context(|| format!("reading back {}", svg.display()))?;
+        out.put(dir.join(format!("{stem}.png")), |p| super::raster::write_png(&text, p))
     };
     let title =
         |fig: u32, what: &str| format!("Fig. {fig}: {what}, {case} (finite-time: (42), (46), (47); backstepping: (48)-(50))");

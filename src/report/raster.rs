@@ -1,0 +1,47 @@
+//! PNG figures rasterised from their SVG (resvg): anti-aliased, and the same picture as the SVG.
+//! plotters' bitmap backend draws thick strokes past the clip of their panel (a 500 N force
+//! line seemed to exceed its limit in `fig07_control.png`) and leaves jagged spurs at sharp
+//! turns; the SVG has neither, and resvg renders it as a browser would.
+//!
+//! Text uses the figures' font ([`super::figures::font_bytes`], DejaVu Sans) for the generic
+//! `sans-serif` family plotters writes; no system font is read, so the bytes of a PNG depend only
+//! on its SVG and the font file.
+
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
+
+use anyhow::{Context, anyhow};
+
+static FONTS: OnceLock<Arc<resvg::usvg::fontdb::Database>> = OnceLock::new();
+
+fn fonts() -> anyhow::Result<Arc<resvg::usvg::fontdb::Database>> {
+    let bytes = super::figures::font_bytes()?;
+    Ok(FONTS
+        .get_or_init(|| {
+            let mut db = resvg::usvg::fontdb::Database::new();
+            db.load_font_data(bytes.to_vec());
+            let family = db.faces().next().and_then(|f| f.families.first()).map(|(n, _)| n.clone());
+            if let Some(f) = family {
+                db.set_sans_serif_family(f.clone());
+                db.set_serif_family(f);
+            }
+            Arc::new(db)
+        })
+        .clone())
+}
+
+/// The picture of the SVG document `svg` as PNG bytes, at the SVG's size in pixels.
+pub fn png(svg: &str) -> anyhow::Result<Vec<u8>> {
+    let opt = resvg::usvg::Options { fontdb: fonts()?, font_family: "sans-serif".into(), ..Default::default() };
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).context("the figure's SVG")?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or_else(|| anyhow!("a figure of {} x {} pixels", size.width(), size.height()))?;
+    resvg::render(&tree, resvg::tiny_skia::Transform::identity(), &mut pixmap.as_mut());
+    pixmap.encode_png().map_err(|e| anyhow!("encoding the PNG: {e}"))
+}
+
+/// Rasterise `svg` into the PNG file `path`.
+pub fn write_png(svg: &str, path: &Path) -> anyhow::Result<()> {
+    std::fs::write(path, png(svg)?).with_context(|| format!("cannot write {}", path.display()))
+}
