@@ -208,3 +208,28 @@ fn paper_command_writes_the_report() {
         pix.pixels().iter().map(|p| [p.red(), p.green(), p.blue(), p.alpha()]).collect();
     assert!(colours.len() > 200, "{} colours: not anti-aliased", colours.len());
 }
+
+/// No text of the paper's figures is cut off: every title, caption, tick and axis label lies
+/// inside its canvas (laid out with the figures' font).
+#[test]
+fn the_paper_figures_text_lies_inside_the_canvas() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("paper");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_ftauv"))
+        .args(["paper", "--plant", "analytic", "--out", out.to_str().unwrap(), "--duration", "20", "--no-thrusters"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut cut = vec![];
+    for case in ["paper-500N", "paper-1000N", "paper-disturbed-500N", "paper-disturbed-1000N"] {
+        for e in std::fs::read_dir(out.join(case).join("figures")).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "svg") {
+                for (text, b) in ftauv::report::raster::text_outside_canvas(&std::fs::read_to_string(&p).unwrap()).unwrap() {
+                    cut.push(format!("{}: `{text}` at {b:?}", p.display()));
+                }
+            }
+        }
+    }
+    assert!(cut.is_empty(), "{} texts cut off:\n{}", cut.len(), cut.join("\n"));
+}

@@ -62,6 +62,18 @@ pub fn thin(log: &Log, n: usize) -> Vec<Sample> {
     v
 }
 
+/// The largest font size, at most `size` and at least 9 px, at which `text` fits across `area`
+/// with 8 px to spare on each side (a title that would be cut off at both ends shrinks).
+pub(crate) fn fitting<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, size: u32) -> u32 {
+    let room = i64::from(area.dim_in_pixel().0) - 16;
+    (9..=size)
+        .rev()
+        .find(|&s| {
+            area.estimate_text_size(text, &("sans-serif", s).into_text_style(area)).is_ok_and(|(w, _)| i64::from(w) <= room)
+        })
+        .unwrap_or(9)
+}
+
 pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")
 }
@@ -137,7 +149,7 @@ fn draw_paths<DB: DrawingBackend>(
     }
     let pad = |i: usize| 0.05 * (hi[i] - lo[i]).max(1.0);
     let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 22))
+        .caption(title, ("sans-serif", fitting(root, title, 22)))
         .margin(20)
         .build_cartesian_3d(lo[0] - pad(0)..hi[0] + pad(0), lo[1] - pad(1)..hi[1] + pad(1), lo[2] - pad(2)..hi[2] + pad(2))
         .map_err(plot_err)?;
@@ -235,7 +247,7 @@ fn draw_series_panels<DB: DrawingBackend>(
     cols: usize,
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
-    let root = root.titled(title, ("sans-serif", 24)).map_err(plot_err)?;
+    let root = root.titled(title, ("sans-serif", fitting(root, title, 24))).map_err(plot_err)?;
     let rows = panels.len().div_ceil(cols);
     let areas = root.split_evenly((rows, cols));
     for (panel, area) in panels.iter().zip(areas.iter()) {
@@ -265,7 +277,13 @@ fn draw_series_panels<DB: DrawingBackend>(
             t1 = t0 + 1.0;
         }
         let mut chart = ChartBuilder::on(area);
-        chart.caption(&panel.title, ("sans-serif", 17)).margin(8).x_label_area_size(38).y_label_area_size(75);
+        // the right margin holds half of the last tick label
+        chart
+            .caption(&panel.title, ("sans-serif", fitting(area, &panel.title, 17)))
+            .margin(8)
+            .margin_right(28)
+            .x_label_area_size(38)
+            .y_label_area_size(75);
         if panel.log_y {
             let (lo, hi) = (lo.max(1e-16) / 2.0, hi.max(1e-15) * 2.0);
             let mut c = chart.build_cartesian_2d(t0..t1, (lo..hi).log_scale()).map_err(plot_err)?;
@@ -378,7 +396,7 @@ fn draw_xy_panels<DB: DrawingBackend>(
     cols: usize,
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
-    let root = root.titled(title, ("sans-serif", 22)).map_err(plot_err)?;
+    let root = root.titled(title, ("sans-serif", fitting(root, title, 22))).map_err(plot_err)?;
     let rows = panels.len().div_ceil(cols);
     let areas = root.split_evenly((rows, cols));
     // a free cell of the grid holds the legend (of the first panel's lines); else each panel has one
@@ -419,7 +437,12 @@ fn draw_xy_panels<DB: DrawingBackend>(
         };
         let ((x0, x1), (y0, y1)) = (widen(x0, x1, panel.log_x), widen(y0, y1, panel.log_y));
         let mut chart = ChartBuilder::on(area);
-        chart.caption(&panel.title, ("sans-serif", 17)).margin(10).x_label_area_size(40).y_label_area_size(80);
+        chart
+            .caption(&panel.title, ("sans-serif", fitting(area, &panel.title, 17)))
+            .margin(10)
+            .margin_right(28)
+            .x_label_area_size(40)
+            .y_label_area_size(80);
         macro_rules! draw {
             ($xr:expr, $yr:expr) => {{
                 let mut c = chart.build_cartesian_2d($xr, $yr).map_err(plot_err)?;

@@ -45,3 +45,30 @@ pub fn png(svg: &str) -> anyhow::Result<Vec<u8>> {
 pub fn write_png(svg: &str, path: &Path) -> anyhow::Result<()> {
     std::fs::write(path, png(svg)?).with_context(|| format!("cannot write {}", path.display()))
 }
+
+/// The text of `svg` that does not lie wholly inside its canvas (with half a pixel of slack),
+/// each with its laid-out box `[left, top, right, bottom]` (px): a title or tick label cut off.
+/// Laid out with the figures' font, as the PNG is drawn.
+pub fn text_outside_canvas(svg: &str) -> anyhow::Result<Vec<(String, [f32; 4])>> {
+    let opt = resvg::usvg::Options { fontdb: fonts()?, font_family: "sans-serif".into(), ..Default::default() };
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).context("the figure's SVG")?;
+    let (w, h) = (tree.size().width(), tree.size().height());
+    let mut out = vec![];
+    let mut stack = vec![tree.root()];
+    while let Some(g) = stack.pop() {
+        for node in g.children() {
+            match node {
+                resvg::usvg::Node::Group(g) => stack.push(g),
+                resvg::usvg::Node::Text(t) => {
+                    let b = t.abs_bounding_box();
+                    if b.left() < -0.5 || b.top() < -0.5 || b.right() > w + 0.5 || b.bottom() > h + 0.5 {
+                        let s: String = t.chunks().iter().map(|c| c.text()).collect();
+                        out.push((s, [b.left(), b.top(), b.right(), b.bottom()]));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(out)
+}
