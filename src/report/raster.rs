@@ -3,7 +3,7 @@
 //! line seemed to exceed its limit in `fig07_control.png`) and leaves jagged spurs at sharp
 //! turns; the SVG has neither, and resvg renders it as a browser would.
 //!
-//! Text uses the figures' font ([`super::figures::font_bytes`], DejaVu Sans) for the generic
+//! Text uses the figures' font (DejaVu Sans, as [`super::figures::ensure_font`] reads it) for the generic
 //! `sans-serif` family plotters writes; no system font is read, so the bytes of a PNG depend only
 //! on its SVG and the font file.
 

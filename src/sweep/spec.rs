@@ -21,7 +21,7 @@
 //!   `[current]`; both ends of the factor's range must give a valid current).
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
@@ -303,17 +303,8 @@ fn box3(name: &str, b: &[f64; 3], hi: f64) -> Result<(), SpecError> {
 }
 
 impl SweepSpec {
-    /// Parse a spec file (checked by [`SweepSpec::validate`]).
-    pub fn from_file(path: &Path) -> Result<Self, SpecError> {
-        let err = |message: String| SpecError::File { path: path.display().to_string(), message };
-        let text =
-            crate::input::files::read_text(path, crate::input::MAX_TOML_BYTES, "sweep spec").map_err(|e| err(e.message))?;
-        let s = SweepSpec::from_toml(&text).map_err(err)?;
-        s.validate()?;
-        Ok(s)
-    }
-
-    /// Parse a spec's TOML text (not yet validated); the error names the field.
+    /// Parse a spec's TOML text (not yet validated); the error names the field. A file is read
+    /// with its scenario by [`super::job::Source::read`] and set up by [`super::Sweep::open`].
     pub fn from_toml(text: &str) -> Result<Self, String> {
         crate::input::parse_toml(text).map_err(|e: crate::input::TomlError| e.0)
     }
