@@ -210,7 +210,7 @@ fn paper_command_writes_the_report() {
 }
 
 /// No text of the paper's figures is cut off: every title, caption, tick and axis label lies
-/// inside its canvas (laid out with the figures' font).
+/// inside its canvas (laid out with the figures' font); every title names the case and the plant.
 #[test]
 fn the_paper_figures_text_lies_inside_the_canvas() {
     let dir = tempfile::tempdir().unwrap();
@@ -225,9 +225,16 @@ fn the_paper_figures_text_lies_inside_the_canvas() {
         for e in std::fs::read_dir(out.join(case).join("figures")).unwrap() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "svg") {
-                for (text, b) in ftauv::report::raster::text_outside_canvas(&std::fs::read_to_string(&p).unwrap()).unwrap() {
+                let svg = std::fs::read_to_string(&p).unwrap();
+                for (text, b) in ftauv::report::raster::text_outside_canvas(&svg).unwrap() {
                     cut.push(format!("{}: `{text}` at {b:?}", p.display()));
                 }
+                // every title names its case and its plant
+                assert!(
+                    svg.contains(&format!("; {case}, analytic plant; ")),
+                    "{}: the title names no case and plant",
+                    p.display()
+                );
             }
         }
     }

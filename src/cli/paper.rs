@@ -139,12 +139,21 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     study::write(&dir, &cases, &outcomes).map_err(Failure::Runtime)?;
     let labels: Vec<(String, bool)> = cases.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
     let pairs = paper_report::pair(&labels, &outcomes);
-    let mut figures = vec![];
-    for c in &pairs {
-        let sub = Path::new(c.label).join("figures");
-        paper_figures::write(&dir, &sub, c.label, c.ft, c.bs, c.disturbed).map_err(Failure::Runtime)?;
-        figures.push(format!("`{}/figures/`: Figs. {} (PNG and SVG)", c.label, if c.disturbed { "8-14" } else { "2-7 and 10" }));
+    // the cases' figures in parallel (each drawn once as SVG, and rasterised to PNG)
+    {
+        use rayon::prelude::*;
+        pairs
+            .par_iter()
+            .try_for_each(|c| {
+                let sub = Path::new(c.label).join("figures");
+                paper_figures::write(&dir, &sub, c.label, plant.name(), c.ft, c.bs, c.disturbed)
+            })
+            .map_err(Failure::Runtime)?;
     }
+    let figures: Vec<String> = pairs
+        .iter()
+        .map(|c| format!("`{}/figures/`: Figs. {} (PNG and SVG)", c.label, if c.disturbed { "8-14" } else { "2-7 and 10" }))
+        .collect();
     let mut md = paper_report::markdown(plant.name(), &pairs, &figures);
     // the feasible cases again over a longer horizon: does a late "settling" of the baseline
     // hold, and do the claims' verdicts change?

@@ -46,9 +46,18 @@ fn letter(panels: &mut [SeriesPanel]) {
     }
 }
 
-/// Write Figs. 2-14 of the case into `dir` of `out` for `ft` (the finite-time scheme) and `bs` (the
+/// Write Figs. 2-14 of the case `case` on the plant `plant` (both named in every title) into `dir`
+/// of `out` for `ft` (the finite-time scheme) and `bs` (the
 /// baseline): `disturbed` selects the paper's numbering (2-7 or 8-14).
-pub fn write(out: &OutDir, dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, disturbed: bool) -> anyhow::Result<()> {
+pub fn write(
+    out: &OutDir,
+    dir: &Path,
+    case: &str,
+    plant: &str,
+    ft: &Outcome,
+    bs: &Outcome,
+    disturbed: bool,
+) -> anyhow::Result<()> {
     let runs: Vec<(&str, Vec<Sample>)> =
         [("finite-time", ft), ("backstepping", bs)].iter().map(|(n, o)| (*n, thin(&o.log, 3000))).collect();
     let sc = &ft.spec.scenario;
@@ -60,8 +69,9 @@ pub fn write(out: &OutDir, dir: &Path, case: &str, ft: &Outcome, bs: &Outcome, d
         let text = std::fs::read_to_string(out.root().join(&svg)).with_context(|| format!("reading back {}", svg.display()))?;
         out.put(dir.join(format!("{stem}.png")), |p| super::raster::write_png(&text, p))
     };
-    let title =
-        |fig: u32, what: &str| format!("Fig. {fig}: {what}, {case} (finite-time: (42), (46), (47); backstepping: (48)-(50))");
+    let title = |fig: u32, what: &str| {
+        format!("Fig. {fig}: {what}; {case}, {plant} plant; finite-time (42), (46), (47) and backstepping (48)-(50)")
+    };
 
     // Figs. 2 / 8: 3-D trajectory
     let refpts: Vec<_> =
