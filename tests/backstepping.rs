@@ -198,6 +198,12 @@ fn paper_command_writes_the_report() {
     let svg = std::fs::read_to_string(dir.join("fig07_control.svg")).unwrap();
     let png = std::fs::read(dir.join("fig07_control.png")).unwrap();
     assert!(png == ftauv::report::raster::png(&svg).unwrap(), "fig07_control.png is not its SVG rasterised");
+    // lines join and end round (SVG's default miter joins drew spurs at a chattering law's turns)
+    assert_eq!(
+        svg.matches("<polyline ").count(),
+        svg.matches("<polyline stroke-linejoin=\"round\" stroke-linecap=\"round\" ").count()
+    );
+    assert!(svg.contains("<polyline "));
     let pix = resvg::tiny_skia::Pixmap::decode_png(&png).unwrap();
     let attr = |name: &str| -> u32 {
         let at = svg.find(&format!("{name}=\"")).unwrap() + name.len() + 2;

@@ -74,6 +74,12 @@ pub(crate) fn fitting<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &
         .unwrap_or(9)
 }
 
+/// `svg` with round joins and caps on every line: plotters writes none, so SVG's default miter
+/// joins drew spurs far past a chattering signal's turns.
+pub(crate) fn round_joins(svg: &str) -> String {
+    svg.replace("<polyline ", "<polyline stroke-linejoin=\"round\" stroke-linecap=\"round\" ")
+}
+
 pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing failed: {e:?}")
 }
@@ -91,6 +97,7 @@ macro_rules! render {
             $draw.and_then(|_| $root.present().map_err(plot_err))
         };
         r.and_then(|()| {
+            let text = crate::report::figures::round_joins(&text);
             if path.extension().is_some_and(|e| e == "svg") {
                 std::fs::write(path, text.as_bytes()).map_err(anyhow::Error::from)
             } else {
