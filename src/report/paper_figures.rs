@@ -11,6 +11,7 @@
 //! | `fig04_velocity_error` / `fig11_velocity_error` | 4, 11 | `e_v` components |
 //! | `fig05_attitude_error` / `fig12_attitude_error` | 5, 12 | `e_q` and `e_omega` |
 //! | `fig06_observer_error` / `fig13_observer_error` | 6, 13 | `r~` and `v~` |
+//! | `fig06_observer_convergence` / `fig13_observer_convergence` | (6, 13) | `V_ob` (C.1) of observer (42) and `||r~||`, `||v~||` of both observers, log axes: the finite-time convergence |
 //! | `fig07_control` / `fig14_control` | 7, 14 | `tau1` and `tau2` (applied) |
 
 use std::path::Path;
@@ -157,6 +158,50 @@ pub fn write(
     letter(&mut obs);
     both(&format!("fig{:02}_observer_error", nums[5]), &|p| {
         series_panels(p, &title(nums[5], "observation errors r~ and v~"), &obs, 2)
+    })?;
+
+    // Figs. 6 / 13, continued: the observer's finite-time convergence on log axes: V_ob (C.1) of
+    // the finite-time observer (42)-(44) (with the nominal model and Table I's gains the scheme
+    // used), and the norms of both observers' errors
+    let g = &sc.scheme.finite_time;
+    let ob = crate::observer::FtObserver::new(g.l1, g.l2, g.alpha1.value(), &ft.spec.nominal);
+    let m1 = ft.spec.nominal.m1;
+    let v_ob: Vec<(f64, f64)> = runs[0]
+        .1
+        .iter()
+        .filter_map(|x| {
+            let (rt, vt) = (x.r_tilde()?, x.v_tilde()?);
+            Some((x.t, ob.lyapunov(&rt, &(x.x.q.rot() * m1.component_mul(&vt)))))
+        })
+        .collect();
+    let norms = |what: &str, get: fn(&Sample) -> Option<f64>| -> Vec<(String, Vec<(f64, f64)>)> {
+        runs.iter()
+            .zip(["observer (42)", "observer (50)"])
+            .map(|((n, s), eq)| (format!("{n}: {eq} {what}"), s.iter().filter_map(|x| Some((x.t, get(x)?))).collect()))
+            .collect()
+    };
+    let conv = vec![
+        SeriesPanel {
+            title: "(a) V_ob (C.1) of observer (42), finite-time scheme".into(),
+            ylabel: "V_ob".into(),
+            log_y: true,
+            lines: vec![("V_ob".into(), v_ob)],
+        },
+        SeriesPanel {
+            title: "(b) ||r~||, both observers".into(),
+            ylabel: "||r~|| (m)".into(),
+            log_y: true,
+            lines: norms("||r~||", |x| x.r_tilde().map(|v| v.norm())),
+        },
+        SeriesPanel {
+            title: "(c) ||v~||, both observers".into(),
+            ylabel: "||v~|| (m/s)".into(),
+            log_y: true,
+            lines: norms("||v~||", |x| x.v_tilde().map(|v| v.norm())),
+        },
+    ];
+    both(&format!("fig{:02}_observer_convergence", nums[5]), &|p| {
+        series_panels(p, &title(nums[5], "observer convergence on log axes, V_ob and the error norms"), &conv, 1)
     })?;
 
     // Figs. 7 / 14: applied control
