@@ -10,7 +10,9 @@ and set with ``s["scheme.finite-time.k1"]`` or ``s.scheme["finite-time"]``.
 
 from __future__ import annotations
 
-from typing import Any, Dict, Iterator
+from typing import Any, Dict, Iterator, TypeVar
+
+D = TypeVar("D", bound="Document")
 
 
 class Section:
@@ -113,6 +115,14 @@ class Document:
         """Write :meth:`to_toml` to ``path``."""
         with open(path, "w", encoding="utf-8") as f:
             f.write(self.to_toml())
+
+    def copy(self: D) -> D:
+        """An independent copy."""
+        return type(self)(self._native.copy())
+
+    def __reduce__(self) -> Any:
+        # pickled as its TOML (exact: every float written in shortest round-trip form)
+        return (type(self).from_toml, (self.to_toml(),))  # type: ignore[attr-defined]
 
     def validate(self) -> None:
         """Check every field (every change is already checked)."""

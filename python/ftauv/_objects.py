@@ -69,12 +69,6 @@ class Scenario(Document):
         """Read and check a scenario file."""
         return Scenario(_native.Scenario.from_file(os.fspath(path)))
 
-    def copy(self) -> "Scenario":
-        """An independent copy."""
-        return Scenario(self._native.copy())
-
-    def __reduce__(self) -> Any:
-        return (Scenario.from_toml, (self.to_toml(),))
 
 
 class Vehicle(Document):
@@ -123,9 +117,3 @@ class Vehicle(Document):
         """The vehicle of an MJCF model (``models/kambara.xml``)."""
         return Vehicle(_native.Vehicle.from_model(os.fspath(path)))
 
-    def copy(self) -> "Vehicle":
-        """An independent copy."""
-        return Vehicle(self._native.copy())
-
-    def __reduce__(self) -> Any:
-        return (Vehicle.from_toml, (self.to_toml(),))
