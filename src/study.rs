@@ -105,10 +105,12 @@ pub fn write(out: &OutDir, cases: &[Case], outcomes: &[Outcome]) -> anyhow::Resu
         let logs: Vec<(&str, &crate::log::Log)> = runs.iter().map(|o| (o.spec.scheme.name(), &o.log)).collect();
         let title = format!("{} on the {} plant", case.label, runs.first().map_or("", |o| o.spec.plant.name()));
         let sc = &case.scenario;
-        out.put(dir.join("trajectory_3d.png"), |p| {
-            report::trajectory_3d(p, &format!("trajectory, {title}"), &logs, &sc.reference, sc.duration_s)
-        })?;
-        out.put(dir.join("error_norms.png"), |p| report::error_norms(p, &format!("error norms, {title}"), &logs))?;
+        for ext in ["svg", "png"] {
+            out.put(dir.join(format!("trajectory_3d.{ext}")), |p| {
+                report::trajectory_3d(p, &format!("trajectory, {title}"), &logs, &sc.reference, sc.duration_s)
+            })?;
+            out.put(dir.join(format!("error_norms.{ext}")), |p| report::error_norms(p, &format!("error norms, {title}"), &logs))?;
+        }
     }
     let refs: Vec<&Outcome> = outcomes.iter().collect();
     out.put_bytes("summary.md", report::markdown_summary(&refs).as_bytes())?;

@@ -217,10 +217,14 @@ fn paper_command_writes_the_report() {
     assert!(colours.len() > 200, "{} colours: not anti-aliased", colours.len());
 }
 
-/// No text of the paper's figures is cut off: every title, caption, tick and axis label lies
-/// inside its canvas (laid out with the figures' font); every title names the case and the plant.
+/// The paper's figures as a reader sees them: no text cut off (every title, caption, tick and
+/// axis label inside its canvas, laid out with the figures' font), every title naming the case
+/// and the plant, every character of the math labels (τ₁, r̃, ṽ, ‖·‖) in the font; every plotted
+/// point inside its panel (within 0.5 px), at sub-pixel precision; legends beside the data,
+/// never over it; and one colour per scheme: finite-time's shades in its panels, backstepping's
+/// in its, both base colours in the panels that compare the two.
 #[test]
-fn the_paper_figures_text_lies_inside_the_canvas() {
+fn the_paper_figures_read_as_a_journal_would_print_them() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("paper");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_ftauv"))
@@ -228,7 +232,7 @@ fn the_paper_figures_text_lies_inside_the_canvas() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut cut = vec![];
+    let (mut cut, mut missing, mut outside, mut fractional) = (vec![], vec![], vec![], 0);
     for case in ["paper-500N", "paper-1000N", "paper-disturbed-500N", "paper-disturbed-1000N"] {
         for e in std::fs::read_dir(out.join(case).join("figures")).unwrap() {
             let p = e.unwrap().path();
@@ -243,8 +247,66 @@ fn the_paper_figures_text_lies_inside_the_canvas() {
                     "{}: the title names no case and plant",
                     p.display()
                 );
+                for (c, text) in ftauv::report::raster::missing_glyphs(&svg).unwrap() {
+                    missing.push(format!("{}: `{c}` in `{text}`", p.display()));
+                }
+                check_data(&p, &svg, &mut outside, &mut fractional);
             }
         }
     }
     assert!(cut.is_empty(), "{} texts cut off:\n{}", cut.len(), cut.join("\n"));
+    assert!(missing.is_empty(), "{} characters without a glyph:\n{}", missing.len(), missing.join("\n"));
+    assert!(outside.is_empty(), "{} points outside their panel:\n{}", outside.len(), outside[..outside.len().min(20)].join("\n"));
+    // plotters' whole pixels would make every coordinate an integer
+    assert!(fractional > 10_000, "only {fractional} coordinates off the pixel grid");
+}
+
+/// The data of one figure: every point inside its panel, legends outside every panel, and the
+/// colours of the schemes where they belong.
+fn check_data(p: &std::path::Path, svg: &str, outside: &mut Vec<String>, fractional: &mut usize) {
+    use ftauv::report::style::{LIMIT, REFERENCE, component, scheme_colour};
+    let panels = ftauv::report::fine::panels(svg);
+    assert!(!panels.is_empty(), "{}: no data panel", p.display());
+    for (r, pts) in &panels {
+        for &(x, y) in pts {
+            if x < r[0] - 0.5 || x > r[2] + 0.5 || y < r[1] - 0.5 || y > r[3] + 0.5 {
+                outside.push(format!("{}: ({x}, {y}) outside {r:?}", p.display()));
+            }
+            *fractional += usize::from(x.fract() != 0.0) + usize::from(y.fract() != 0.0);
+        }
+    }
+    // legend samples: the fine polylines outside the panels' groups lie outside every panel
+    let body = &svg[svg.find("<clipPath id=\"ftauv-clip").unwrap_or(svg.len())..];
+    let mut outside_groups = String::new();
+    for (i, part) in body.split("<g clip-path=").enumerate() {
+        outside_groups.push_str(if i == 0 { part } else { part.split_once("</g>").map_or("", |x| x.1) });
+    }
+    for pl in outside_groups.split(" points=\"").skip(1) {
+        for xy in pl.split('"').next().unwrap().split(' ') {
+            let (x, y) = xy.split_once(',').unwrap();
+            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+            for (r, _) in &panels {
+                assert!(
+                    !(x > r[0] && x < r[2] && y > r[1] && y < r[3]),
+                    "{}: a legend at ({x}, {y}) lies on the panel {r:?}",
+                    p.display()
+                );
+            }
+        }
+    }
+    // the colours of the data lines: the schemes' shades, the reference and the limits only
+    let hex = |c: plotters::style::RGBColor| format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
+    let (ft, bs) = (scheme_colour("finite-time"), scheme_colour("backstepping"));
+    let shades =
+        |c| (0..4).map(move |k| hex(component(c, k).0)).chain((0..3).map(move |k| hex(component(component(c, k).0, 2).0)));
+    let allowed: std::collections::BTreeSet<String> = shades(ft).chain(shades(bs)).chain([hex(REFERENCE), hex(LIMIT)]).collect();
+    for col in body.split("stroke=\"#").skip(1).map(|c| format!("#{}", &c[..6])) {
+        assert!(allowed.contains(&col), "{}: a data line in {col}, no scheme's colour", p.display());
+    }
+    let name = p.file_name().unwrap().to_string_lossy();
+    if !name.contains("trajectory") {
+        for (scheme, c) in [("finite-time", ft), ("backstepping", bs)] {
+            assert!(body.contains(&format!("stroke=\"{}\"", hex(c))), "{}: no line in {scheme}'s colour", p.display());
+        }
+    }
 }

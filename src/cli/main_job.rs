@@ -77,7 +77,7 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
         eprintln!("{w}");
     }
     println!(
-        "{} runs in {:.1} s; wrote {}/summary.md, summaries.json, manifest.json and <case>/<scheme>/{{timeseries.csv, summary.json, scenario.toml}}, <case>/{{trajectory_3d.png, error_norms.png}}",
+        "{} runs in {:.1} s; wrote {}/summary.md, summaries.json, manifest.json and <case>/<scheme>/{{timeseries.csv, summary.json, scenario.toml}}, <case>/{{trajectory_3d, error_norms}}.{{svg, png}}",
         outcomes.len(),
         elapsed.as_secs_f64(),
         a.out.display()

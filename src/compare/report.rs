@@ -4,7 +4,8 @@ use std::fmt::Write as _;
 
 use super::{CompareReport, verdict};
 use crate::output::OutDir;
-use crate::report::figures::{SeriesPanel, paths_3d, series_panels};
+use crate::report::figures::{Panel, panels, paths_3d};
+use crate::report::style::{Line, component, other_colour};
 
 fn e(x: f64) -> String {
     format!("{x:.2e}")
@@ -138,7 +139,7 @@ pub fn markdown(r: &CompareReport) -> String {
     s
 }
 
-/// Write `compare.json`, `compare.md`, `open_loop_trajectories.png`, `open_loop_differences.png`.
+/// Write `compare.json`, `compare.md`, `open_loop_trajectories` and `open_loop_differences` (SVG and PNG).
 pub fn write(r: &CompareReport, out: &OutDir) -> anyhow::Result<()> {
     out.put_bytes("compare.json", (serde_json::to_string_pretty(r)? + "\n").as_bytes())?;
     out.put_bytes("compare.md", markdown(r).as_bytes())?;
@@ -151,30 +152,52 @@ pub fn write(r: &CompareReport, out: &OutDir) -> anyhow::Result<()> {
                 x.paths.1.clone(),
             ));
         }
-        out.put("open_loop_trajectories.png", |p| paths_3d(p, "open loop, dt = 1 ms: both plants overlaid", None, &series))?;
+        for ext in ["svg", "png"] {
+            out.put(format!("open_loop_trajectories.{ext}"), |p| {
+                paths_3d(p, "open loop, dt = 1 ms: the analytic and MuJoCo plants overlaid", None, &series)
+            })?;
+        }
     }
     let names = [
-        ("position difference", "||r_a - r_m|| (m)"),
-        ("attitude difference", "angle(q_a^-1 q_m) (rad)"),
-        ("velocity difference", "||v_a - v_m|| (m/s)"),
-        ("angular-rate difference", "||w_a - w_m|| (rad/s)"),
+        ("position difference", "‖r_a − r_m‖ (m)"),
+        ("attitude difference", "∠(q_a⁻¹ q_m) (rad)"),
+        ("velocity difference", "‖v_a − v_m‖ (m/s)"),
+        ("angular-rate difference", "‖ω_a − ω_m‖ (rad/s)"),
     ];
-    let panels: Vec<SeriesPanel> = names
+    // a colour per coupling, a shade and dash per step size
+    let couplings: Vec<&str> = r.open_loop.iter().map(|x| x.coupling.name()).fold(vec![], |mut v, c| {
+        if !v.contains(&c) {
+            v.push(c);
+        }
+        v
+    });
+    let figs: Vec<Panel> = names
         .iter()
         .enumerate()
-        .map(|(i, (title, ylabel))| SeriesPanel {
-            title: title.to_string(),
-            ylabel: ylabel.to_string(),
-            log_y: true,
-            lines: r
+        .map(|(i, (title, ylabel))| {
+            let mut steps: Vec<usize> = vec![0; couplings.len()];
+            let lines = r
                 .open_loop
                 .iter()
-                .map(|x| (format!("{} dt={}", x.coupling.name(), x.dt), x.series.iter().map(|p| (p[0], p[i + 1])).collect()))
-                .collect(),
+                .map(|x| {
+                    let c = couplings.iter().position(|c| *c == x.coupling.name()).unwrap_or(0);
+                    let (colour, dash) = component(other_colour(c), steps[c]);
+                    steps[c] += 1;
+                    Line::new(
+                        format!("{}, dt = {} s", x.coupling.name(), x.dt),
+                        colour,
+                        x.series.iter().map(|p| (p[0], p[i + 1])).collect(),
+                    )
+                    .dashed(dash)
+                })
+                .collect();
+            Panel::over_time(*title, *ylabel, true, lines)
         })
         .collect();
-    out.put("open_loop_differences.png", |p| {
-        series_panels(p, "analytic vs MuJoCo, open loop: differences over time", &panels, 2)
-    })?;
+    for ext in ["svg", "png"] {
+        out.put(format!("open_loop_differences.{ext}"), |p| {
+            panels(p, "analytic vs MuJoCo plant, open loop: differences over time", &figs, 2, (700, 330))
+        })?;
+    }
     Ok(())
 }

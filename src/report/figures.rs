@@ -14,6 +14,8 @@ use plotters::prelude::*;
 
 use nalgebra::Vector3;
 
+use super::fine;
+use super::style::{self, Dash, Line};
 use crate::log::{Log, Sample};
 use crate::reference::Reference;
 
@@ -40,16 +42,6 @@ pub(crate) fn font_bytes() -> anyhow::Result<&'static [u8]> {
     .clone()
     .map_err(|e| anyhow!(e))
 }
-
-/// Colours for successive runs.
-pub const PALETTE: [RGBColor; 6] = [
-    RGBColor(0, 90, 200),
-    RGBColor(220, 60, 20),
-    RGBColor(0, 150, 70),
-    RGBColor(150, 60, 170),
-    RGBColor(230, 160, 0),
-    RGBColor(90, 90, 90),
-];
 
 /// At most `n` samples of a log, evenly spaced (the last included).
 pub fn thin(log: &Log, n: usize) -> Vec<Sample> {
@@ -92,12 +84,13 @@ macro_rules! render {
     ($path:expr, $size:expr, |$root:ident| $draw:expr) => {{
         let path: &Path = $path;
         let mut text = String::new();
+        crate::report::fine::begin();
         let r: anyhow::Result<()> = {
             let $root = SVGBackend::with_string(&mut text, $size).into_drawing_area();
             $draw.and_then(|_| $root.present().map_err(plot_err))
         };
         r.and_then(|()| {
-            let text = crate::report::figures::round_joins(&text);
+            let text = crate::report::fine::finish(&crate::report::figures::round_joins(&text));
             if path.extension().is_some_and(|e| e == "svg") {
                 std::fs::write(path, text.as_bytes()).map_err(anyhow::Error::from)
             } else {
@@ -108,6 +101,34 @@ macro_rules! render {
     }};
 }
 pub(crate) use render;
+
+/// `n` in superscript digits (`-3` → `⁻³`).
+fn superscript(n: i64) -> String {
+    n.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'][d.to_digit(10).unwrap_or(0) as usize],
+        })
+        .collect()
+}
+
+/// A tick label of a log axis: `10⁻³` at a power of ten, else `2×10⁻³`.
+pub(crate) fn pow10(v: f64) -> String {
+    if !(v > 0.0 && v.is_finite()) {
+        return format!("{v}");
+    }
+    let mut e = v.log10().floor();
+    let mut m = (v / 10f64.powf(e) * 1e6).round() / 1e6;
+    if m >= 10.0 {
+        (m, e) = (m / 10.0, e + 1.0);
+    }
+    let sup = superscript(e as i64);
+    if (m - 1.0).abs() < 1e-6 { format!("10{sup}") } else { format!("{m:.0}×10{sup}") }
+}
+
+/// Width (px) of the data lines.
+const WIDTH: f64 = 1.6;
 
 /// The 3-D trajectory (NED, height `-z` up) of each run against the reference over `[0, t_end]`.
 pub fn trajectory_3d(
@@ -123,7 +144,8 @@ pub fn trajectory_3d(
     paths_3d(path, title, Some(("reference r_d (51)", refpts)), &series)
 }
 
-/// 3-D paths in the NED frame (height `-z` drawn up), with an optional reference in black.
+/// 3-D paths in the NED frame (height `-z` drawn up), with an optional reference in black; each
+/// path in its scheme's colour ([`style::colour_of`] its name).
 pub fn paths_3d(
     path: &Path,
     title: &str,
@@ -142,11 +164,16 @@ fn draw_paths<DB: DrawingBackend>(
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
     let view = |r: &Vector3<f64>| (r.x, -r.z, r.y);
-    let all = reference.iter().flat_map(|(_, p)| p.iter()).chain(series.iter().flat_map(|(_, p)| p.iter()));
+    let mut lines: Vec<fine::Line3d> = vec![];
+    if let Some((name, pts)) = reference {
+        lines.push((pts.iter().map(view).collect(), Line::new(*name, style::REFERENCE, vec![])));
+    }
+    for (i, (name, pts)) in series.iter().enumerate() {
+        lines.push((pts.iter().map(view).collect(), Line::new(*name, style::colour_of(name, i), vec![])));
+    }
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in all {
-        let v = view(p);
-        for (i, c) in [v.0, v.1, v.2].into_iter().enumerate() {
+    for p in lines.iter().flat_map(|(p, _)| p.iter()) {
+        for (i, c) in [p.0, p.1, p.2].into_iter().enumerate() {
             lo[i] = lo[i].min(c);
             hi[i] = hi[i].max(c);
         }
@@ -155,11 +182,19 @@ fn draw_paths<DB: DrawingBackend>(
         (lo, hi) = ([0.0; 3], [1.0; 3]);
     }
     let pad = |i: usize| 0.05 * (hi[i] - lo[i]).max(1.0);
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", fitting(root, title, 22)))
+    let ranges = [0, 1, 2].map(|i| (lo[i] - pad(i), hi[i] + pad(i)));
+    let root = root.titled(title, ("sans-serif", fitting(root, title, 22))).map_err(plot_err)?;
+    let entries: Vec<&Line> = lines.iter().map(|(_, l)| l).collect();
+    let (legend_area, rest) = root.split_vertically(fine::legend_height(&root, &entries));
+    fine::legend(&legend_area, &entries, 2.0)?;
+    let (rest, note) = rest.split_vertically(rest.dim_in_pixel().1.saturating_sub(28));
+    let mut chart = ChartBuilder::on(&rest)
         .margin(20)
-        .build_cartesian_3d(lo[0] - pad(0)..hi[0] + pad(0), lo[1] - pad(1)..hi[1] + pad(1), lo[2] - pad(2)..hi[2] + pad(2))
+        .build_cartesian_3d(ranges[0].0..ranges[0].1, ranges[1].0..ranges[1].1, ranges[2].0..ranges[2].1)
         .map_err(plot_err)?;
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let size = (xr.end - xr.start).min(yr.end - yr.start) * 4 / 5;
+    chart.set_3d_pixel_range((size, size, size));
     chart.with_projection(|mut p| {
         p.pitch = 0.45;
         p.yaw = 0.6;
@@ -167,204 +202,21 @@ fn draw_paths<DB: DrawingBackend>(
         p.into_matrix()
     });
     chart.configure_axes().label_style(("sans-serif", 13)).draw().map_err(plot_err)?;
-    if let Some((name, pts)) = reference {
-        chart
-            .draw_series(LineSeries::new(pts.iter().map(view), BLACK.stroke_width(2)))
-            .map_err(plot_err)?
-            .label(*name)
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    fine::lines_3d(&chart, size, ranges, &lines, 2.0);
+    // dots at the starts, in the paths' colours
+    for (pts, l) in lines.iter().skip(usize::from(reference.is_some())) {
+        if let Some(&(x, y, z)) = pts.first() {
+            let (px, py) = chart.as_coord_spec().translate(&(x, y, z));
+            fine::dot(f64::from(px), f64::from(py), 5.0, l.colour);
+        }
     }
-    for (i, (name, pts)) in series.iter().enumerate() {
-        let c = PALETTE[i % PALETTE.len()];
-        let Some(start) = pts.first() else { continue };
-        chart
-            .draw_series(LineSeries::new(pts.iter().map(view), c.stroke_width(2)))
-            .map_err(plot_err)?
-            .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
-        chart.draw_series(std::iter::once(Circle::new(view(start), 5, c.filled()))).map_err(plot_err)?;
-    }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", 15))
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.85))
-        .draw()
+    note.draw(&Text::new("axes: x north (m), y height −z (m), z east (m); dots: start", (20, 4), ("sans-serif", 15).into_font()))
         .map_err(plot_err)?;
-    root.draw(&Text::new(
-        "axes: x north (m), y height -z (m), z east (m); dots: start",
-        (20, 775),
-        ("sans-serif", 15).into_font(),
-    ))
-    .map_err(plot_err)?;
     Ok(())
 }
 
-/// One panel of a time series on a log scale, with one line per run, read from the logs.
-pub struct Panel<'a> {
-    /// Title.
-    pub title: &'a str,
-    /// y-axis label with unit.
-    pub ylabel: &'a str,
-    /// The value of a sample (None: not applicable).
-    pub value: &'a dyn Fn(&Sample) -> Option<f64>,
-}
-
-/// A panel of ready-made lines.
-pub struct SeriesPanel {
-    /// Title.
-    pub title: String,
-    /// y-axis label with unit.
-    pub ylabel: String,
-    /// Logarithmic y axis.
-    pub log_y: bool,
-    /// `(label, [(t, value)])` per line.
-    pub lines: Vec<(String, Vec<(f64, f64)>)>,
-}
-
-/// Panels of logs stacked in a grid of `cols` columns, log-scale y.
-pub fn log_panels(path: &Path, title: &str, runs: &[(&str, &Log)], panels: &[Panel<'_>], cols: usize) -> anyhow::Result<()> {
-    let thinned: Vec<(&str, Vec<Sample>)> = runs.iter().map(|(n, l)| (*n, thin(l, 5000))).collect();
-    let panels: Vec<SeriesPanel> = panels
-        .iter()
-        .map(|p| SeriesPanel {
-            title: p.title.to_string(),
-            ylabel: p.ylabel.to_string(),
-            log_y: true,
-            lines: thinned
-                .iter()
-                .map(|(n, s)| (n.to_string(), s.iter().filter_map(|x| (p.value)(x).map(|v| (x.t, v))).collect()))
-                .collect(),
-        })
-        .collect();
-    series_panels(path, title, &panels, cols)
-}
-
-/// Panels of lines stacked in a grid of `cols` columns.
-pub fn series_panels(path: &Path, title: &str, panels: &[SeriesPanel], cols: usize) -> anyhow::Result<()> {
-    ensure_font()?;
-    let rows = panels.len().div_ceil(cols);
-    render!(path, (700 * cols as u32, 330 * rows as u32 + 50), |root| draw_series_panels(&root, title, panels, cols))
-}
-
-fn draw_series_panels<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    panels: &[SeriesPanel],
-    cols: usize,
-) -> anyhow::Result<()> {
-    root.fill(&WHITE).map_err(plot_err)?;
-    let root = root.titled(title, ("sans-serif", fitting(root, title, 24))).map_err(plot_err)?;
-    let rows = panels.len().div_ceil(cols);
-    let areas = root.split_evenly((rows, cols));
-    for (panel, area) in panels.iter().zip(areas.iter()) {
-        let lines: Vec<(&str, Vec<(f64, f64)>)> = panel
-            .lines
-            .iter()
-            .map(|(n, d)| {
-                (
-                    n.as_str(),
-                    d.iter()
-                        .filter(|(_, v)| v.is_finite())
-                        .map(|&(t, v)| (t, if panel.log_y { v.max(1e-16) } else { v }))
-                        .collect(),
-                )
-            })
-            .collect();
-        let (mut t0, mut t1, mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-        for (_, d) in &lines {
-            for &(t, v) in d {
-                (t0, t1, lo, hi) = (t0.min(t), t1.max(t), lo.min(v), hi.max(v));
-            }
-        }
-        if !lo.is_finite() {
-            (t0, t1, lo, hi) = (0.0, 1.0, 1e-3, 1.0);
-        }
-        if t1 <= t0 {
-            t1 = t0 + 1.0;
-        }
-        let mut chart = ChartBuilder::on(area);
-        // the right margin holds half of the last tick label
-        chart
-            .caption(&panel.title, ("sans-serif", fitting(area, &panel.title, 17)))
-            .margin(8)
-            .margin_right(28)
-            .x_label_area_size(38)
-            .y_label_area_size(75);
-        if panel.log_y {
-            let (lo, hi) = (lo.max(1e-16) / 2.0, hi.max(1e-15) * 2.0);
-            let mut c = chart.build_cartesian_2d(t0..t1, (lo..hi).log_scale()).map_err(plot_err)?;
-            c.configure_mesh()
-                .x_desc("t (s)")
-                .y_desc(panel.ylabel.as_str())
-                .y_label_formatter(&|v| format!("{v:.0e}"))
-                .label_style(("sans-serif", 12))
-                .axis_desc_style(("sans-serif", 14))
-                .draw()
-                .map_err(plot_err)?;
-            draw_lines(&mut c, lines)?;
-        } else {
-            let pad = 0.05 * (hi - lo).max(1e-9);
-            let mut c = chart.build_cartesian_2d(t0..t1, lo - pad..hi + pad).map_err(plot_err)?;
-            c.configure_mesh()
-                .x_desc("t (s)")
-                .y_desc(panel.ylabel.as_str())
-                .label_style(("sans-serif", 12))
-                .axis_desc_style(("sans-serif", 14))
-                .draw()
-                .map_err(plot_err)?;
-            draw_lines(&mut c, lines)?;
-        }
-    }
-    Ok(())
-}
-
-fn draw_lines<
-    'a,
-    DB: DrawingBackend + 'a,
-    X: plotters::coord::ranged1d::Ranged<ValueType = f64>,
-    Y: plotters::coord::ranged1d::Ranged<ValueType = f64>,
->(
-    c: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
-    lines: Vec<(&str, Vec<(f64, f64)>)>,
-) -> anyhow::Result<()> {
-    let n = lines.len();
-    for (i, (name, d)) in lines.into_iter().enumerate() {
-        if d.is_empty() {
-            continue;
-        }
-        let col = PALETTE[i % PALETTE.len()];
-        c.draw_series(LineSeries::new(d, col.stroke_width(2)))
-            .map_err(plot_err)?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-    }
-    if n > 0 {
-        c.configure_series_labels()
-            .label_font(("sans-serif", 13))
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.85))
-            .draw()
-            .map_err(plot_err)?;
-    }
-    Ok(())
-}
-
-/// The error norms of Sec. V: `||e_r||`, `||e_eps||`, `||e_v||`, `||e_omega||`, `||r~||`, `||v~||`.
-pub fn error_norms(path: &Path, title: &str, runs: &[(&str, &Log)]) -> anyhow::Result<()> {
-    let panels = [
-        Panel { title: "position error ||e_r||", ylabel: "||e_r|| (m)", value: &|s| Some(s.e_r.norm()) },
-        Panel { title: "attitude error ||e_eps||", ylabel: "||e_eps|| (-)", value: &|s| Some(s.e_q.eps.norm()) },
-        Panel { title: "velocity error ||e_v||", ylabel: "||e_v|| (m/s)", value: &|s| Some(s.e_v.norm()) },
-        Panel { title: "angular-rate error ||e_omega||", ylabel: "||e_omega|| (rad/s)", value: &|s| Some(s.e_w.norm()) },
-        Panel { title: "observer position error ||r~||", ylabel: "||r~|| (m)", value: &|s| s.r_tilde().map(|v| v.norm()) },
-        Panel { title: "observer velocity error ||v~||", ylabel: "||v~|| (m/s)", value: &|s| s.v_tilde().map(|v| v.norm()) },
-    ];
-    log_panels(path, title, runs, &panels, 2)
-}
-
-/// A panel of `y` against `x` with named lines and markers, each axis linear or logarithmic.
-pub struct XyPanel {
+/// One panel of a figure: lines of `y` against `x` (time, say), each axis linear or logarithmic.
+pub struct Panel {
     /// Title.
     pub title: String,
     /// x-axis label with unit.
@@ -375,158 +227,189 @@ pub struct XyPanel {
     pub log_x: bool,
     /// Logarithmic y axis.
     pub log_y: bool,
-    /// The lines; non-finite or (on a log axis) non-positive points are left out.
-    pub lines: Vec<XyLine>,
+    /// Only this x range (a zoom on the first seconds, say); else the data's.
+    pub x_range: Option<(f64, f64)>,
+    /// The lines; non-finite points, points outside `x_range` and (on a log axis) non-positive
+    /// ones are left out.
+    pub lines: Vec<Line>,
 }
 
-/// One line of an [`XyPanel`]; lines `2i` and `2i + 1` share a colour.
-pub struct XyLine {
-    /// Legend label.
-    pub label: String,
-    /// Dashed (else solid).
-    pub dashed: bool,
-    /// Its points `(x, y)`.
-    pub points: Vec<(f64, f64)>,
+impl Panel {
+    /// A panel of lines against time `t (s)`.
+    pub fn over_time(title: impl Into<String>, ylabel: impl Into<String>, log_y: bool, lines: Vec<Line>) -> Self {
+        Panel { title: title.into(), xlabel: "t (s)".into(), ylabel: ylabel.into(), log_x: false, log_y, x_range: None, lines }
+    }
+
+    /// The same panel on `[x0, x1]` only.
+    pub fn zoomed(mut self, x0: f64, x1: f64) -> Self {
+        self.x_range = Some((x0, x1));
+        self
+    }
+
+    /// Its lines with only the points it draws.
+    fn visible(&self) -> Vec<Line> {
+        let keep = |&(x, y): &(f64, f64)| {
+            x.is_finite()
+                && y.is_finite()
+                && (!self.log_x || x > 0.0)
+                && (!self.log_y || y > 0.0)
+                && self.x_range.is_none_or(|(a, b)| x >= a && x <= b)
+        };
+        self.lines.iter().map(|l| Line { points: l.points.iter().copied().filter(keep).collect(), ..l.clone() }).collect()
+    }
 }
 
-/// Panels of `y(x)` lines in a grid of `cols` columns.
-pub fn xy_panels(path: &Path, title: &str, panels: &[XyPanel], cols: usize) -> anyhow::Result<()> {
+fn same_legend(panels: &[Panel]) -> bool {
+    let key = |p: &Panel| -> Vec<(String, RGBColor, Dash, bool)> {
+        p.lines.iter().filter(|l| !l.label.is_empty()).map(|l| (l.label.clone(), l.colour, l.dash, l.markers)).collect()
+    };
+    panels.len() > 1 && panels.windows(2).all(|w| key(&w[0]) == key(&w[1]))
+}
+
+/// Panels in a grid of `cols` columns, each cell `cell` px: one legend under the title when every
+/// panel has the same lines, else one above each panel; never over the data.
+pub fn panels(path: &Path, title: &str, panels: &[Panel], cols: usize, cell: (u32, u32)) -> anyhow::Result<()> {
     ensure_font()?;
-    let rows = panels.len().div_ceil(cols);
-    render!(path, (700 * cols as u32, 380 * rows as u32 + 50), |root| draw_xy_panels(&root, title, panels, cols))
+    let rows = panels.len().div_ceil(cols.max(1));
+    let shared = same_legend(panels);
+    let extra = if shared { 30 } else { 0 };
+    render!(path, (cell.0 * cols as u32, cell.1 * rows as u32 + 50 + extra), |root| draw_panels(
+        &root, title, panels, cols, shared
+    ))
 }
 
-fn draw_xy_panels<DB: DrawingBackend>(
+fn draw_panels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
-    panels: &[XyPanel],
+    panels: &[Panel],
     cols: usize,
+    shared: bool,
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
-    let root = root.titled(title, ("sans-serif", fitting(root, title, 22))).map_err(plot_err)?;
-    let rows = panels.len().div_ceil(cols);
-    let areas = root.split_evenly((rows, cols));
-    // a free cell of the grid holds the legend (of the first panel's lines); else each panel has one
-    let legend_cell = areas.get(panels.len());
-    if let (Some(cell), Some(first)) = (legend_cell, panels.first()) {
-        draw_legend(cell, &first.lines)?;
+    let mut root = root.titled(title, ("sans-serif", fitting(root, title, 22))).map_err(plot_err)?;
+    if shared && let Some(first) = panels.first() {
+        let entries: Vec<&Line> = first.lines.iter().filter(|l| !l.label.is_empty()).collect();
+        let (strip, rest) = root.split_vertically(fine::legend_height(&root, &entries));
+        fine::legend(&strip, &entries, WIDTH)?;
+        root = rest;
     }
+    let rows = panels.len().div_ceil(cols.max(1));
+    let areas = root.split_evenly((rows, cols.max(1)));
     for (panel, area) in panels.iter().zip(areas.iter()) {
-        let keep =
-            |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite() && (!panel.log_x || x > 0.0) && (!panel.log_y || y > 0.0);
-        let lines: Vec<XyLine> = panel
-            .lines
-            .iter()
-            .map(|l| XyLine { label: l.label.clone(), dashed: l.dashed, points: l.points.iter().copied().filter(keep).collect() })
-            .collect();
-        let pts = lines.iter().flat_map(|l| l.points.iter());
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-        for &(x, y) in pts {
-            (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
-        }
-        if !x0.is_finite() {
-            (x0, x1, y0, y1) = (1.0, 10.0, 1.0, 10.0);
-        }
-        let widen = |lo: f64, hi: f64, log: bool| {
-            if log {
-                // at least a decade, so that the axis has a labelled power of ten
-                let (lo, hi) = (lo / 1.5, hi * 1.5);
-                if hi / lo >= 10.0 {
-                    (lo, hi)
-                } else {
-                    let g = (lo * hi).sqrt();
-                    (g / 10f64.sqrt(), g * 10f64.sqrt())
-                }
-            } else {
-                let pad = 0.05 * (hi - lo).max(1e-9 * hi.abs().max(1.0));
-                (lo - pad, hi + pad)
-            }
-        };
-        let ((x0, x1), (y0, y1)) = (widen(x0, x1, panel.log_x), widen(y0, y1, panel.log_y));
-        let mut chart = ChartBuilder::on(area);
-        chart
-            .caption(&panel.title, ("sans-serif", fitting(area, &panel.title, 17)))
-            .margin(10)
-            .margin_right(28)
-            .x_label_area_size(40)
-            .y_label_area_size(80);
-        macro_rules! draw {
-            ($xr:expr, $yr:expr) => {{
-                let mut c = chart.build_cartesian_2d($xr, $yr).map_err(plot_err)?;
-                c.configure_mesh()
-                    .x_desc(panel.xlabel.as_str())
-                    .y_desc(panel.ylabel.as_str())
-                    .x_labels(6)
-                    .x_label_formatter(&|v| if panel.log_x { format!("{v:.0e}") } else { format!("{v}") })
-                    .y_label_formatter(&|v| {
-                        if panel.log_y {
-                            format!("{v:.0e}")
-                        } else if v.abs() >= 10.0 {
-                            format!("{v:.0}")
-                        } else {
-                            format!("{v:.2}")
-                        }
-                    })
-                    .label_style(("sans-serif", 12))
-                    .axis_desc_style(("sans-serif", 14))
-                    .draw()
-                    .map_err(plot_err)?;
-                for (i, XyLine { label: name, dashed, points: d }) in lines.iter().enumerate() {
-                    if d.is_empty() {
-                        continue;
-                    }
-                    let col = PALETTE[(i / 2) % PALETTE.len()];
-                    let style = col.stroke_width(2);
-                    if *dashed {
-                        c.draw_series(DashedLineSeries::new(d.iter().copied(), 6, 4, style)).map_err(plot_err)?;
-                    } else {
-                        c.draw_series(LineSeries::new(d.iter().copied(), style)).map_err(plot_err)?;
-                    }
-                    c.draw_series(d.iter().map(|&p| Circle::new(p, 3, col.filled())))
-                        .map_err(plot_err)?
-                        .label(name.as_str())
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-                }
-                if legend_cell.is_none() {
-                    c.configure_series_labels()
-                        .label_font(("sans-serif", 11))
-                        .border_style(BLACK)
-                        .background_style(WHITE.mix(0.85))
-                        .position(SeriesLabelPosition::UpperRight)
-                        .draw()
-                        .map_err(plot_err)?;
-                }
-            }};
-        }
-        match (panel.log_x, panel.log_y) {
-            (true, true) => draw!((x0..x1).log_scale(), (y0..y1).log_scale()),
-            (true, false) => draw!((x0..x1).log_scale(), y0..y1),
-            (false, true) => draw!(x0..x1, (y0..y1).log_scale()),
-            (false, false) => draw!(x0..x1, y0..y1),
-        }
+        draw_panel(area, panel, !shared)?;
     }
     Ok(())
 }
 
-/// A legend alone in its own cell: one row per named line, in its colour and dash.
-fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, lines: &[XyLine]) -> anyhow::Result<()> {
-    let (w, h) = area.dim_in_pixel();
-    let named: Vec<(usize, &XyLine)> = lines.iter().enumerate().filter(|(_, l)| !l.label.is_empty()).collect();
-    let per_col = named.len().div_ceil(2).max(1);
-    let row_h = ((h as i32 - 40) / per_col as i32).clamp(12, 26);
-    for (n, (i, l)) in named.iter().enumerate() {
-        let col = PALETTE[(i / 2) % PALETTE.len()];
-        let x = 40 + (n / per_col) as i32 * (w as i32 / 2);
-        let y = 30 + (n % per_col) as i32 * row_h;
-        let pts = vec![(x, y), (x + 40, y)];
-        if l.dashed {
-            area.draw(&PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2))).map_err(plot_err)?;
-            area.draw(&PathElement::new(vec![(x + 26, y), (x + 40, y)], col.stroke_width(2))).map_err(plot_err)?;
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, own_legend: bool) -> anyhow::Result<()> {
+    let lines = panel.visible();
+    let (cap, area) = area.split_vertically(26);
+    let size = fitting(&cap, &panel.title, 16);
+    cap.draw(&Text::new(
+        panel.title.clone(),
+        (cap.dim_in_pixel().0 as i32 / 2, 13),
+        ("sans-serif", size).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Center,
+        )),
+    ))
+    .map_err(plot_err)?;
+    let area = if own_legend {
+        let entries: Vec<&Line> = lines.iter().filter(|l| !l.label.is_empty()).collect();
+        let (strip, rest) = area.split_vertically(fine::legend_height(&area, &entries));
+        fine::legend(&strip, &entries, WIDTH)?;
+        rest
+    } else {
+        area
+    };
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for &(x, y) in lines.iter().filter(|l| l.fit).flat_map(|l| l.points.iter()) {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    if !x0.is_finite() {
+        (x0, x1, y0, y1) = (1.0, 10.0, 1.0, 10.0);
+    }
+    if let Some((a, b)) = panel.x_range {
+        (x0, x1) = (a, b);
+    }
+    let widen = |lo: f64, hi: f64, log: bool, pad_frac: f64| {
+        if log {
+            // at least a decade, so that the axis has a labelled power of ten
+            let (lo, hi) = (lo / 1.5, hi * 1.5);
+            if hi / lo >= 10.0 {
+                (lo, hi)
+            } else {
+                let g = (lo * hi).sqrt();
+                (g / 10f64.sqrt(), g * 10f64.sqrt())
+            }
         } else {
-            area.draw(&PathElement::new(pts, col.stroke_width(2))).map_err(plot_err)?;
+            let pad = pad_frac * (hi - lo).max(1e-9 * hi.abs().max(1.0));
+            (lo - pad, hi + pad)
         }
-        area.draw(&Circle::new((x + 20, y), 3, col.filled())).map_err(plot_err)?;
-        area.draw(&Text::new(l.label.clone(), (x + 50, y - 7), ("sans-serif", 14))).map_err(plot_err)?;
+    };
+    // time axes run exactly over the data (or the zoom); the values get a margin
+    let is_time = panel.xlabel.starts_with("t (");
+    let (x0, x1) = if is_time && !panel.log_x && x1 > x0 { (x0, x1) } else { widen(x0, x1, panel.log_x, 0.03) };
+    let (y0, y1) = widen(y0, y1, panel.log_y, 0.06);
+    let mut chart = ChartBuilder::on(&area);
+    chart.margin(6).margin_right(28).x_label_area_size(40).y_label_area_size(78);
+    macro_rules! draw {
+        ($xr:expr, $yr:expr) => {{
+            let mut c = chart.build_cartesian_2d($xr, $yr).map_err(plot_err)?;
+            c.configure_mesh()
+                .x_desc(panel.xlabel.as_str())
+                .y_desc(panel.ylabel.as_str())
+                .x_labels(7)
+                .x_label_formatter(&|v| if panel.log_x { pow10(*v) } else { trim(*v) })
+                .y_label_formatter(&|v| if panel.log_y { pow10(*v) } else { trim(*v) })
+                .light_line_style(RGBColor(235, 235, 235))
+                .bold_line_style(RGBColor(215, 215, 215))
+                .label_style(("sans-serif", 12))
+                .axis_desc_style(("sans-serif", 14))
+                .draw()
+                .map_err(plot_err)?;
+            fine::lines_2d(&c, &lines, WIDTH);
+        }};
+    }
+    match (panel.log_x, panel.log_y) {
+        (true, true) => draw!((x0..x1).log_scale(), (y0..y1).log_scale()),
+        (true, false) => draw!((x0..x1).log_scale(), y0..y1),
+        (false, true) => draw!(x0..x1, (y0..y1).log_scale()),
+        (false, false) => draw!(x0..x1, y0..y1),
     }
     Ok(())
+}
+
+/// A linear tick label without float noise (`0.30000000000000004` → `0.3`), with a true minus.
+fn trim(v: f64) -> String {
+    let s = format!("{:.6}", v);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    let s = if s == "-0" { "0" } else { s };
+    s.replacen('-', "−", 1)
+}
+
+/// The error norms of Sec. V on log axes, one colour per scheme: `‖e_r‖`, `‖e_ε‖`, `‖e_v‖`,
+/// `‖e_ω‖` and the observers' `‖r̃‖`, `‖ṽ‖`.
+pub fn error_norms(path: &Path, title: &str, runs: &[(&str, &Log)]) -> anyhow::Result<()> {
+    let thinned: Vec<(&str, Vec<Sample>)> = runs.iter().map(|(n, l)| (*n, thin(l, 5000))).collect();
+    let norm = |what: &str, unit: &str, f: fn(&Sample) -> Option<f64>| {
+        Panel::over_time(
+            what,
+            format!("{what} ({unit})"),
+            true,
+            thinned
+                .iter()
+                .map(|(n, s)| Line::new(*n, style::scheme_colour(n), s.iter().filter_map(|x| Some((x.t, f(x)?))).collect()))
+                .collect(),
+        )
+    };
+    let p = [
+        norm("‖e_r‖", "m", |s| Some(s.e_r.norm())),
+        norm("‖e_ε‖", "−", |s| Some(s.e_q.eps.norm())),
+        norm("‖e_v‖", "m/s", |s| Some(s.e_v.norm())),
+        norm("‖e_ω‖", "rad/s", |s| Some(s.e_w.norm())),
+        norm("observer ‖r̃‖", "m", |s| s.r_tilde().map(|v| v.norm())),
+        norm("observer ‖ṽ‖", "m/s", |s| s.v_tilde().map(|v| v.norm())),
+    ];
+    panels(path, title, &p, 2, (700, 330))
 }

@@ -2,11 +2,13 @@
 //! failed run, the trajectory up to the failure), and the console table. Everything is derived from an [`crate::experiment::Outcome`].
 
 pub mod figures;
+pub mod fine;
 pub mod noise_report;
 pub mod paper_figures;
 pub mod paper_report;
 pub mod raster;
 pub mod sampling_report;
+pub mod style;
 mod summary;
 pub mod sweep_report;
 mod table;

@@ -7,7 +7,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::figures::{XyLine, XyPanel, xy_panels};
+use super::figures::{Panel, panels};
+use super::style::{Line, scheme_colour};
 use super::table::{opt, sci as e};
 use crate::noise::NoiseRow;
 use crate::output::OutDir;
@@ -121,36 +122,34 @@ pub fn csv(rows: &[NoiseRow]) -> anyhow::Result<Vec<u8>> {
 pub fn write(dir: &OutDir, r: &NoiseReport<'_>, schemes: &[SchemeName]) -> anyhow::Result<()> {
     // x: the noise scale, with scale 0 drawn at 0.03 on the log axis (and said so)
     let x = |k: f64| if k == 0.0 { 0.03 } else { k };
-    let lines = |f: &dyn Fn(&NoiseRow) -> Option<f64>| -> Vec<XyLine> {
+    let lines = |f: &dyn Fn(&NoiseRow) -> Option<f64>| -> Vec<Line> {
         schemes
             .iter()
-            .flat_map(|s| {
+            .map(|s| {
                 let pts: Vec<(f64, f64)> =
                     r.rows.iter().filter(|w| &w.scheme == s).filter_map(|w| Some((x(w.scale?), f(w)?))).collect();
-                [
-                    XyLine { label: s.name().into(), dashed: false, points: pts },
-                    XyLine { label: String::new(), dashed: false, points: vec![] },
-                ]
+                Line::new(s.name(), scheme_colour(s.name()), pts).with_markers()
             })
             .collect()
     };
-    let panel = |title: &str, ylabel: &str, log_y: bool, f: &dyn Fn(&NoiseRow) -> Option<f64>| XyPanel {
+    let panel = |title: &str, ylabel: &str, log_y: bool, f: &dyn Fn(&NoiseRow) -> Option<f64>| Panel {
         title: title.into(),
+        x_range: None,
         xlabel: "sensor noise scale (x realistic; 0 drawn at 0.03)".into(),
         ylabel: ylabel.into(),
         log_x: true,
         log_y,
         lines: lines(f),
     };
-    let panels = [
-        panel("tail mean ||e_r||", "m", true, &|w| w.run.tail_e_r_m),
-        panel("tail mean ||r~|| (observer)", "m", true, &|w| w.run.tail_r_tilde_m),
+    let figs = [
+        panel("tail mean ‖e_r‖", "m", true, &|w| w.run.tail_e_r_m),
+        panel("tail mean ‖r̃‖ (observer)", "m", true, &|w| w.run.tail_r_tilde_m),
         panel("tail TV of the applied force", "N/s", true, &|w| w.run.roughness.map(|g| g.force.tv_per_s_tail)),
         panel("saturated force", "% of samples", false, &|w| w.run.saturated_force.map(|v| 100.0 * v)),
     ];
     let title = format!("{}, {} plant: realistic sensors", r.scenario, r.plant);
     for ext in ["png", "svg"] {
-        dir.put(Path::new(&format!("noise.{ext}")), |p| xy_panels(p, &title, &panels, 3))?;
+        dir.put(Path::new(&format!("noise.{ext}")), |p| panels(p, &title, &figs, 3, (700, 380)))?;
     }
     dir.put_bytes("noise.csv", &csv(r.rows)?)?;
     dir.put_bytes("noise.json", (serde_json::to_string_pretty(r)? + "\n").as_bytes())?;

@@ -3,48 +3,110 @@
 //! and SVG. Without disturbances: Figs. 2-7; with: Figs. 8-14 (Fig. 10, `e_r`, exists only there;
 //! it is drawn for both cases here).
 //!
+//! Where the paper draws a signal's components over the whole run on linear axes, each scheme
+//! gets two panels here: the components on linear axes over the first seconds (the transient,
+//! as the paper shows it), and their magnitudes on log axes over the whole run (where the
+//! finite-time convergence and the tail error can be read: the errors span six decades). The
+//! error figures end with the norms of both schemes on one log panel, which is where the
+//! paper's two claims, faster settling and a smaller tail error, are seen. Every figure keeps
+//! one colour per scheme ([`super::style`]): finite-time blue, backstepping vermilion, the
+//! reference black; a scheme's components are its colour's shades, told apart by dash.
+//!
 //! | file | paper | content |
 //! |---|---|---|
 //! | `fig02_trajectory` / `fig08_trajectory` | 2, 8 | 3-D trajectory against the reference |
-//! | `fig03_position` / `fig09_position` | 3, 9 | `r1, r2, r3` against `r_d` |
-//! | `fig10_position_error` | 10 | `e_r` components |
-//! | `fig04_velocity_error` / `fig11_velocity_error` | 4, 11 | `e_v` components |
-//! | `fig05_attitude_error` / `fig12_attitude_error` | 5, 12 | `e_q` and `e_omega` |
-//! | `fig06_observer_error` / `fig13_observer_error` | 6, 13 | `r~` and `v~` |
-//! | `fig06_observer_convergence` / `fig13_observer_convergence` | (6, 13) | `V_ob` (C.1) of observer (42) and `||r~||`, `||v~||` of both observers, log axes: the finite-time convergence |
-//! | `fig07_control` / `fig14_control` | 7, 14 | `tau1` and `tau2` (applied) |
+//! | `fig03_position` / `fig09_position` | 3, 9 | `r₁, r₂, r₃` against `r_d`, whole run and first seconds |
+//! | `fig10_position_error` | 10 | `e_r` components, and `‖e_r‖` of both schemes |
+//! | `fig04_velocity_error` / `fig11_velocity_error` | 4, 11 | `e_v` components, and `‖e_v‖` of both |
+//! | `fig05_attitude_error` / `fig12_attitude_error` | 5, 12 | `e_q` and `e_ω`, and `‖e_ε‖`, `‖e_ω‖` of both |
+//! | `fig06_observer_error` / `fig13_observer_error` | 6, 13 | `r̃` and `ṽ` components |
+//! | `fig06_observer_convergence` / `fig13_observer_convergence` | (6, 13) | `V_ob` (C.1) of observer (42) and `‖r̃‖`, `‖ṽ‖` of both observers, log axes: the finite-time convergence |
+//! | `fig07_control` / `fig14_control` | 7, 14 | `τ₁` and `τ₂`, commanded and applied, with the limits |
 
 use std::path::Path;
 
 use anyhow::Context;
 
-use super::figures::{SeriesPanel, paths_3d, series_panels, thin};
+use super::figures::{Panel, panels, paths_3d, thin};
+use super::style::{Dash, Line, REFERENCE, component, scheme_colour};
 use crate::experiment::Outcome;
 use crate::log::Sample;
 use crate::output::OutDir;
 
-type Getter = fn(&Sample) -> [f64; 3];
+type Getter = fn(&Sample) -> Option<Vec<f64>>;
 
-/// One panel of the three components `get` picks from a scheme's samples.
-fn panel(scheme: &str, s: &[Sample], what: &str, unit: &str, get: Getter, names: [&str; 3]) -> SeriesPanel {
-    SeriesPanel {
-        title: format!("{what}, {scheme}"),
-        ylabel: unit.to_string(),
-        log_y: false,
-        lines: (0..3).map(|i| (names[i].to_string(), s.iter().map(|x| (x.t, get(x)[i])).collect())).collect(),
-    }
+/// The names of a signal's magnitudes on the log axis, and the magnitude of a component.
+type Magnitude<'a> = (&'a [&'a str], fn(f64) -> f64);
+
+/// The seconds the linear zoom shows: the first 10 % of the run, at most 10 s.
+fn zoom_s(duration: f64) -> f64 {
+    (0.1 * duration).min(10.0)
 }
 
-/// One such panel per scheme.
-fn components(runs: &[(&str, Vec<Sample>)], what: &str, unit: &str, get: Getter, names: [&str; 3]) -> Vec<SeriesPanel> {
-    runs.iter().map(|(scheme, s)| panel(scheme, s, what, unit, get, names)).collect()
+/// A signal of a scheme's samples: its components' names and how to get them.
+struct Signal<'a> {
+    what: &'a str,
+    unit: &'a str,
+    names: &'a [&'a str],
+    get: Getter,
+}
+
+/// The lines of `sig`'s components of scheme `scheme`, each through `f`.
+fn component_lines(scheme: &str, s: &[Sample], sig: &Signal<'_>, f: fn(f64) -> f64) -> Vec<Line> {
+    let base = scheme_colour(scheme);
+    sig.names
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let (colour, dash) = component(base, k);
+            let pts = s.iter().filter_map(|x| Some((x.t, f(*(sig.get)(x)?.get(k)?)))).collect();
+            Line::new(*name, colour, pts).dashed(dash)
+        })
+        .collect()
+}
+
+/// The two panels of `sig` for one scheme: components on linear axes over the first `zoom` s,
+/// and magnitudes (`mag`, `|x|` by default) on log axes over the whole run.
+fn pair(scheme: &str, s: &[Sample], sig: &Signal<'_>, zoom: f64, mag: Option<Magnitude<'_>>) -> [Panel; 2] {
+    let lin = Panel::over_time(
+        format!("{} of {scheme}, first {zoom} s", sig.what),
+        format!("{} ({})", sig.what, sig.unit),
+        false,
+        component_lines(scheme, s, sig, |v| v),
+    )
+    .zoomed(0.0, zoom);
+    let (names, f): Magnitude<'_> = mag.unwrap_or((sig.names, f64::abs));
+    let mag_sig = Signal { names, ..*sig };
+    let log = Panel::over_time(
+        format!("|{}| of {scheme}, whole run, log axis", sig.what),
+        format!("|{}| ({})", sig.what, sig.unit),
+        true,
+        component_lines(scheme, s, &mag_sig, f),
+    );
+    [lin, log]
+}
+
+/// A log panel of a norm for each scheme.
+fn norms(runs: &[(&str, Vec<Sample>)], what: &str, unit: &str, f: fn(&Sample) -> Option<f64>) -> Panel {
+    Panel::over_time(
+        format!("{what}, both schemes, log axis"),
+        format!("{what} ({unit})"),
+        true,
+        runs.iter()
+            .map(|(n, s)| Line::new(*n, scheme_colour(n), s.iter().filter_map(|x| Some((x.t, f(x)?))).collect()))
+            .collect(),
+    )
 }
 
 /// Prefix the panels' titles with (a), (b), ... as in the paper.
-fn letter(panels: &mut [SeriesPanel]) {
+fn letter(panels: &mut [Panel]) {
     for (i, p) in panels.iter_mut().enumerate() {
         p.title = format!("({}) {}", (b'a' + i as u8) as char, p.title);
     }
+}
+
+fn v3(v: nalgebra::Vector3<f64>) -> Vec<f64> {
+    vec![v.x, v.y, v.z]
 }
 
 /// Write Figs. 2-14 of the case `case` on the plant `plant` (both named in every title) into `dir`
@@ -62,6 +124,7 @@ pub fn write(
     let runs: Vec<(&str, Vec<Sample>)> =
         [("finite-time", ft), ("backstepping", bs)].iter().map(|(n, o)| (*n, thin(&o.log, 3000))).collect();
     let sc = &ft.spec.scenario;
+    let zoom = zoom_s(sc.duration_s);
     let nums = if disturbed { [8, 9, 10, 11, 12, 13, 14] } else { [2, 3, 10, 4, 5, 6, 7] };
     // each figure drawn once, as SVG; the PNG is that SVG rasterised
     let both = |stem: &str, f: &dyn Fn(&Path) -> anyhow::Result<()>| -> anyhow::Result<()> {
@@ -71,8 +134,9 @@ pub fn write(
         out.put(dir.join(format!("{stem}.png")), |p| super::raster::write_png(&text, p))
     };
     let title = |fig: u32, what: &str| {
-        format!("Fig. {fig}: {what}; {case}, {plant} plant; finite-time (42), (46), (47) and backstepping (48)-(50)")
+        format!("Fig. {fig}: {what}; {case}, {plant} plant; finite-time (42), (46), (47) and backstepping (48)–(50)")
     };
+    let cell = (700, 330);
 
     // Figs. 2 / 8: 3-D trajectory
     let refpts: Vec<_> =
@@ -82,82 +146,76 @@ pub fn write(
         paths_3d(p, &title(nums[0], "3-D trajectory against the reference (51)"), Some(("reference r_d", refpts.clone())), &paths)
     })?;
 
-    // Figs. 3 / 9: position components against the reference
-    let pos: Vec<SeriesPanel> = (0..3)
-        .map(|i| {
-            let mut lines: Vec<(String, Vec<(f64, f64)>)> =
-                vec![("reference r_d".into(), runs[0].1.iter().map(|x| (x.t, x.r_d[i])).collect())];
-            lines.extend(runs.iter().map(|(n, s)| (n.to_string(), s.iter().map(|x| (x.t, x.x.r[i])).collect())));
-            SeriesPanel {
-                title: format!("({}) r{}", ["a", "b", "c"][i], i + 1),
-                ylabel: format!("r{} (m)", i + 1),
-                log_y: false,
-                lines,
+    // Figs. 3 / 9: position components against the reference, whole run and the first seconds
+    let mut pos = vec![];
+    for i in 0..3 {
+        let mut lines = vec![Line::new("reference r_d", REFERENCE, runs[0].1.iter().map(|x| (x.t, x.r_d[i])).collect())];
+        lines.extend(runs.iter().map(|(n, s)| Line::new(*n, scheme_colour(n), s.iter().map(|x| (x.t, x.x.r[i])).collect())));
+        let sub = ["₁", "₂", "₃"][i];
+        pos.push(Panel::over_time(format!("r{sub}, whole run"), format!("r{sub} (m)"), false, lines.clone()));
+        pos.push(Panel::over_time(format!("r{sub}, first {zoom} s"), format!("r{sub} (m)"), false, lines).zoomed(0.0, zoom));
+    }
+    letter(&mut pos);
+    both(&format!("fig{:02}_position", nums[1]), &|p| {
+        panels(p, &title(nums[1], "position r against the reference r_d"), &pos, 2, cell)
+    })?;
+
+    // the error figures: per scheme the components (first seconds) and their magnitudes (log),
+    // then the norms of both schemes
+    let error_fig = |signals: &[(Signal<'_>, Option<Magnitude<'_>>)], tail: Vec<Panel>| {
+        let mut p = vec![];
+        for (n, s) in &runs {
+            for (sig, mag) in signals {
+                p.extend(pair(n, s, sig, zoom, *mag));
             }
-        })
-        .collect();
-    both(&format!("fig{:02}_position", nums[1]), &|p| series_panels(p, &title(nums[1], "position r against r_d"), &pos, 1))?;
+        }
+        p.extend(tail);
+        letter(&mut p);
+        p
+    };
 
-    // Fig. 10: position error components
-    let mut er = components(&runs, "e_r", "e_r (m)", |x| [x.e_r.x, x.e_r.y, x.e_r.z], ["e_r1", "e_r2", "e_r3"]);
-    letter(&mut er);
-    both("fig10_position_error", &|p| series_panels(p, &title(10, "position tracking error e_r"), &er, 2))?;
+    // Fig. 10: position error
+    let e_r = Signal { what: "e_r", unit: "m", names: &["e_r₁", "e_r₂", "e_r₃"], get: |x| Some(v3(x.e_r)) };
+    let er = error_fig(&[(e_r, None)], vec![norms(&runs, "‖e_r‖", "m", |x| Some(x.e_r.norm()))]);
+    both("fig10_position_error", &|p| panels(p, &title(10, "position tracking error e_r"), &er, 2, cell))?;
 
-    // Figs. 4 / 11: velocity error components
-    let mut ev = components(&runs, "e_v", "e_v (m/s)", |x| [x.e_v.x, x.e_v.y, x.e_v.z], ["e_v1", "e_v2", "e_v3"]);
-    letter(&mut ev);
+    // Figs. 4 / 11: velocity error
+    let e_v = Signal { what: "e_v", unit: "m/s", names: &["e_v₁", "e_v₂", "e_v₃"], get: |x| Some(v3(x.e_v)) };
+    let ev = error_fig(&[(e_v, None)], vec![norms(&runs, "‖e_v‖", "m/s", |x| Some(x.e_v.norm()))]);
     both(&format!("fig{:02}_velocity_error", nums[3]), &|p| {
-        series_panels(p, &title(nums[3], "translational velocity error e_v"), &ev, 2)
+        panels(p, &title(nums[3], "translational velocity error e_v"), &ev, 2, cell)
     })?;
 
-    // Figs. 5 / 12: attitude and angular-rate errors, (a) e_q FT (b) e_w FT (c) e_q BS (d) e_w BS
-    let mut att = vec![];
-    for (n, s) in &runs {
-        att.push(SeriesPanel {
-            title: format!("e_q, {n}"),
-            ylabel: "e_q (-)".into(),
-            log_y: false,
-            lines: ["e_eta", "e_eps1", "e_eps2", "e_eps3"]
-                .iter()
-                .enumerate()
-                .map(|(i, l)| (l.to_string(), s.iter().map(|x| (x.t, x.e_q.as_vector4()[i])).collect()))
-                .collect(),
-        });
-        att.push(SeriesPanel {
-            title: format!("e_omega, {n}"),
-            ylabel: "e_omega (rad/s)".into(),
-            log_y: false,
-            lines: (0..3).map(|i| (format!("e_omega{}", i + 1), s.iter().map(|x| (x.t, x.e_w[i])).collect())).collect(),
-        });
+    // Figs. 5 / 12: attitude error e_q = (e_η, e_ε) and angular-rate error e_ω; on the log axis
+    // e_η is drawn as 1 − |e_η| (it tends to ±1)
+    let e_q = Signal {
+        what: "e_q",
+        unit: "−",
+        names: &["e_η", "e_ε₁", "e_ε₂", "e_ε₃"],
+        get: |x| Some(x.e_q.as_vector4().iter().copied().collect()),
+    };
+    let e_q_mag: Magnitude<'_> = (&["1 − |e_η|", "|e_ε₁|", "|e_ε₂|", "|e_ε₃|"], |v| v.abs());
+    let e_w = Signal { what: "e_ω", unit: "rad/s", names: &["e_ω₁", "e_ω₂", "e_ω₃"], get: |x| Some(v3(x.e_w)) };
+    let mut att = error_fig(
+        &[(e_q, Some(e_q_mag)), (e_w, None)],
+        vec![norms(&runs, "‖e_ε‖", "−", |x| Some(x.e_q.eps.norm())), norms(&runs, "‖e_ω‖", "rad/s", |x| Some(x.e_w.norm()))],
+    );
+    // the magnitude of e_η's line is 1 − |e_η| (e_η = ±1 is the same attitude), not |e_η|
+    for p in att.iter_mut().filter(|p| p.log_y && p.title.contains("|e_q|")) {
+        if let (Some(first), Some((_, s))) = (p.lines.first_mut(), runs.iter().find(|(n, _)| p.title.contains(n))) {
+            first.points = s.iter().map(|x| (x.t, 1.0 - x.e_q.eta.abs())).collect();
+        }
     }
-    letter(&mut att);
     both(&format!("fig{:02}_attitude_error", nums[4]), &|p| {
-        series_panels(p, &title(nums[4], "attitude error e_q and angular-rate error e_omega"), &att, 2)
+        panels(p, &title(nums[4], "attitude error e_q and angular-rate error e_ω"), &att, 2, cell)
     })?;
 
-    // Figs. 6 / 13: observer errors
-    let mut obs = vec![];
-    for ((n, s), eq) in runs.iter().zip(["observer (42)", "observer (50)"]) {
-        obs.push(panel(
-            n,
-            s,
-            &format!("r~ of {eq}"),
-            "r~ (m)",
-            |x| x.r_tilde().map_or([f64::NAN; 3], |v| [v.x, v.y, v.z]),
-            ["r~1", "r~2", "r~3"],
-        ));
-        obs.push(panel(
-            n,
-            s,
-            &format!("v~ of {eq}"),
-            "v~ (m/s)",
-            |x| x.v_tilde().map_or([f64::NAN; 3], |v| [v.x, v.y, v.z]),
-            ["v~1", "v~2", "v~3"],
-        ));
-    }
-    letter(&mut obs);
+    // Figs. 6 / 13: observer errors (finite-time: observer (42); backstepping: observer (50))
+    let r_t = Signal { what: "r̃", unit: "m", names: &["r̃₁", "r̃₂", "r̃₃"], get: |x| x.r_tilde().map(v3) };
+    let v_t = Signal { what: "ṽ", unit: "m/s", names: &["ṽ₁", "ṽ₂", "ṽ₃"], get: |x| x.v_tilde().map(v3) };
+    let obs = error_fig(&[(r_t, None), (v_t, None)], vec![]);
     both(&format!("fig{:02}_observer_error", nums[5]), &|p| {
-        series_panels(p, &title(nums[5], "observation errors r~ and v~"), &obs, 2)
+        panels(p, &title(nums[5], "observation errors r̃ and ṽ of observers (42) and (50)"), &obs, 2, cell)
     })?;
 
     // Figs. 6 / 13, continued: the observer's finite-time convergence on log axes: V_ob (C.1) of
@@ -174,59 +232,90 @@ pub fn write(
             Some((x.t, ob.lyapunov(&rt, &(x.x.q.rot() * m1.component_mul(&vt)))))
         })
         .collect();
-    let norms = |what: &str, get: fn(&Sample) -> Option<f64>| -> Vec<(String, Vec<(f64, f64)>)> {
-        runs.iter()
-            .zip(["observer (42)", "observer (50)"])
-            .map(|((n, s), eq)| (format!("{n}: {eq} {what}"), s.iter().filter_map(|x| Some((x.t, get(x)?))).collect()))
-            .collect()
+    let observers = |what: &str, unit: &str, get: fn(&Sample) -> Option<f64>| {
+        let mut p = norms(&runs, what, unit, get);
+        for (l, eq) in p.lines.iter_mut().zip(["observer (42)", "observer (50)"]) {
+            l.label = format!("{}: {eq}", l.label);
+        }
+        p.title = format!("{what}, both observers, log axis");
+        p
     };
-    let conv = vec![
-        SeriesPanel {
-            title: "(a) V_ob (C.1) of observer (42), finite-time scheme".into(),
-            ylabel: "V_ob".into(),
-            log_y: true,
-            lines: vec![("V_ob".into(), v_ob)],
-        },
-        SeriesPanel {
-            title: "(b) ||r~||, both observers".into(),
-            ylabel: "||r~|| (m)".into(),
-            log_y: true,
-            lines: norms("||r~||", |x| x.r_tilde().map(|v| v.norm())),
-        },
-        SeriesPanel {
-            title: "(c) ||v~||, both observers".into(),
-            ylabel: "||v~|| (m/s)".into(),
-            log_y: true,
-            lines: norms("||v~||", |x| x.v_tilde().map(|v| v.norm())),
-        },
+    let mut conv = vec![
+        Panel::over_time(
+            "V_ob (C.1) of observer (42), finite-time scheme, log axis",
+            "V_ob",
+            true,
+            vec![Line::new("V_ob", scheme_colour("finite-time"), v_ob)],
+        ),
+        observers("‖r̃‖", "m", |x| x.r_tilde().map(|v| v.norm())),
+        observers("‖ṽ‖", "m/s", |x| x.v_tilde().map(|v| v.norm())),
     ];
+    letter(&mut conv);
     both(&format!("fig{:02}_observer_convergence", nums[5]), &|p| {
-        series_panels(p, &title(nums[5], "observer convergence on log axes, V_ob and the error norms"), &conv, 1)
+        panels(p, &title(nums[5], "observer convergence, V_ob and the error norms"), &conv, 1, (1000, 330))
     })?;
 
-    // Figs. 7 / 14: applied control
+    // Figs. 7 / 14: control, commanded (dotted) and applied (solid), with the limits
+    let t_end = sc.duration_s;
+    let limit_lines = |l: Option<f64>, unit: &str, x1: f64| -> Vec<Line> {
+        let per_axis = sc.limits.mode == crate::control::SaturationMode::PerAxis;
+        match l {
+            Some(l) if per_axis => {
+                vec![Line::limit(format!("limit ±{l} {unit} per axis"), l, 0.0, x1), Line::limit("", -l, 0.0, x1)]
+            }
+            // a limit on the norm bounds each component by the same value
+            Some(l) => vec![Line::limit(format!("limit ‖·‖ ≤ {l} {unit}"), l, 0.0, x1), Line::limit("", -l, 0.0, x1)],
+            None => vec![],
+        }
+    };
     let mut ctl = vec![];
     for (n, s) in &runs {
-        ctl.push(panel(
-            n,
-            s,
-            "tau1 (applied)",
-            "tau1 (N)",
-            |x| [x.tau_app.force.x, x.tau_app.force.y, x.tau_app.force.z],
-            ["tau11", "tau12", "tau13"],
-        ));
-        ctl.push(panel(
-            n,
-            s,
-            "tau2 (applied)",
-            "tau2 (N m)",
-            |x| [x.tau_app.moment.x, x.tau_app.moment.y, x.tau_app.moment.z],
-            ["tau21", "tau22", "tau23"],
-        ));
+        let base = scheme_colour(n);
+        for (what, unit, sub, lim, get) in [
+            (
+                "τ₁",
+                "N",
+                "τ₁",
+                sc.limits.force_n,
+                (|x: &Sample, c: bool| v3(if c { x.tau_cmd.force } else { x.tau_app.force })) as fn(&Sample, bool) -> Vec<f64>,
+            ),
+            ("τ₂", "N m", "τ₂", sc.limits.moment_nm, |x: &Sample, c: bool| {
+                v3(if c { x.tau_cmd.moment } else { x.tau_app.moment })
+            }),
+        ] {
+            for zoomed in [true, false] {
+                let mut lines = vec![];
+                for k in 0..3 {
+                    let (colour, _) = component(base, k);
+                    lines.push(Line::new(
+                        format!("{sub}{} applied", ["₁", "₂", "₃"][k]),
+                        colour,
+                        s.iter().map(|x| (x.t, get(x, false)[k])).collect(),
+                    ));
+                    lines.push(
+                        Line::new(
+                            format!("{sub}{} commanded", ["₁", "₂", "₃"][k]),
+                            component(colour, 2).0,
+                            s.iter().map(|x| (x.t, get(x, true)[k])).collect(),
+                        )
+                        .dashed(Dash::Dotted)
+                        .off_scale(),
+                    );
+                }
+                lines.extend(limit_lines(lim, unit, t_end));
+                let p = if zoomed {
+                    Panel::over_time(format!("{what} of {n}, first {zoom} s"), format!("{what} ({unit})"), false, lines)
+                        .zoomed(0.0, zoom)
+                } else {
+                    Panel::over_time(format!("{what} of {n}, whole run"), format!("{what} ({unit})"), false, lines)
+                };
+                ctl.push(p);
+            }
+        }
     }
     letter(&mut ctl);
     both(&format!("fig{:02}_control", nums[6]), &|p| {
-        series_panels(p, &title(nums[6], "control forces tau1 and moments tau2"), &ctl, 2)
+        panels(p, &title(nums[6], "control forces τ₁ and moments τ₂, commanded and applied, with the limits"), &ctl, 2, cell)
     })?;
     Ok(())
 }

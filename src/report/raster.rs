@@ -46,27 +46,53 @@ pub fn write_png(svg: &str, path: &Path) -> anyhow::Result<()> {
     std::fs::write(path, png(svg)?).with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// The text of `svg` that does not lie wholly inside its canvas (with half a pixel of slack),
-/// each with its laid-out box `[left, top, right, bottom]` (px): a title or tick label cut off.
-/// Laid out with the figures' font, as the PNG is drawn.
-pub fn text_outside_canvas(svg: &str) -> anyhow::Result<Vec<(String, [f32; 4])>> {
+/// Every text node of `svg`, laid out with the figures' font, and the canvas size.
+fn texts(svg: &str) -> anyhow::Result<(Vec<resvg::usvg::Text>, f32, f32)> {
     let opt = resvg::usvg::Options { fontdb: fonts()?, font_family: "sans-serif".into(), ..Default::default() };
     let tree = resvg::usvg::Tree::from_str(svg, &opt).context("the figure's SVG")?;
     let (w, h) = (tree.size().width(), tree.size().height());
     let mut out = vec![];
-    let mut stack = vec![tree.root()];
+    let mut stack = vec![tree.root().clone()];
     while let Some(g) = stack.pop() {
         for node in g.children() {
             match node {
-                resvg::usvg::Node::Group(g) => stack.push(g),
-                resvg::usvg::Node::Text(t) => {
-                    let b = t.abs_bounding_box();
-                    if b.left() < -0.5 || b.top() < -0.5 || b.right() > w + 0.5 || b.bottom() > h + 0.5 {
-                        let s: String = t.chunks().iter().map(|c| c.text()).collect();
-                        out.push((s, [b.left(), b.top(), b.right(), b.bottom()]));
-                    }
-                }
+                resvg::usvg::Node::Group(g) => stack.push((**g).clone()),
+                resvg::usvg::Node::Text(t) => out.push((**t).clone()),
                 _ => {}
+            }
+        }
+    }
+    Ok((out, w, h))
+}
+
+fn content(t: &resvg::usvg::Text) -> String {
+    t.chunks().iter().map(|c| c.text()).collect()
+}
+
+/// The text of `svg` that does not lie wholly inside its canvas (with half a pixel of slack),
+/// each with its laid-out box `[left, top, right, bottom]` (px): a title or tick label cut off.
+/// Laid out with the figures' font, as the PNG is drawn.
+pub fn text_outside_canvas(svg: &str) -> anyhow::Result<Vec<(String, [f32; 4])>> {
+    let (texts, w, h) = texts(svg)?;
+    Ok(texts
+        .iter()
+        .filter_map(|t| {
+            let b = t.abs_bounding_box();
+            (b.left() < -0.5 || b.top() < -0.5 || b.right() > w + 0.5 || b.bottom() > h + 0.5)
+                .then(|| (content(t), [b.left(), b.top(), b.right(), b.bottom()]))
+        })
+        .collect())
+}
+
+/// The characters of `svg`'s text that the figures' font has no glyph for (drawn as empty
+/// boxes), with the text they are in: a math label (τ₁, ẽ, ṽ) the font cannot show.
+pub fn missing_glyphs(svg: &str) -> anyhow::Result<Vec<(String, String)>> {
+    let (texts, _, _) = texts(svg)?;
+    let mut out = vec![];
+    for t in &texts {
+        for g in t.layouted().iter().flat_map(|s| s.positioned_glyphs.iter()) {
+            if g.id.0 == 0 && !g.text.trim().is_empty() {
+                out.push((g.text.clone(), content(t)));
             }
         }
     }

@@ -8,7 +8,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::figures::{XyLine, XyPanel, xy_panels};
+use super::figures::{Panel, panels};
+use super::style::{Dash, Line, scheme_colour};
 use super::table::{opt, sci as e};
 use crate::control::Discretization;
 use crate::output::OutDir;
@@ -157,7 +158,7 @@ pub fn csv(rows: &[Row]) -> anyhow::Result<Vec<u8>> {
     Ok(w.into_inner()?)
 }
 
-fn lines(rows: &[Row], schemes: &[SchemeName], sampled: bool, value: impl Fn(&Row) -> Option<f64>) -> Vec<XyLine> {
+fn lines(rows: &[Row], schemes: &[SchemeName], sampled: bool, value: impl Fn(&Row) -> Option<f64>) -> Vec<Line> {
     let mut out = vec![];
     for s in schemes {
         let discs: &[Option<Discretization>] =
@@ -174,11 +175,9 @@ fn lines(rows: &[Row], schemes: &[SchemeName], sampled: bool, value: impl Fn(&Ro
                 Some(d) => format!("{} {}", s.name(), d.name()),
                 None => s.name().to_string(),
             };
-            out.push(XyLine { label: name, dashed: d == Some(Discretization::Explicit), points: pts });
-            if !sampled {
-                // keep one colour per scheme (colours advance every two lines)
-                out.push(XyLine { label: String::new(), dashed: false, points: vec![] });
-            }
+            // the scheme's colour; the explicit discretisation dashed
+            let dash = if d == Some(Discretization::Explicit) { Dash::Dashed } else { Dash::Solid };
+            out.push(Line::new(name, scheme_colour(s.name()), pts).dashed(dash).with_markers());
         }
     }
     out
@@ -189,8 +188,9 @@ pub fn write(dir: &OutDir, r: &SamplingReport<'_>, schemes: &[SchemeName]) -> an
     let tv = |x: &Row| x.run.roughness.map(|g| g.force.tv_per_s_tail);
     let err = |x: &Row| x.run.tail_e_r_m;
     let sat = |x: &Row| x.run.saturated_force.map(|v| 100.0 * v);
-    let panel = |sampled: bool, title: &str, ylabel: &str, log_y: bool, f: &dyn Fn(&Row) -> Option<f64>| XyPanel {
+    let panel = |sampled: bool, title: &str, ylabel: &str, log_y: bool, f: &dyn Fn(&Row) -> Option<f64>| Panel {
         title: title.into(),
+        x_range: None,
         xlabel: if sampled { "control rate (Hz)".into() } else { "plant step dt (ms)".into() },
         ylabel: ylabel.into(),
         log_x: true,
@@ -200,14 +200,14 @@ pub fn write(dir: &OutDir, r: &SamplingReport<'_>, schemes: &[SchemeName]) -> an
     for (name, sampled, what) in
         [("rates", true, "against the control rate"), ("steps", false, "in continuous time against the plant step")]
     {
-        let panels = [
+        let figs = [
             panel(sampled, "tail TV of the applied force", "N/s", true, &tv),
             panel(sampled, "tail mean ||e_r||", "m", true, &err),
             panel(sampled, "saturated force", "% of samples", false, &sat),
         ];
         let title = format!("{}, {} plant: {what}", r.scenario, r.plant);
         for ext in ["png", "svg"] {
-            dir.put(Path::new(&format!("{name}.{ext}")), |p| xy_panels(p, &title, &panels, 2))?;
+            dir.put(Path::new(&format!("{name}.{ext}")), |p| panels(p, &title, &figs, 2, (700, 380)))?;
         }
     }
     dir.put_bytes("sampling.csv", &csv(r.rows)?)?;

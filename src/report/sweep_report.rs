@@ -14,7 +14,10 @@ use std::path::Path;
 use anyhow::Context;
 use plotters::prelude::*;
 
-use super::figures::{PALETTE, ensure_font, plot_err, render};
+use super::figures::fitting;
+use super::figures::{ensure_font, plot_err, render};
+use super::fine;
+use super::style::{Line, REFERENCE, scheme_colour};
 use crate::output::OutDir;
 use crate::sweep::aggregate::{Aggregate, KEY_METRICS, Percentiles, Share, Table};
 
@@ -107,10 +110,32 @@ pub fn markdown(a: &Aggregate, footer: &str) -> String {
 }
 
 fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64) -> anyhow::Result<()> {
-    render!(path, (900, 560), |root| {
+    let lines: Vec<Line> = t
+        .schemes
+        .iter()
+        .enumerate()
+        .map(|(s, name)| {
+            let v = crate::sweep::stats::sorted(
+                t.runs.iter().map(|r| if r[s].0 { r[s].1[0].unwrap_or(f64::INFINITY) } else { f64::INFINITY }),
+            );
+            let n = v.len().max(1) as f64;
+            let mut pts = vec![(0.0, 0.0)];
+            for (k, x) in v.iter().enumerate().filter(|(_, x)| x.is_finite()) {
+                pts.push((*x, pts.last().map_or(0.0, |p| p.1)));
+                pts.push((*x, (k + 1) as f64 / n));
+            }
+            pts.push((horizon, pts.last().map_or(0.0, |p| p.1)));
+            Line::new(name.as_str(), scheme_colour(name), pts)
+        })
+        .collect();
+    render!(path, (900, 580), |root| {
         root.fill(&WHITE).map_err(plot_err)?;
-        let mut c = ChartBuilder::on(&root)
-            .caption(format!("settle time (||e_r|| < 0.05 m to the end), {} draws: {}", a.draws, a.sweep), ("sans-serif", 18))
+        let title = format!("settle time (‖e_r‖ < 0.05 m to the end), {} draws: {}", a.draws, a.sweep);
+        let root = root.titled(&title, ("sans-serif", fitting(&root, &title, 18))).map_err(plot_err)?;
+        let entries: Vec<&Line> = lines.iter().collect();
+        let (strip, rest) = root.split_vertically(fine::legend_height(&root, &entries));
+        fine::legend(&strip, &entries, 2.0)?;
+        let mut c = ChartBuilder::on(&rest)
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)
@@ -122,30 +147,8 @@ fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64) -> anyhow::R
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(plot_err)?;
-        for (s, name) in t.schemes.iter().enumerate() {
-            let v = crate::sweep::stats::sorted(
-                t.runs.iter().map(|r| if r[s].0 { r[s].1[0].unwrap_or(f64::INFINITY) } else { f64::INFINITY }),
-            );
-            let n = v.len().max(1) as f64;
-            let mut pts = vec![(0.0, 0.0)];
-            for (k, x) in v.iter().enumerate().filter(|(_, x)| x.is_finite()) {
-                pts.push((*x, pts.last().map_or(0.0, |p| p.1)));
-                pts.push((*x, (k + 1) as f64 / n));
-            }
-            pts.push((horizon, pts.last().map_or(0.0, |p| p.1)));
-            let col = PALETTE[s % PALETTE.len()];
-            c.draw_series(LineSeries::new(pts, col.stroke_width(2)))
-                .map_err(plot_err)?
-                .label(name.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-        }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(plot_err)
+        fine::lines_2d(&c, &lines, 2.0);
+        Ok(())
     })
 }
 
@@ -194,12 +197,12 @@ fn tail_box(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(plot_err)?;
-        for (s, v) in cols.iter().enumerate() {
+        for (s, (v, name)) in cols.iter().zip(&t.schemes).enumerate() {
             let q = |p| crate::sweep::stats::percentile(v, p);
             let (Some(p5), Some(p25), Some(p50), Some(p75), Some(p95)) = (q(5.0), q(25.0), q(50.0), q(75.0), q(95.0)) else {
                 continue;
             };
-            let col = PALETTE[s % PALETTE.len()];
+            let col = scheme_colour(name);
             let x = s as f64;
             c.draw_series([Rectangle::new([(x - 0.25, p25), (x + 0.25, p75)], col.mix(0.25).filled())]).map_err(plot_err)?;
             c.draw_series([Rectangle::new([(x - 0.25, p25), (x + 0.25, p75)], col.stroke_width(2))]).map_err(plot_err)?;
@@ -273,7 +276,7 @@ fn failure_driver(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(plot_err)?;
-        for (settled, col, label) in [(true, PALETTE[0], "settles"), (false, PALETTE[1], "does not settle")] {
+        for (settled, col, label) in [(true, scheme_colour(&f.scheme), "settles"), (false, REFERENCE, "does not settle")] {
             c.draw_series(pts.iter().filter(|p| p.2 == settled).map(|p| Circle::new((p.0, p.1), 3, col.filled())))
                 .map_err(plot_err)?
                 .label(label)

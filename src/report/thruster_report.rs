@@ -9,7 +9,8 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::figures::{XyLine, XyPanel, xy_panels};
+use super::figures::{Panel, panels};
+use super::style::{Dash, Line, component, other_colour};
 use crate::actuation::usage::ThrusterUsage;
 use crate::experiment::Outcome;
 
@@ -159,14 +160,20 @@ pub fn figure(path: &Path, title: &str, o: &Outcome) -> anyhow::Result<()> {
             let pick = |f: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
                 (0..times.len()).filter(|k| k % every == 0 && times[*k] <= t_max).map(|k| (times[k], f(k))).collect()
             };
-            lines.push(XyLine { label: format!("{} thrust", tl.names[i]), dashed: false, points: pick(&|k| tl.thrust_at(k)[i]) });
-            lines.push(XyLine { label: format!("{} set-point", tl.names[i]), dashed: true, points: pick(&|k| tl.set_at(k)[i]) });
+            // a colour per thruster: its thrust solid, its set-point a lighter dotted line
+            let c = other_colour(i);
+            lines.push(Line::new(format!("{} thrust", tl.names[i]), c, pick(&|k| tl.thrust_at(k)[i])));
+            lines.push(
+                Line::new(format!("{} set-point", tl.names[i]), component(c, 2).0, pick(&|k| tl.set_at(k)[i]))
+                    .dashed(Dash::Dotted),
+            );
         }
         let [lo, hi] = tl.limits[range.start];
         let t_end = times.last().copied().unwrap_or(0.0).min(t_max);
-        lines.push(XyLine { label: format!("limit {hi} N"), dashed: true, points: vec![(0.0, hi), (t_end, hi)] });
-        lines.push(XyLine { label: format!("limit {lo} N"), dashed: true, points: vec![(0.0, lo), (t_end, lo)] });
-        XyPanel {
+        lines.push(Line::limit(format!("limits {lo} N, {hi} N"), hi, 0.0, t_end));
+        lines.push(Line::limit("", lo, 0.0, t_end));
+        Panel {
+            x_range: zoom.map(|z| (0.0, z.min(t_end))),
             title: match zoom {
                 Some(z) => format!("{what}, first {z} s"),
                 None => format!("{what}, whole run"),
@@ -179,11 +186,11 @@ pub fn figure(path: &Path, title: &str, o: &Outcome) -> anyhow::Result<()> {
         }
     };
     let half = n / 2;
-    let panels = [
+    let figs = [
         panel(0..half, None, &format!("thrusters 1-{half}")),
         panel(half..n, None, &format!("thrusters {}-{n}", half + 1)),
         panel(0..half, Some(10.0), &format!("thrusters 1-{half}")),
         panel(half..n, Some(10.0), &format!("thrusters {}-{n}", half + 1)),
     ];
-    xy_panels(path, title, &panels, 2)
+    panels(path, title, &figs, 2, (700, 380))
 }

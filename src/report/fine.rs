@@ -1,0 +1,273 @@
+//! The figures' data at full precision. plotters maps every coordinate to a whole pixel, which
+//! snaps a line's points to a 1 px grid; the data lines, markers and legend samples of every
+//! figure are therefore written by this module instead, straight into the SVG: coordinates to
+//! 0.01 px through plotters' own axis mapping (so they sit exactly on its ticks), real dash
+//! patterns, round joins, and each panel's data in a group clipped to its plotting area (so no
+//! stroke can be drawn outside its panel, in the SVG or in the PNG rasterised from it).
+//!
+//! The elements collect in a per-thread buffer while a figure is drawn (`begin`) and are put
+//! into its SVG text when plotters has written it (`finish`); a figure is drawn on one thread.
+//! Each panel's group is `<g clip-path="url(#ftauv-clipN)" data-panel="x0 y0 x1 y1">`, which the
+//! tests read to check that every plotted point lies inside its panel.
+
+use std::cell::RefCell;
+use std::fmt::Write as _;
+
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::Ranged;
+use plotters::coord::ranged3d::Cartesian3d;
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+
+use super::style::{Dash, Line};
+
+/// Plotters' mapping evaluated on a grid this many times finer than a pixel.
+const SUB: i32 = 1000;
+
+/// A 3-D line: its points `(x, y, z)` in the chart's axes, and its style.
+pub(crate) type Line3d = (Vec<(f64, f64, f64)>, Line);
+
+/// A data panel as read back from an SVG: its rectangle `[x0, y0, x1, y1]` and its points (px).
+pub type DataPanel = ([f64; 4], Vec<(f64, f64)>);
+
+#[derive(Default)]
+struct Buffer {
+    clips: usize,
+    body: String,
+}
+
+thread_local! {
+    static BUFFER: RefCell<Option<Buffer>> = const { RefCell::new(None) };
+}
+
+/// Start collecting a figure's data elements.
+pub(crate) fn begin() {
+    BUFFER.with(|b| *b.borrow_mut() = Some(Buffer::default()));
+}
+
+/// `svg` (as plotters wrote it) with the collected elements drawn last, over the axes.
+pub(crate) fn finish(svg: &str) -> String {
+    let body = BUFFER.with(|b| b.borrow_mut().take()).map(|b| b.body).unwrap_or_default();
+    match svg.rfind("</svg>") {
+        Some(end) => format!("{}{body}{}", &svg[..end], &svg[end..]),
+        None => svg.to_string(),
+    }
+}
+
+fn push(f: impl FnOnce(&mut Buffer)) {
+    BUFFER.with(|b| {
+        if let Some(buf) = b.borrow_mut().as_mut() {
+            f(buf)
+        }
+    });
+}
+
+fn hex(c: RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+/// One polyline (its points already in pixels) into `s`.
+fn polyline(s: &mut String, pts: &[(f64, f64)], colour: RGBColor, dash: Dash, width: f64, fit: bool) {
+    if pts.is_empty() {
+        return;
+    }
+    let _ = write!(
+        s,
+        r#"<polyline stroke-linejoin="round" stroke-linecap="round" fill="none" stroke="{}" stroke-width="{width}""#,
+        hex(colour)
+    );
+    if let Some(d) = dash.dasharray(width) {
+        let _ = write!(s, r#" stroke-dasharray="{d}""#);
+    }
+    if !fit {
+        s.push_str(r#" data-off-scale="true""#);
+    }
+    s.push_str(r#" points=""#);
+    for (i, (x, y)) in pts.iter().enumerate() {
+        let _ = write!(s, "{}{x:.2},{y:.2}", if i > 0 { " " } else { "" });
+    }
+    s.push_str("\"/>\n");
+}
+
+/// A panel's lines, mapped to pixels by `map`, in a group clipped to `rect` `[x0, y0, x1, y1]`.
+fn panel(rect: [i32; 4], lines: &[(Vec<(f64, f64)>, &Line)], width: f64) {
+    push(|b| {
+        let id = b.clips;
+        b.clips += 1;
+        let [x0, y0, x1, y1] = rect;
+        let _ = writeln!(
+            b.body,
+            r#"<clipPath id="ftauv-clip{id}"><rect x="{x0}" y="{y0}" width="{}" height="{}"/></clipPath>"#,
+            x1 - x0,
+            y1 - y0
+        );
+        let _ = writeln!(b.body, r#"<g clip-path="url(#ftauv-clip{id})" data-panel="{x0} {y0} {x1} {y1}">"#);
+        for (pts, line) in lines {
+            polyline(&mut b.body, pts, line.colour, line.dash, width, line.fit);
+            if line.markers {
+                for (x, y) in pts {
+                    let _ =
+                        writeln!(b.body, r#"<circle cx="{x:.2}" cy="{y:.2}" r="{}" fill="{}"/>"#, width + 1.0, hex(line.colour));
+                }
+            }
+        }
+        b.body.push_str("</g>\n");
+    });
+}
+
+/// Draw `lines` (already filtered to the chart's ranges) in the 2-D chart `c`, `width` px wide.
+pub(crate) fn lines_2d<DB: DrawingBackend, X: Ranged<ValueType = f64>, Y: Ranged<ValueType = f64>>(
+    c: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    lines: &[Line],
+    width: f64,
+) {
+    let (xr, yr) = c.plotting_area().get_pixel_range();
+    // as plotters' chart builder sets its pixel range: the last pixel included, y upwards
+    let (bx, by) = ((xr.start * SUB, (xr.end - 1) * SUB), ((yr.end - 1) * SUB, yr.start * SUB));
+    let spec = c.as_coord_spec();
+    let sub = f64::from(SUB);
+    let mapped: Vec<(Vec<(f64, f64)>, &Line)> = lines
+        .iter()
+        .map(|l| {
+            let pts = l
+                .points
+                .iter()
+                .map(|(x, y)| (f64::from(spec.x_spec().map(x, bx)) / sub, f64::from(spec.y_spec().map(y, by)) / sub));
+            (pts.collect(), l)
+        })
+        .collect();
+    panel([xr.start, yr.start, xr.end, yr.end], &mapped, width);
+}
+
+/// Draw 3-D `lines` (their points `(x, y, z)` in the chart's axes) in the 3-D chart `c`, whose
+/// 3-D pixel box is `size` (set with `set_3d_pixel_range`) over the axis ranges `ranges`.
+pub(crate) fn lines_3d<DB: DrawingBackend>(
+    c: &ChartContext<'_, DB, Cartesian3d<RangedCoordf64, RangedCoordf64, RangedCoordf64>>,
+    size: i32,
+    ranges: [(f64, f64); 3],
+    lines: &[Line3d],
+    width: f64,
+) {
+    let (xr, yr) = c.plotting_area().get_pixel_range();
+    let m: [[f64; 4]; 4] = *c.as_coord_spec().projection().as_ref();
+    let s = f64::from(size);
+    let unit = |v: f64, (lo, hi): (f64, f64)| s * (v - lo) / (hi - lo);
+    let mapped: Vec<(Vec<(f64, f64)>, &Line)> = lines
+        .iter()
+        .map(|(pts, l)| {
+            let pts = pts.iter().map(|&(x, y, z)| {
+                let (x, y, z) = (unit(x, ranges[0]), unit(y, ranges[1]), unit(z, ranges[2]));
+                (x * m[0][0] + y * m[0][1] + z * m[0][2] + m[0][3], x * m[1][0] + y * m[1][1] + z * m[1][2] + m[1][3])
+            });
+            (pts.collect(), l)
+        })
+        .collect();
+    panel([xr.start, yr.start, xr.end, yr.end], &mapped, width);
+}
+
+/// A dot at `(x, y)` px (a 3-D line's start, say).
+pub(crate) fn dot(x: f64, y: f64, r: f64, colour: RGBColor) {
+    push(|b| {
+        let _ = writeln!(b.body, r#"<circle cx="{x:.2}" cy="{y:.2}" r="{r}" fill="{}"/>"#, hex(colour));
+    });
+}
+
+const LEGEND_FONT: u32 = 13;
+const SAMPLE: i32 = 34;
+
+/// The rows of a legend of `entries` across `w` px: each row the indices of its entries.
+fn legend_rows<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[&Line], w: i32) -> Vec<Vec<(usize, i32)>> {
+    let style = ("sans-serif", LEGEND_FONT).into_text_style(area);
+    let mut rows: Vec<Vec<(usize, i32)>> = vec![];
+    let (mut x, gap) = (i32::MAX, 18);
+    for (i, e) in entries.iter().enumerate() {
+        let tw = area.estimate_text_size(&e.label, &style).map_or(8 * e.label.len() as i32, |(w, _)| w as i32);
+        let need = SAMPLE + 6 + tw;
+        if x.saturating_add(need) > w - 10 {
+            rows.push(vec![]);
+            x = 10;
+        }
+        if let Some(r) = rows.last_mut() {
+            r.push((i, x));
+        }
+        x += need + gap;
+    }
+    rows
+}
+
+const ROW_H: u32 = 18;
+
+/// The height (px) a legend of `entries` needs across the width of `area`.
+pub(crate) fn legend_height<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[&Line]) -> u32 {
+    let n = legend_rows(area, entries, area.dim_in_pixel().0 as i32).len() as u32;
+    if n == 0 { 0 } else { n * ROW_H + 4 }
+}
+
+/// A legend of `entries` in `area` (a strip beside the data, never over it): a sample of each
+/// line, in its colour and dash, and its label.
+pub(crate) fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[&Line], width: f64) -> anyhow::Result<()> {
+    let (w, _) = area.dim_in_pixel();
+    let (ox, oy) = area.get_base_pixel();
+    for (r, row) in legend_rows(area, entries, w as i32).iter().enumerate() {
+        let y = 2 + r as i32 * ROW_H as i32 + ROW_H as i32 / 2;
+        for &(i, x) in row {
+            let e = entries[i];
+            push(|b| {
+                let (x, y) = (f64::from(ox + x), f64::from(oy + y));
+                polyline(&mut b.body, &[(x, y), (x + f64::from(SAMPLE), y)], e.colour, e.dash, width, true);
+                if e.markers {
+                    let _ = writeln!(
+                        b.body,
+                        r#"<circle cx="{:.2}" cy="{y:.2}" r="{}" fill="{}"/>"#,
+                        x + f64::from(SAMPLE) / 2.0,
+                        width + 1.0,
+                        hex(e.colour)
+                    );
+                }
+            });
+            area.draw(&Text::new(
+                e.label.clone(),
+                (x + SAMPLE + 6, y),
+                ("sans-serif", LEGEND_FONT).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Left,
+                    plotters::style::text_anchor::VPos::Center,
+                )),
+            ))
+            .map_err(super::figures::plot_err)?;
+        }
+    }
+    Ok(())
+}
+
+/// The data groups of `svg` as written by this module: each panel's rectangle `[x0, y0, x1, y1]`
+/// and the points of its polylines and circles (px), but not of the lines drawn off scale
+/// ([`Line::off_scale`]). For tests of where data is drawn.
+pub fn panels(svg: &str) -> Vec<DataPanel> {
+    let mut out = vec![];
+    for group in svg.split(r#"data-panel=""#).skip(1) {
+        let Some((rect, rest)) = group.split_once('"') else { continue };
+        let r: Vec<f64> = rect.split(' ').filter_map(|v| v.parse().ok()).collect();
+        let Ok(rect) = <[f64; 4]>::try_from(r) else { continue };
+        let body = rest.split("</g>").next().unwrap_or("");
+        let mut pts = vec![];
+        for pl in body.split("<polyline ").skip(1) {
+            if pl.split("/>").next().unwrap_or("").contains("data-off-scale") {
+                continue;
+            }
+            let list = pl.split(r#" points=""#).nth(1).and_then(|p| p.split('"').next()).unwrap_or("");
+            pts.extend(list.split(' ').filter_map(|p| {
+                let (x, y) = p.split_once(',')?;
+                Some((x.parse().ok()?, y.parse().ok()?))
+            }));
+        }
+        for c in body.split("<circle cx=\"").skip(1) {
+            let x = c.split('"').next().and_then(|v| v.parse().ok());
+            let y = c.split("cy=\"").nth(1).and_then(|v| v.split('"').next()).and_then(|v| v.parse().ok());
+            if let (Some(x), Some(y)) = (x, y) {
+                pts.push((x, y));
+            }
+        }
+        out.push((rect, pts));
+    }
+    out
+}

@@ -1,0 +1,164 @@
+//! The figures' visual language, the same in every figure: one colour per scheme (the reference
+//! always black), and, where a panel shows the components of one scheme's signal, shades of that
+//! scheme's colour told apart by dash as well (so that a figure printed in grey still reads).
+//!
+//! The scheme colours are the Okabe-Ito palette (safe for the common colour-vision
+//! deficiencies). A scheme this table does not know (a user's own) gets a colour from its name,
+//! the same in every figure.
+
+use plotters::style::RGBColor;
+
+/// The reference `r_d` (51), and the limits drawn in a panel.
+pub const REFERENCE: RGBColor = RGBColor(0, 0, 0);
+/// A limit line (actuator limits, thresholds).
+pub const LIMIT: RGBColor = RGBColor(110, 110, 110);
+
+const KNOWN: [(&str, RGBColor); 9] = [
+    ("ft-output", RGBColor(0, 114, 178)),
+    ("finite-time", RGBColor(0, 114, 178)),
+    ("backstepping", RGBColor(213, 94, 0)),
+    ("ft-state", RGBColor(0, 158, 115)),
+    ("ft-observer-backstepping", RGBColor(204, 121, 167)),
+    ("passive-observer-ft", RGBColor(230, 159, 0)),
+    ("ft-state-differentiated", RGBColor(86, 180, 233)),
+    ("pid", RGBColor(90, 90, 90)),
+    ("reference", REFERENCE),
+];
+
+/// Colours for schemes the table does not know, and for lines that are not schemes.
+const OTHERS: [RGBColor; 5] =
+    [RGBColor(120, 60, 160), RGBColor(160, 120, 40), RGBColor(40, 120, 120), RGBColor(170, 40, 80), RGBColor(70, 90, 30)];
+
+/// The colour of scheme `name` (a registered name, or `finite-time` for the paper's scheme), the
+/// same in every figure.
+pub fn scheme_colour(name: &str) -> RGBColor {
+    // a label "scheme: detail" takes the scheme's colour
+    let key = name.split(':').next().unwrap_or(name).trim();
+    KNOWN.iter().find(|(n, _)| *n == key).map(|(_, c)| *c).unwrap_or_else(|| {
+        let h = key.bytes().fold(0u32, |h, b| h.wrapping_mul(31).wrapping_add(u32::from(b)));
+        OTHERS[h as usize % OTHERS.len()]
+    })
+}
+
+/// The colour of the `i`-th of several named lines: its scheme's if `name` is a known scheme,
+/// else the `i`-th of the colours for other lines.
+pub fn colour_of(name: &str, i: usize) -> RGBColor {
+    let key = name.split(':').next().unwrap_or(name).trim();
+    KNOWN.iter().find(|(n, _)| *n == key).map_or_else(|| other_colour(i), |(_, c)| *c)
+}
+
+/// A colour for the `i`-th of several lines that are not schemes (thrusters, draws' groups).
+pub fn other_colour(i: usize) -> RGBColor {
+    let all: Vec<RGBColor> = KNOWN[..8].iter().filter(|(n, _)| *n != "finite-time").map(|(_, c)| *c).chain(OTHERS).collect();
+    all[i % all.len()]
+}
+
+/// How a line is dashed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dash {
+    /// Solid.
+    Solid,
+    /// Long dashes.
+    Dashed,
+    /// Dots.
+    Dotted,
+    /// Dash and dot.
+    DashDot,
+}
+
+impl Dash {
+    /// The SVG `stroke-dasharray` for a line `width` px wide (`None`: solid).
+    pub fn dasharray(self, width: f64) -> Option<String> {
+        let w = width.max(1.0);
+        match self {
+            Dash::Solid => None,
+            Dash::Dashed => Some(format!("{} {}", 4.0 * w, 2.5 * w)),
+            Dash::Dotted => Some(format!("{} {}", 0.1 * w, 2.0 * w)),
+            Dash::DashDot => Some(format!("{} {} {} {}", 4.0 * w, 2.0 * w, 0.1 * w, 2.0 * w)),
+        }
+    }
+}
+
+/// The `k`-th component of a signal of the scheme coloured `base`: the scheme's colour, darker or
+/// lighter, with its own dash (component 1 solid, 2 dashed, 3 dotted, 4 dash-dot).
+pub fn component(base: RGBColor, k: usize) -> (RGBColor, Dash) {
+    let mix = |c: RGBColor, to: f64, s: f64| {
+        let f = |x: u8| (f64::from(x) * (1.0 - s) + to * s).round() as u8;
+        RGBColor(f(c.0), f(c.1), f(c.2))
+    };
+    match k % 4 {
+        0 => (base, Dash::Solid),
+        1 => (mix(base, 0.0, 0.45), Dash::Dashed),
+        2 => (mix(base, 255.0, 0.35), Dash::Dotted),
+        _ => (mix(base, 0.0, 0.7), Dash::DashDot),
+    }
+}
+
+/// One line of a panel, with its legend label and style.
+#[derive(Clone, Debug)]
+pub struct Line {
+    /// Legend label (empty: not in the legend).
+    pub label: String,
+    /// Colour.
+    pub colour: RGBColor,
+    /// Dash.
+    pub dash: Dash,
+    /// A dot at every point as well.
+    pub markers: bool,
+    /// The axes are fitted to this line (else it may run off the panel and is clipped there: a
+    /// commanded force far past the limits the applied one stays within).
+    pub fit: bool,
+    /// The points `(x, y)`; non-finite ones, and non-positive ones on a log axis, are left out.
+    pub points: Vec<(f64, f64)>,
+}
+
+impl Line {
+    /// A solid line.
+    pub fn new(label: impl Into<String>, colour: RGBColor, points: Vec<(f64, f64)>) -> Self {
+        Line { label: label.into(), colour, dash: Dash::Solid, markers: false, fit: true, points }
+    }
+
+    /// The same line with dash `dash`.
+    pub fn dashed(mut self, dash: Dash) -> Self {
+        self.dash = dash;
+        self
+    }
+
+    /// The same line with a dot at each point.
+    pub fn with_markers(mut self) -> Self {
+        self.markers = true;
+        self
+    }
+
+    /// The same line, not fitted into the axes: it is clipped where it leaves the panel.
+    pub fn off_scale(mut self) -> Self {
+        self.fit = false;
+        self
+    }
+
+    /// A horizontal limit line at `y` over `[x0, x1]`.
+    pub fn limit(label: impl Into<String>, y: f64, x0: f64, x1: f64) -> Self {
+        Line { label: label.into(), colour: LIMIT, dash: Dash::Dashed, markers: false, fit: true, points: vec![(x0, y), (x1, y)] }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scheme_has_one_colour_and_components_differ() {
+        assert_eq!(scheme_colour("finite-time"), scheme_colour("ft-output"));
+        assert_eq!(scheme_colour("backstepping: observer (50) ||r~||"), scheme_colour("backstepping"));
+        assert_ne!(scheme_colour("ft-output"), scheme_colour("backstepping"));
+        assert_eq!(scheme_colour("my-scheme"), scheme_colour("my-scheme"));
+        let c: Vec<_> = (0..4).map(|k| component(scheme_colour("ft-output"), k)).collect();
+        for i in 0..4 {
+            for j in 0..i {
+                assert_ne!(c[i], c[j]);
+            }
+        }
+        assert_eq!(Dash::Solid.dasharray(2.0), None);
+        assert_eq!(Dash::Dashed.dasharray(2.0).as_deref(), Some("8 5"));
+    }
+}
