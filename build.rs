@@ -77,7 +77,7 @@ mod mujoco {
         let builder = bindgen::Builder::default()
             .header(header.to_string_lossy())
             .clang_arg(format!("-I{}", inc.display()))
-            .allowlist_function("mju?_.*")
+            .allowlist_function("mj[uvr]?_.*")
             .allowlist_type("mj.*")
             .allowlist_var("mj.*")
             .layout_tests(false)

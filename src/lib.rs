@@ -34,7 +34,8 @@
 //!   aggregates), [`sampling`] (every scheme across control rates and plant steps), [`input`] (capped, strictly parsed input files), [`compare`] (the two plants against each other), [`replay`] (a recorded wrench
 //!   through a plant), [`feasibility`], [`provenance`];
 //! - outputs: [`log`], [`metrics`] (from a log, or online as a run goes; with the control's [`roughness`]), [`report`] (CSV, JSON, tables, figures, the paper's report),
-//!   [`output`] (locked, atomically written output directories with a completion manifest);
+//!   [`output`] (locked, atomically written output directories with a completion manifest),
+//!   [`video`] (a run drawn by MuJoCo's renderer: `render` into MP4/GIF, `view` live);
 //!   the command line: [`cli`].
 #![warn(missing_docs)]
 // the FFI lives in `mujoco` alone; everywhere else unsafe code is an error
@@ -79,4 +80,5 @@ pub mod state;
 pub mod study;
 pub mod sweep;
 pub mod vehicle;
+pub mod video;
 pub mod wrench;

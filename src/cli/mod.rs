@@ -12,10 +12,12 @@ mod noise;
 mod overrides;
 mod paper;
 mod plant_args;
+mod render;
 mod replay;
 mod run;
 mod sampling;
 mod sweep;
+mod view;
 
 use std::process::ExitCode;
 
@@ -68,6 +70,12 @@ enum Command {
     /// A Monte Carlo sweep: every scheme on the same N draws (parameters, initial state,
     /// disturbance, noise, current), streamed to runs.csv, resumable, shardable, aggregated.
     Sweep(sweep::SweepArgs),
+    /// Draw a run's logged trajectory with MuJoCo's renderer, off-screen (no display), into an
+    /// MP4 or GIF: the reference path, the flown path, the applied force, a following camera.
+    Render(render::RenderArgs),
+    /// The co-simulation live in a window (GLFW; a display, or xvfb-run): the scheme on the
+    /// MuJoCo plant tracking the reference, pausable, with the commanded force drawn.
+    View(view::ViewArgs),
     /// Merge the shards of a sweep (`sweep --shard k/N`) into what the unsharded sweep writes.
     Merge(sweep::MergeArgs),
     /// List the registered schemes.
@@ -338,6 +346,8 @@ pub fn main() -> ExitCode {
         Some(Command::Noise(a)) => noise::noise(&a),
         Some(Command::Sweep(a)) => sweep::sweep(&a),
         Some(Command::Merge(a)) => sweep::merge(&a),
+        Some(Command::Render(a)) => render::render(&a),
+        Some(Command::View(a)) => view::view(&a),
         Some(Command::Schemes) => {
             for name in crate::scheme::registry::names() {
                 if let Ok(d) = crate::scheme::registry::find(&name) {

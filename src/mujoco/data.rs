@@ -60,6 +60,10 @@ impl Data {
         unsafe { self.ptr.as_ref() }
     }
 
+    pub(super) fn as_mut_ptr(&mut self) -> *mut ffi::mjData {
+        self.ptr.as_ptr()
+    }
+
     fn raw_mut(&mut self) -> &mut ffi::mjData {
         // SAFETY: valid and uniquely borrowed.
         unsafe { self.ptr.as_mut() }

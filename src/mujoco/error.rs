@@ -53,6 +53,9 @@ pub enum MjError {
         /// MuJoCo's text, if it printed one.
         message: String,
     },
+    /// No OpenGL context for the renderer: a library, a display or a context is missing.
+    #[error("{0}")]
+    Graphics(String),
     /// The data was poisoned by an earlier fatal error.
     #[error("MuJoCo data unusable after an earlier fatal error")]
     Poisoned,

@@ -8,6 +8,8 @@
 //!   errors and warnings (bad `qacc` resets) as [`MjError`].
 //! - [`PassiveHook`]/[`PassiveStage`]: per-thread dispatch of the process-global
 //!   `mjcb_passive` callback, for forces evaluated at every integrator stage.
+//! - [`GlContext`] (an OSMesa off-screen context or a GLFW window) and [`Renderer`]: MuJoCo's
+//!   own renderer (`mjv_*`, `mjr_*`), for `ftauv render` and `ftauv view`.
 //!
 //! Loading a model first checks that the library is 2.2.2 (`mj_version() == 222`) and installs
 //! MuJoCo's error and warning handlers, so that MuJoCo never prints and exits, never waits on
@@ -16,14 +18,18 @@
 mod data;
 mod error;
 mod ffi;
+mod gl;
 mod handlers;
 mod model;
 mod passive;
+mod visual;
 
 pub use data::Data;
 pub use error::MjError;
+pub use gl::{GlContext, Key};
 pub use model::{Actuator, Integrator, Model};
 pub use passive::{PassiveHook, PassiveStage};
+pub use visual::{CameraPose, Decor, Renderer};
 
 /// Check the library version and install the handlers (also done by [`Model::load`]).
 pub fn init() -> Result<(), MjError> {

@@ -1,0 +1,222 @@
+//! `ftauv render --run DIR`: a logged run (its `timeseries.csv`) drawn by MuJoCo's own renderer,
+//! off-screen in software (OSMesa: no display, no GPU), into `render.mp4` or `render.gif`, with
+//! the reference path, the flown path, the applied force and a camera that follows the vehicle
+//! (or a fixed one). Writes into `--out`: the video, `render.json` (what produced it and the time
+//! of every frame), optionally `frames/NNNNNN.png`, and `manifest.json` last.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::Failure;
+use crate::video::CameraMode;
+
+/// Arguments of `render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// A run's output directory (with `timeseries.csv`; `summary.json`, if there, names the run).
+    #[arg(long)]
+    pub run: PathBuf,
+    /// The vehicle's MJCF model.
+    #[arg(long, default_value = "models/kambara.xml")]
+    pub model: PathBuf,
+    /// Output directory (default: `results/render-<run directory's name>`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// The video's format.
+    #[arg(long, value_enum, default_value_t = VideoFormat::Mp4)]
+    pub format: VideoFormat,
+    /// Frame size `WIDTHxHEIGHT` (px).
+    #[arg(long, default_value = "960x540", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Frames per second of video.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f64,
+    /// Simulated seconds per second of video.
+    #[arg(long, default_value_t = 4.0)]
+    pub speed: f64,
+    /// Camera.
+    #[arg(long, value_enum, default_value_t = CameraMode::Follow)]
+    pub camera: CameraMode,
+    /// Also write every frame as `frames/NNNNNN.png`.
+    #[arg(long)]
+    pub frames: bool,
+    /// Write the PNG frames only, no video (needs no ffmpeg).
+    #[arg(long)]
+    pub frames_only: bool,
+}
+
+/// A video format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum VideoFormat {
+    /// H.264 in MP4.
+    Mp4,
+    /// Animated GIF.
+    Gif,
+}
+
+pub(super) fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) =
+        s.split_once('x').ok_or_else(|| format!("`{}`: a size is WIDTHxHEIGHT, e.g. 960x540", crate::input::shown(s)))?;
+    let p = |v: &str| v.trim().parse::<u32>().ok().filter(|v| (16..=4096).contains(v));
+    match (p(w), p(h)) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => Err(format!("`{}`: each side must be a whole number of pixels from 16 to 4096", crate::input::shown(s))),
+    }
+}
+
+/// Run `render`.
+pub fn render(a: &RenderArgs) -> Result<(), Failure> {
+    let usage = |m: String| Failure::Usage(anyhow::anyhow!(m));
+    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 240.0) {
+        return Err(usage(format!("--fps {} must lie in (0, 240]", crate::input::num(a.fps))));
+    }
+    if !(a.speed.is_finite() && a.speed > 0.0 && a.speed <= 1000.0) {
+        return Err(usage(format!("--speed {} must lie in (0, 1000] simulated seconds per second", crate::input::num(a.speed))));
+    }
+    if a.format == VideoFormat::Mp4 && !a.frames_only && (!a.size.0.is_multiple_of(2) || !a.size.1.is_multiple_of(2)) {
+        return Err(usage(format!("--size {}x{}: an MP4 needs an even width and height", a.size.0, a.size.1)));
+    }
+    let ts = a.run.join("timeseries.csv");
+    if !ts.is_file() {
+        return Err(usage(format!("{}: no timeseries.csv (give --run a run's output directory)", a.run.display())));
+    }
+    let track = crate::video::track::Track::from_csv(&ts).map_err(Failure::Usage)?;
+    let name = a.run.file_name().map_or_else(|| "run".to_string(), |n| n.to_string_lossy().into_owned());
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("results/render-{name}")));
+    imp::render(a, &track, &out)
+}
+
+#[cfg(feature = "mujoco")]
+pub(super) use imp::write_png;
+
+#[cfg(feature = "mujoco")]
+mod imp {
+    use std::path::Path;
+
+    use super::{Failure, RenderArgs, VideoFormat};
+    use crate::mujoco::{GlContext, Model, Renderer};
+    use crate::output::OutDir;
+    use crate::video::encode::{Encoder, Format};
+    use crate::video::shot::{Shot, frame_indices};
+    use crate::video::track::Track;
+
+    /// `scheme, scenario, plant` from the run's summary.json, if it has one.
+    fn label(run: &Path) -> (String, String) {
+        let v: Option<serde_json::Value> =
+            std::fs::read(run.join("summary.json")).ok().and_then(|b| serde_json::from_slice(&b).ok());
+        let get = |k: &str| v.as_ref().and_then(|v| v.get(k)).and_then(|s| s.as_str()).map(str::to_string);
+        match (get("scheme"), get("scenario"), get("plant")) {
+            (Some(s), Some(c), Some(p)) => (s.clone(), format!("{s}, {c}, {p} plant")),
+            _ => (String::new(), run.display().to_string()),
+        }
+    }
+
+    pub(super) fn render(a: &RenderArgs, track: &Track, out: &Path) -> Result<(), Failure> {
+        let runtime = |e: anyhow::Error| Failure::Runtime(e);
+        let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
+        let (w, h) = a.size;
+        let gl = GlContext::offscreen(w, h).map_err(|e| Failure::Runtime(e.into()))?;
+        let mut renderer = Renderer::new(&model, gl, w, h).map_err(|e| Failure::Runtime(e.into()))?;
+        let (scheme, text) = label(&a.run);
+        let c = crate::report::style::scheme_colour(&scheme);
+        let shot = Shot::new(track, a.camera, &text, (c.0, c.1, c.2));
+        let frames = frame_indices(track, a.fps, a.speed);
+        let dir = OutDir::open(out).map_err(super::super::output_failure)?;
+        let ext = match a.format {
+            VideoFormat::Mp4 => "mp4",
+            VideoFormat::Gif => "gif",
+        };
+        let video = format!("render.{ext}");
+        let note = format!("   x{}", crate::input::num(a.speed));
+        let mut rgb = vec![];
+        let mut draw = |k: usize, rgb: &mut Vec<u8>| -> anyhow::Result<()> {
+            shot.draw(&mut renderer, track, k, &note)?;
+            renderer.read_rgb(rgb)?;
+            Ok(())
+        };
+        let result: anyhow::Result<()> = (|| {
+            if a.frames_only {
+                for (i, &k) in frames.iter().enumerate() {
+                    draw(k, &mut rgb)?;
+                    dir.put(format!("frames/{i:06}.png"), |p| write_png(p, &rgb, w, h))?;
+                }
+            } else {
+                let format = Format::of(Path::new(&video))?;
+                dir.put(&video, |p| {
+                    let mut enc = Encoder::start(p, format, w, h, a.fps)?;
+                    for (i, &k) in frames.iter().enumerate() {
+                        draw(k, &mut rgb)?;
+                        enc.push(&rgb)?;
+                        if a.frames {
+                            dir.put(format!("frames/{i:06}.png"), |p| write_png(p, &rgb, w, h))?;
+                        }
+                    }
+                    enc.finish().map(|_| ())
+                })?;
+            }
+            let times: Vec<f64> = frames.iter().map(|&k| track.poses[k].t).collect();
+            let info = serde_json::json!({
+                "run": a.run.display().to_string(),
+                "timeseries_sha256": track.sha256,
+                "model": a.model.display().to_string(),
+                "video": if a.frames_only { serde_json::Value::Null } else { video.clone().into() },
+                "size_px": [w, h],
+                "fps": a.fps,
+                "speed": a.speed,
+                "camera": a.camera,
+                "frames": frames.len(),
+                "frame_t_s": times,
+                "renderer": "MuJoCo 2.2.2 mjr_render, OSMesa (software) off-screen",
+                "provenance": {
+                    "version": env!("CARGO_PKG_VERSION"),
+                    "git": crate::provenance::GIT,
+                    "command": crate::provenance::command_line(),
+                },
+            });
+            dir.put_bytes("render.json", (serde_json::to_string_pretty(&info)? + "\n").as_bytes())?;
+            Ok(())
+        })();
+        match result {
+            Ok(()) => {
+                dir.finish().map_err(runtime)?;
+                println!(
+                    "{} frames ({w} x {h}, {} fps, x{}) of {}; wrote {}/{}render.json, manifest.json",
+                    frames.len(),
+                    a.fps,
+                    crate::input::num(a.speed),
+                    a.run.display(),
+                    out.display(),
+                    if a.frames_only { "frames/, ".to_string() } else { format!("{video}, ") }
+                );
+                Ok(())
+            }
+            Err(e) => {
+                let msg = format!("{e:#}");
+                let _ = dir.fail(&msg, serde_json::json!({"run": a.run.display().to_string()}));
+                Err(Failure::Runtime(e))
+            }
+        }
+    }
+
+    /// A frame as a PNG (tiny-skia's encoder, through resvg).
+    pub(crate) fn write_png(path: &Path, rgb: &[u8], w: u32, h: u32) -> anyhow::Result<()> {
+        let mut rgba = Vec::with_capacity(rgb.len() / 3 * 4);
+        for p in rgb.chunks_exact(3) {
+            rgba.extend_from_slice(&[p[0], p[1], p[2], 255]);
+        }
+        let size = resvg::tiny_skia::IntSize::from_wh(w, h).ok_or_else(|| anyhow::anyhow!("a frame of {w} x {h}"))?;
+        let pix = resvg::tiny_skia::Pixmap::from_vec(rgba, size).ok_or_else(|| anyhow::anyhow!("a frame of {w} x {h}"))?;
+        std::fs::write(path, pix.encode_png().map_err(|e| anyhow::anyhow!("encoding a frame: {e}"))?)?;
+        Ok(())
+    }
+}
+
+#[cfg(not(feature = "mujoco"))]
+mod imp {
+    use super::{Failure, RenderArgs};
+
+    pub(super) fn render(_: &RenderArgs, _: &crate::video::track::Track, _: &std::path::Path) -> Result<(), Failure> {
+        Err(super::super::experiment_failure(crate::experiment::ExperimentError::NoMujoco))
+    }
+}

@@ -1,0 +1,253 @@
+//! `ftauv view`: the co-simulation live in a window. The closed loop (the scheme on the MuJoCo
+//! plant) runs on its own thread and hands every record to the window through a bounded
+//! channel; the window shows the run at `--speed` simulated seconds per second of wall time
+//! (the loop waits when the window falls behind or is paused), drawn by MuJoCo's renderer with
+//! the reference path, the path flown so far, and the commanded force `τ₁` as an arrow.
+//!
+//! Keys: space pauses and resumes, → and ← double and halve the speed, Esc (or closing the
+//! window) quits. Needs a display (GLFW); under a virtual one: `xvfb-run -a ftauv view`.
+//! `--frames N --screenshot F.png` stops after N frames and writes the last one (tests, CI).
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::Failure;
+use super::overrides::Overrides;
+use crate::plant::Coupling;
+use crate::scheme::SchemeName;
+use crate::video::CameraMode;
+
+/// Arguments of `view`.
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// The vehicle's MJCF model (the MuJoCo plant).
+    #[arg(long, default_value = "models/kambara.xml")]
+    pub model: PathBuf,
+    /// How the MuJoCo plant applies the hydrodynamics (callback: every RK4 stage).
+    #[arg(long, value_enum, default_value = "callback")]
+    pub coupling: Coupling,
+    /// Control scheme (`ftauv schemes`).
+    #[arg(long, default_value = "ft-output")]
+    pub scheme: SchemeName,
+    /// A preset or a scenario .toml file.
+    #[arg(long, default_value = "paper")]
+    pub scenario: String,
+    /// Simulated seconds per second of wall time (1: real time).
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f64,
+    /// Window size `WIDTHxHEIGHT` (px).
+    #[arg(long, default_value = "1280x720", value_parser = super::render::parse_size)]
+    pub size: (u32, u32),
+    /// Camera.
+    #[arg(long, value_enum, default_value_t = CameraMode::Follow)]
+    pub camera: CameraMode,
+    /// Stop after this many frames (else when the window is closed).
+    #[arg(long)]
+    pub frames: Option<usize>,
+    /// Write the last frame shown to this PNG file.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Scenario overrides.
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Run `view`.
+pub fn view(a: &ViewArgs) -> Result<(), Failure> {
+    if !(a.speed.is_finite() && a.speed > 0.0 && a.speed <= 1000.0) {
+        return Err(Failure::Usage(anyhow::anyhow!(
+            "--speed {} must lie in (0, 1000] simulated seconds per second",
+            crate::input::num(a.speed)
+        )));
+    }
+    if a.screenshot.as_ref().is_some_and(|p| p.extension().is_none_or(|e| e != "png")) {
+        return Err(Failure::Usage(anyhow::anyhow!("--screenshot writes a .png file")));
+    }
+    let sc = super::run::scenario(&a.scenario, &a.overrides)?;
+    if a.coupling == Coupling::Xfrc && sc.control == crate::scenario::ControlTiming::Continuous {
+        return Err(Failure::Usage(anyhow::anyhow!(
+            "the xfrc coupling needs sampled control: add --control-rate HZ, or use --coupling callback"
+        )));
+    }
+    imp::view(a, sc)
+}
+
+#[cfg(feature = "mujoco")]
+mod imp {
+    use std::sync::Arc;
+    use std::sync::mpsc::{Receiver, TryRecvError, sync_channel};
+    use std::time::{Duration, Instant};
+
+    use super::{Failure, ViewArgs};
+    use crate::experiment::{PlantKind, PlantSetup, RunSpec, run_into};
+    use crate::log::Record;
+    use crate::math::Quat;
+    use crate::mujoco::{GlContext, Key, Model, Renderer};
+    use crate::plant::PlantState;
+    use crate::reference::{Reference, Target};
+    use crate::runner::Recorder;
+    use crate::scenario::Scenario;
+    use crate::video::shot::Shot;
+    use crate::video::track::{Pose, Track};
+
+    /// Hands every record of the loop to the window; the channel's bound throttles the loop.
+    struct ToWindow {
+        tx: std::sync::mpsc::SyncSender<Record>,
+        gone: bool,
+    }
+
+    impl Recorder for ToWindow {
+        fn thrusters(&mut self, _: &crate::actuation::ThrusterLayout, _: usize) {}
+        fn thrust(&mut self, _: &crate::actuation::Thrusts, _: &crate::actuation::Thrusts) {}
+        fn record(&mut self, rec: Record, _: &PlantState, _: bool, _: Option<&Target>) {
+            // the window was closed: the loop finishes unthrottled, unseen
+            if !self.gone && self.tx.send(rec).is_err() {
+                self.gone = true;
+            }
+        }
+    }
+
+    fn pose(rec: &Record, reference: &dyn Reference) -> Pose {
+        Pose { t: rec.t, r: rec.x.r, q: rec.x.q, r_d: reference.at(rec.t).r_d, force: rec.tau_cmd.force }
+    }
+
+    /// The reference over the run, as a track (for the path drawn and the fixed camera).
+    fn reference_track(sc: &Scenario) -> Track {
+        let poses = (0..=2000)
+            .map(|k| {
+                let t = sc.duration_s * f64::from(k) / 2000.0;
+                let r_d = sc.reference.at(t).r_d;
+                Pose { t, r: r_d, q: Quat::identity(), r_d, force: nalgebra::Vector3::zeros() }
+            })
+            .collect();
+        Track { poses, sha256: String::new() }
+    }
+
+    pub(super) fn view(a: &ViewArgs, sc: Scenario) -> Result<(), Failure> {
+        let setup = PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(&a.model)).map_err(super::super::experiment_failure)?;
+        let spec = RunSpec::new(setup, &a.scheme, sc).map_err(super::super::experiment_failure)?;
+        let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
+        let (w, h) = a.size;
+        let title = format!("ftauv view: {}, {}, MuJoCo plant", a.scheme.name(), spec.scenario.name);
+        let gl = GlContext::window(w, h, &title).map_err(|e| Failure::Usage(e.into()))?;
+        let mut renderer = Renderer::new(&model, gl, w, h).map_err(|e| Failure::Runtime(e.into()))?;
+        let reference: Arc<dyn Reference> = Arc::new(spec.scenario.reference.clone());
+        let c = crate::report::style::scheme_colour(a.scheme.name());
+        let mut shot = Shot::new(
+            &reference_track(&spec.scenario),
+            a.camera,
+            &format!("{}, {}, MuJoCo plant", a.scheme.name(), spec.scenario.name),
+            (c.0, c.1, c.2),
+        );
+        shot.force_scale = 400.0;
+
+        // the loop, on its own thread
+        let (tx, rx) = sync_channel::<Record>(256);
+        let sim = {
+            let spec = spec.clone();
+            let reference = reference.clone();
+            std::thread::spawn(move || -> Result<(), String> {
+                let sc = &spec.scenario;
+                let params = sc.uncertainty.apply(&spec.nominal).map_err(|e| e.to_string())?;
+                let mut plant = spec.plant.build(&params, sc.dt_s, 0.0, &sc.initial_state()).map_err(|e| e.to_string())?;
+                let mut to = ToWindow { tx, gone: false };
+                run_into(plant.as_mut(), &spec, &reference, &mut to).map_err(|e| e.to_string())
+            })
+        };
+        let result = show(a, &mut renderer, &mut shot, &rx, reference.as_ref());
+        drop(rx);
+        let sim = sim.join().map_err(|_| Failure::Runtime(anyhow::anyhow!("the simulation thread panicked")))?;
+        result?;
+        sim.map_err(|e| Failure::Runtime(anyhow::anyhow!("the run failed: {e}")))
+    }
+
+    fn show(
+        a: &ViewArgs,
+        r: &mut Renderer,
+        shot: &mut Shot,
+        rx: &Receiver<Record>,
+        reference: &dyn Reference,
+    ) -> Result<(), Failure> {
+        let rt = |e: crate::mujoco::MjError| Failure::Runtime(e.into());
+        let mut track = Track { poses: vec![], sha256: String::new() };
+        let (mut speed, mut paused, mut ended) = (a.speed, false, false);
+        let (mut sim_t, mut last) = (0.0_f64, Instant::now());
+        let mut held = [false; 3];
+        let mut frame = 0usize;
+        let mut rgb = vec![];
+        let started = Instant::now();
+        loop {
+            let now = Instant::now();
+            if !paused {
+                sim_t += now.duration_since(last).as_secs_f64() * speed;
+            }
+            last = now;
+            // take the records up to the simulated time shown
+            while !ended && track.poses.last().is_none_or(|p| p.t < sim_t) {
+                match rx.try_recv() {
+                    Ok(rec) => track.poses.push(pose(&rec, reference)),
+                    Err(TryRecvError::Empty) => break,
+                    Err(TryRecvError::Disconnected) => ended = true,
+                }
+            }
+            if let Some((fw, fh)) = r.gl().framebuffer_size() {
+                r.set_size(fw, fh);
+            }
+            if let Some(k) = track.poses.len().checked_sub(1) {
+                let state = if paused {
+                    "   PAUSED".to_string()
+                } else if ended {
+                    "   run ended".to_string()
+                } else {
+                    format!("   x{}", crate::input::num(speed))
+                };
+                shot.draw(r, &track, k, &format!("{state}   [space: pause, arrows: speed, esc: quit]")).map_err(rt)?;
+            }
+            frame += 1;
+            let last_frame = a.frames.is_some_and(|n| frame >= n);
+            if last_frame && let Some(p) = &a.screenshot {
+                r.read_rgb(&mut rgb).map_err(rt)?;
+                let (w, h) = r.size();
+                super::super::render::write_png(p, &rgb, w, h).map_err(Failure::Runtime)?;
+            }
+            r.present();
+            if last_frame || r.gl().should_close() || r.gl().key_down(Key::Escape) {
+                let t = track.poses.last().map_or(0.0, |p| p.t);
+                let fps = frame as f64 / started.elapsed().as_secs_f64().max(1e-9);
+                println!(
+                    "{frame} frames at {fps:.1} frames/s; shown up to t = {t:.3} s of the run{}",
+                    if ended { " (the run ended)" } else { "" }
+                );
+                return Ok(());
+            }
+            // keys act once per press
+            for (i, key) in [Key::Space, Key::Right, Key::Left].into_iter().enumerate() {
+                let down = r.gl().key_down(key);
+                if down && !held[i] {
+                    match key {
+                        Key::Space => paused = !paused,
+                        Key::Right => speed = (speed * 2.0).min(1000.0),
+                        Key::Left => speed = (speed / 2.0).max(1.0 / 64.0),
+                        Key::Escape => {}
+                    }
+                }
+                held[i] = down;
+            }
+            // about 60 frames per second where nothing else paces the loop (no vsync)
+            let spent = now.elapsed();
+            if spent < Duration::from_millis(16) {
+                std::thread::sleep(Duration::from_millis(16) - spent);
+            }
+        }
+    }
+}
+
+#[cfg(not(feature = "mujoco"))]
+mod imp {
+    use super::{Failure, ViewArgs};
+
+    pub(super) fn view(_: &ViewArgs, _: crate::scenario::Scenario) -> Result<(), Failure> {
+        Err(super::super::experiment_failure(crate::experiment::ExperimentError::NoMujoco))
+    }
+}
