@@ -119,6 +119,22 @@ pub fn write(out: &OutDir, cases: &[Case], outcomes: &[Outcome]) -> anyhow::Resu
     Ok(())
 }
 
+/// The interactive plots of every case's runs (`report.html`): for each case of `cases`, its
+/// runs among `outcomes`, one line per scheme.
+pub fn case_plots(cases: &[Case], outcomes: &[Outcome]) -> Vec<report::html::Plot> {
+    let mut plots = vec![];
+    for case in cases {
+        let runs: Vec<(&str, &crate::log::Log)> =
+            outcomes.iter().filter(|o| o.spec.scenario == case.scenario).map(|o| (o.spec.scheme.name(), &o.log)).collect();
+        if runs.is_empty() {
+            continue;
+        }
+        let plant = outcomes.iter().find(|o| o.spec.scenario == case.scenario).map_or("", |o| o.spec.plant.name());
+        plots.extend(report::html::case_plots(&format!("{}, {plant} plant", case.label), &runs));
+    }
+    plots
+}
+
 /// One run of a large study reduced, as soon as it ends, to the numbers the study keeps (so that
 /// it holds no logs): `ftauv sampling` and `ftauv noise`.
 #[derive(Clone, Debug, Default, serde::Serialize)]

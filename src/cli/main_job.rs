@@ -62,6 +62,17 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     let (dir, outcomes) = super::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
     let elapsed = t0.elapsed();
     study::write(&dir, &cases, &outcomes).map_err(Failure::Runtime)?;
+    // the interactive page: summary.md's table and every run's plots
+    let refs: Vec<&crate::experiment::Outcome> = outcomes.iter().collect();
+    let footer = outcomes.first().map_or(String::new(), |o| o.provenance.footer());
+    let page = crate::report::html::page(
+        "ftauv: the paper's Sec. V study on the MuJoCo plant",
+        &crate::report::markdown_summary(&refs),
+        &study::case_plots(&cases, &outcomes),
+        &footer,
+    )
+    .map_err(Failure::Runtime)?;
+    dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
     print!("{}", report::summary_table(&refs));
@@ -77,7 +88,7 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
         eprintln!("{w}");
     }
     println!(
-        "{} runs in {:.1} s; wrote {}/summary.md, summaries.json, manifest.json and <case>/<scheme>/{{timeseries.csv, summary.json, scenario.toml}}, <case>/{{trajectory_3d, error_norms}}.{{svg, png}}",
+        "{} runs in {:.1} s; wrote {}/summary.md, report.html, summaries.json, manifest.json and <case>/<scheme>/{{timeseries.csv, summary.json, scenario.toml}}, <case>/{{trajectory_3d, error_norms}}.{{svg, png}}",
         outcomes.len(),
         elapsed.as_secs_f64(),
         a.out.display()

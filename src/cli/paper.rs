@@ -195,6 +195,18 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         }
     };
     dir.put_bytes("report.md", md.as_bytes()).map_err(Failure::Runtime)?;
+    // the same report as one interactive page, with every run's plots (the long horizon too)
+    let mut plots = study::case_plots(&cases, &outcomes);
+    plots.extend(study::case_plots(&long, &long_outcomes));
+    let footer = outcomes.first().map_or(String::new(), |o| o.provenance.footer());
+    let page = crate::report::html::page(
+        &format!("ftauv paper: finite-time vs backstepping, {} plant", plant.name()),
+        &md,
+        &plots,
+        &footer,
+    )
+    .map_err(Failure::Runtime)?;
+    dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
     print!("{}", crate::report::summary_table(&refs));
@@ -211,6 +223,10 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     for w in outcomes.iter().chain(&thruster_outcomes).filter_map(crate::report::chatter_warning) {
         eprintln!("{w}");
     }
-    println!("wrote {}/report.md, manifest.json and the figures under {}/<case>/figures/", a.out.display(), a.out.display());
+    println!(
+        "wrote {}/report.md, report.html, manifest.json and the figures under {}/<case>/figures/",
+        a.out.display(),
+        a.out.display()
+    );
     Ok(())
 }

@@ -3,6 +3,7 @@
 
 pub mod figures;
 pub mod fine;
+pub mod html;
 pub mod noise_report;
 pub mod paper_figures;
 pub mod paper_report;

@@ -292,7 +292,31 @@ fn failure_driver(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
     })
 }
 
-/// Write `aggregate.json`, `report.md` and the figures into `dir`.
+/// The interactive plots of a sweep (`report.html`): the distributions over the draws of each
+/// scheme's settle time and tail error, and of the drawn quantity that best explains failures
+/// against the tail error.
+fn plots(a: &Aggregate, t: &Table) -> Vec<super::html::Plot> {
+    let n = t.runs.len();
+    let column = |s: usize, m: usize| -> Vec<f64> {
+        t.runs.iter().map(|r| if r[s].0 { r[s].1[m].unwrap_or(f64::INFINITY) } else { f64::INFINITY }).collect()
+    };
+    let plot = |title: &str, xlabel: &str, logx: bool, m: usize| super::html::Plot {
+        section: format!("{} draws", a.draws),
+        title: title.to_string(),
+        xlabel: xlabel.to_string(),
+        ylabel: "share of draws".into(),
+        logx,
+        logy: false,
+        step: true,
+        series: t.schemes.iter().enumerate().map(|(s, name)| super::html::ecdf(name, &column(s, m), n)).collect(),
+    };
+    vec![
+        plot("settle time (‖e_r‖ < 0.05 m to the end): share of draws settled by then", "settle time (s)", false, 0),
+        plot("tail error (mean ‖e_r‖, last 20 s): share of draws at most", "tail mean ‖e_r‖ (m)", true, 2),
+    ]
+}
+
+/// Write `aggregate.json`, `report.md`, `report.html` and the figures into `dir`.
 pub fn write(dir: &OutDir, a: &Aggregate, t: &Table, horizon: f64, footer: &str) -> anyhow::Result<()> {
     ensure_font()?;
     for ext in ["svg", "png"] {
@@ -301,5 +325,7 @@ pub fn write(dir: &OutDir, a: &Aggregate, t: &Table, horizon: f64, footer: &str)
         dir.put(format!("failure_driver.{ext}"), |p| failure_driver(p, a, t))?;
     }
     dir.put_bytes("aggregate.json", (serde_json::to_string_pretty(a).context("aggregate")? + "\n").as_bytes())?;
-    dir.put_bytes("report.md", markdown(a, footer).as_bytes())
+    let md = markdown(a, footer);
+    dir.put_bytes("report.md", md.as_bytes())?;
+    dir.put_bytes("report.html", super::html::page(&format!("ftauv sweep: {}", a.sweep), &md, &plots(a, t), footer)?.as_bytes())
 }
