@@ -104,7 +104,13 @@ fn sweep_report_html_loads_and_draws_every_plot() {
     let out = dir.path().join("sweep");
     let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    check(&out.join("report.html"), "sweep", 2, &["<table>", "settle time"]);
+    check(&out.join("report.html"), "sweep", 2, &["<table>", "settle time", "html, analytic plant"]);
+    // the sweep's figures name the plant, and none of their text is cut off
+    for f in ["settle_ecdf.svg", "tail_error_box.svg", "failure_driver.svg"] {
+        let svg = std::fs::read_to_string(out.join(f)).unwrap();
+        assert!(svg.contains("html, analytic plant"), "{f}: the title names no plant");
+        assert_eq!(ftauv::report::raster::text_outside_canvas(&svg).unwrap(), vec![], "{f}: text cut off");
+    }
 }
 
 #[cfg(feature = "mujoco")]

@@ -109,7 +109,7 @@ pub fn markdown(a: &Aggregate, footer: &str) -> String {
     s
 }
 
-fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64) -> anyhow::Result<()> {
+fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64, label: &str) -> anyhow::Result<()> {
     let lines: Vec<Line> = t
         .schemes
         .iter()
@@ -130,7 +130,7 @@ fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64) -> anyhow::R
         .collect();
     render!(path, (900, 580), |root| {
         root.fill(&WHITE).map_err(plot_err)?;
-        let title = format!("settle time (‖e_r‖ < 0.05 m to the end), {} draws: {}", a.draws, a.sweep);
+        let title = format!("settle time (‖e_r‖ < 0.05 m to the end), {} draws: {label}", a.draws);
         let root = root.titled(&title, ("sans-serif", fitting(&root, &title, 18))).map_err(plot_err)?;
         let entries: Vec<&Line> = lines.iter().collect();
         let (strip, rest) = root.split_vertically(fine::legend_height(&root, &entries));
@@ -164,7 +164,7 @@ fn log_range(v: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo / 2.0, (hi * 2.0).max(lo * 10.0))
 }
 
-fn tail_box(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
+fn tail_box(path: &Path, a: &Aggregate, t: &Table, label: &str) -> anyhow::Result<()> {
     let cols: Vec<Vec<f64>> = (0..t.schemes.len())
         .map(|s| crate::sweep::stats::sorted(t.runs.iter().filter(|r| r[s].0).filter_map(|r| r[s].1[2]).filter(|x| *x > 0.0)))
         .collect();
@@ -172,8 +172,9 @@ fn tail_box(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
     let n = t.schemes.len();
     render!(path, (900, 560), |root| {
         root.fill(&WHITE).map_err(plot_err)?;
+        let title = format!("tail error (mean ‖e_r‖, last 20 s), {} draws: {label}", a.draws);
         let mut c = ChartBuilder::on(&root)
-            .caption(format!("tail error (mean ||e_r||, last 20 s), {} draws: {}", a.draws, a.sweep), ("sans-serif", 18))
+            .caption(&title, ("sans-serif", fitting(&root, &title, 18)))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(70)
@@ -193,7 +194,7 @@ fn tail_box(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
             })
             .disable_x_mesh()
             .y_desc("tail mean ||e_r|| (m)")
-            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .y_label_formatter(&|v| super::figures::pow10(*v))
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(plot_err)?;
@@ -218,7 +219,7 @@ fn tail_box(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
     })
 }
 
-fn failure_driver(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
+fn failure_driver(path: &Path, a: &Aggregate, t: &Table, label: &str) -> anyhow::Result<()> {
     // the scheme that fails most (the first on a tie), and its strongest quantity
     let Some(f) =
         a.failures.iter().max_by_key(|f| (f.not_settled, std::cmp::Reverse(t.schemes.iter().position(|s| *s == f.scheme))))
@@ -254,16 +255,14 @@ fn failure_driver(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
     let rho = if f.not_settled > 0 { top.rho_not_settled } else { top.rho_tail_error };
     render!(path, (900, 560), |root| {
         root.fill(&WHITE).map_err(plot_err)?;
+        let title = format!(
+            "{}, {label}: tail error against {} (ρ = {}); dots: settles in colour, not settled in black",
+            f.scheme,
+            top.quantity,
+            rho.map_or("-".into(), |r| format!("{r:+.2}"))
+        );
         let mut c = ChartBuilder::on(&root)
-            .caption(
-                format!(
-                    "{}: tail error against {} (rho = {})",
-                    f.scheme,
-                    top.quantity,
-                    rho.map_or("-".into(), |r| format!("{r:+.2}"))
-                ),
-                ("sans-serif", 18),
-            )
+            .caption(&title, ("sans-serif", fitting(&root, &title, 18)))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(70)
@@ -272,23 +271,16 @@ fn failure_driver(path: &Path, a: &Aggregate, t: &Table) -> anyhow::Result<()> {
         c.configure_mesh()
             .x_desc(top.quantity.as_str())
             .y_desc("tail mean ||e_r|| (m)")
-            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .y_label_formatter(&|v| super::figures::pow10(*v))
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(plot_err)?;
-        for (settled, col, label) in [(true, scheme_colour(&f.scheme), "settles"), (false, REFERENCE, "does not settle")] {
+        // the caption says which is which: no legend over the dots
+        for (settled, col) in [(true, scheme_colour(&f.scheme)), (false, REFERENCE)] {
             c.draw_series(pts.iter().filter(|p| p.2 == settled).map(|p| Circle::new((p.0, p.1), 3, col.filled())))
-                .map_err(plot_err)?
-                .label(label)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
+                .map_err(plot_err)?;
         }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(plot_err)
+        Ok(())
     })
 }
 
@@ -317,15 +309,16 @@ fn plots(a: &Aggregate, t: &Table) -> Vec<super::html::Plot> {
 }
 
 /// Write `aggregate.json`, `report.md`, `report.html` and the figures into `dir`.
-pub fn write(dir: &OutDir, a: &Aggregate, t: &Table, horizon: f64, footer: &str) -> anyhow::Result<()> {
+pub fn write(dir: &OutDir, a: &Aggregate, t: &Table, horizon: f64, plant: &str, footer: &str) -> anyhow::Result<()> {
+    let label = format!("{}, {plant} plant", a.sweep);
     ensure_font()?;
     for ext in ["svg", "png"] {
-        dir.put(format!("settle_ecdf.{ext}"), |p| settle_ecdf(p, a, t, horizon))?;
-        dir.put(format!("tail_error_box.{ext}"), |p| tail_box(p, a, t))?;
-        dir.put(format!("failure_driver.{ext}"), |p| failure_driver(p, a, t))?;
+        dir.put(format!("settle_ecdf.{ext}"), |p| settle_ecdf(p, a, t, horizon, &label))?;
+        dir.put(format!("tail_error_box.{ext}"), |p| tail_box(p, a, t, &label))?;
+        dir.put(format!("failure_driver.{ext}"), |p| failure_driver(p, a, t, &label))?;
     }
     dir.put_bytes("aggregate.json", (serde_json::to_string_pretty(a).context("aggregate")? + "\n").as_bytes())?;
     let md = markdown(a, footer);
     dir.put_bytes("report.md", md.as_bytes())?;
-    dir.put_bytes("report.html", super::html::page(&format!("ftauv sweep: {}", a.sweep), &md, &plots(a, t), footer)?.as_bytes())
+    dir.put_bytes("report.html", super::html::page(&format!("ftauv sweep: {label}"), &md, &plots(a, t), footer)?.as_bytes())
 }

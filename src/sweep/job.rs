@@ -206,7 +206,8 @@ pub fn finalize(sw: &Sweep, dir: &OutDir, runs: impl std::io::BufRead) -> Result
     );
     let footer =
         format!("ftauv {} (git {}), sweep config {}.", env!("CARGO_PKG_VERSION"), crate::provenance::GIT, sw.config_sha256);
-    crate::report::sweep_report::write(dir, &agg, &table, sw.base.duration_s, &footer).map_err(JobError::Io)?;
+    crate::report::sweep_report::write(dir, &agg, &table, sw.base.duration_s, sw.spec.plant.name(), &footer)
+        .map_err(JobError::Io)?;
     Ok(agg)
 }
 
