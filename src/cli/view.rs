@@ -75,8 +75,8 @@ pub fn view(a: &ViewArgs) -> Result<(), Failure> {
 
 #[cfg(feature = "mujoco")]
 mod imp {
-    use std::sync::Arc;
     use std::sync::mpsc::{Receiver, TryRecvError, sync_channel};
+    use std::sync::{Arc, Mutex};
     use std::time::{Duration, Instant};
 
     use super::{Failure, ViewArgs};
@@ -144,18 +144,28 @@ mod imp {
 
         // the loop, on its own thread
         let (tx, rx) = sync_channel::<Record>(256);
+        // why the loop stopped early, for the window to say (set before the channel closes)
+        let failure: Arc<Mutex<Option<String>>> = Arc::default();
         let sim = {
             let spec = spec.clone();
             let reference = reference.clone();
+            let failure = failure.clone();
             std::thread::spawn(move || -> Result<(), String> {
-                let sc = &spec.scenario;
-                let params = sc.uncertainty.apply(&spec.nominal).map_err(|e| e.to_string())?;
-                let mut plant = spec.plant.build(&params, sc.dt_s, 0.0, &sc.initial_state()).map_err(|e| e.to_string())?;
-                let mut to = ToWindow { tx, gone: false };
-                run_into(plant.as_mut(), &spec, &reference, &mut to).map_err(|e| e.to_string())
+                let run = || -> Result<(), String> {
+                    let sc = &spec.scenario;
+                    let params = sc.uncertainty.apply(&spec.nominal).map_err(|e| e.to_string())?;
+                    let mut plant = spec.plant.build(&params, sc.dt_s, 0.0, &sc.initial_state()).map_err(|e| e.to_string())?;
+                    let mut to = ToWindow { tx, gone: false };
+                    run_into(plant.as_mut(), &spec, &reference, &mut to).map_err(|e| e.to_string())
+                };
+                let r = run();
+                if let Err(e) = &r {
+                    *failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());
+                }
+                r
             })
         };
-        let result = show(a, &mut renderer, &mut shot, &rx, reference.as_ref());
+        let result = show(a, &mut renderer, &mut shot, &rx, reference.as_ref(), &failure);
         drop(rx);
         let sim = sim.join().map_err(|_| Failure::Runtime(anyhow::anyhow!("the simulation thread panicked")))?;
         result?;
@@ -168,6 +178,7 @@ mod imp {
         shot: &mut Shot,
         rx: &Receiver<Record>,
         reference: &dyn Reference,
+        failure: &Mutex<Option<String>>,
     ) -> Result<(), Failure> {
         let rt = |e: crate::mujoco::MjError| Failure::Runtime(e.into());
         let mut track = Track { poses: vec![], sha256: String::new() };
@@ -198,7 +209,10 @@ mod imp {
                 let state = if paused {
                     "   PAUSED".to_string()
                 } else if ended {
-                    "   run ended".to_string()
+                    match failure.lock().unwrap_or_else(|p| p.into_inner()).as_deref() {
+                        Some(e) => format!("   RUN FAILED: {}", e.chars().take(90).collect::<String>()),
+                        None => "   run ended".to_string(),
+                    }
                 } else {
                     format!("   x{}", crate::input::num(speed))
                 };
