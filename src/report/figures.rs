@@ -57,19 +57,43 @@ pub fn thin(log: &Log, n: usize) -> Vec<Sample> {
 /// The largest font size, at most `size` and at least 9 px, at which `text` fits across `area`
 /// with 8 px to spare on each side (a title that would be cut off at both ends shrinks).
 pub(crate) fn fitting<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, size: u32) -> u32 {
-    let room = i64::from(area.dim_in_pixel().0) - 16;
-    (9..=size)
+    fitting_at(area, text, size, 1)
+}
+
+/// [`fitting`] on a canvas drawn at `scale`: `size`, the 9 px floor and the margins in figure
+/// pixels, the result in canvas pixels.
+pub(crate) fn fitting_at<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, size: u32, scale: u32) -> u32 {
+    let room = i64::from(area.dim_in_pixel().0) - 16 * i64::from(scale);
+    (9 * scale..=size * scale)
         .rev()
         .find(|&s| {
             area.estimate_text_size(text, &("sans-serif", s).into_text_style(area)).is_ok_and(|(w, _)| i64::from(w) <= room)
         })
-        .unwrap_or(9)
+        .unwrap_or(9 * scale)
 }
 
 /// `svg` with round joins and caps on every line: plotters writes none, so SVG's default miter
 /// joins drew spurs far past a chattering signal's turns.
 pub(crate) fn round_joins(svg: &str) -> String {
     svg.replace("<polyline ", "<polyline stroke-linejoin=\"round\" stroke-linecap=\"round\" ")
+}
+
+/// The scale the figures of this module are drawn at (see [`render`]): coordinates to 1/8 px.
+pub(crate) const K: u32 = 8;
+
+/// `v` px of the figure on its canvas drawn at [`K`].
+pub(crate) const fn k(v: u32) -> u32 {
+    v * K
+}
+
+/// `svg` drawn on a canvas `scale` times `size`, shown at `size`: its root's `width` and
+/// `height` set back to the figure's (the `viewBox` keeps the canvas).
+pub(crate) fn at_size(svg: &str, size: (u32, u32), scale: u32) -> String {
+    if scale == 1 {
+        return svg.to_string();
+    }
+    let drawn = format!("<svg width=\"{}\" height=\"{}\"", size.0 * scale, size.1 * scale);
+    svg.replacen(&drawn, &format!("<svg width=\"{}\" height=\"{}\"", size.0, size.1), 1)
 }
 
 pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
@@ -80,16 +104,26 @@ pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
 /// and rasterised by resvg for anything else (PNG, anti-aliased, [`super::raster`]): the PNG is
 /// the SVG's picture, with none of plotters' bitmap artefacts (thick strokes drawn past their
 /// panel's clip, jagged spurs at sharp turns).
+///
+/// With a `scale` `s` (the figures of this module use [`K`]) plotters draws on a canvas `s`
+/// times the figure's size, every length scaled alike, and the SVG's `viewBox` keeps that
+/// canvas while its `width` and `height` are the figure's: so axes, ticks and text sit at
+/// `1/s` px, not on plotters' whole pixels.
 macro_rules! render {
-    ($path:expr, $size:expr, |$root:ident| $draw:expr) => {{
+    ($path:expr, $size:expr, |$root:ident| $draw:expr) => {
+        crate::report::figures::render!($path, $size, 1, |$root| $draw)
+    };
+    ($path:expr, $size:expr, $scale:expr, |$root:ident| $draw:expr) => {{
         let path: &Path = $path;
+        let (size, scale): ((u32, u32), u32) = ($size, $scale);
         let mut text = String::new();
         crate::report::fine::begin();
         let r: anyhow::Result<()> = {
-            let $root = SVGBackend::with_string(&mut text, $size).into_drawing_area();
+            let $root = SVGBackend::with_string(&mut text, (size.0 * scale, size.1 * scale)).into_drawing_area();
             $draw.and_then(|_| $root.present().map_err(plot_err))
         };
         r.and_then(|()| {
+            let text = crate::report::figures::at_size(&text, size, scale);
             let text = crate::report::fine::finish(&crate::report::figures::round_joins(&text));
             if path.extension().is_some_and(|e| e == "svg") {
                 std::fs::write(path, text.as_bytes()).map_err(anyhow::Error::from)
@@ -185,8 +219,8 @@ fn draw_paths<DB: DrawingBackend>(
     let ranges = [0, 1, 2].map(|i| (lo[i] - pad(i), hi[i] + pad(i)));
     let root = root.titled(title, ("sans-serif", fitting(root, title, 22))).map_err(plot_err)?;
     let entries: Vec<&Line> = lines.iter().map(|(_, l)| l).collect();
-    let (legend_area, rest) = root.split_vertically(fine::legend_height(&root, &entries));
-    fine::legend(&legend_area, &entries, 2.0)?;
+    let (legend_area, rest) = root.split_vertically(fine::legend_height(&root, &entries, 1));
+    fine::legend(&legend_area, &entries, 2.0, 1)?;
     let (rest, note) = rest.split_vertically(rest.dim_in_pixel().1.saturating_sub(28));
     let mut chart = ChartBuilder::on(&rest)
         .margin(20)
@@ -273,9 +307,23 @@ pub fn panels(path: &Path, title: &str, panels: &[Panel], cols: usize, cell: (u3
     let rows = panels.len().div_ceil(cols.max(1));
     let shared = same_legend(panels);
     let extra = if shared { 30 } else { 0 };
-    render!(path, (cell.0 * cols as u32, cell.1 * rows as u32 + 50 + extra), |root| draw_panels(
+    render!(path, (cell.0 * cols as u32, cell.1 * rows as u32 + 50 + extra), K, |root| draw_panels(
         &root, title, panels, cols, shared
     ))
+}
+
+/// `text` centred in `area` at font size `size` (canvas px).
+fn centred<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, size: u32) -> anyhow::Result<()> {
+    let (w, h) = area.dim_in_pixel();
+    area.draw(&Text::new(
+        text.to_string(),
+        (w as i32 / 2, h as i32 / 2),
+        ("sans-serif", size).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Center,
+        )),
+    ))
+    .map_err(plot_err)
 }
 
 fn draw_panels<DB: DrawingBackend>(
@@ -286,11 +334,13 @@ fn draw_panels<DB: DrawingBackend>(
     shared: bool,
 ) -> anyhow::Result<()> {
     root.fill(&WHITE).map_err(plot_err)?;
-    let mut root = root.titled(title, ("sans-serif", fitting(root, title, 22))).map_err(plot_err)?;
+    let (strip, rest) = root.split_vertically(k(34));
+    centred(&strip, title, fitting_at(&strip, title, 22, K))?;
+    let mut root = rest;
     if shared && let Some(first) = panels.first() {
         let entries: Vec<&Line> = first.lines.iter().filter(|l| !l.label.is_empty()).collect();
-        let (strip, rest) = root.split_vertically(fine::legend_height(&root, &entries));
-        fine::legend(&strip, &entries, WIDTH)?;
+        let (strip, rest) = root.split_vertically(fine::legend_height(&root, &entries, K));
+        fine::legend(&strip, &entries, WIDTH * f64::from(K), K)?;
         root = rest;
     }
     let rows = panels.len().div_ceil(cols.max(1));
@@ -303,21 +353,12 @@ fn draw_panels<DB: DrawingBackend>(
 
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, own_legend: bool) -> anyhow::Result<()> {
     let lines = panel.visible();
-    let (cap, area) = area.split_vertically(26);
-    let size = fitting(&cap, &panel.title, 16);
-    cap.draw(&Text::new(
-        panel.title.clone(),
-        (cap.dim_in_pixel().0 as i32 / 2, 13),
-        ("sans-serif", size).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
-            plotters::style::text_anchor::HPos::Center,
-            plotters::style::text_anchor::VPos::Center,
-        )),
-    ))
-    .map_err(plot_err)?;
+    let (cap, area) = area.split_vertically(k(26));
+    centred(&cap, &panel.title, fitting_at(&cap, &panel.title, 16, K))?;
     let area = if own_legend {
         let entries: Vec<&Line> = lines.iter().filter(|l| !l.label.is_empty()).collect();
-        let (strip, rest) = area.split_vertically(fine::legend_height(&area, &entries));
-        fine::legend(&strip, &entries, WIDTH)?;
+        let (strip, rest) = area.split_vertically(fine::legend_height(&area, &entries, K));
+        fine::legend(&strip, &entries, WIDTH * f64::from(K), K)?;
         rest
     } else {
         area
@@ -352,7 +393,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, 
     let (x0, x1) = if is_time && !panel.log_x && x1 > x0 { (x0, x1) } else { widen(x0, x1, panel.log_x, 0.03) };
     let (y0, y1) = widen(y0, y1, panel.log_y, 0.06);
     let mut chart = ChartBuilder::on(&area);
-    chart.margin(6).margin_right(28).x_label_area_size(40).y_label_area_size(78);
+    chart.margin(k(6)).margin_right(k(28)).x_label_area_size(k(40)).y_label_area_size(k(78));
     macro_rules! draw {
         ($xr:expr, $yr:expr) => {{
             let mut c = chart.build_cartesian_2d($xr, $yr).map_err(plot_err)?;
@@ -362,13 +403,16 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, 
                 .x_labels(7)
                 .x_label_formatter(&|v| if panel.log_x { pow10(*v) } else { trim(*v) })
                 .y_label_formatter(&|v| if panel.log_y { pow10(*v) } else { trim(*v) })
-                .light_line_style(RGBColor(235, 235, 235))
-                .bold_line_style(RGBColor(215, 215, 215))
-                .label_style(("sans-serif", 12))
-                .axis_desc_style(("sans-serif", 14))
+                .light_line_style(RGBColor(235, 235, 235).stroke_width(K))
+                .bold_line_style(RGBColor(215, 215, 215).stroke_width(K))
+                .axis_style(BLACK.stroke_width(K))
+                .set_all_tick_mark_size(k(5))
+                .x_label_offset(0)
+                .label_style(("sans-serif", k(12)))
+                .axis_desc_style(("sans-serif", k(14)))
                 .draw()
                 .map_err(plot_err)?;
-            fine::lines_2d(&c, &lines, WIDTH);
+            fine::lines_2d(&c, &lines, WIDTH * f64::from(K));
         }};
     }
     match (panel.log_x, panel.log_y) {

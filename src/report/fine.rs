@@ -107,7 +107,7 @@ fn panel(rect: [i32; 4], lines: &[(Vec<(f64, f64)>, &Line)], width: f64) {
             if line.markers {
                 for (x, y) in pts {
                     let _ =
-                        writeln!(b.body, r#"<circle cx="{x:.2}" cy="{y:.2}" r="{}" fill="{}"/>"#, width + 1.0, hex(line.colour));
+                        writeln!(b.body, r#"<circle cx="{x:.2}" cy="{y:.2}" r="{}" fill="{}"/>"#, 1.6 * width, hex(line.colour));
                 }
             }
         }
@@ -174,18 +174,26 @@ pub(crate) fn dot(x: f64, y: f64, r: f64, colour: RGBColor) {
 
 const LEGEND_FONT: u32 = 13;
 const SAMPLE: i32 = 34;
+const ROW_H: u32 = 18;
 
-/// The rows of a legend of `entries` across `w` px: each row the indices of its entries.
-fn legend_rows<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[&Line], w: i32) -> Vec<Vec<(usize, i32)>> {
-    let style = ("sans-serif", LEGEND_FONT).into_text_style(area);
+/// The rows of a legend of `entries` across `w` px of a canvas drawn at `scale`: each row the
+/// indices of its entries and their x.
+fn legend_rows<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[&Line],
+    w: i32,
+    scale: u32,
+) -> Vec<Vec<(usize, i32)>> {
+    let s = scale as i32;
+    let style = ("sans-serif", LEGEND_FONT * scale).into_text_style(area);
     let mut rows: Vec<Vec<(usize, i32)>> = vec![];
-    let (mut x, gap) = (i32::MAX, 18);
+    let (mut x, gap) = (i32::MAX, 18 * s);
     for (i, e) in entries.iter().enumerate() {
-        let tw = area.estimate_text_size(&e.label, &style).map_or(8 * e.label.len() as i32, |(w, _)| w as i32);
-        let need = SAMPLE + 6 + tw;
-        if x.saturating_add(need) > w - 10 {
+        let tw = area.estimate_text_size(&e.label, &style).map_or(8 * s * e.label.len() as i32, |(w, _)| w as i32);
+        let need = (SAMPLE + 6) * s + tw;
+        if x.saturating_add(need) > w - 10 * s {
             rows.push(vec![]);
-            x = 10;
+            x = 10 * s;
         }
         if let Some(r) = rows.last_mut() {
             r.push((i, x));
@@ -195,40 +203,45 @@ fn legend_rows<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[&Li
     rows
 }
 
-const ROW_H: u32 = 18;
-
-/// The height (px) a legend of `entries` needs across the width of `area`.
-pub(crate) fn legend_height<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[&Line]) -> u32 {
-    let n = legend_rows(area, entries, area.dim_in_pixel().0 as i32).len() as u32;
-    if n == 0 { 0 } else { n * ROW_H + 4 }
+/// The height (canvas px) a legend of `entries` needs across the width of `area`, drawn at `scale`.
+pub(crate) fn legend_height<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[&Line], scale: u32) -> u32 {
+    let n = legend_rows(area, entries, area.dim_in_pixel().0 as i32, scale).len() as u32;
+    if n == 0 { 0 } else { (n * ROW_H + 4) * scale }
 }
 
-/// A legend of `entries` in `area` (a strip beside the data, never over it): a sample of each
-/// line, in its colour and dash, and its label.
-pub(crate) fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[&Line], width: f64) -> anyhow::Result<()> {
+/// A legend of `entries` in `area` (a strip beside the data, never over it), drawn at `scale`:
+/// a sample of each line, `width` canvas px wide, in its colour and dash, and its label.
+pub(crate) fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[&Line],
+    width: f64,
+    scale: u32,
+) -> anyhow::Result<()> {
+    let s = scale as i32;
     let (w, _) = area.dim_in_pixel();
     let (ox, oy) = area.get_base_pixel();
-    for (r, row) in legend_rows(area, entries, w as i32).iter().enumerate() {
-        let y = 2 + r as i32 * ROW_H as i32 + ROW_H as i32 / 2;
+    for (r, row) in legend_rows(area, entries, w as i32, scale).iter().enumerate() {
+        let y = (2 + r as i32 * ROW_H as i32 + ROW_H as i32 / 2) * s;
         for &(i, x) in row {
             let e = entries[i];
             push(|b| {
                 let (x, y) = (f64::from(ox + x), f64::from(oy + y));
-                polyline(&mut b.body, &[(x, y), (x + f64::from(SAMPLE), y)], e.colour, e.dash, width, true);
+                let len = f64::from(SAMPLE * s);
+                polyline(&mut b.body, &[(x, y), (x + len, y)], e.colour, e.dash, width, true);
                 if e.markers {
                     let _ = writeln!(
                         b.body,
                         r#"<circle cx="{:.2}" cy="{y:.2}" r="{}" fill="{}"/>"#,
-                        x + f64::from(SAMPLE) / 2.0,
-                        width + 1.0,
+                        x + len / 2.0,
+                        1.6 * width,
                         hex(e.colour)
                     );
                 }
             });
             area.draw(&Text::new(
                 e.label.clone(),
-                (x + SAMPLE + 6, y),
-                ("sans-serif", LEGEND_FONT).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
+                (x + (SAMPLE + 6) * s, y),
+                ("sans-serif", LEGEND_FONT * scale).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
                     plotters::style::text_anchor::HPos::Left,
                     plotters::style::text_anchor::VPos::Center,
                 )),

@@ -133,8 +133,8 @@ fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64, label: &str)
         let title = format!("settle time (‖e_r‖ < 0.05 m to the end), {} draws: {label}", a.draws);
         let root = root.titled(&title, ("sans-serif", fitting(&root, &title, 18))).map_err(plot_err)?;
         let entries: Vec<&Line> = lines.iter().collect();
-        let (strip, rest) = root.split_vertically(fine::legend_height(&root, &entries));
-        fine::legend(&strip, &entries, 2.0)?;
+        let (strip, rest) = root.split_vertically(fine::legend_height(&root, &entries, 1));
+        fine::legend(&strip, &entries, 2.0, 1)?;
         let mut c = ChartBuilder::on(&rest)
             .margin(15)
             .x_label_area_size(45)
