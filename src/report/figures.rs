@@ -263,6 +263,9 @@ pub struct Panel {
     pub log_y: bool,
     /// Only this x range (a zoom on the first seconds, say); else the data's.
     pub x_range: Option<(f64, f64)>,
+    /// The x axis runs exactly over the data (or `x_range`), as a time axis does; else it gets
+    /// a margin.
+    pub tight_x: bool,
     /// The lines; non-finite points, points outside `x_range` and (on a log axis) non-positive
     /// ones are left out.
     pub lines: Vec<Line>,
@@ -271,7 +274,16 @@ pub struct Panel {
 impl Panel {
     /// A panel of lines against time `t (s)`.
     pub fn over_time(title: impl Into<String>, ylabel: impl Into<String>, log_y: bool, lines: Vec<Line>) -> Self {
-        Panel { title: title.into(), xlabel: "t (s)".into(), ylabel: ylabel.into(), log_x: false, log_y, x_range: None, lines }
+        Panel {
+            title: title.into(),
+            xlabel: "t (s)".into(),
+            ylabel: ylabel.into(),
+            log_x: false,
+            log_y,
+            x_range: None,
+            tight_x: true,
+            lines,
+        }
     }
 
     /// The same panel on `[x0, x1]` only.
@@ -389,8 +401,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, 
         }
     };
     // time axes run exactly over the data (or the zoom); the values get a margin
-    let is_time = panel.xlabel.starts_with("t (");
-    let (x0, x1) = if is_time && !panel.log_x && x1 > x0 { (x0, x1) } else { widen(x0, x1, panel.log_x, 0.03) };
+    let (x0, x1) = if panel.tight_x && !panel.log_x && x1 > x0 { (x0, x1) } else { widen(x0, x1, panel.log_x, 0.03) };
     let (y0, y1) = widen(y0, y1, panel.log_y, 0.06);
     let mut chart = ChartBuilder::on(&area);
     chart.margin(k(6)).margin_right(k(28)).x_label_area_size(k(40)).y_label_area_size(k(78));

@@ -135,6 +135,7 @@ pub fn write(dir: &OutDir, r: &NoiseReport<'_>, schemes: &[SchemeName]) -> anyho
     let panel = |title: &str, ylabel: &str, log_y: bool, f: &dyn Fn(&NoiseRow) -> Option<f64>| Panel {
         title: title.into(),
         x_range: None,
+        tight_x: false,
         xlabel: "sensor noise scale (x realistic; 0 drawn at 0.03)".into(),
         ylabel: ylabel.into(),
         log_x: true,

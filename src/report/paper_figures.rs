@@ -35,8 +35,9 @@ use crate::output::OutDir;
 
 type Getter = fn(&Sample) -> Option<Vec<f64>>;
 
-/// The names of a signal's magnitudes on the log axis, and the magnitude of a component.
-type Magnitude<'a> = (&'a [&'a str], fn(f64) -> f64);
+/// The names of a signal's magnitudes on the log axis, and the magnitude of component `k` of
+/// value `v`.
+type Magnitude<'a> = (&'a [&'a str], fn(usize, f64) -> f64);
 
 /// The seconds the linear zoom shows: the first 10 % of the run, at most 10 s.
 fn zoom_s(duration: f64) -> f64 {
@@ -51,15 +52,16 @@ struct Signal<'a> {
     get: Getter,
 }
 
-/// The lines of `sig`'s components of scheme `scheme`, each through `f`.
-fn component_lines(scheme: &str, s: &[Sample], sig: &Signal<'_>, f: fn(f64) -> f64) -> Vec<Line> {
+/// The lines of `sig`'s components of scheme `scheme`, component `k` of value `v` drawn as
+/// `f(k, v)`.
+fn component_lines(scheme: &str, s: &[Sample], sig: &Signal<'_>, f: fn(usize, f64) -> f64) -> Vec<Line> {
     let base = scheme_colour(scheme);
     sig.names
         .iter()
         .enumerate()
         .map(|(k, name)| {
             let (colour, dash) = component(base, k);
-            let pts = s.iter().filter_map(|x| Some((x.t, f(*(sig.get)(x)?.get(k)?)))).collect();
+            let pts = s.iter().filter_map(|x| Some((x.t, f(k, *(sig.get)(x)?.get(k)?)))).collect();
             Line::new(*name, colour, pts).dashed(dash)
         })
         .collect()
@@ -72,10 +74,10 @@ fn pair(scheme: &str, s: &[Sample], sig: &Signal<'_>, zoom: f64, mag: Option<Mag
         format!("{} of {scheme}, first {zoom} s", sig.what),
         format!("{} ({})", sig.what, sig.unit),
         false,
-        component_lines(scheme, s, sig, |v| v),
+        component_lines(scheme, s, sig, |_, v| v),
     )
     .zoomed(0.0, zoom);
-    let (names, f): Magnitude<'_> = mag.unwrap_or((sig.names, f64::abs));
+    let (names, f): Magnitude<'_> = mag.unwrap_or((sig.names, |_, v| v.abs()));
     let mag_sig = Signal { names, ..*sig };
     let log = Panel::over_time(
         format!("|{}| of {scheme}, whole run, log axis", sig.what),
@@ -186,26 +188,21 @@ pub fn write(
         panels(p, &title(nums[3], "translational velocity error e_v"), &ev, 2, cell)
     })?;
 
-    // Figs. 5 / 12: attitude error e_q = (e_η, e_ε) and angular-rate error e_ω; on the log axis
-    // e_η is drawn as 1 − |e_η| (it tends to ±1)
+    // Figs. 5 / 12: attitude error e_q = (e_η, e_ε) and angular-rate error e_ω
     let e_q = Signal {
         what: "e_q",
         unit: "−",
         names: &["e_η", "e_ε₁", "e_ε₂", "e_ε₃"],
         get: |x| Some(x.e_q.as_vector4().iter().copied().collect()),
     };
-    let e_q_mag: Magnitude<'_> = (&["1 − |e_η|", "|e_ε₁|", "|e_ε₂|", "|e_ε₃|"], |v| v.abs());
+    // e_η = ±1 is the same attitude: its line on the log axis is 1 − |e_η|
+    let e_q_mag: Magnitude<'_> =
+        (&["1 − |e_η|", "|e_ε₁|", "|e_ε₂|", "|e_ε₃|"], |k, v| if k == 0 { 1.0 - v.abs() } else { v.abs() });
     let e_w = Signal { what: "e_ω", unit: "rad/s", names: &["e_ω₁", "e_ω₂", "e_ω₃"], get: |x| Some(v3(x.e_w)) };
-    let mut att = error_fig(
+    let att = error_fig(
         &[(e_q, Some(e_q_mag)), (e_w, None)],
         vec![norms(&runs, "‖e_ε‖", "−", |x| Some(x.e_q.eps.norm())), norms(&runs, "‖e_ω‖", "rad/s", |x| Some(x.e_w.norm()))],
     );
-    // the magnitude of e_η's line is 1 − |e_η| (e_η = ±1 is the same attitude), not |e_η|
-    for p in att.iter_mut().filter(|p| p.log_y && p.title.contains("|e_q|")) {
-        if let (Some(first), Some((_, s))) = (p.lines.first_mut(), runs.iter().find(|(n, _)| p.title.contains(n))) {
-            first.points = s.iter().map(|x| (x.t, 1.0 - x.e_q.eta.abs())).collect();
-        }
-    }
     both(&format!("fig{:02}_attitude_error", nums[4]), &|p| {
         panels(p, &title(nums[4], "attitude error e_q and angular-rate error e_ω"), &att, 2, cell)
     })?;

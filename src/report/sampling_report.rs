@@ -191,6 +191,7 @@ pub fn write(dir: &OutDir, r: &SamplingReport<'_>, schemes: &[SchemeName]) -> an
     let panel = |sampled: bool, title: &str, ylabel: &str, log_y: bool, f: &dyn Fn(&Row) -> Option<f64>| Panel {
         title: title.into(),
         x_range: None,
+        tight_x: false,
         xlabel: if sampled { "control rate (Hz)".into() } else { "plant step dt (ms)".into() },
         ylabel: ylabel.into(),
         log_x: true,

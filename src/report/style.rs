@@ -13,15 +13,23 @@ pub const REFERENCE: RGBColor = RGBColor(0, 0, 0);
 /// A limit line (actuator limits, thresholds).
 pub const LIMIT: RGBColor = RGBColor(110, 110, 110);
 
+const BLUE: RGBColor = RGBColor(0, 114, 178);
+const VERMILION: RGBColor = RGBColor(213, 94, 0);
+const GREEN: RGBColor = RGBColor(0, 158, 115);
+const PURPLE: RGBColor = RGBColor(204, 121, 167);
+const ORANGE: RGBColor = RGBColor(230, 159, 0);
+const SKY: RGBColor = RGBColor(86, 180, 233);
+const GREY: RGBColor = RGBColor(90, 90, 90);
+
 const KNOWN: [(&str, RGBColor); 9] = [
-    ("ft-output", RGBColor(0, 114, 178)),
-    ("finite-time", RGBColor(0, 114, 178)),
-    ("backstepping", RGBColor(213, 94, 0)),
-    ("ft-state", RGBColor(0, 158, 115)),
-    ("ft-observer-backstepping", RGBColor(204, 121, 167)),
-    ("passive-observer-ft", RGBColor(230, 159, 0)),
-    ("ft-state-differentiated", RGBColor(86, 180, 233)),
-    ("pid", RGBColor(90, 90, 90)),
+    ("ft-output", BLUE),
+    ("finite-time", BLUE),
+    ("backstepping", VERMILION),
+    ("ft-state", GREEN),
+    ("ft-observer-backstepping", PURPLE),
+    ("passive-observer-ft", ORANGE),
+    ("ft-state-differentiated", SKY),
+    ("pid", GREY),
     ("reference", REFERENCE),
 ];
 
@@ -47,10 +55,14 @@ pub fn colour_of(name: &str, i: usize) -> RGBColor {
     KNOWN.iter().find(|(n, _)| *n == key).map_or_else(|| other_colour(i), |(_, c)| *c)
 }
 
+/// Colours for lines that are not schemes (thrusters, couplings): the schemes' colours, then
+/// the others.
+const LINES: [RGBColor; 12] =
+    [BLUE, VERMILION, GREEN, PURPLE, ORANGE, SKY, GREY, OTHERS[0], OTHERS[1], OTHERS[2], OTHERS[3], OTHERS[4]];
+
 /// A colour for the `i`-th of several lines that are not schemes (thrusters, draws' groups).
 pub fn other_colour(i: usize) -> RGBColor {
-    let all: Vec<RGBColor> = KNOWN[..8].iter().filter(|(n, _)| *n != "finite-time").map(|(_, c)| *c).chain(OTHERS).collect();
-    all[i % all.len()]
+    LINES[i % LINES.len()]
 }
 
 /// How a line is dashed.

@@ -174,6 +174,7 @@ pub fn figure(path: &Path, title: &str, o: &Outcome) -> anyhow::Result<()> {
         lines.push(Line::limit("", lo, 0.0, t_end));
         Panel {
             x_range: zoom.map(|z| (0.0, z.min(t_end))),
+            tight_x: true,
             title: match zoom {
                 Some(z) => format!("{what}, first {z} s"),
                 None => format!("{what}, whole run"),

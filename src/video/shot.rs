@@ -106,13 +106,11 @@ impl Shot {
         let flown: Vec<[f64; 3]> = thinned(&track.poses[..=k], 500).iter().map(|p| world(&p.r)).collect();
         let at = world(&p.r);
         let f = p.q.rot() * p.force / self.force_scale;
-        let tip = world(&(p.r + f));
         let d = world(&p.r_d);
         // the ball keeps about the same size on screen however far the camera is
         let s = (self.camera_at(p).distance / 7.0).max(1.0);
         // an arrow of at most 3 m (a commanded force can be far past the limits)
-        let len = f.norm();
-        let tip = if len > 3.0 { world(&(p.r + f * (3.0 / len))) } else { tip };
+        let tip = world(&(p.r + f * (3.0 / f.norm()).min(1.0)));
         vec![
             Decor::Path { points: self.reference.clone(), width: 2.0, rgba: [0.92, 0.92, 0.95, 0.9] },
             Decor::Path { points: flown, width: 3.0, rgba: self.trail },
