@@ -71,10 +71,10 @@ enum Command {
     /// disturbance, noise, current), streamed to runs.csv, resumable, shardable, aggregated.
     Sweep(sweep::SweepArgs),
     /// Draw a run's logged trajectory with MuJoCo's renderer, off-screen (no display), into an
-    /// MP4 or GIF: the reference path, the flown path, the applied force, a following camera.
+    /// MP4 or GIF: the reference path, the flown path, the applied wrench, a following camera.
     Render(render::RenderArgs),
     /// The co-simulation live in a window (GLFW; a display, or xvfb-run): the scheme on the
-    /// MuJoCo plant tracking the reference, pausable, with the commanded force drawn.
+    /// MuJoCo plant tracking the reference, pausable, with the commanded wrench drawn.
     View(view::ViewArgs),
     /// Merge the shards of a sweep (`sweep --shard k/N`) into what the unsharded sweep writes.
     Merge(sweep::MergeArgs),

@@ -1,6 +1,6 @@
 //! `ftauv render --run DIR`: a logged run (its `timeseries.csv`) drawn by MuJoCo's own renderer,
 //! off-screen in software (OSMesa: no display, no GPU), into `render.mp4` or `render.gif`, with
-//! the reference path, the flown path, the applied force and a camera that follows the vehicle
+//! the reference path, the flown path, the applied wrench and a camera that follows the vehicle
 //! (or a fixed one). Writes into `--out`: the video, `render.json` (what produced it and the time
 //! of every frame), optionally `frames/NNNNNN.png`, and `manifest.json` last.
 

@@ -2,7 +2,8 @@
 //! plant) runs on its own thread and hands every record to the window through a bounded
 //! channel; the window shows the run at `--speed` simulated seconds per second of wall time
 //! (the loop waits when the window falls behind or is paused), drawn by MuJoCo's renderer with
-//! the reference path, the path flown so far, and the commanded force `τ₁` as an arrow.
+//! the reference path, the path flown so far, and the commanded wrench: the force `τ₁` and the
+//! moment `τ₂` as arrows.
 //!
 //! Keys: space pauses and resumes, → and ← double and halve the speed, Esc (or closing the
 //! window) quits. Needs a display (GLFW); under a virtual one: `xvfb-run -a ftauv view`.
@@ -109,7 +110,14 @@ mod imp {
     }
 
     fn pose(rec: &Record, reference: &dyn Reference) -> Pose {
-        Pose { t: rec.t, r: rec.x.r, q: rec.x.q, r_d: reference.at(rec.t).r_d, force: rec.tau_cmd.force }
+        Pose {
+            t: rec.t,
+            r: rec.x.r,
+            q: rec.x.q,
+            r_d: reference.at(rec.t).r_d,
+            force: rec.tau_cmd.force,
+            moment: rec.tau_cmd.moment,
+        }
     }
 
     /// The reference over the run, as a track (for the path drawn and the fixed camera).
@@ -118,7 +126,14 @@ mod imp {
             .map(|k| {
                 let t = sc.duration_s * f64::from(k) / 2000.0;
                 let r_d = sc.reference.at(t).r_d;
-                Pose { t, r: r_d, q: Quat::identity(), r_d, force: nalgebra::Vector3::zeros() }
+                Pose {
+                    t,
+                    r: r_d,
+                    q: Quat::identity(),
+                    r_d,
+                    force: nalgebra::Vector3::zeros(),
+                    moment: nalgebra::Vector3::zeros(),
+                }
             })
             .collect();
         Track { poses, sha256: String::new() }
@@ -140,7 +155,6 @@ mod imp {
             &format!("{}, {}, MuJoCo plant", a.scheme.name(), spec.scenario.name),
             (c.0, c.1, c.2),
         );
-        shot.force_scale = 400.0;
 
         // the loop, on its own thread
         let (tx, rx) = sync_channel::<Record>(256);

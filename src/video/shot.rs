@@ -1,8 +1,9 @@
 //! What a frame of `render` and `view` shows: the vehicle (the MJCF model) at a logged pose,
 //! the reference path `r_d` (51) in white, the path flown so far in the scheme's colour
-//! ([`crate::report::style`]), the target `r_d(t)` as a white ball, the track's force `τ₁`
-//! (applied in `render`, commanded in `view`) as a red arrow from the CG (1 m per
-//! `force_scale` N, at most 3 m), and the time and run at the top left.
+//! ([`crate::report::style`]), the target `r_d(t)` as a white ball, the track's wrench
+//! (applied in `render`, commanded in `view`) as arrows from the CG: the force `τ₁` red (1 m per
+//! `force_scale` N), the moment `τ₂` green along its axis (1 m per `moment_scale` N m), each at
+//! most 3 m; and the time and run at the top left.
 //!
 //! Frames: the log is in the paper's NED frame; MuJoCo's world is `T r` with
 //! `T = diag(1, -1, -1)` ([`crate::frames`]), and the MJCF body frame is `T` of the paper's.
@@ -29,6 +30,8 @@ pub struct Shot {
     pub trail: [f32; 4],
     /// Newtons per metre of the force arrow.
     pub force_scale: f64,
+    /// Newton metres per metre of the moment arrow.
+    pub moment_scale: f64,
     /// The reference path in MuJoCo's world (m), thinned.
     reference: Vec<[f64; 3]>,
     /// The fixed camera's pose.
@@ -86,6 +89,7 @@ impl Shot {
             label: label.to_string(),
             trail: [c(rgb.0), c(rgb.1), c(rgb.2), 1.0],
             force_scale: 400.0,
+            moment_scale: 100.0,
             reference,
             // MuJoCo's default 45 deg vertical field of view: the path's extent fits across the frame
             overview: CameraPose { lookat: centre, distance: 1.2 * extent, azimuth: 135.0, elevation: -30.0 },
@@ -105,17 +109,19 @@ impl Shot {
         let p = &track.poses[k];
         let flown: Vec<[f64; 3]> = thinned(&track.poses[..=k], 500).iter().map(|p| world(&p.r)).collect();
         let at = world(&p.r);
-        let f = p.q.rot() * p.force / self.force_scale;
         let d = world(&p.r_d);
         // the ball keeps about the same size on screen however far the camera is
         let s = (self.camera_at(p).distance / 7.0).max(1.0);
-        // an arrow of at most 3 m (a commanded force can be far past the limits)
-        let tip = world(&(p.r + f * (3.0 / f.norm()).min(1.0)));
+        // arrows of at most 3 m (a commanded force can be far past the limits)
+        let arrow = |v: Vector3<f64>| world(&(p.r + v * (3.0 / v.norm()).min(1.0)));
+        let f = arrow(p.q.rot() * p.force / self.force_scale);
+        let m = arrow(p.q.rot() * p.moment / self.moment_scale);
         vec![
             Decor::Path { points: self.reference.clone(), width: 2.0, rgba: [0.92, 0.92, 0.95, 0.9] },
             Decor::Path { points: flown, width: 3.0, rgba: self.trail },
             Decor::Ball { at: d, radius: 0.06 * s, rgba: [1.0, 1.0, 1.0, 1.0] },
-            Decor::Arrow { from: at, to: tip, width: 0.05 * s.sqrt(), rgba: [0.9, 0.15, 0.1, 1.0] },
+            Decor::Arrow { from: at, to: f, width: 0.05 * s.sqrt(), rgba: [0.9, 0.15, 0.1, 1.0] },
+            Decor::Arrow { from: at, to: m, width: 0.04 * s.sqrt(), rgba: [0.2, 0.85, 0.3, 1.0] },
         ]
     }
 

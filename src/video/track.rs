@@ -1,6 +1,7 @@
 //! A run's logged trajectory, as `render` draws it: read back from its `timeseries.csv` (the
-//! columns `t`, `r_x..z`, `q_eta, q_eps1..3`, `r_d_x..z`, `tau_app_fx..fz` in the paper's
-//! frames: NED positions in m, the attitude body → NED, the applied body-frame force in N), or
+//! columns `t`, `r_x..z`, `q_eta, q_eps1..3`, `r_d_x..z`, `tau_app_fx..mz` in the paper's
+//! frames: NED positions in m, the attitude body → NED, the applied body-frame wrench in N and
+//! N m), or
 //! taken from a run's log in memory.
 
 use std::path::Path;
@@ -26,6 +27,8 @@ pub struct Pose {
     pub r_d: Vector3<f64>,
     /// Applied force `τ₁` (N, body).
     pub force: Vector3<f64>,
+    /// Applied moment `τ₂` (N m, body).
+    pub moment: Vector3<f64>,
 }
 
 /// A run's trajectory: its instants in time order.
@@ -37,7 +40,7 @@ pub struct Track {
     pub sha256: String,
 }
 
-const COLUMNS: [&str; 14] = [
+const COLUMNS: [&str; 17] = [
     "t",
     "r_x",
     "r_y",
@@ -52,6 +55,9 @@ const COLUMNS: [&str; 14] = [
     "tau_app_fx",
     "tau_app_fy",
     "tau_app_fz",
+    "tau_app_mx",
+    "tau_app_my",
+    "tau_app_mz",
 ];
 
 /// Longest line of a timeseries read back.
@@ -81,7 +87,7 @@ impl Track {
         for (i, rec) in rdr.records().enumerate() {
             let line = i + 2;
             let rec = rec.map_err(|e| anyhow::anyhow!("{name}: line {line}: {}", shorten_message(&e.to_string())))?;
-            let mut v = [0.0; 14];
+            let mut v = [0.0; COLUMNS.len()];
             for (k, &c) in cols.iter().enumerate() {
                 let s = rec.get(c).unwrap_or("");
                 v[k] = s.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
@@ -104,6 +110,7 @@ impl Track {
                 q: Quat::new(v[4] / n, Vector3::new(v[5], v[6], v[7]) / n),
                 r_d: Vector3::new(v[8], v[9], v[10]),
                 force: Vector3::new(v[11], v[12], v[13]),
+                moment: Vector3::new(v[14], v[15], v[16]),
             });
         }
         if poses.len() < 2 {
@@ -120,7 +127,7 @@ impl Track {
             .iter()
             .map(|rec| {
                 let s = log.derive(rec);
-                Pose { t: s.t, r: s.x.r, q: s.x.q, r_d: s.r_d, force: s.tau_app.force }
+                Pose { t: s.t, r: s.x.r, q: s.x.q, r_d: s.r_d, force: s.tau_app.force, moment: s.tau_app.moment }
             })
             .collect();
         Track { poses, sha256: String::new() }
