@@ -264,7 +264,7 @@ fn the_paper_figures_read_as_a_journal_would_print_them() {
 /// The data of one figure: every point inside its panel, legends outside every panel, and the
 /// colours of the schemes where they belong.
 fn check_data(p: &std::path::Path, svg: &str, outside: &mut Vec<String>, fractional: &mut usize) {
-    use ftauv::report::style::{LIMIT, REFERENCE, component, scheme_colour};
+    use ftauv::report::style::{LIMIT, REFERENCE, component, hex, scheme_colour};
     let panels = ftauv::report::fine::panels(svg);
     assert!(!panels.is_empty(), "{}: no data panel", p.display());
     for (r, pts) in &panels {
@@ -295,7 +295,6 @@ fn check_data(p: &std::path::Path, svg: &str, outside: &mut Vec<String>, fractio
         }
     }
     // the colours of the data lines: the schemes' shades, the reference and the limits only
-    let hex = |c: plotters::style::RGBColor| format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
     let (ft, bs) = (scheme_colour("finite-time"), scheme_colour("backstepping"));
     let shades =
         |c| (0..4).map(move |k| hex(component(c, k).0)).chain((0..3).map(move |k| hex(component(component(c, k).0, 2).0)));

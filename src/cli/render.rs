@@ -65,15 +65,25 @@ pub(super) fn parse_size(s: &str) -> Result<(u32, u32), String> {
     }
 }
 
+/// `--speed` (of `render` and `view`): in (0, 1000] simulated seconds per second.
+pub(super) fn check_speed(speed: f64) -> Result<(), Failure> {
+    if speed.is_finite() && speed > 0.0 && speed <= 1000.0 {
+        Ok(())
+    } else {
+        Err(Failure::Usage(anyhow::anyhow!(
+            "--speed {} must lie in (0, 1000] simulated seconds per second",
+            crate::input::num(speed)
+        )))
+    }
+}
+
 /// Run `render`.
 pub fn render(a: &RenderArgs) -> Result<(), Failure> {
     let usage = |m: String| Failure::Usage(anyhow::anyhow!(m));
     if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 240.0) {
         return Err(usage(format!("--fps {} must lie in (0, 240]", crate::input::num(a.fps))));
     }
-    if !(a.speed.is_finite() && a.speed > 0.0 && a.speed <= 1000.0) {
-        return Err(usage(format!("--speed {} must lie in (0, 1000] simulated seconds per second", crate::input::num(a.speed))));
-    }
+    check_speed(a.speed)?;
     if a.format == VideoFormat::Mp4 && !a.frames_only && (!a.size.0.is_multiple_of(2) || !a.size.1.is_multiple_of(2)) {
         return Err(usage(format!("--size {}x{}: an MP4 needs an even width and height", a.size.0, a.size.1)));
     }

@@ -56,12 +56,7 @@ pub struct ViewArgs {
 
 /// Run `view`.
 pub fn view(a: &ViewArgs) -> Result<(), Failure> {
-    if !(a.speed.is_finite() && a.speed > 0.0 && a.speed <= 1000.0) {
-        return Err(Failure::Usage(anyhow::anyhow!(
-            "--speed {} must lie in (0, 1000] simulated seconds per second",
-            crate::input::num(a.speed)
-        )));
-    }
+    super::render::check_speed(a.speed)?;
     if a.screenshot.as_ref().is_some_and(|p| p.extension().is_none_or(|e| e != "png")) {
         return Err(Failure::Usage(anyhow::anyhow!("--screenshot writes a .png file")));
     }

@@ -19,7 +19,7 @@ use plotters::coord::ranged3d::Cartesian3d;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::style::{Dash, Line};
+use super::style::{Dash, Line, hex};
 
 /// Plotters' mapping evaluated on a grid this many times finer than a pixel.
 const SUB: i32 = 1000;
@@ -60,10 +60,6 @@ fn push(f: impl FnOnce(&mut Buffer)) {
             f(buf)
         }
     });
-}
-
-fn hex(c: RGBColor) -> String {
-    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
 }
 
 /// One polyline (its points already in pixels) into `s`.

@@ -15,7 +15,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use super::figures::thin;
-use super::style::{colour_of, scheme_colour};
+use super::style::{colour_of, hex, scheme_colour};
 use crate::log::{Log, Sample};
 
 const DYGRAPH_JS: &str = include_str!("../../vendor/dygraphs-2.2.1/dygraph.min.js");
@@ -53,10 +53,6 @@ pub struct Plot {
     pub step: bool,
     /// The lines.
     pub series: Vec<Series>,
-}
-
-fn hex(c: plotters::style::RGBColor) -> String {
-    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
 }
 
 fn finite(v: f64) -> Option<f32> {

@@ -65,6 +65,11 @@ pub fn other_colour(i: usize) -> RGBColor {
     LINES[i % LINES.len()]
 }
 
+/// `#RRGGBB` of a colour (SVG, HTML).
+pub fn hex(c: RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
 /// How a line is dashed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Dash {
