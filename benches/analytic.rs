@@ -202,6 +202,11 @@ fn sweep_runs(c: &mut Criterion) {
     let spec = RunSpec::analytic(SchemeKind::FtOutput, sc);
     g.bench_function("one run, metrics online", |b| b.iter(|| black_box(experiment::run_metrics(&spec).unwrap())));
     g.bench_function("one run, log then metrics", |b| b.iter(|| black_box(experiment::run(&spec).unwrap().metrics)));
+    // four runs (the same scenario) in the lanes of one loop: a quarter of this is one run's cost
+    let four = [&spec, &spec, &spec, &spec];
+    g.bench_function("four runs in lanes, metrics online (lanes::closed_loop)", |b| {
+        b.iter(|| black_box(ftauv::lanes::closed_loop::run_metrics(&four)))
+    });
     let text = r#"name = "bench"
 scenario = "paper"
 schemes = ["ft-output"]

@@ -33,10 +33,11 @@ use crate::vehicle::{ForceTerms, VehicleParams};
 #[derive(Clone, Debug)]
 pub struct FtTranslational {
     nominal: VehicleParams,
-    inv_p1: f64,
-    e1: f64,
-    k1p: f64,
-    k2: f64,
+    // read by the lanes' copy of the law (`crate::lanes`), which must use the same constants
+    pub(crate) inv_p1: f64,
+    pub(crate) e1: f64,
+    pub(crate) k1p: f64,
+    pub(crate) k2: f64,
 }
 
 /// Intermediate quantities of (35), for tests and logs.
@@ -110,10 +111,10 @@ impl FtTranslational {
 #[derive(Clone, Debug)]
 pub struct FtRotational {
     nominal: VehicleParams,
-    inv_p2: f64,
-    e2: f64,
-    k3p: f64,
-    k4: f64,
+    pub(crate) inv_p2: f64,
+    pub(crate) e2: f64,
+    pub(crate) k3p: f64,
+    pub(crate) k4: f64,
 }
 
 /// Intermediate quantities of (39).
@@ -172,8 +173,8 @@ impl FtRotational {
 #[derive(Clone, Debug)]
 pub struct FtLaws {
     nominal: VehicleParams,
-    tau1: FtTranslational,
-    tau2: FtRotational,
+    pub(crate) tau1: FtTranslational,
+    pub(crate) tau2: FtRotational,
     s: f64,
 }
 

@@ -15,7 +15,7 @@ use super::{Metrics, MetricsAcc};
 use crate::actuation::{ThrusterLayout, Thrusts};
 use crate::log::{Record, Sample};
 use crate::plant::PlantState;
-use crate::reference::{Reference, Target, Tracking};
+use crate::reference::{RefSample, Reference, Target, Tracking};
 use crate::runner::Recorder;
 use crate::wrench::Wrench;
 
@@ -36,6 +36,18 @@ impl OnlineMetrics {
     pub fn finish(self) -> Metrics {
         self.acc.finish()
     }
+
+    /// One record, with the reference sample `rs` at its time and, when the scheme derived it
+    /// at the record's own state, the desired motion `tracking` (else it is derived here).
+    #[inline]
+    pub fn push(&mut self, rec: &Record, rs: &RefSample, tracking: Option<&Tracking>) {
+        // the disturbance is not a metric: it is left out of the sample
+        let s = match tracking {
+            Some(tr) => Sample::with_tracking(rec, rs, tr, Wrench::zero()),
+            None => Sample::new(rec, rs, Wrench::zero()),
+        };
+        self.acc.push(&s);
+    }
 }
 
 impl Recorder for OnlineMetrics {
@@ -54,16 +66,15 @@ impl Recorder for OnlineMetrics {
 
     #[inline]
     fn record(&mut self, rec: Record, _: &PlantState, _: bool, target: Option<&Target>) {
-        // the disturbance is not a metric: it is left out of the sample; the scheme's own
-        // evaluation of the desired motion at this state, when there is one, is the sample's
-        let s = match target {
+        // the scheme's own evaluation of the desired motion at this state, when there is one,
+        // is the sample's
+        match target {
             Some(tg) => {
                 let d = &tg.des;
                 let tracking = Tracking { e_q: d.e_q, v_d: d.v_d, omega_d: d.omega_d, omega_d_dot: d.omega_d_dot };
-                Sample::with_tracking(&rec, &tg.rs, &tracking, Wrench::zero())
+                self.push(&rec, &tg.rs, Some(&tracking));
             }
-            None => Sample::new(&rec, &self.reference.at(rec.t), Wrench::zero()),
-        };
-        self.acc.push(&s);
+            None => self.push(&rec, &self.reference.at(rec.t), None),
+        }
     }
 }

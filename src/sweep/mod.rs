@@ -322,6 +322,62 @@ impl Sweep {
         Ok(rows::row(&draw, spec.scheme.name(), &result, &self.metric_columns))
     }
 
+    /// The units `units` (indices into the draws `ids` times the schemes) as tasks: batches of
+    /// up to [`crate::lanes::LANES`] consecutive units of one scheme that run in lanes
+    /// ([`crate::lanes::batch_key`]; none whose log is kept), and every other unit alone. The
+    /// grouping changes no byte of any row: a unit's row is the same alone or in lanes.
+    fn tasks(&self, ids: &[usize], units: std::ops::Range<usize>, logs: Option<&Logs<'_>>) -> Vec<Vec<usize>> {
+        let s = self.templates.len();
+        let mut tasks: Vec<Vec<usize>> = vec![];
+        // the batch being filled for each scheme, with its key
+        let mut open: Vec<Option<(crate::lanes::BatchKey, Vec<usize>)>> = vec![None; s];
+        for u in units {
+            let (i, k) = (ids[u / s], u % s);
+            let logged = logs.is_some_and(|l| l.draws.contains(&i));
+            let spec = self.run_spec(i, k);
+            let key = if logged || spec.scenario.validate().is_err() { None } else { crate::lanes::batch_key(&spec) };
+            let Some(key) = key else {
+                tasks.push(vec![u]);
+                continue;
+            };
+            match &mut open[k] {
+                Some((kk, batch)) if *kk == key => batch.push(u),
+                slot => {
+                    if let Some((_, batch)) = slot.take() {
+                        tasks.push(batch);
+                    }
+                    *slot = Some((key, vec![u]));
+                }
+            }
+            if open[k].as_ref().is_some_and(|(_, b)| b.len() == crate::lanes::LANES) {
+                tasks.push(open[k].take().expect("full").1);
+            }
+        }
+        tasks.extend(open.into_iter().flatten().map(|(_, b)| b));
+        tasks
+    }
+
+    /// The rows of one task of [`Sweep::tasks`], with their units.
+    fn run_task(&self, ids: &[usize], task: &[usize], logs: Option<&Logs<'_>>) -> std::io::Result<Vec<(usize, Vec<u8>)>> {
+        let s = self.templates.len();
+        if let [u] = task {
+            return Ok(vec![(*u, self.unit(ids[u / s], u % s, logs)?)]);
+        }
+        let specs: Vec<RunSpec> = task.iter().map(|u| self.run_spec(ids[u / s], u % s)).collect();
+        let refs: Vec<&RunSpec> = specs.iter().collect();
+        let metrics = crate::lanes::closed_loop::run_metrics(&refs);
+        let mut rows = vec![];
+        for ((u, spec), m) in task.iter().zip(&specs).zip(metrics) {
+            let row = match m {
+                Some(m) => rows::row(&self.draw(ids[u / s]), spec.scheme.name(), &Ok(m), &self.metric_columns),
+                // failed in the lanes: run alone, so that its row reports the failure
+                None => self.unit(ids[u / s], u % s, logs)?,
+            };
+            rows.push((*u, row));
+        }
+        Ok(rows)
+    }
+
     /// The `sweep.json` of this sweep (of `shard`, if any).
     pub fn sweep_json(&self, shard: Option<Shard>) -> String {
         #[derive(Serialize)]
@@ -388,19 +444,31 @@ pub fn run(
 ) -> std::io::Result<Ended> {
     let s = sweep.templates.len();
     let total = ids.len() * s;
-    let block = (4 * rayon::current_num_threads()).max(8);
+    // enough units that every thread has a few batches of lanes
+    let block = (8 * crate::lanes::LANES * rayon::current_num_threads()).max(32);
     let mut next = from;
     while next < total {
         if stop.load(Ordering::SeqCst) {
             return Ok(Ended::Stopped(next));
         }
         let end = (next + block).min(total);
-        let done: Vec<Option<Vec<u8>>> = (next..end)
+        let tasks = sweep.tasks(ids, next..end, logs);
+        // per task, its (unit, row)s; `None` for the units of a task a stop skipped
+        let done: Vec<TaskRows> = tasks
             .into_par_iter()
-            .map(|u| (!stop.load(Ordering::SeqCst)).then(|| sweep.unit(ids[u / s], u % s, logs)).transpose())
+            .map(|task| {
+                if stop.load(Ordering::SeqCst) {
+                    return Ok(vec![None; task.len()]);
+                }
+                sweep.run_task(ids, &task, logs).map(|rows| rows.into_iter().map(Some).collect())
+            })
             .collect::<std::io::Result<_>>()?;
+        let mut rows: Vec<Option<Vec<u8>>> = vec![None; end - next];
+        for (u, row) in done.into_iter().flatten().flatten() {
+            rows[u - next] = Some(row);
+        }
         let mut bytes = vec![];
-        for r in done.iter().map_while(|r| r.as_ref()) {
+        for r in rows.iter().map_while(|r| r.as_ref()) {
             bytes.extend_from_slice(r);
             next += 1;
         }
@@ -410,6 +478,9 @@ pub fn run(
     }
     Ok(Ended::Complete)
 }
+
+/// The rows of one task, with their units (`None`: not run, a stop came first).
+type TaskRows = Vec<Option<(usize, Vec<u8>)>>;
 
 /// The rows of `runs.csv` already there that are units `0..` of `ids` in order: the number of
 /// them and the byte length they take (header included). A line that is not the next unit's

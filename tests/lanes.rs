@@ -1,0 +1,131 @@
+//! The lanes (`src/lanes`) against the single-run loop: four draws of a sweep stepped together
+//! give each draw's metrics to the bit, whatever shares its batch; a run the lanes cannot take
+//! is left to the single-run path.
+
+use ftauv::experiment::{self, RunSpec};
+use ftauv::lanes::{self, closed_loop};
+use ftauv::sweep::Sweep;
+
+fn sweep(extra: &str, base: &str) -> Sweep {
+    let text = format!(
+        r#"name = "lanes"
+scenario = "paper"
+schemes = ["ft-output", "backstepping"]
+draws = 64
+seed = 7
+[base]
+duration_s = 12.0
+{base}
+[parameters]
+distribution = "uniform"
+relative = 0.05
+[initial]
+position_m = [0.5, 0.5, 0.5]
+attitude_deg = [10.0, 10.0, 20.0]
+velocity_mps = [0.1, 0.1, 0.1]
+angular_velocity_radps = [0.05, 0.05, 0.05]
+{extra}
+"#
+    );
+    Sweep::new(ftauv::input::parse_toml(&text).unwrap(), std::path::Path::new(".")).unwrap()
+}
+
+/// The metrics as text: `Debug` prints every `f64` so that it reads back to the same bits.
+fn bits(m: &ftauv::metrics::Metrics) -> String {
+    format!("{m:?}")
+}
+
+fn single(spec: &RunSpec) -> String {
+    bits(&experiment::run_metrics(spec).unwrap())
+}
+
+fn check_equal(sw: &Sweep, draws: &[usize]) {
+    let specs: Vec<RunSpec> = draws.iter().map(|&i| sw.run_spec(i, 0)).collect();
+    let key = lanes::batch_key(&specs[0]).expect("ft-output, analytic, explicit: in lanes");
+    for s in &specs {
+        assert_eq!(lanes::batch_key(s).as_ref(), Some(&key), "the draws of one sweep batch together");
+    }
+    let refs: Vec<&RunSpec> = specs.iter().collect();
+    let got = closed_loop::run_metrics(&refs);
+    for (k, (s, g)) in specs.iter().zip(&got).enumerate() {
+        let g = g.as_ref().unwrap_or_else(|| panic!("draw {} failed in lanes", draws[k]));
+        assert_eq!(bits(g), single(s), "draw {}: lanes and single run differ", draws[k]);
+    }
+}
+
+#[test]
+fn four_draws_in_lanes_equal_four_single_runs_to_the_bit() {
+    // 1 kHz explicit, the disturbance drawn per lane (amplitude and phase)
+    let sw = sweep(
+        "[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]",
+        "control = 1000.0\ndiscretization = \"explicit\"\nlimit_force_n = 1000.0",
+    );
+    check_equal(&sw, &[0, 1, 2, 3]);
+    // the same draw in another batch, with other neighbours and another lane: the same bits
+    check_equal(&sw, &[9, 2, 33, 17]);
+    // fewer than four
+    check_equal(&sw, &[5]);
+    check_equal(&sw, &[6, 8, 40]);
+}
+
+#[test]
+fn lanes_equal_single_runs_at_a_slower_control_rate_and_norm_limits_and_the_paper_limits() {
+    // 200 Hz: the wrench held over 5 plant steps; the paper's 500 N, which saturates
+    let sw = sweep("", "control = 200.0\ndiscretization = \"explicit\"");
+    check_equal(&sw, &[0, 1, 2, 3]);
+    let text = r#"name = "norm"
+scenario = "paper"
+schemes = ["ft-output"]
+draws = 8
+seed = 3
+[base]
+duration_s = 6.0
+control = 1000.0
+discretization = "explicit"
+[parameters]
+distribution = "normal"
+relative = 0.1
+"#;
+    let mut sw = Sweep::new(ftauv::input::parse_toml(text).unwrap(), std::path::Path::new(".")).unwrap();
+    sw.base.limits.mode = ftauv::control::SaturationMode::Norm;
+    let specs: Vec<RunSpec> = (0..4)
+        .map(|i| {
+            let mut s = sw.run_spec(i, 0);
+            s.scenario.limits.mode = ftauv::control::SaturationMode::Norm;
+            s
+        })
+        .collect();
+    let refs: Vec<&RunSpec> = specs.iter().collect();
+    for (s, g) in specs.iter().zip(closed_loop::run_metrics(&refs)) {
+        assert_eq!(bits(&g.unwrap()), single(s));
+    }
+}
+
+#[test]
+fn what_the_lanes_do_not_take_is_left_to_the_single_run() {
+    let sw = sweep("", "control = 1000.0\ndiscretization = \"implicit\"");
+    assert!(lanes::batch_key(&sw.run_spec(0, 0)).is_none(), "the implicit law runs alone");
+    let sw = sweep("", "control = 1000.0\ndiscretization = \"explicit\"");
+    assert!(lanes::batch_key(&sw.run_spec(0, 1)).is_none(), "backstepping runs alone");
+    let sw = sweep("", "control = \"continuous\"");
+    assert!(lanes::batch_key(&sw.run_spec(0, 0)).is_none(), "continuous control runs alone");
+}
+
+#[test]
+fn a_lane_that_diverges_is_left_to_the_single_run_and_the_others_are_unchanged() {
+    let sw = sweep("", "control = 1000.0\ndiscretization = \"explicit\"");
+    let specs: Vec<RunSpec> = (0..4).map(|i| sw.run_spec(i, 0)).collect();
+    // lane 2: an initial spin inside the plausible region (1e4 rad/s) that RK4 at 1 ms cannot
+    // follow (its damping is too stiff): the run diverges
+    let mut broken = specs[2].clone();
+    broken.scenario.initial.omega = [9e3, 0.0, 0.0];
+    let e = experiment::run_metrics(&broken).expect_err("the single run diverges");
+    let e = format!("{:#}", anyhow::Error::from(e));
+    assert!(e.contains("diverged"), "{e}");
+    let batch = [&specs[0], &specs[1], &broken, &specs[3]];
+    let got = closed_loop::run_metrics(&batch);
+    assert!(got[2].is_none(), "the diverging lane is reported as failed");
+    for k in [0, 1, 3] {
+        assert_eq!(bits(got[k].as_ref().unwrap()), single(batch[k]), "lane {k}");
+    }
+}
