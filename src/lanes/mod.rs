@@ -16,10 +16,13 @@
 //! Anything else runs one at a time, as does a run that fails (set-up or divergence), so that
 //! its row reports the failure the single-run path reports.
 //!
-//! Why: a sweep's runs are the same arithmetic on different numbers. Four of them in the lanes
-//! of SIMD instructions cost little more than one, and the fractional powers, which were calls
-//! into the C library that cannot share an instruction, are now plain arithmetic
-//! ([`crate::power`]) that can.
+//! Why: a sweep's runs are the same arithmetic on different numbers; four of them in the lanes
+//! of SIMD instructions cost little more than one. The loop is compiled for the CPU's widest
+//! SIMD at run time (`pulp`: AVX2, else SSE2); IEEE operations give the same bits at any width.
+//! The fractional powers stay the single run's calls into the C library, lane by lane: an
+//! arithmetic `x^a` that SIMD could share made the lanes about 20 % faster but, on one value,
+//! the single run about 40 % slower (a longer dependency chain than the C library's), and it
+//! must be the same function in both for the bits to agree.
 
 pub mod closed_loop;
 pub mod f64x4;
