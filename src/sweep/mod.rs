@@ -13,9 +13,11 @@
 //! once per sweep (the nominal vehicle and the thrusters), not once per run.
 //!
 //! **Order and bytes.** Rows are written in unit order (draw-major, scheme-minor over the
-//! shard's draws): units run in parallel in blocks of a few per thread, and each block's
-//! finished prefix is appended and flushed before the next block starts. A row depends only on
-//! the spec and its unit, so the file's bytes do not depend on the thread count.
+//! shard's draws): units run in parallel in blocks of 32 per thread, and each block's
+//! finished prefix is appended and flushed before the next block starts. Within a block, up to
+//! four consecutive units of one scheme that run in lanes ([`crate::lanes`]) are one task, the
+//! others one task each. A row depends only on the spec and its unit (a unit's row is the same
+//! in lanes, in any company, or alone), so the file's bytes do not depend on the thread count.
 //!
 //! **Resume.** `sweep.json` (written first) records everything that determines the rows; a
 //! resumed sweep must produce the same `sweep.json`, keeps the complete rows of `runs.csv`
