@@ -121,14 +121,13 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let end = steps as f64 * dt;
     let mut online: Vec<OnlineMetrics> =
         (0..4).map(|_| OnlineMetrics::new(reference.clone(), &sc.limits, sc.steps_per_sample(), end)).collect();
-    let clock = crate::plant::Clock::new(0.0, dt);
+    let mut clock = crate::plant::Clock::new(0.0, dt);
     let m1 = *scheme.m1();
 
     let zero = W4 { force: super::plant::V3::zeros(), moment: super::plant::V3::zeros() };
     let (mut cmd, mut app) = (zero, zero);
     let mut xc_logged = xc;
     let mut cached: Option<(f64, W4)> = None;
-    let mut clock = clock;
     for k in 0..steps {
         let t = clock.time();
         let mut target = None;
@@ -145,14 +144,9 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
             v_hat_logged = xc_logged.v_hat(&m1, &x.q.rot());
         }
         let held = app;
-        let next =
-            rk4_step(
-                &p,
-                &x,
-                t,
-                dt,
-                |ts| if disturbed { held.add(&disturbance(&dist, &mut cached, ts)) } else { held.add(&zero) },
-            );
+        // the applied wrench held over the step, plus each lane's disturbance at the stage times
+        let tau = |ts: f64| if disturbed { held.add(&disturbance(&dist, &mut cached, ts)) } else { held.add(&zero) };
+        let next = rk4_step(&p, &x, t, dt, tau);
         let target = target.as_ref().map(|(r, d)| (r, d));
         record(
             &mut online,

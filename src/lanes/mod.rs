@@ -20,9 +20,10 @@
 //! of SIMD instructions cost little more than one. The loop is compiled for the CPU's widest
 //! SIMD at run time (`pulp`: AVX2, else SSE2); IEEE operations give the same bits at any width.
 //! The fractional powers stay the single run's calls into the C library, lane by lane: an
-//! arithmetic `x^a` that SIMD could share made the lanes about 20 % faster but, on one value,
-//! the single run about 40 % slower (a longer dependency chain than the C library's), and it
-//! must be the same function in both for the bits to agree.
+//! arithmetic `x^a` that SIMD could share made a sweep 1.5 times faster (3569 against 2373
+//! runs a minute) but, on one value, the single run 36-57 % slower (a longer dependency chain
+//! than the C library's), and it must be the same function in both for the bits to agree
+//! (README, Performance).
 
 pub mod closed_loop;
 pub mod f64x4;
