@@ -51,13 +51,6 @@ impl F4 {
         F4([f(x[0]), f(x[1]), f(x[2]), f(x[3])])
     }
 
-    /// `f` of each lane of `self` and `b`.
-    #[inline(always)]
-    pub fn zip(self, b: F4, f: impl Fn(f64, f64) -> f64) -> Self {
-        let (x, y) = (self.0, b.0);
-        F4([f(x[0], y[0]), f(x[1], y[1]), f(x[2], y[2]), f(x[3], y[3])])
-    }
-
     /// `|x|`.
     #[inline(always)]
     pub fn abs(self) -> Self {
@@ -74,12 +67,6 @@ impl F4 {
     #[inline(always)]
     pub fn signum(self) -> Self {
         self.map(f64::signum)
-    }
-
-    /// `f64::max` of each lane (the number where one is NaN).
-    #[inline(always)]
-    pub fn max(self, b: F4) -> Self {
-        self.zip(b, f64::max)
     }
 
     /// Per lane: `yes` where `mask(self)`, else `no`.

@@ -11,7 +11,7 @@
 use nalgebra::Vector3;
 
 use super::F4;
-use super::plant::{M3, P4, Q4, V3, W4, X4, cross, damping, dot, mtv, mv, restoring, splat3};
+use super::plant::{M3, P4, Q4, V3, W4, X4, cross, damping, mtv, mv, norm_squared, restoring, splat3};
 use crate::control::{FtLaws, Saturation, SaturationMode};
 use crate::math::pow_pos;
 use crate::observer::FtObserver;
@@ -241,7 +241,7 @@ fn limit(x: &V3, l: Option<f64>, mode: SaturationMode) -> V3 {
         (None, _) => *x,
         (Some(l), SaturationMode::PerAxis) => Vector3::new(clamp(x.x, l), clamp(x.y, l), clamp(x.z, l)),
         (Some(l), SaturationMode::Norm) => {
-            let n = (F4::splat(0.0) + dot(x, x)).sqrt();
+            let n = norm_squared(x).sqrt();
             let scaled = x * (F4::splat(l) / n);
             Vector3::new(
                 n.select(|n| n > l, scaled.x, x.x),

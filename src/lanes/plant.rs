@@ -51,6 +51,12 @@ pub fn dot(a: &V3, b: &V3) -> F4 {
     a.x * b.x + a.y * b.y + a.z * b.z
 }
 
+/// `|v|^2` as nalgebra's `norm_squared` computes it for a 3-vector: `0 + dot(v, v)`.
+#[inline(always)]
+pub fn norm_squared(v: &V3) -> F4 {
+    F4::splat(0.0) + dot(v, v)
+}
+
 /// `|v|` componentwise.
 #[inline(always)]
 pub fn abs3(v: &V3) -> V3 {
@@ -101,8 +107,7 @@ impl Q4 {
     /// `Quat::norm` (8).
     #[inline(always)]
     pub fn norm(&self) -> F4 {
-        // nalgebra's `norm_squared` of a 3-vector is `0 + dot`
-        (self.eta * self.eta + (F4::splat(0.0) + dot(&self.eps, &self.eps))).sqrt()
+        (self.eta * self.eta + norm_squared(&self.eps)).sqrt()
     }
 
     /// `Quat::normalized`.
@@ -338,8 +343,7 @@ pub fn rk4_step(p: &P4, x: &X4, t: f64, dt: f64, mut tau: impl FnMut(f64) -> W4)
 #[inline(always)]
 pub fn plausible(x: &X4) -> [bool; 4] {
     use crate::plant::{MAX_POSITION_M, MAX_RATE, MAX_SPEED};
-    let sq = |v: &V3| F4::splat(0.0) + dot(v, v);
-    let (r, v, w, qn) = (sq(&x.r), sq(&x.v), sq(&x.w), x.q.norm());
+    let (r, v, w, qn) = (norm_squared(&x.r), norm_squared(&x.v), norm_squared(&x.w), x.q.norm());
     std::array::from_fn(|i| {
         r.lane(i) <= MAX_POSITION_M * MAX_POSITION_M
             && v.lane(i) <= MAX_SPEED * MAX_SPEED
