@@ -326,52 +326,54 @@ impl Sweep {
 
     /// The units `units` (indices into the draws `ids` times the schemes) as tasks: batches of
     /// up to [`crate::lanes::LANES`] consecutive units of one scheme that run in lanes
-    /// ([`crate::lanes::batch_key`]; none whose log is kept), and every other unit alone. The
-    /// grouping changes no byte of any row: a unit's row is the same alone or in lanes.
-    fn tasks(&self, ids: &[usize], units: std::ops::Range<usize>, logs: Option<&Logs<'_>>) -> Vec<Vec<usize>> {
+    /// ([`crate::lanes::batch_key`]; none whose log is kept), each with the draw and the run it
+    /// was keyed by, and every other unit alone. The grouping changes no byte of any row: a
+    /// unit's row is the same alone or in lanes.
+    fn tasks(&self, ids: &[usize], units: std::ops::Range<usize>, logs: Option<&Logs<'_>>) -> Vec<Task> {
         let s = self.templates.len();
-        let mut tasks: Vec<Vec<usize>> = vec![];
+        let mut tasks: Vec<Task> = vec![];
         // the batch being filled for each scheme, with its key
-        let mut open: Vec<Option<(crate::lanes::BatchKey, Vec<usize>)>> = vec![None; s];
+        let mut open: Vec<Option<(crate::lanes::BatchKey, Vec<LaneUnit>)>> = (0..s).map(|_| None).collect();
         for u in units {
             let (i, k) = (ids[u / s], u % s);
             let logged = logs.is_some_and(|l| l.draws.contains(&i));
-            let spec = self.run_spec(i, k);
+            let draw = self.draw(i);
+            let spec = RunSpec { scenario: draw.apply(&self.base), ..self.templates[k].clone() };
             let key = if logged || spec.scenario.validate().is_err() { None } else { crate::lanes::batch_key(&spec) };
             let Some(key) = key else {
-                tasks.push(vec![u]);
+                tasks.push(Task::Alone(u));
                 continue;
             };
             match &mut open[k] {
-                Some((kk, batch)) if *kk == key => batch.push(u),
+                Some((kk, batch)) if *kk == key => batch.push((u, draw, spec)),
                 slot => {
                     if let Some((_, batch)) = slot.take() {
-                        tasks.push(batch);
+                        tasks.push(Task::Lanes(batch));
                     }
-                    *slot = Some((key, vec![u]));
+                    *slot = Some((key, vec![(u, draw, spec)]));
                 }
             }
             if open[k].as_ref().is_some_and(|(_, b)| b.len() == crate::lanes::LANES) {
-                tasks.push(open[k].take().expect("full").1);
+                tasks.push(Task::Lanes(open[k].take().expect("full").1));
             }
         }
-        tasks.extend(open.into_iter().flatten().map(|(_, b)| b));
+        tasks.extend(open.into_iter().flatten().map(|(_, b)| Task::Lanes(b)));
         tasks
     }
 
     /// The rows of one task of [`Sweep::tasks`], with their units.
-    fn run_task(&self, ids: &[usize], task: &[usize], logs: Option<&Logs<'_>>) -> std::io::Result<Vec<(usize, Vec<u8>)>> {
+    fn run_task(&self, ids: &[usize], task: &Task, logs: Option<&Logs<'_>>) -> std::io::Result<Vec<(usize, Vec<u8>)>> {
         let s = self.templates.len();
-        if let [u] = task {
-            return Ok(vec![(*u, self.unit(ids[u / s], u % s, logs)?)]);
-        }
-        let specs: Vec<RunSpec> = task.iter().map(|u| self.run_spec(ids[u / s], u % s)).collect();
-        let refs: Vec<&RunSpec> = specs.iter().collect();
+        let batch = match task {
+            Task::Alone(u) => return Ok(vec![(*u, self.unit(ids[u / s], u % s, logs)?)]),
+            Task::Lanes(batch) => batch,
+        };
+        let refs: Vec<&RunSpec> = batch.iter().map(|(_, _, spec)| spec).collect();
         let metrics = crate::lanes::closed_loop::run_metrics(&refs);
         let mut rows = vec![];
-        for ((u, spec), m) in task.iter().zip(&specs).zip(metrics) {
+        for ((u, draw, spec), m) in batch.iter().zip(metrics) {
             let row = match m {
-                Some(m) => rows::row(&self.draw(ids[u / s]), spec.scheme.name(), &Ok(m), &self.metric_columns),
+                Some(m) => rows::row(draw, spec.scheme.name(), &Ok(m), &self.metric_columns),
                 // failed in the lanes: run alone, so that its row reports the failure
                 None => self.unit(ids[u / s], u % s, logs)?,
             };
@@ -455,18 +457,13 @@ pub fn run(
         }
         let end = (next + block).min(total);
         let tasks = sweep.tasks(ids, next..end, logs);
-        // per task, its (unit, row)s; `None` for the units of a task a stop skipped
-        let done: Vec<TaskRows> = tasks
+        // per task, its (unit, row)s; none for a task a stop skipped
+        let done: Vec<Vec<(usize, Vec<u8>)>> = tasks
             .into_par_iter()
-            .map(|task| {
-                if stop.load(Ordering::SeqCst) {
-                    return Ok(vec![None; task.len()]);
-                }
-                sweep.run_task(ids, &task, logs).map(|rows| rows.into_iter().map(Some).collect())
-            })
+            .map(|task| if stop.load(Ordering::SeqCst) { Ok(vec![]) } else { sweep.run_task(ids, &task, logs) })
             .collect::<std::io::Result<_>>()?;
         let mut rows: Vec<Option<Vec<u8>>> = vec![None; end - next];
-        for (u, row) in done.into_iter().flatten().flatten() {
+        for (u, row) in done.into_iter().flatten() {
             rows[u - next] = Some(row);
         }
         let mut bytes = vec![];
@@ -481,8 +478,14 @@ pub fn run(
     Ok(Ended::Complete)
 }
 
-/// The rows of one task, with their units (`None`: not run, a stop came first).
-type TaskRows = Vec<Option<(usize, Vec<u8>)>>;
+/// A unit that runs in lanes: its index, its draw, its run.
+type LaneUnit = (usize, Draw, RunSpec);
+
+/// What one thread runs at a time: one unit alone, or up to four in lanes.
+enum Task {
+    Alone(usize),
+    Lanes(Vec<LaneUnit>),
+}
 
 /// The rows of `runs.csv` already there that are units `0..` of `ids` in order: the number of
 /// them and the byte length they take (header included). A line that is not the next unit's
