@@ -66,6 +66,7 @@ pub mod noise;
 pub mod observer;
 pub mod output;
 pub mod plant;
+pub mod power;
 pub mod provenance;
 pub mod reference;
 pub mod replay;

@@ -21,15 +21,7 @@ pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
-/// `x^a` for `x > 0`, computed as `2^(a log2 x)`.
-///
-/// About 30 % cheaper than `powf` on glibc (the controllers and observer evaluate 15 fractional
-/// powers per call), at a relative error below 1e-14 for the exponents and magnitudes used here
-/// (tested against `powf` in `tests/math.rs`).
-#[inline]
-pub fn pow_pos(x: f64, a: f64) -> f64 {
-    (a * x.log2()).exp2()
-}
+pub use crate::power::pow_pos;
 
 /// `sig^a(x) = sgn(x) |x|^a` (Sec. II-A), with `sig^a(0) = 0`.
 ///
@@ -39,10 +31,16 @@ pub fn sig(x: f64, a: f64) -> f64 {
     if x == 0.0 { 0.0 } else { x.signum() * pow_pos(x.abs(), a) }
 }
 
-/// Elementwise [`sig`] of a vector.
+/// Elementwise [`sig`] of a vector: the three powers in the lanes of one [`crate::power::pow4`]
+/// (the same bits as three calls of [`sig`]; the fourth lane repeats the third, as a constant
+/// there would let the compiler split the call into a pair and a single value).
 #[inline]
 pub fn sig_v(x: &Vector3<f64>, a: f64) -> Vector3<f64> {
-    Vector3::new(sig(x.x, a), sig(x.y, a), sig(x.z, a))
+    use crate::lanes::F4;
+    let v = F4([x.x, x.y, x.z, x.z]);
+    let p = crate::power::pow4(v.abs(), a);
+    let s = F4::from_fn(|i| if v.0[i] == 0.0 { 0.0 } else { v.0[i].signum() * p.0[i] });
+    Vector3::new(s.0[0], s.0[1], s.0[2])
 }
 
 /// Elementwise `|x_i|^a` summed: `sum_i |x_i|^a`.

@@ -68,13 +68,27 @@ proptest! {
         prop_assert!(jump <= bound * (1.0 + 1e-9) + 2e-14 * s.abs(), "jump {jump} bound {bound}");
     }
 
-    /// `pow_pos` (2^(a log2 x)) agrees with `powf` to 1e-14 relative for the magnitudes and
-    /// exponents of the paper's laws.
+    /// `pow_pos` (plain arithmetic with fused multiply-adds, `src/power.rs`) is within one ulp
+    /// of `powf` (the C library's, itself within 0.52 ulp) over the whole normal range; where
+    /// the result is subnormal (rounded twice) within two of the subnormals' ulps.
     #[test]
-    fn fast_power_matches_powf(e in -12.0..6.0f64, a in 0.3..1.5f64) {
+    fn fast_power_matches_powf(e in -300.0..300.0f64, a in 0.3..2.0f64) {
         let x = 10f64.powf(e);
         let (fast, exact) = (ftauv::math::pow_pos(x, a), x.powf(a));
-        prop_assert!(((fast - exact) / exact).abs() < 1e-14, "x = {x}, a = {a}: {fast} vs {exact}");
+        let ulps = fast.to_bits().abs_diff(exact.to_bits());
+        if exact.is_finite() && exact >= f64::MIN_POSITIVE {
+            prop_assert!(ulps <= 1, "x = {x}, a = {a}: {fast} vs {exact} ({ulps} ulps)");
+        } else {
+            prop_assert!(fast == exact || ulps <= 2, "x = {x}, a = {a}: {fast} vs {exact}");
+        }
+    }
+
+    /// Subnormal arguments, to the same bound.
+    #[test]
+    fn fast_power_of_subnormals(m in 1.0..1e8f64, a in 0.3..1.0f64) {
+        let x = m * 4.9e-324;
+        let (fast, exact) = (ftauv::math::pow_pos(x, a), x.powf(a));
+        prop_assert!(fast.to_bits().abs_diff(exact.to_bits()) <= 1, "x = {x:e}, a = {a}: {fast} vs {exact}");
     }
 
     /// Fractional powers of negative numbers (the paper's odd roots) are never NaN.

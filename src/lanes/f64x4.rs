@@ -108,6 +108,88 @@ impl Neg for F4 {
     }
 }
 
+/// The bits of four lanes, `u64` each (for [`crate::power`]: wrapping arithmetic, masks,
+/// shifts).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
+pub struct U4(pub [u64; LANES]);
+
+macro_rules! bitop {
+    ($tr:ident, $f:ident, $e:expr) => {
+        impl std::ops::$tr for U4 {
+            type Output = U4;
+            #[inline(always)]
+            fn $f(self, b: U4) -> U4 {
+                let (x, y) = (self.0, b.0);
+                let f = $e;
+                U4([f(x[0], y[0]), f(x[1], y[1]), f(x[2], y[2]), f(x[3], y[3])])
+            }
+        }
+    };
+}
+
+bitop!(Add, add, |a: u64, b: u64| a.wrapping_add(b));
+bitop!(Sub, sub, |a: u64, b: u64| a.wrapping_sub(b));
+bitop!(BitAnd, bitand, |a: u64, b: u64| a & b);
+bitop!(BitOr, bitor, |a: u64, b: u64| a | b);
+
+impl std::ops::Shr<u32> for U4 {
+    type Output = U4;
+    #[inline(always)]
+    fn shr(self, k: u32) -> U4 {
+        let x = self.0;
+        U4([x[0] >> k, x[1] >> k, x[2] >> k, x[3] >> k])
+    }
+}
+
+impl std::ops::Shl<u32> for U4 {
+    type Output = U4;
+    #[inline(always)]
+    fn shl(self, k: u32) -> U4 {
+        let x = self.0;
+        U4([x[0] << k, x[1] << k, x[2] << k, x[3] << k])
+    }
+}
+
+impl crate::power::Real for F4 {
+    type Bits = U4;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        F4::splat(x)
+    }
+    #[inline(always)]
+    fn splat_bits(b: u64) -> U4 {
+        U4([b; LANES])
+    }
+    #[inline(always)]
+    fn to_bits(self) -> U4 {
+        let x = self.0;
+        U4([x[0].to_bits(), x[1].to_bits(), x[2].to_bits(), x[3].to_bits()])
+    }
+    #[inline(always)]
+    fn from_bits(b: U4) -> Self {
+        let x = b.0;
+        F4([f64::from_bits(x[0]), f64::from_bits(x[1]), f64::from_bits(x[2]), f64::from_bits(x[3])])
+    }
+    #[inline(always)]
+    fn mul_add(self, b: F4, c: F4) -> F4 {
+        F4::from_fn(|i| self.0[i].mul_add(b.0[i], c.0[i]))
+    }
+    #[inline(always)]
+    fn select_lt(a: F4, b: F4, yes: F4, no: F4) -> F4 {
+        F4::from_fn(|i| if a.0[i] < b.0[i] { yes.0[i] } else { no.0[i] })
+    }
+    #[inline(always)]
+    fn gather(table: &[f64], i: U4) -> F4 {
+        F4::from_fn(|k| table[(i.0[k] as usize).min(table.len() - 1)])
+    }
+    #[inline(always)]
+    fn select_lt_bits(a: F4, b: F4, yes: U4, no: U4) -> U4 {
+        let f = |i: usize| if a.0[i] < b.0[i] { yes.0[i] } else { no.0[i] };
+        U4([f(0), f(1), f(2), f(3)])
+    }
+}
+
 impl num_traits::Zero for F4 {
     #[inline(always)]
     fn zero() -> Self {

@@ -13,16 +13,15 @@ use nalgebra::Vector3;
 use super::F4;
 use super::plant::{M3, P4, Q4, V3, W4, X4, cross, damping, mtv, mv, norm_squared, restoring, splat3};
 use crate::control::{FtLaws, Saturation, SaturationMode};
-use crate::math::pow_pos;
 use crate::observer::FtObserver;
+use crate::power::pow_lanes;
 use crate::reference::RefSample;
 
-/// `sig^a(x)` of each lane ([`crate::math::sig`]: `0` at `0`, else `sgn(x) |x|^a`). The powers
-/// are the single run's [`pow_pos`], lane by lane (calls into the C library: their bits are the
-/// single run's).
+/// `sig^a(x)` of each lane ([`crate::math::sig`]: `0` at `0`, else `sgn(x) |x|^a`), with the
+/// power of the four lanes in one evaluation ([`pow_lanes`]).
 #[inline(always)]
 fn sig(x: F4, a: f64) -> F4 {
-    let p = x.signum() * x.abs().map(|x| pow_pos(x, a));
+    let p = x.signum() * pow_lanes(x.abs(), a);
     x.select(|x| x == 0.0, F4::splat(0.0), p)
 }
 
@@ -44,7 +43,7 @@ fn sig_pair(x: &V3, a1: f64) -> (V3, V3) {
 #[inline(always)]
 fn sig_pair1(c: F4, a1: f64) -> (F4, F4) {
     let a = c.abs();
-    let p = a.map(|x| pow_pos(x, a1));
+    let p = pow_lanes(a, a1);
     let (s1, s2) = (c.signum() * p, c.signum() * (p * p / a));
     let zero = F4::splat(0.0);
     (a.select(|a| a > 0.0, s1, zero), a.select(|a| a > 0.0, s2, zero))

@@ -16,14 +16,12 @@
 //! Anything else runs one at a time, as does a run that fails (set-up or divergence), so that
 //! its row reports the failure the single-run path reports.
 //!
-//! Why: a sweep's runs are the same arithmetic on different numbers; four of them in the lanes
-//! of SIMD instructions cost little more than one. The loop is compiled for the CPU's widest
-//! SIMD at run time (`pulp`: AVX2, else SSE2); IEEE operations give the same bits at any width.
-//! The fractional powers stay the single run's calls into the C library, lane by lane: an
-//! arithmetic `x^a` that SIMD could share made a sweep 1.5 times faster (3569 against 2373
-//! runs a minute) but, on one value, the single run 36-57 % slower (a longer dependency chain
-//! than the C library's), and it must be the same function in both for the bits to agree
-//! (README, Performance).
+//! Why: a sweep's runs are the same arithmetic on different numbers. Four of them in the lanes
+//! of SIMD instructions cost little more than one. The fractional powers, 15 a step, were calls
+//! into the C library that cannot share an instruction (1,300 of a lane-run's 3,265
+//! instructions a step); they are now plain arithmetic ([`crate::power`]), the same code and
+//! the same bits in the lanes and in the single run, and a lane-run step is 2,294 instructions
+//! (callgrind, `examples/sweep_run.rs`).
 
 pub mod closed_loop;
 pub mod f64x4;

@@ -14,7 +14,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{Estimate, Observer, ObserverInit, ObserverState, ZModel};
-use crate::math::{Quat, pow_pos, sum_abs_pow};
+use crate::math::{Quat, sum_abs_pow};
 use crate::sensing::OutputMeasurement;
 use crate::vehicle::VehicleParams;
 
@@ -22,12 +22,15 @@ use crate::vehicle::VehicleParams;
 /// `|x|^a2 = (|x|^a1)^2 / |x|`.
 #[inline]
 fn sig_pair(x: &Vector3<f64>, a1: f64) -> (Vector3<f64>, Vector3<f64>) {
+    // the three powers in the lanes of one evaluation ([`crate::power::pow4`])
+    let v = crate::lanes::F4([x.x, x.y, x.z, x.z]);
+    let p = crate::power::pow4(v.abs(), a1);
     let mut s1 = Vector3::zeros();
     let mut s2 = Vector3::zeros();
     for i in 0..3 {
         let a = x[i].abs();
         if a > 0.0 {
-            let p = pow_pos(a, a1);
+            let p = p.0[i];
             s1[i] = x[i].signum() * p;
             s2[i] = x[i].signum() * (p * p / a);
         }

@@ -1,0 +1,41 @@
+//! A sweep's run for instruction counts under `valgrind --tool=callgrind` (repeatable, unlike
+//! wall-clock time on a shared machine): the paper scenario with the sweep's settings (1 kHz,
+//! explicit law, 1000 N), `ft-output` on the analytic plant, for `SECONDS` of simulated time,
+//! either one run (`single`: `experiment::run_metrics`) or four in the lanes (`lanes`:
+//! `lanes::closed_loop::run_metrics`). Instructions per run-step = (count - count of a 0 s
+//! run) / (runs x steps):
+//!
+//! ```sh
+//! cargo build --release --example sweep_run
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/sweep_run lanes 5
+//! ```
+use ftauv::control::Discretization;
+use ftauv::experiment::{self, RunSpec};
+use ftauv::scenario::{ControlTiming, Scenario};
+use ftauv::scheme::SchemeKind;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mode = args.next().unwrap_or_else(|| "lanes".into());
+    let seconds: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(5.0);
+    let mut sc = Scenario::paper();
+    sc.duration_s = seconds;
+    sc.limits.force_n = Some(1000.0);
+    sc.control = ControlTiming::Sampled { rate_hz: 1000.0, discretization: Discretization::Explicit };
+    let spec = RunSpec::analytic(SchemeKind::FtOutput, sc);
+    match mode.as_str() {
+        "single" => {
+            let m = experiment::run_metrics(&spec).expect("the paper scenario runs");
+            println!("1 run of {seconds} s: tail e_r {:e}", m.tail20_mean.e_r);
+        }
+        "lanes" => {
+            let m = ftauv::lanes::closed_loop::run_metrics(&[&spec, &spec, &spec, &spec]);
+            let m = m[0].as_ref().expect("the paper scenario runs");
+            println!("4 runs of {seconds} s in lanes: tail e_r {:e}", m.tail20_mean.e_r);
+        }
+        other => {
+            eprintln!("error: mode {other:?}: expected `single` or `lanes`");
+            std::process::exit(2);
+        }
+    }
+}
