@@ -47,11 +47,11 @@ pub struct Roughness {
 }
 
 #[derive(Clone, Copy, Debug, Default)]
-struct Sums {
-    tv: f64,
-    flips: usize,
-    steps: usize,
-    max_step: f64,
+pub(crate) struct Sums {
+    pub(crate) tv: f64,
+    pub(crate) flips: usize,
+    pub(crate) steps: usize,
+    pub(crate) max_step: f64,
 }
 
 impl Sums {
@@ -95,11 +95,12 @@ impl Roughness {
 #[derive(Clone, Copy, Debug)]
 pub struct RoughnessAcc {
     tail_from: f64,
-    first: Option<f64>,
-    prev: Option<(f64, Wrench)>,
+    pub(crate) first: Option<f64>,
+    pub(crate) prev: Option<(f64, Wrench)>,
     /// The time of the first sample in the tail.
-    tail_t: Option<f64>,
-    sums: [Sums; 4],
+    pub(crate) tail_t: Option<f64>,
+    /// Force, moment, force over the tail, moment over the tail.
+    pub(crate) sums: [Sums; 4],
 }
 
 impl RoughnessAcc {

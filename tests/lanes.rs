@@ -7,6 +7,10 @@ use ftauv::lanes::{self, closed_loop};
 use ftauv::sweep::Sweep;
 
 fn sweep(extra: &str, base: &str) -> Sweep {
+    sweep_of(extra, base, 12.0)
+}
+
+fn sweep_of(extra: &str, base: &str, duration_s: f64) -> Sweep {
     let text = format!(
         r#"name = "lanes"
 scenario = "paper"
@@ -14,7 +18,7 @@ schemes = ["ft-output", "backstepping"]
 draws = 64
 seed = 7
 [base]
-duration_s = 12.0
+duration_s = {duration_s}
 {base}
 [parameters]
 distribution = "uniform"
@@ -66,6 +70,12 @@ fn four_draws_in_lanes_equal_four_single_runs_to_the_bit() {
     // fewer than four
     check_equal(&sw, &[5]);
     check_equal(&sw, &[6, 8, 40]);
+    // a run longer than the 20 s tail: records before and in the tail, settle clocks that
+    // start, stop and hold
+    let sw = sweep_of("", "control = 1000.0\ndiscretization = \"explicit\"\nlimit_force_n = 1000.0", 30.0);
+    check_equal(&sw, &[0, 1, 2, 3]);
+    let m = closed_loop::run_metrics(&[&sw.run_spec(0, 0)]).remove(0).expect("runs");
+    assert!(m.settle_s.e_r_005.is_some() && m.tail20_mean.e_r < 0.05, "{m:?}");
 }
 
 #[test]

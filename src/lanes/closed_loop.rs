@@ -1,23 +1,22 @@
 //! The sampled closed loop of [`crate::runner`] for four runs of `ft-output` at once: at every
 //! control instant sense -> reference -> (46), (47) -> saturate -> observer (42) by one
 //! forward-Euler step of the sample period; between them the applied wrench is held; the plant
-//! (24)-(25) takes RK4 steps of `dt` with the disturbance at its stage times. Each lane's
-//! records go to its own [`OnlineMetrics`], exactly as the single-run loop hands them over
-//! (the same record, the same desired motion at control instants), so each lane's metrics are
-//! that run's to the bit.
+//! (24)-(25) takes RK4 steps of `dt` with the disturbance at its stage times. The records go
+//! to the lanes' accumulator ([`Metrics4`]) with what the single-run loop hands its
+//! [`crate::metrics::online::OnlineMetrics`] (the same record, the same desired motion at
+//! control instants), so each lane's metrics are that run's to the bit.
 
 use std::sync::Arc;
 
 use super::F4;
 use super::ft_output::{Desired4, FtOutput4, Z4};
+use super::metrics::{Metrics4, Sample4};
 use super::plant::{P4, W4, X4, from_lanes3, lane3, plausible, rk4_step};
 use crate::control::{Discretization, FtLaws};
 use crate::experiment::RunSpec;
-use crate::log::Record;
 use crate::math::sgn_nonzero;
 use crate::metrics::Metrics;
-use crate::metrics::online::OnlineMetrics;
-use crate::observer::{Estimate, FtObserver};
+use crate::observer::FtObserver;
 use crate::plant::PlantState;
 use crate::reference::{Reference, Target};
 
@@ -119,8 +118,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
 
     let steps = sc.steps();
     let end = steps as f64 * dt;
-    let mut online: Vec<OnlineMetrics> =
-        (0..4).map(|_| OnlineMetrics::new(reference.clone(), &sc.limits, sc.steps_per_sample(), end)).collect();
+    let mut online = Metrics4::new(&sc.limits, sc.steps_per_sample(), end);
     let mut clock = crate::plant::Clock::new(0.0, dt);
     let m1 = *scheme.m1();
 
@@ -150,8 +148,8 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         let target = target.as_ref().map(|(r, d)| (r, d));
         record(
             &mut online,
-            &alive,
             &*reference,
+            &m1,
             Rec { t, x: &x, z1: &xc_logged.z1, v_hat: &v_hat_logged, cmd: &cmd, app: &app, target },
         );
         let ok = plausible(&next);
@@ -178,11 +176,11 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let (rs, des, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
     record(
         &mut online,
-        &alive,
         &*reference,
+        &m1,
         Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some((&rs, &des)) },
     );
-    online.into_iter().zip(alive).take(specs.len()).map(|(o, a)| a.then(|| o.finish())).collect()
+    (0..specs.len()).map(|i| alive[i].then(|| online.finish(i))).collect()
 }
 
 /// sense -> target -> command -> saturate at `(t, x)` with the observer state `xc`
@@ -220,21 +218,32 @@ fn disturbance(dist: &[crate::disturbance::Disturbance; 4], cached: &mut Option<
     }
 }
 
-/// A record per live lane: the state at `t`, the estimate, the wrenches, and at a control
-/// instant the desired motion the scheme derived there (the single-run loop's `Target`).
-fn record(online: &mut [OnlineMetrics], alive: &[bool; 4], reference: &dyn Reference, rec: Rec<'_>) {
-    let rs_t;
-    let rs = match rec.target {
-        Some((rs, _)) => rs,
+/// A record of every lane (a lane that failed is recorded too, and its metrics are dropped):
+/// the state at `t`, the estimate, the wrenches, and the desired motion at each lane's state:
+/// at a control instant the one the scheme derived there (the single-run loop's `Target`), else
+/// derived here (`Sample::new`'s `Tracking::new`).
+#[inline(always)]
+fn record(online: &mut Metrics4, reference: &dyn Reference, m1: &super::plant::V3, rec: Rec<'_>) {
+    let own;
+    let (rs, des) = match rec.target {
+        Some(target) => target,
         None => {
-            rs_t = reference.at(rec.t);
-            &rs_t
+            let rs = reference.at(rec.t);
+            let des = Desired4::new(&rs, m1, &rec.x.q, &rec.x.w);
+            own = (rs, des);
+            (&own.0, &own.1)
         }
     };
-    for i in (0..4).filter(|&i| alive[i]) {
-        let est = Some(Estimate { r_hat: lane3(rec.z1, i), v_hat: lane3(rec.v_hat, i) });
-        let r = Record::new(rec.t, &rec.x.lane(i), est, rec.cmd.lane(i), rec.app.lane(i));
-        let tracking = rec.target.map(|(_, d)| d.tracking(i));
-        online[i].push(&r, rs, tracking.as_ref());
-    }
+    online.push(&Sample4 {
+        t: rec.t,
+        x: rec.x,
+        r_d: &rs.r_d,
+        e_q: &des.e_q,
+        v_d: &des.v_d,
+        omega_d: &des.omega_d,
+        r_hat: rec.z1,
+        v_hat: rec.v_hat,
+        cmd: rec.cmd,
+        app: rec.app,
+    });
 }

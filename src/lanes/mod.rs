@@ -7,7 +7,8 @@
 //!   nalgebra);
 //! - [`plant`]: (9), (10), (24), (25), (19) and the RK4 step;
 //! - [`ft_output`]: (26)-(32), (46), (47), the saturation and the observer (42)-(44);
-//! - [`closed_loop`]: the sampled loop of [`crate::runner`] and the runs' online metrics.
+//! - [`metrics`]: the runs' online metrics ([`crate::metrics::MetricsAcc`] in lanes);
+//! - [`closed_loop`]: the sampled loop of [`crate::runner`].
 //!
 //! What runs in lanes ([`batch_key`]): `ft-output` on the analytic plant in still water, ideal
 //! sensors, the wrench at the CG (no thrusters), control sampled with the explicit law. Runs
@@ -26,6 +27,7 @@
 pub mod closed_loop;
 pub mod f64x4;
 pub mod ft_output;
+pub mod metrics;
 pub mod plant;
 
 pub use f64x4::{F4, LANES};

@@ -136,11 +136,11 @@ pub fn settle_time(t: &[f64], values: impl IntoIterator<Item = f64>, threshold: 
 
 /// [`settle_time`] one sample at a time.
 #[derive(Clone, Copy, Debug)]
-struct Settle {
+pub(crate) struct Settle {
     threshold: f64,
     /// The time of the first sample after the last one not below the threshold, if the latest
     /// sample is below it.
-    since: Option<f64>,
+    pub(crate) since: Option<f64>,
 }
 
 impl Settle {
@@ -171,10 +171,10 @@ pub(crate) fn tail_from(end: f64) -> f64 {
 
 /// Sum, count and maximum of the six norms over the tail.
 #[derive(Clone, Copy, Debug)]
-struct TailAcc {
-    sum: [f64; 6],
-    max: [f64; 6],
-    n: usize,
+pub(crate) struct TailAcc {
+    pub(crate) sum: [f64; 6],
+    pub(crate) max: [f64; 6],
+    pub(crate) n: usize,
 }
 
 impl TailAcc {
@@ -192,23 +192,24 @@ impl TailAcc {
 
 /// The metrics of a run, one sample at a time: what [`Metrics::from_log`] computes from a whole
 /// log, and what [`online::OnlineMetrics`] computes while the run goes, without keeping it (one
-/// code path for both, so they agree to the bit).
+/// code path for both, so they agree to the bit). [`crate::lanes::metrics::Metrics4`] holds the
+/// same sums for four runs in lanes and finishes each lane here (hence the crate-visible fields).
 #[derive(Clone, Debug)]
 pub struct MetricsAcc {
     saturation: Saturation,
     every: usize,
     tail_from: f64,
     hold: f64,
-    last_t: f64,
-    count: usize,
-    has_est: Option<bool>,
-    settle: [Settle; 4],
-    tail: TailAcc,
-    sat: (usize, usize),
-    peak_cmd: Peak,
-    peak_app: Peak,
-    final_e_eta: f64,
-    rough: crate::roughness::RoughnessAcc,
+    pub(crate) last_t: f64,
+    pub(crate) count: usize,
+    pub(crate) has_est: Option<bool>,
+    pub(crate) settle: [Settle; 4],
+    pub(crate) tail: TailAcc,
+    pub(crate) sat: (usize, usize),
+    pub(crate) peak_cmd: Peak,
+    pub(crate) peak_app: Peak,
+    pub(crate) final_e_eta: f64,
+    pub(crate) rough: crate::roughness::RoughnessAcc,
     /// The latest record's applied wrench if it was not a control instant (the final record is
     /// one whatever its index).
     pending_rough: Option<(f64, crate::wrench::Wrench)>,
