@@ -91,18 +91,6 @@ impl Desired4 {
             mv(&rot, &(cross(w, &m1vd) - m1.component_mul(&cross(w, &v_d)) + m1.component_mul(&mv(&rt, &splat3(&rs.r_d_ddot)))));
         Desired4 { rot, e_q, v_d, omega_d, omega_d_dot, z2d, z2d_dot }
     }
-
-    /// Lane `i`'s part that the metrics read ([`crate::reference::Tracking`]).
-    #[inline(always)]
-    pub fn tracking(&self, i: usize) -> crate::reference::Tracking {
-        let l = |v: &V3| super::plant::lane3(v, i);
-        crate::reference::Tracking {
-            e_q: self.e_q.lane(i),
-            v_d: l(&self.v_d),
-            omega_d: l(&self.omega_d),
-            omega_d_dot: l(&self.omega_d_dot),
-        }
-    }
 }
 
 /// The observer state `(z^1, z^2)` in lanes ([`crate::observer::ObserverState`]).
