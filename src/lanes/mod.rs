@@ -19,7 +19,7 @@
 //!
 //! Why: a sweep's runs are the same arithmetic on different numbers. Four of them in the lanes
 //! of SIMD instructions cost little more than one. The fractional powers, 15 a step, were calls
-//! into the C library that cannot share an instruction (1,300 of a lane-run's 3,265
+//! into the C library that cannot share an instruction (1,300 of a lane-run's 3,222
 //! instructions a step); they are now plain arithmetic ([`crate::power`]), the same code and
 //! the same bits in the lanes and in the single run: 2,294 instructions a lane-run step; with
 //! the metrics in lanes too ([`metrics`]), 1,702 (callgrind, `examples/sweep_run.rs`; the single
