@@ -118,7 +118,8 @@ fn thrusters(c: &mut Criterion) {
 
 /// Actuation per plant step: an 8-thruster allocation (QP and pseudo-inverse, on a reachable and
 /// on an out-of-reach wrench), the thrusters' response (set, thrusts at a stage, finish), and the
-/// current's flow at a stage; and one analytic plant step in a current against one in still water.
+/// current's flow at a stage; the Sec. V-B disturbance at a stage time; and one analytic plant
+/// step in a current against one in still water.
 fn actuation(c: &mut Criterion) {
     #[cfg(feature = "mujoco")]
     thrusters(c);
@@ -128,6 +129,8 @@ fn actuation(c: &mut Criterion) {
     c.bench_function("current flow at a stage (Gauss-Markov, piecewise linear)", |b| {
         b.iter(|| black_box(current.flow(black_box(12.345), &q)))
     });
+    let d = ftauv::disturbance::Disturbance { scale: 0.7, phase_s: 1.3, ..ftauv::disturbance::Disturbance::paper() };
+    c.bench_function("disturbance tau_d(t) of Sec. V-B (one stage time)", |b| b.iter(|| black_box(d.at(black_box(12.345)))));
     let p = sc.uncertainty.apply(&VehicleParams::kambara()).unwrap();
     let mut input = HeldForces(StageForces {
         control: Wrench::new(Vector3::new(300.0, -200.0, 50.0), Vector3::new(10.0, -5.0, 8.0)),
@@ -190,7 +193,8 @@ fn whole_scenario(c: &mut Criterion) {
 /// A sweep's runs (issue 13's target: 5000 paper-length finite-time runs a minute on the 2-core
 /// machine): `experiment::run_metrics` (the metrics online, no log) against `experiment::run`
 /// (log, then metrics) for one run, and a block of runs through `sweep::run` on every core, whose
-/// throughput criterion reports (elements/s; x 60 for runs per minute).
+/// throughput criterion reports (elements/s; x 60 for runs per minute), without the disturbance
+/// and with it drawn as in `sweeps/paper-robustness.toml`.
 fn sweep_runs(c: &mut Criterion) {
     use criterion::Throughput;
     use ftauv::control::Discretization;
@@ -207,6 +211,8 @@ fn sweep_runs(c: &mut Criterion) {
     g.bench_function("four runs in lanes, metrics online (lanes::closed_loop)", |b| {
         b.iter(|| black_box(ftauv::lanes::closed_loop::run_metrics(&four)))
     });
+    // a sweep's runs through `sweep::run` on all threads, undisturbed (the paper's Sec. V-A) and
+    // with the Sec. V-B disturbance drawn in amplitude and phase (`sweeps/paper-robustness.toml`)
     let text = r#"name = "bench"
 scenario = "paper"
 schemes = ["ft-output"]
@@ -222,22 +228,25 @@ relative = 0.03
 [initial]
 position_m = [0.5, 0.5, 0.5]
 "#;
-    let sw = ftauv::sweep::Sweep::new(ftauv::input::parse_toml(text).unwrap(), std::path::Path::new(".")).unwrap();
-    let ids = sw.ids(None);
-    let block = 4 * rayon::current_num_threads();
-    g.throughput(Throughput::Elements(block as u64));
-    let mut from = 0;
-    g.bench_function(format!("{block} runs on {} threads (sweep::run)", rayon::current_num_threads()), |b| {
-        b.iter(|| {
-            let mut out = vec![];
-            let stop = std::sync::atomic::AtomicBool::new(false);
-            // a fresh block of draws each time (the first 992 of 1000, cycled)
-            let block_ids = &ids[from..from + block];
-            from = (from + block) % (ids.len() - ids.len() % block);
-            black_box(ftauv::sweep::run(&sw, block_ids, 0, &mut out, &stop, None, |_| {}).unwrap());
-            black_box(out)
-        })
-    });
+    let disturbed = format!("{text}[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]\n");
+    for (name, text) in [("", text.to_string()), (", disturbed", disturbed)] {
+        let sw = ftauv::sweep::Sweep::new(ftauv::input::parse_toml(&text).unwrap(), std::path::Path::new(".")).unwrap();
+        let ids = sw.ids(None);
+        let block = 4 * rayon::current_num_threads();
+        g.throughput(Throughput::Elements(block as u64));
+        let mut from = 0;
+        g.bench_function(format!("{block} runs on {} threads (sweep::run){name}", rayon::current_num_threads()), |b| {
+            b.iter(|| {
+                let mut out = vec![];
+                let stop = std::sync::atomic::AtomicBool::new(false);
+                // a fresh block of draws each time (the first 992 of 1000, cycled)
+                let block_ids = &ids[from..from + block];
+                from = (from + block) % (ids.len() - ids.len() % block);
+                black_box(ftauv::sweep::run(&sw, block_ids, 0, &mut out, &stop, None, |_| {}).unwrap());
+                black_box(out)
+            })
+        });
+    }
     g.finish();
 }
 
