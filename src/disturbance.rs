@@ -130,7 +130,7 @@ mod tests {
 
     /// The recurrence against an accurate reference on 10^6 times of a paper run (0 to 100 s,
     /// plus phase shifts up to 2 pi), on 10^6 times over the whole allowed range [-1e6, 1e6],
-    /// and where `sin t` or `cos t` is near 0 (the recurrence's worst case).
+    /// and at and next to the multiples of pi/2 (where `sin t` and `cos t` are 0 or 1).
     #[test]
     fn harmonics_agree_with_an_accurate_reference() {
         let paper = worst((0..1_000_000).map(|i| i as f64 * 1.063e-4));
