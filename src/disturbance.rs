@@ -103,8 +103,7 @@ mod tests {
 
     /// `sin k t` and `cos k t` with `k t` carried exactly (`hi + lo`, the product's rounding
     /// error by FMA) and the library's `sin`/`cos` of `hi` corrected to first order in `lo`:
-    /// a reference accurate to an ulp, unlike `(k * t).sin()`, whose rounded argument alone is
-    /// off by up to `ulp(k t) / 2` (6e-14 at `k t = 600`, 5e-10 at 6e6).
+    /// a reference accurate to an ulp, unlike `(k * t).sin()` (see [`Disturbance::at`]).
     fn reference(k: f64, t: f64, phase: f64) -> (f64, f64) {
         let kt = k * t;
         let hi = kt + phase;
