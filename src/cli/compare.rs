@@ -49,7 +49,7 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
     }
     a.overrides.check().map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
     let dir = crate::output::OutDir::open(&a.out).map_err(super::output_failure)?;
-    eprintln!(
+    crate::errln!(
         "comparing the analytic and the MuJoCo plant (open loop at 10, 1, 0.1 ms; closed loop on {0}, {0}-disturbed) ...",
         scenario.name
     );
@@ -57,8 +57,8 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
     crate::compare::write(&report, &dir).map_err(Failure::Runtime)?;
     // a complete report, whatever its verdict
     dir.finish().map_err(Failure::Runtime)?;
-    print!("{}", summary(&report));
-    println!(
+    crate::out!("{}", summary(&report));
+    crate::outln!(
         "wrote {}/compare.json, compare.md, open_loop_trajectories.png, open_loop_differences.png, manifest.json",
         a.out.display()
     );

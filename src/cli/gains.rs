@@ -48,9 +48,9 @@ pub fn gains(a: &GainsArgs) -> Result<(), Failure> {
     };
     let b = Bounds::compute(&sc.scheme.finite_time, &nominal.m1, &err).map_err(|e| Failure::Usage(e.into()))?;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&b).map_err(|e| Failure::Runtime(e.into()))?);
+        crate::outln!("{}", serde_json::to_string_pretty(&b).map_err(|e| Failure::Runtime(e.into()))?);
     } else {
-        print!("{}", report::print_gains(&sc.scheme.finite_time, &b));
+        crate::out!("{}", report::print_gains(&sc.scheme.finite_time, &b));
     }
     Ok(())
 }

@@ -50,7 +50,7 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     let plant = PlantSetup::new(kind, coupling, Some(&a.model)).map_err(super::experiment_failure)?;
     let schemes = SchemeKind::PAPER;
     let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
-    eprintln!(
+    crate::errln!(
         "running {} schemes x {} cases on the {} plant ({}), {} s each ...",
         schemes.len(),
         cases.len(),
@@ -75,19 +75,19 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
-    print!("{}", report::summary_table(&refs));
+    crate::out!("{}", report::summary_table(&refs));
     let mut seen = vec![];
     for o in &outcomes {
         let l = o.spec.scenario.limits.force_n;
         if !seen.contains(&l) {
             seen.push(l);
-            println!("{}", report::feasibility_line(o));
+            crate::outln!("{}", report::feasibility_line(o));
         }
     }
     for w in outcomes.iter().filter_map(report::chatter_warning) {
-        eprintln!("{w}");
+        crate::errln!("{w}");
     }
-    println!(
+    crate::outln!(
         "{} runs in {:.1} s; wrote {}/summary.md, report.html, summaries.json, manifest.json and <case>/<scheme>/{{timeseries.csv, summary.json, scenario.toml}}, <case>/{{trajectory_3d, error_norms}}.{{svg, png}}",
         outcomes.len(),
         elapsed.as_secs_f64(),

@@ -221,9 +221,9 @@ pub(crate) fn record_failure(dir: OutDir, spec: &RunSpec, e: ExperimentError) ->
     let (Failure::Usage(err) | Failure::Runtime(err)) = &failure;
     let recorded = written.and_then(|details| dir.fail(&format!("{err:#}"), details));
     if let Err(w) = recorded {
-        eprintln!("warning: could not record the failure: {w:#}");
+        crate::errln!("warning: could not record the failure: {w:#}");
     } else if kept {
-        eprintln!("the trajectory up to the failure is in the output directory (timeseries.csv, failure.json)");
+        crate::errln!("the trajectory up to the failure is in the output directory (timeseries.csv, failure.json)");
     }
     failure
 }
@@ -254,7 +254,7 @@ pub(crate) fn run_study(
         Err(failed) => {
             let msg = format!("{} run(s) failed: {}", failed.len(), failed.join("; "));
             if let Err(w) = dir.fail(&msg, serde_json::json!({ "failed": failed })) {
-                eprintln!("warning: could not record the failure: {w:#}");
+                crate::errln!("warning: could not record the failure: {w:#}");
             }
             Err(Failure::Runtime(anyhow::anyhow!("{msg}")))
         }
@@ -271,7 +271,7 @@ fn report_gains(msg: &str, strict: bool) -> Result<(), Failure> {
     if strict {
         return Err(Failure::Usage(anyhow::anyhow!("{msg} (--strict-gains)")));
     }
-    eprintln!(
+    crate::errln!(
         "warning: {msg}; the bounds are sufficient, not necessary, so the run goes on (--strict-gains makes this an error)"
     );
     Ok(())
@@ -301,11 +301,38 @@ fn gains_warning(spec: &RunSpec) -> Option<String> {
     ))
 }
 
-/// The command, with negative numbers accepted as values (`--uncertainty -0.1` reaches the
-/// value check instead of being read as a flag).
-fn command() -> clap::Command {
+/// Whether `a` takes a number (or a value that may be one: a rate, a limit, a shard, a size):
+/// such a value may start with `-`.
+fn numeric(a: &clap::Arg) -> bool {
+    use std::any::TypeId;
+    let t = a.get_value_parser().type_id();
+    [
+        TypeId::of::<f64>(),
+        TypeId::of::<f32>(),
+        TypeId::of::<u64>(),
+        TypeId::of::<u32>(),
+        TypeId::of::<u16>(),
+        TypeId::of::<u8>(),
+        TypeId::of::<usize>(),
+        TypeId::of::<i64>(),
+        TypeId::of::<i32>(),
+        TypeId::of::<(u32, u32)>(),
+        TypeId::of::<ControlTiming>(),
+        TypeId::of::<overrides::LimitArg>(),
+        TypeId::of::<crate::sweep::Shard>(),
+    ]
+    .iter()
+    .any(|id| t == *id)
+}
+
+/// The command, with negative numbers accepted as values: `--uncertainty -0.1`, `--dt -1e-3` and
+/// `--dt -inf` reach the value check instead of being read as flags (clap's own
+/// `allow_negative_numbers` knows neither exponents with a sign nor `inf`).
+pub(crate) fn command() -> clap::Command {
     fn negatives(c: clap::Command) -> clap::Command {
-        c.allow_negative_numbers(true).mut_subcommands(negatives)
+        c.allow_negative_numbers(true)
+            .mut_args(|a| if a.get_action().takes_values() && numeric(&a) { a.allow_hyphen_values(true) } else { a })
+            .mut_subcommands(negatives)
     }
     negatives(Cli::command())
 }
@@ -319,21 +346,21 @@ pub fn main() -> ExitCode {
             let code = e.exit_code();
             let text = e.render().to_string();
             if code == 0 {
-                print!("{text}");
+                crate::out!("{text}");
             } else {
-                eprint!("{}", crate::input::echo::shorten_message(&text) + "\n");
+                crate::errout!("{}", crate::input::echo::shorten_message(&text) + "\n");
             }
             return ExitCode::from(code as u8);
         }
     };
     if let Err(e) = crate::output::signals::install() {
-        eprintln!("warning: cannot handle interrupts ({e}): an interrupted run leaves temporary files");
+        crate::errln!("warning: cannot handle interrupts ({e}): an interrupted run leaves temporary files");
     }
     // at start-up: the MuJoCo library must be the 2.2.2 the bindings were generated for, and its
     // error and warning handlers are installed before anything else can call into it
     #[cfg(feature = "mujoco")]
     if let Err(e) = crate::mujoco::init() {
-        eprintln!("error: {e}");
+        crate::errln!("error: {e}");
         return ExitCode::from(2);
     }
     let result = match cli.command {
@@ -351,14 +378,14 @@ pub fn main() -> ExitCode {
         Some(Command::Schemes) => {
             for name in crate::scheme::registry::names() {
                 if let Ok(d) = crate::scheme::registry::find(&name) {
-                    println!("{name:<26} {}", d.about());
+                    crate::outln!("{name:<26} {}", d.about());
                 }
             }
             Ok(())
         }
         Some(Command::Scenario { scenario }) => match crate::scenario::Scenario::load(&scenario) {
             Ok(s) => {
-                print!("{}", s.to_toml());
+                crate::out!("{}", s.to_toml());
                 Ok(())
             }
             Err(e) => Err(Failure::Usage(e.into())),
@@ -371,7 +398,7 @@ pub fn main() -> ExitCode {
             let code = f.code();
             let (Failure::Usage(e) | Failure::Runtime(e)) = f;
             // whatever a message quotes of the user's input, it stays readable
-            eprintln!("error: {}", crate::input::echo::shorten_message(&format!("{e:#}")));
+            crate::errln!("error: {}", crate::input::echo::shorten_message(&format!("{e:#}")));
             ExitCode::from(code)
         }
     }

@@ -43,7 +43,7 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     a.plant.check()?;
     let plant = a.plant.setup()?;
     let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
-    eprintln!(
+    crate::errln!(
         "running {} schemes x {} sensor sets ({} runs of {} s) on the {} plant ...",
         schemes.len(),
         noise::SCALES.len() + 1,
@@ -62,10 +62,10 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     let report = NoiseReport { plant: plant.name(), scenario: &base.name, sensors, rows: &rows, provenance: &provenance };
     noise_report::write(&dir, &report, &schemes).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
-    println!("{:<26} {:>10} {:>12} {:>12} {:>12} {:>8}", "scheme", "sensors", "tail e_r m", "tail r~ m", "TV F N/s", "sat F");
+    crate::outln!("{:<26} {:>10} {:>12} {:>12} {:>12} {:>8}", "scheme", "sensors", "tail e_r m", "tail r~ m", "TV F N/s", "sat F");
     let e = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.2e}"));
     for r in &rows {
-        println!(
+        crate::outln!(
             "{:<26} {:>10} {:>12} {:>12} {:>12} {:>8}",
             r.scheme.name(),
             r.scale.map_or("ideal".into(), |v| format!("x{}", crate::input::num(v))),
@@ -76,7 +76,7 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
         );
     }
     let failed = rows.iter().filter(|r| r.run.failure.is_some()).count();
-    println!(
+    crate::outln!(
         "{} runs in {:.1} s ({failed} failed); wrote {}/report.md, noise.csv, noise.json, noise.png (and SVG), manifest.json",
         rows.len(),
         t0.elapsed().as_secs_f64(),

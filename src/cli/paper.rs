@@ -83,7 +83,7 @@ fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<cr
     args.model = Some(model.to_path_buf());
     args.vehicle = None;
     let plant = args.setup()?;
-    eprintln!("running the thruster section ({} cases) on the {} plant ...", cases.len(), plant.name());
+    crate::errln!("running the thruster section ({} cases) on the {} plant ...", cases.len(), plant.name());
     let schemes = [SchemeKind::FtOutput, SchemeKind::Backstepping, SchemeKind::Pid];
     let (dir, outcomes) = super::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
     let labels: Vec<&str> = thruster_report::CASES.iter().map(|(l, _)| *l).collect();
@@ -130,7 +130,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         SchemeKind::Pid,
     ];
     let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
-    eprintln!(
+    crate::errln!(
         "running finite-time vs backstepping (the two other observer/law pairings and the PID baseline) in {} cases on the {} plant ...",
         cases.len(),
         plant.name()
@@ -169,7 +169,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     for c in &long {
         c.scenario.validate().map_err(|e| Failure::Usage(e.into()))?;
     }
-    eprintln!("running the {} feasible cases again over {LONGER} times the horizon ...", long.len());
+    crate::errln!("running the {} feasible cases again over {LONGER} times the horizon ...", long.len());
     let (dir, long_outcomes) =
         super::run_study(dir, &plant, &[SchemeKind::FtOutput, SchemeKind::Backstepping], &long, a.overrides.strict_gains)?;
     let long_labels: Vec<(String, bool)> = long.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
@@ -190,7 +190,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         }
         Some(Err(why)) => {
             md.push_str(&format!("## On thrusters, and in a current\n\nLeft out: {why}.\n"));
-            eprintln!("note: the thruster section is left out: {why}");
+            crate::errln!("note: the thruster section is left out: {why}");
             dir
         }
     };
@@ -209,21 +209,21 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
-    print!("{}", crate::report::summary_table(&refs));
+    crate::out!("{}", crate::report::summary_table(&refs));
     for c in &pairs {
-        println!("{}", paper_report::claims(c));
+        crate::outln!("{}", paper_report::claims(c));
     }
     for c in &long_pairs {
-        println!("{}", paper_report::claims(c));
+        crate::outln!("{}", paper_report::claims(c));
     }
     if !thruster_outcomes.is_empty() {
         let refs: Vec<_> = thruster_outcomes.iter().collect();
-        print!("{}", crate::report::summary_table(&refs));
+        crate::out!("{}", crate::report::summary_table(&refs));
     }
     for w in outcomes.iter().chain(&thruster_outcomes).filter_map(crate::report::chatter_warning) {
-        eprintln!("{w}");
+        crate::errln!("{w}");
     }
-    println!(
+    crate::outln!(
         "wrote {}/report.md, report.html, manifest.json and the figures under {}/<case>/figures/",
         a.out.display(),
         a.out.display()

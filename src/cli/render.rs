@@ -190,7 +190,7 @@ mod imp {
         match result {
             Ok(()) => {
                 dir.finish().map_err(runtime)?;
-                println!(
+                crate::outln!(
                     "{} frames ({w} x {h}, {} fps, x{}) of {}; wrote {}/{}render.json, manifest.json",
                     frames.len(),
                     a.fps,

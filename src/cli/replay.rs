@@ -78,7 +78,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         )));
     }
     if (steps - steps.round()).abs() > 1e-6 {
-        eprintln!(
+        crate::errln!(
             "warning: the input spans {} s, not a whole number of steps of --dt {} s: the replay ends at {} s",
             t1 - t0,
             a.dt,
@@ -132,7 +132,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         .map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let last = rows.last().expect("at least one row");
-    println!(
+    crate::outln!(
         "replayed {} rows over [{t0}, {t1}] s on the {} plant in {} steps of {} s; final r = [{:.6}, {:.6}, {:.6}] m; wrote {}/trajectory.csv, replay.json",
         log.rows.len(),
         setup.name(),

@@ -60,15 +60,15 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         Ok(outcome) => {
             report::write_run(&outcome, &dir, Path::new("")).map_err(Failure::Runtime)?;
             dir.finish().map_err(Failure::Runtime)?;
-            print!("{}", report::summary_table(&[&outcome]));
-            println!("{}", report::feasibility_line(&outcome));
+            crate::out!("{}", report::summary_table(&[&outcome]));
+            crate::outln!("{}", report::feasibility_line(&outcome));
             if let Some(t) = report::thruster_line(&outcome) {
-                println!("{t}");
+                crate::outln!("{t}");
             }
             if let Some(w) = report::chatter_warning(&outcome) {
-                eprintln!("{w}");
+                crate::errln!("{w}");
             }
-            println!("wrote {}/{{timeseries.csv, summary.json, scenario.toml, manifest.json}}", out.display());
+            crate::outln!("wrote {}/{{timeseries.csv, summary.json, scenario.toml, manifest.json}}", out.display());
             Ok(())
         }
         Err(e) => Err(super::record_failure(dir, &spec, e)),

@@ -54,7 +54,7 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
     let plant = a.plant.setup()?;
     let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
     let variants = sampling::variants();
-    eprintln!(
+    crate::errln!(
         "running {} schemes x {} timings ({} runs of {} s) on the {} plant ...",
         schemes.len(),
         variants.len(),
@@ -82,10 +82,10 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
     };
     sampling_report::write(&dir, &report, &schemes).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
-    println!("{:<26} {:>24} {:>24} {:>18}", "scheme", "explicit: sound down to", "implicit: sound down to", "continuous: dt <=");
+    crate::outln!("{:<26} {:>24} {:>24} {:>18}", "scheme", "explicit: sound down to", "implicit: sound down to", "continuous: dt <=");
     let hz = |x: Option<f64>| x.map_or("none".into(), |v| format!("{} Hz", crate::input::num(v)));
     for t in &thresholds {
-        println!(
+        crate::outln!(
             "{:<26} {:>24} {:>24} {:>18}",
             t.scheme.name(),
             hz(t.explicit_min_rate_hz),
@@ -94,7 +94,7 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
         );
     }
     let failed = rows.iter().filter(|r| r.run.failure.is_some()).count();
-    println!(
+    crate::outln!(
         "{} runs in {:.1} s ({failed} failed, reported as degraded); wrote {}/report.md, sampling.csv, sampling.json, rates.png, steps.png (and SVG), manifest.json",
         rows.len(),
         t0.elapsed().as_secs_f64(),

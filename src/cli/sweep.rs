@@ -75,7 +75,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         if i >= sw.spec.draws {
             return Err(usage(format!("--draw {i}: the sweep has draws 0 to {}", sw.spec.draws - 1)));
         }
-        print!("{}", sw.scenario(i).to_toml());
+        crate::out!("{}", sw.scenario(i).to_toml());
         return Ok(());
     }
     if a.threads == Some(0) {
@@ -92,7 +92,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     let runs_path = out.join("runs.csv");
     let mut job = Job::open(&sw, &out, opts).map_err(job_failure)?;
     let (total, from) = (job.total(), job.kept());
-    eprintln!(
+    crate::errln!(
         "sweep `{}`: {} draws x {} schemes{} on the {} plant ({} rows{})",
         sw.spec.name,
         job.draws(),
@@ -114,7 +114,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     // a signal during the last block stops here too; after this point one is handled at once
     let ended = if grace.leave() && ended == Ended::Complete { Ended::Stopped(total) } else { ended };
     if let Ended::Stopped(n) = ended {
-        eprintln!(
+        crate::errln!(
             "stopped: {n} of {total} rows are in {}; run the same command with --resume to complete it",
             runs_path.display()
         );
@@ -127,14 +127,14 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     }
     let ran = total - from;
     if ran > 0 {
-        eprintln!("{ran} runs in {elapsed:.1} s ({:.0} runs/min)", ran as f64 / elapsed.max(1e-9) * 60.0);
+        crate::errln!("{ran} runs in {elapsed:.1} s ({:.0} runs/min)", ran as f64 / elapsed.max(1e-9) * 60.0);
     } else {
-        eprintln!("every row was already there: nothing to run");
+        crate::errln!("every row was already there: nothing to run");
     }
     if let Some(agg) = job.finish().map_err(job_failure)? {
         print_summary(&agg);
     }
-    println!(
+    crate::outln!(
         "wrote {}/runs.csv{}, sweep.json, manifest.json",
         out.display(),
         if a.shard.is_none() { ", aggregate.json, report.md, settle_ecdf/tail_error_box/failure_driver .svg/.png" } else { "" }
@@ -154,7 +154,7 @@ fn job_failure(e: JobError) -> Failure {
 fn print_summary(agg: &sweep::aggregate::Aggregate) {
     for s in &agg.schemes {
         let p50 = s.metrics.iter().find(|(k, _)| k == "tail20_mean.e_r").and_then(|(_, p)| p.p50);
-        println!(
+        crate::outln!(
             "{:<26} settles in {:5.1} % of {} draws, {} failed, median tail e_r {}",
             s.scheme,
             100.0 * s.settled.share,
@@ -165,7 +165,7 @@ fn print_summary(agg: &sweep::aggregate::Aggregate) {
     }
     for c in &agg.claims {
         let (lo, hi) = c.holds.interval.unwrap_or((f64::NAN, f64::NAN));
-        println!("{}: holds in {:.1} % of draws [{:.1}, {:.1}]", c.claim, 100.0 * c.holds.share, 100.0 * lo, 100.0 * hi);
+        crate::outln!("{}: holds in {:.1} % of draws [{:.1}, {:.1}]", c.claim, 100.0 * c.holds.share, 100.0 * lo, 100.0 * hi);
     }
 }
 
@@ -183,7 +183,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
     }
     let agg = sweep::job::merge(&sw, &a.out, &shards).map_err(job_failure)?;
     print_summary(&agg);
-    println!("merged {} shards into {}", shards.len(), a.out.display());
+    crate::outln!("merged {} shards into {}", shards.len(), a.out.display());
     Ok(())
 }
 
@@ -220,7 +220,7 @@ impl Progress {
             let dt = self.t0.elapsed().as_secs_f64();
             let rate = (n - self.start) as f64 / dt.max(1e-9);
             let eta = (self.total - n) as f64 / rate.max(1e-9);
-            eprintln!(
+            crate::errln!(
                 "sweep: {n}/{} runs ({:.0} %), {:.1} runs/s, ETA {:.0} s",
                 self.total,
                 100.0 * n as f64 / self.total.max(1) as f64,

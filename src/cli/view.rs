@@ -238,7 +238,7 @@ mod imp {
             if last_frame || r.gl().should_close() || r.gl().key_down(Key::Escape) {
                 let t = track.poses.last().map_or(0.0, |p| p.t);
                 let fps = frame as f64 / started.elapsed().as_secs_f64().max(1e-9);
-                println!(
+                crate::outln!(
                     "{frame} frames at {fps:.1} frames/s; shown up to t = {t:.3} s of the run{}",
                     if ended { " (the run ended)" } else { "" }
                 );

@@ -21,6 +21,7 @@
 //!   removed, `failure.json` records the signal, and the process exits with 128 + the signal
 //!   number; no rename can happen after that.
 
+pub mod console;
 pub mod signals;
 
 use std::fs::File;

@@ -139,7 +139,7 @@ pub fn install() -> std::io::Result<()> {
                     serde_json::json!({ "signal": sig }),
                 );
                 let _ = std::fs::write(r.join(super::FAILURE), json);
-                eprintln!("interrupted by {name}: {} is incomplete (no {})", r.display(), super::MANIFEST);
+                crate::errln!("interrupted by {name}: {} is incomplete (no {})", r.display(), super::MANIFEST);
             }
             std::process::exit(128 + sig);
         }
