@@ -26,13 +26,16 @@ pub struct RenderArgs {
     /// The video's format.
     #[arg(long, value_enum, default_value_t = VideoFormat::Mp4)]
     pub format: VideoFormat,
-    /// Frame size `WIDTHxHEIGHT` (px).
+    /// Frame size `WIDTHxHEIGHT` (px), each side 16 to 4096.
     #[arg(long, default_value = "960x540", value_parser = parse_size)]
     pub size: (u32, u32),
-    /// Frames per second of video.
+    /// Frames per second of video, in [1, 240].
     #[arg(long, default_value_t = 30.0)]
     pub fps: f64,
-    /// Simulated seconds per second of video.
+    /// Simulated seconds per second of video, in [0.001, 1000]. The frame count (the run's
+    /// duration x fps / speed + 1) must be at most 100000, and frames x width x height at most
+    /// 4e10 pixels (about 10 min of 1920x1080 at 30 fps); with `--frames` or `--frames-only`, at
+    /// most 20000 frames and 1e10 pixels.
     #[arg(long, default_value_t = 4.0)]
     pub speed: f64,
     /// Camera.
@@ -77,13 +80,52 @@ pub(super) fn check_speed(speed: f64) -> Result<(), Failure> {
     }
 }
 
+/// The most frames a video may have.
+pub const MAX_FRAMES: u64 = 100_000;
+/// The most pixels (frames x width x height) a video may have: about 10 min of 1920 x 1080 at
+/// 30 fps, and about 1.7 h of rendering at the 34 ms per 640 x 360 frame measured here.
+pub const MAX_PIXELS: f64 = 4e10;
+/// The most PNG frames `--frames` or `--frames-only` may write.
+pub const MAX_PNG_FRAMES: u64 = 20_000;
+/// The most pixels those PNG frames may have (30 GB of raw RGB; PNG is smaller).
+pub const MAX_PNG_PIXELS: f64 = 1e10;
+
+/// The frame count of a render of `span_s` seconds of a run at `fps` and `speed`, checked
+/// against the bounds above before anything is allocated.
+fn frame_count(a: &RenderArgs, span_s: f64) -> Result<usize, Failure> {
+    let n = (span_s * a.fps / a.speed + 1e-9).floor() + 1.0;
+    let pixels = n * f64::from(a.size.0) * f64::from(a.size.1);
+    let png = a.frames || a.frames_only;
+    let (max_n, max_px, what) =
+        if png { (MAX_PNG_FRAMES, MAX_PNG_PIXELS, "PNG frames (--frames/--frames-only)") } else { (MAX_FRAMES, MAX_PIXELS, "frames") };
+    if n > max_n as f64 || pixels > max_px {
+        return Err(Failure::Usage(anyhow::anyhow!(
+            "the render would have {} {what} ({} s of the run x --fps {} / --speed {}) of {}x{} px, {} pixels in all; the most is {max_n} {what} and {} pixels: raise --speed, lower --fps or --size",
+            crate::input::num(n),
+            crate::input::num(span_s),
+            crate::input::num(a.fps),
+            crate::input::num(a.speed),
+            a.size.0,
+            a.size.1,
+            crate::input::num(pixels),
+            crate::input::num(max_px)
+        )));
+    }
+    Ok(n as usize)
+}
+
 /// Run `render`.
 pub fn render(a: &RenderArgs) -> Result<(), Failure> {
     let usage = |m: String| Failure::Usage(anyhow::anyhow!(m));
-    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 240.0) {
-        return Err(usage(format!("--fps {} must lie in (0, 240]", crate::input::num(a.fps))));
+    if !(a.fps.is_finite() && (1.0..=240.0).contains(&a.fps)) {
+        return Err(usage(format!("--fps {} must lie in [1, 240]", crate::input::num(a.fps))));
     }
-    check_speed(a.speed)?;
+    if !(a.speed.is_finite() && (1e-3..=1000.0).contains(&a.speed)) {
+        return Err(usage(format!(
+            "--speed {} must lie in [0.001, 1000] simulated seconds per second of video",
+            crate::input::num(a.speed)
+        )));
+    }
     if a.format == VideoFormat::Mp4 && !a.frames_only && (!a.size.0.is_multiple_of(2) || !a.size.1.is_multiple_of(2)) {
         return Err(usage(format!("--size {}x{}: an MP4 needs an even width and height", a.size.0, a.size.1)));
     }
@@ -91,10 +133,21 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
     if !ts.is_file() {
         return Err(usage(format!("{}: no timeseries.csv (give --run a run's output directory)", a.run.display())));
     }
-    let track = crate::video::track::Track::from_csv(&ts).map_err(Failure::Usage)?;
     let name = a.run.file_name().map_or_else(|| "run".to_string(), |n| n.to_string_lossy().into_owned());
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("results/render-{name}")));
-    imp::render(a, &track, &out)
+    // the output directory is cleared and written: it must not be the run's, nor inside it,
+    // nor around it
+    if crate::output::nested(&out, &a.run) {
+        return Err(usage(format!(
+            "--out {} and --run {} are the same directory or one holds the other: the render would clear or write into its own input; choose another --out",
+            out.display(),
+            a.run.display()
+        )));
+    }
+    let track = crate::video::track::Track::from_csv(&ts).map_err(Failure::Usage)?;
+    let (t0, t1) = track.span();
+    let n = frame_count(a, t1 - t0)?;
+    imp::render(a, &track, n, &out)
 }
 
 #[cfg(feature = "mujoco")]
@@ -122,17 +175,28 @@ mod imp {
         }
     }
 
-    pub(super) fn render(a: &RenderArgs, track: &Track, out: &Path) -> Result<(), Failure> {
+    /// The render was stopped by a signal.
+    #[derive(Debug, thiserror::Error)]
+    #[error("interrupted")]
+    struct Stopped;
+
+    pub(super) fn render(a: &RenderArgs, track: &Track, n: usize, out: &Path) -> Result<(), Failure> {
         let runtime = |e: anyhow::Error| Failure::Runtime(e);
         let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
         let (w, h) = a.size;
-        let gl = GlContext::offscreen(w, h).map_err(|e| Failure::Runtime(e.into()))?;
-        let mut renderer = Renderer::new(&model, gl, w, h).map_err(|e| Failure::Runtime(e.into()))?;
         let (scheme, text) = label(&a.run);
         let c = crate::report::style::scheme_colour(&scheme);
         let shot = Shot::new(track, a.camera, &text, (c.0, c.1, c.2));
         let frames = frame_indices(track, a.fps, a.speed);
+        debug_assert_eq!(frames.len(), n);
         let dir = OutDir::open(out).map_err(super::super::output_failure)?;
+        // a signal stops the render between frames, on this thread: the renderer and ffmpeg
+        // are torn down here before the signal handler records the interruption and exits
+        let grace = crate::output::signals::Grace::register();
+        let stop = grace.stop_flag();
+        let stopped = || stop.load(std::sync::atomic::Ordering::SeqCst);
+        let gl = GlContext::offscreen(w, h).map_err(|e| Failure::Runtime(e.into()))?;
+        let mut renderer = Renderer::new(&model, gl, w, h).map_err(|e| Failure::Runtime(e.into()))?;
         let ext = match a.format {
             VideoFormat::Mp4 => "mp4",
             VideoFormat::Gif => "gif",
@@ -141,6 +205,9 @@ mod imp {
         let note = format!("   x{}", crate::input::num(a.speed));
         let mut rgb = vec![];
         let mut draw = |k: usize, rgb: &mut Vec<u8>| -> anyhow::Result<()> {
+            if stopped() {
+                return Err(Stopped.into());
+            }
             shot.draw(&mut renderer, track, k, &note)?;
             renderer.read_rgb(rgb)?;
             Ok(())
@@ -162,8 +229,11 @@ mod imp {
                             dir.put(format!("frames/{i:06}.png"), |p| write_png(p, &rgb, w, h))?;
                         }
                     }
-                    enc.finish().map(|_| ())
+                    enc.finish_unless(stop).map(|_| ())
                 })?;
+            }
+            if stopped() {
+                return Err(Stopped.into());
             }
             let times: Vec<f64> = frames.iter().map(|&k| track.poses[k].t).collect();
             let info = serde_json::json!({
@@ -187,6 +257,18 @@ mod imp {
             dir.put_bytes("render.json", (serde_json::to_string_pretty(&info)? + "\n").as_bytes())?;
             Ok(())
         })();
+        // the renderer (and its OpenGL context) goes on this thread, before anything else
+        drop(draw);
+        drop(renderer);
+        if grace.leave() {
+            // a signal asked to stop: the handler removes what this render wrote, records the
+            // interruption and exits with 128 + the signal
+            let _dir = dir;
+            grace.drained();
+            loop {
+                std::thread::park();
+            }
+        }
         match result {
             Ok(()) => {
                 dir.finish().map_err(runtime)?;
@@ -226,7 +308,7 @@ mod imp {
 mod imp {
     use super::{Failure, RenderArgs};
 
-    pub(super) fn render(_: &RenderArgs, _: &crate::video::track::Track, _: &std::path::Path) -> Result<(), Failure> {
+    pub(super) fn render(_: &RenderArgs, _: &crate::video::track::Track, _: usize, _: &std::path::Path) -> Result<(), Failure> {
         Err(super::super::experiment_failure(crate::experiment::ExperimentError::NoMujoco))
     }
 }

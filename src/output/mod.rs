@@ -18,8 +18,9 @@
 //!   with its size and SHA-256 and what produced it. A directory without `manifest.json` is not
 //!   a result. [`OutDir::fail`] writes `failure.json` (the error) instead;
 //! - **interruptions** ([`signals`]): on SIGINT, SIGTERM or SIGHUP the temporary files are
-//!   removed, `failure.json` records the signal, and the process exits with 128 + the signal
-//!   number; no rename can happen after that.
+//!   removed, and so is every file the command wrote but what it needs to be resumed
+//!   ([`OutDir::keep_on_interrupt`]); `failure.json` records the signal and lists what is left,
+//!   and the process exits with 128 + the signal number; no rename can happen after that.
 
 pub mod console;
 pub mod signals;
@@ -150,6 +151,13 @@ impl OutDir {
         &self.root
     }
 
+    /// What an interruption leaves here (relative paths; one ending in `/` keeps everything
+    /// under it): what a resumed command continues. By default nothing: on a signal every file
+    /// this command wrote is removed ([`signals`]).
+    pub fn keep_on_interrupt(&self, keep: Vec<String>) {
+        signals::keep(&self.root, keep);
+    }
+
     /// The files an earlier run in this directory wrote: from its manifest and its in-progress list.
     fn earlier_files(&self) -> Vec<String> {
         let mut names = vec![];
@@ -176,7 +184,7 @@ impl OutDir {
         }
         let mut dirs = vec![self.root.clone()];
         for name in self.earlier_files() {
-            if keep.iter().any(|k| *k == name || (k.ends_with('/') && name.starts_with(k))) {
+            if signals::kept(keep, &name) {
                 continue;
             }
             let Ok(rel) = checked_rel(Path::new(&name)) else { continue };
@@ -350,4 +358,36 @@ pub fn verify(root: &Path) -> anyhow::Result<Vec<ManifestEntry>> {
         );
     }
     Ok(m.files)
+}
+
+/// `p` as the file system resolves it, whether or not it exists yet: absolute, with the
+/// symbolic links of its longest existing ancestor resolved and `.` and `..` after it applied.
+pub fn resolved(p: &Path) -> PathBuf {
+    let abs = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let mut out = PathBuf::new();
+    for c in abs.components() {
+        match c {
+            Component::Prefix(_) | Component::RootDir => out.push(c),
+            Component::CurDir => {}
+            // `out` has no symbolic link left where it exists: its parent is the real one
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::Normal(n) => {
+                out.push(n);
+                if let Ok(real) = out.canonicalize() {
+                    out = real;
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Whether the directories `a` and `b` are the same or one holds the other (after
+/// [`resolved`]): an output directory must never be its command's input directory, inside it,
+/// or around it, or clearing and writing it would touch the input.
+pub fn nested(a: &Path, b: &Path) -> bool {
+    let (a, b) = (resolved(a), resolved(b));
+    a.starts_with(&b) || b.starts_with(&a)
 }

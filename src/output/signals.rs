@@ -1,11 +1,18 @@
 //! What happens on SIGINT, SIGTERM and SIGHUP while outputs are being written.
 //!
 //! [`install`] (called once by the command line) starts a thread that waits for those signals.
-//! On one it takes the lock that guards every rename of a temporary file into place (so none
-//! can happen afterwards), removes the temporary files in flight, writes `failure.json`
-//! ("interrupted", the signal) into every open output directory, and exits with 128 + the signal
-//! number. Without [`install`] (a library user) the default actions apply; the directories then
-//! simply lack `manifest.json`, which is what marks a result complete.
+//! On one it first lets a command that stops gracefully ([`Grace`]: a sweep, `render`) finish
+//! what is in flight, then takes the lock that guards every temporary file and every rename into
+//! place (so none can be started or renamed afterwards), removes the temporary files in flight,
+//! and in every open output directory applies **the rule for interrupted outputs**: every file the
+//! interrupted command wrote there (its `.ftauv-files` list) is removed, except what the command
+//! registered as needed to resume it ([`super::OutDir::keep_on_interrupt`]: a sweep's
+//! `sweep.json`, `runs.csv`, `runs.digest` and the logs of the draws whose rows are all in
+//! `runs.csv`); `failure.json` ("interrupted", the signal) lists what is left and says that it
+//! belongs to the interrupted run. The process exits with 128 + the signal number. So after a
+//! signal nothing in the directory reads as a result: no `manifest.json`, no `summary.json`, no
+//! video, no report. Without [`install`] (a library user) the default actions apply; the
+//! directories then simply lack `manifest.json`, which is what marks a result complete.
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -13,8 +20,9 @@ use std::sync::Mutex;
 struct State {
     /// Temporary files being written.
     temps: Vec<PathBuf>,
-    /// Open output directories.
-    roots: Vec<PathBuf>,
+    /// Open output directories, each with what an interruption leaves there (relative paths;
+    /// one ending in `/` keeps everything under it).
+    roots: Vec<(PathBuf, Vec<String>)>,
 }
 
 static STATE: Mutex<State> = Mutex::new(State { temps: vec![], roots: vec![] });
@@ -83,16 +91,61 @@ fn state() -> std::sync::MutexGuard<'static, State> {
 }
 
 pub(super) fn register(root: &Path) {
-    state().roots.push(root.to_path_buf());
+    state().roots.push((root.to_path_buf(), vec![]));
 }
 
 pub(super) fn unregister(root: &Path) {
     let mut s = state();
-    if let Some(i) = s.roots.iter().position(|r| r == root) {
+    if let Some(i) = s.roots.iter().position(|(r, _)| r == root) {
         s.roots.remove(i);
     }
 }
 
+/// What an interruption leaves in `root` (see the module docs).
+pub(super) fn keep(root: &Path, keep: Vec<String>) {
+    if let Some((_, k)) = state().roots.iter_mut().find(|(r, _)| r == root) {
+        *k = keep;
+    }
+}
+
+/// Whether `name` (a relative path) is kept by `keep`.
+pub(super) fn kept(keep: &[impl AsRef<str>], name: &str) -> bool {
+    keep.iter().map(AsRef::as_ref).any(|k| k == name || (k.ends_with('/') && name.starts_with(k)))
+}
+
+/// Apply the rule for interrupted outputs to `root` (the module docs): remove every file of the
+/// in-progress list that `keep` does not keep (and the directories that leaves empty); returns
+/// the kept files that are there.
+fn clear_interrupted(root: &Path, keep: &[String]) -> (Vec<String>, usize) {
+    let list = std::fs::read_to_string(root.join(super::IN_PROGRESS)).unwrap_or_default();
+    let (mut left, mut removed) = (vec![], 0);
+    for name in list.lines() {
+        let Ok(rel) = super::checked_rel(Path::new(name)) else { continue };
+        let p = root.join(rel);
+        if !p.symlink_metadata().is_ok_and(|m| m.is_file()) {
+            continue;
+        }
+        if kept(keep, name) {
+            left.push(name.to_string());
+        } else if std::fs::remove_file(&p).is_ok() {
+            removed += 1;
+            // the directories it leaves empty (frames/, a study's run directories)
+            let mut d = p.parent();
+            while let Some(dir) = d.filter(|d| *d != root && d.starts_with(root)) {
+                if std::fs::remove_dir(dir).is_err() {
+                    break;
+                }
+                d = dir.parent();
+            }
+        }
+    }
+    left.sort();
+    left.dedup();
+    (left, removed)
+}
+
+/// Record a temporary file before it is created (once a signal is being handled this waits until
+/// the process exits, so no temporary file is started after the handler removed the others).
 pub(super) fn track(tmp: &Path) {
     state().temps.push(tmp.to_path_buf());
 }
@@ -132,11 +185,21 @@ pub fn install() -> std::io::Result<()> {
                 SIGTERM => "SIGTERM",
                 _ => "SIGHUP",
             };
-            for r in &s.roots {
+            for (r, keep) in &s.roots {
+                let (left, removed) = clear_interrupted(r, keep);
                 let json = super::failure_json(
                     "interrupted",
-                    &format!("interrupted by {name} before the run finished"),
-                    serde_json::json!({ "signal": sig }),
+                    &format!("interrupted by {name} before the command finished"),
+                    serde_json::json!({
+                        "signal": sig,
+                        "removed_files": removed,
+                        "left": left,
+                        "note": if left.is_empty() {
+                            "every file the interrupted command wrote was removed"
+                        } else {
+                            "the files in `left` belong to the interrupted command: what `--resume` continues (their rows are verified then); they are not a result"
+                        },
+                    }),
                 );
                 let _ = std::fs::write(r.join(super::FAILURE), json);
                 crate::errln!("interrupted by {name}: {} is incomplete (no {})", r.display(), super::MANIFEST);

@@ -96,9 +96,37 @@ impl Encoder {
     }
 
     /// Close the input and wait for ffmpeg to write the file; returns the number of frames.
-    pub fn finish(mut self) -> anyhow::Result<usize> {
-        let out = self.wait()?;
-        anyhow::ensure!(out.status.success(), "ffmpeg failed ({}): {}", out.status, String::from_utf8_lossy(&out.stderr).trim());
+    pub fn finish(self) -> anyhow::Result<usize> {
+        self.finish_unless(&std::sync::atomic::AtomicBool::new(false))
+    }
+
+    /// As [`Encoder::finish`], but once `stop` is set (a signal) ffmpeg is killed and this
+    /// returns an error within about 20 ms: a GIF's palette pass can take seconds.
+    pub fn finish_unless(mut self, stop: &std::sync::atomic::AtomicBool) -> anyhow::Result<usize> {
+        use std::io::Read;
+        self.stdin = None;
+        let mut child = self.child.take().ok_or_else(|| anyhow::anyhow!("the encoder is closed"))?;
+        // ffmpeg's messages, read beside the wait so that a full pipe never blocks it
+        let reader = child.stderr.take().map(|mut e| {
+            std::thread::spawn(move || {
+                let mut s = Vec::new();
+                let _ = e.read_to_end(&mut s);
+                s
+            })
+        });
+        let status = loop {
+            if let Some(st) = child.try_wait()? {
+                break st;
+            }
+            if stop.load(std::sync::atomic::Ordering::SeqCst) {
+                let _ = child.kill();
+                let _ = child.wait();
+                anyhow::bail!("interrupted while ffmpeg was writing the video");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        let stderr = reader.and_then(|r| r.join().ok()).unwrap_or_default();
+        anyhow::ensure!(status.success(), "ffmpeg failed ({status}): {}", String::from_utf8_lossy(&stderr).trim());
         Ok(self.frames)
     }
 }
