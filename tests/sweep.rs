@@ -268,10 +268,10 @@ fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
         assert_eq!(json.as_bytes(), std::fs::read(Path::new(d).join("sweep.json")).unwrap(), "shard {k}'s sweep.json");
         assert_eq!(rows, std::fs::read(Path::new(d).join("runs.csv")).unwrap(), "shard {k}'s rows");
         assert_eq!(ftauv::sweep::job::check_shard(&sw, &json).unwrap(), shard);
-        parts.push((shard, rows));
+        parts.push(ftauv::sweep::job::Part { shard, runs: rows, digest: None });
     }
     let in_memory = dir.path().join("in-memory");
-    ftauv::sweep::job::merge(&sw, &in_memory, &parts).unwrap();
+    ftauv::sweep::job::merge(&sw, &in_memory, &parts, 2).unwrap();
     assert_same_files(&whole, &in_memory, "the unsharded sweep against the in-memory shards merged");
     let merged = dir.path().join("merged");
     let mut args = vec!["merge", "--spec", s, "--out", merged.to_str().unwrap()];

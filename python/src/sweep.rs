@@ -68,8 +68,19 @@ pub fn sweep_local<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let shard = shard.map(shard_of).transpose()?;
     let sw = py.detach(|| open(&spec))?;
-    let opts = Options { shard, resume, log_draws: log_draws.into_iter().collect() };
-    let mut job = py.detach(|| Job::open(&sw, &out, opts)).map_err(job_err)?;
+    let opts = Options { shard, resume, log_draws: log_draws.into_iter().collect(), ..Options::default() };
+    let mut job = match py.detach(|| Job::open(&sw, &out, opts)).map_err(job_err)? {
+        job::Opened::Ready(job) => job,
+        // resume=True on this sweep, complete: nothing to run; its aggregates as they are
+        job::Opened::Complete => {
+            if shard.is_some() {
+                return Ok(py.None().into_bound(py));
+            }
+            let text = std::fs::read_to_string(out.join("aggregate.json")).map_err(|e| PyOSError::new_err(e.to_string()))?;
+            let v: serde_json::Value = serde_json::from_str(&text).map_err(value_error)?;
+            return pythonize::pythonize(py, &v).map_err(value_error);
+        }
+    };
     let total = job.total();
     let stop = AtomicBool::new(false);
     let done = AtomicUsize::new(job.kept());
@@ -158,13 +169,13 @@ pub fn sweep_merge<'py>(
     let agg = py.detach(|| {
         let sw = open(&spec)?;
         let mut parts = vec![];
-        for (i, (json, rows)) in shards.into_iter().enumerate() {
+        for (i, (json, runs)) in shards.into_iter().enumerate() {
             let shard = job::check_shard(&sw, &json).map_err(|e| value_error(format!("result {i}: {e}")))?;
-            parts.push((shard, rows));
+            parts.push(job::Part { shard, runs, digest: None });
         }
-        job::merge(&sw, &out, &parts).map_err(job_err)
+        job::merge(&sw, &out, &parts, job::DEFAULT_RECHECK).map_err(job_err)
     })?;
-    json_value(py, &agg)
+    json_value(py, &agg.0)
 }
 
 /// `x` as the Python objects `json.loads` gives for its JSON (lists, not tuples).

@@ -15,7 +15,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::Failure;
-use crate::sweep::job::{Job, JobError};
+use crate::sweep::job::{Job, JobError, Opened, Resumed};
 use crate::sweep::{self, Ended, Shard, Sweep};
 
 /// Arguments of `sweep`.
@@ -30,10 +30,17 @@ pub struct SweepArgs {
     /// Run only part `k` of `N` (draws k-1, k-1+N, ...); `ftauv merge` combines the parts.
     #[arg(long)]
     pub shard: Option<Shard>,
-    /// Complete an interrupted sweep in `--out`: its finished rows are kept, the rest run.
+    /// Complete an interrupted sweep in `--out`: its finished rows are kept once verified (each
+    /// this spec's draw, complete, continuing runs.digest's chain; a sample run again), the rest
+    /// run. A directory holding this sweep complete is left as it is.
     #[arg(long)]
     pub resume: bool,
-    /// Worker threads (default: one per core). The output does not depend on it.
+    /// With `--resume`: how many of the kept rows to run again, at random, and compare to the
+    /// byte (default 2; 0 trusts runs.digest alone; at most 1000000).
+    #[arg(long, value_name = "N")]
+    pub recheck: Option<usize>,
+    /// Worker threads (default: one per core; at most 4 per core). The output does not depend
+    /// on it.
     #[arg(long)]
     pub threads: Option<usize>,
     /// Print draw `I`'s complete scenario as TOML and exit (nothing runs).
@@ -58,7 +65,14 @@ pub struct MergeArgs {
     /// The shards' output directories (each complete, each part once).
     #[arg(required = true)]
     pub shards: Vec<PathBuf>,
+    /// How many rows of each shard to run again, at random, and compare to the byte (default 2;
+    /// 0 trusts each shard's runs.digest alone; at most 1000000).
+    #[arg(long, value_name = "N", default_value_t = sweep::job::DEFAULT_RECHECK)]
+    pub recheck: usize,
 }
+
+/// The most shard directories `merge` takes (and the most parts `--shard k/N` may split into).
+pub const MAX_SHARDS: usize = 100_000;
 
 fn usage(e: impl std::fmt::Display) -> Failure {
     Failure::Usage(anyhow!("{e}"))
@@ -70,17 +84,47 @@ fn open(spec: &std::path::Path) -> Result<Sweep, Failure> {
 
 /// `ftauv sweep`.
 pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
-    let sw = open(&a.spec)?;
     if let Some(i) = a.draw {
+        // what would be ignored: nothing runs and nothing is written
+        let ignored: Vec<&str> = [
+            (a.out.is_some(), "--out"),
+            (a.shard.is_some(), "--shard"),
+            (a.resume, "--resume"),
+            (a.recheck.is_some(), "--recheck"),
+            (a.threads.is_some(), "--threads"),
+            (!a.log_draws.is_empty(), "--log-draws"),
+        ]
+        .into_iter()
+        .filter_map(|(given, flag)| given.then_some(flag))
+        .collect();
+        if !ignored.is_empty() {
+            return Err(usage(format!(
+                "--draw {i} prints one draw's scenario and runs nothing: {} would be ignored",
+                ignored.join(", ")
+            )));
+        }
+        let sw = open(&a.spec)?;
         if i >= sw.spec.draws {
             return Err(usage(format!("--draw {i}: the sweep has draws 0 to {}", sw.spec.draws - 1)));
         }
         crate::out!("{}", sw.scenario(i).to_toml());
         return Ok(());
     }
-    if a.threads == Some(0) {
-        return Err(usage("--threads must be at least 1"));
+    if a.recheck.is_some() && !a.resume {
+        return Err(usage("--recheck applies to --resume (the rows it keeps): it would be ignored without it"));
     }
+    if let Some(n) = a.threads {
+        sweep::job::check_threads(n).map_err(job_failure)?;
+    }
+    if let Some(n) = a.recheck {
+        sweep::job::check_recheck(n).map_err(job_failure)?;
+    }
+    if let Some(s) = a.shard
+        && s.n > MAX_SHARDS
+    {
+        return Err(usage(format!("--shard {}/{}: at most {MAX_SHARDS} parts", s.k, s.n)));
+    }
+    let sw = open(&a.spec)?;
     let out = a.out.clone().unwrap_or_else(|| {
         let name = match a.shard {
             None => format!("sweep-{}", sw.spec.name),
@@ -88,9 +132,39 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         };
         PathBuf::from("results").join(name)
     });
-    let opts = sweep::job::Options { shard: a.shard, resume: a.resume, log_draws: a.log_draws.iter().copied().collect() };
+    let opts = sweep::job::Options {
+        shard: a.shard,
+        resume: a.resume,
+        log_draws: a.log_draws.iter().copied().collect(),
+        recheck: a.recheck.unwrap_or(sweep::job::DEFAULT_RECHECK),
+    };
     let runs_path = out.join("runs.csv");
-    let mut job = Job::open(&sw, &out, opts).map_err(job_failure)?;
+    let mut job = match Job::open(&sw, &out, opts).map_err(job_failure)? {
+        Opened::Ready(job) => job,
+        Opened::Complete => {
+            crate::errln!(
+                "--resume: {} holds this sweep, complete (its manifest.json verified): nothing to run, nothing written",
+                out.display()
+            );
+            return Ok(());
+        }
+    };
+    match job.resumed() {
+        Resumed::Nothing(why) => crate::errln!("--resume: {why}"),
+        Resumed::Kept { rows, rechecked } => crate::errln!(
+            "--resume: {rows} rows verified (this spec's draws, complete, runs.digest's chain){}",
+            if rechecked.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} of them run again and equal: rows {}",
+                    rechecked.len(),
+                    rechecked.iter().map(|u| (u + 1).to_string()).collect::<Vec<_>>().join(", ")
+                )
+            }
+        ),
+        Resumed::No => {}
+    }
     let (total, from) = (job.total(), job.kept());
     crate::errln!(
         "sweep `{}`: {} draws x {} schemes{} on the {} plant ({} rows{})",
@@ -171,19 +245,42 @@ fn print_summary(agg: &sweep::aggregate::Aggregate) {
 
 /// `ftauv merge`.
 pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
-    let sw = open(&a.spec)?;
-    let mut shards = vec![];
-    for d in &a.shards {
-        crate::output::verify(d).map_err(|e| usage(format!("shard {}: {e:#}", d.display())))?;
-        let json = std::fs::read_to_string(d.join("sweep.json"))
-            .map_err(|e| usage(format!("shard {}: sweep.json: {e}", d.display())))?;
-        let shard = sweep::job::check_shard(&sw, &json).map_err(|e| usage(format!("{}: {e}", d.display())))?;
-        let rows = std::fs::read(d.join("runs.csv")).map_err(|e| usage(format!("shard {}: runs.csv: {e}", d.display())))?;
-        shards.push((shard, rows));
+    if a.shards.len() > MAX_SHARDS {
+        return Err(usage(format!("{} shard directories: at most {MAX_SHARDS}", a.shards.len())));
     }
-    let agg = sweep::job::merge(&sw, &a.out, &shards).map_err(job_failure)?;
+    sweep::job::check_recheck(a.recheck).map_err(job_failure)?;
+    for d in &a.shards {
+        if crate::output::nested(&a.out, d) {
+            return Err(usage(format!(
+                "--out {} and the shard {} are the same directory or one holds the other: the merge would clear its own input; choose another --out",
+                a.out.display(),
+                d.display()
+            )));
+        }
+    }
+    let sw = open(&a.spec)?;
+    let mut parts = vec![];
+    for d in &a.shards {
+        let bad = |e: String| usage(format!("shard {}: {e}", d.display()));
+        crate::output::verify(d).map_err(|e| bad(format!("{e:#}")))?;
+        let read = |name: &str| std::fs::read(d.join(name)).map_err(|e| bad(format!("{name}: {e}")));
+        let json = String::from_utf8(read("sweep.json")?).map_err(|_| bad("sweep.json is not UTF-8".into()))?;
+        let shard = sweep::job::check_shard(&sw, &json).map_err(|e| usage(format!("{}: {e}", d.display())))?;
+        let runs = read("runs.csv")?;
+        let digest = match std::fs::read(d.join(sweep::digest::FILE)) {
+            Ok(b) => Some(b),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(bad(format!("{}: {e}", sweep::digest::FILE))),
+        };
+        parts.push(sweep::job::Part { shard, runs, digest: Some(digest) });
+    }
+    let (agg, rechecked) = sweep::job::merge(&sw, &a.out, &parts, a.recheck).map_err(job_failure)?;
     print_summary(&agg);
-    crate::outln!("merged {} shards into {}", shards.len(), a.out.display());
+    crate::outln!(
+        "merged {} shards into {} (every row verified; {rechecked} rows run again and equal)",
+        parts.len(),
+        a.out.display()
+    );
     Ok(())
 }
 

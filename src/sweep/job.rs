@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 use anyhow::anyhow;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::aggregate::Aggregate;
@@ -44,15 +45,72 @@ fn io(e: impl Into<anyhow::Error>) -> JobError {
     JobError::Io(e.into())
 }
 
+/// The rows of kept units a resume runs again by default ([`super::verify::recheck`]).
+pub const DEFAULT_RECHECK: usize = 2;
+
 /// What a job runs beyond the spec.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Options {
     /// Only this part of the draws.
     pub shard: Option<Shard>,
-    /// Complete the interrupted sweep in the directory (its finished rows are kept).
+    /// Complete the interrupted sweep in the directory (its finished rows are kept, once
+    /// verified: [`super::verify`]).
     pub resume: bool,
     /// Keep the whole log of these draws (at most [`MAX_LOG_DRAWS`]), in `logs/draw-<I>/<scheme>/`.
     pub log_draws: BTreeSet<usize>,
+    /// How many of the rows a resume keeps it runs again to compare (at random).
+    pub recheck: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { shard: None, resume: false, log_draws: BTreeSet::new(), recheck: DEFAULT_RECHECK }
+    }
+}
+
+/// What `--resume` found.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Resumed {
+    /// No resume was asked for.
+    No,
+    /// Nothing to resume (why): the sweep starts from its first row.
+    Nothing(String),
+    /// This many rows kept (verified), and the units of those run again to compare.
+    Kept {
+        /// Rows kept.
+        rows: usize,
+        /// The units re-run and found equal.
+        rechecked: Vec<usize>,
+    },
+}
+
+/// A job, or a directory that already holds this sweep complete.
+pub enum Opened<'a> {
+    /// Ready to run.
+    Ready(Job<'a>),
+    /// `--resume` found the sweep complete (its manifest verified): nothing to do, nothing written.
+    Complete,
+}
+
+/// `runs.csv` and `runs.digest`, written together block by block ([`super::RowSink`]).
+struct Writer {
+    runs: File,
+    digest: File,
+    chain: super::digest::Chain,
+}
+
+impl super::RowSink for Writer {
+    fn rows(&mut self, block: &[u8]) -> std::io::Result<()> {
+        self.runs.write_all(block)?;
+        self.runs.flush()?;
+        let mut lines = String::new();
+        for row in super::rows::complete_lines(block) {
+            self.chain.push(row);
+            lines += &self.chain.line();
+        }
+        self.digest.write_all(lines.as_bytes())?;
+        self.digest.flush()
+    }
 }
 
 /// A sweep being written into its directory.
@@ -62,14 +120,90 @@ pub struct Job<'a> {
     out: PathBuf,
     ids: Vec<usize>,
     from: usize,
-    file: File,
+    writer: Writer,
     opts: Options,
+    resumed: Resumed,
+    /// Kept rows whose draws' logs are asked for: run again with their logs (and compared).
+    relog: Vec<(usize, Vec<u8>)>,
+}
+
+/// What is in `out` for `--resume` (see [`Job::open`]).
+enum Found {
+    Complete,
+    Nothing(String),
+    Rows(super::verify::Kept, Vec<usize>, Vec<u8>),
+}
+
+fn read_optional(p: &Path) -> Result<Option<Vec<u8>>, JobError> {
+    match std::fs::read(p) {
+        Ok(b) => Ok(Some(b)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(JobError::Usage(format!("--resume: cannot read {}: {e}", p.display()))),
+    }
+}
+
+/// What `--resume` finds in `out` for the sweep whose `sweep.json` is `json`: the sweep
+/// complete (its manifest verified), nothing to resume, or the rows to keep (verified, and a
+/// sample run again); anything else is refused, naming the cause.
+fn inspect(sw: &Sweep, out: &Path, opts: &Options, ids: &[usize], json: &str) -> Result<Found, JobError> {
+    let usage = |m: String| JobError::Usage(format!("--resume: {m}"));
+    let d = out.display();
+    let old = read_optional(&out.join("sweep.json"))?;
+    let different = || {
+        usage(format!(
+            "{d} holds a different sweep (its sweep.json differs: another spec, shard, model or ftauv build); run it without --resume into another --out"
+        ))
+    };
+    if out.join(crate::output::MANIFEST).exists() {
+        return match old {
+            None => Err(usage(format!(
+                "{d} holds another command's complete result (a manifest.json, no sweep.json): there is no sweep to resume; run without --resume to replace it, or choose another --out"
+            ))),
+            Some(j) if j != json.as_bytes() => Err(different()),
+            Some(_) => match crate::output::verify(out) {
+                Ok(_) => Ok(Found::Complete),
+                Err(e) => Err(usage(format!(
+                    "{d} holds this sweep, finished, but {e:#}: it was changed after it was written, and nothing is kept; run without --resume to run it again"
+                ))),
+            },
+        };
+    }
+    if old.as_ref().is_some_and(|j| j != json.as_bytes()) {
+        return Err(different());
+    }
+    let Some(runs) = read_optional(&out.join("runs.csv"))? else {
+        return Ok(Found::Nothing(match old {
+            Some(_) => format!("{d} holds this sweep's sweep.json but no row yet: the sweep starts from its first row"),
+            None => format!("nothing to resume: {d} holds no sweep (no sweep.json, no runs.csv); the sweep starts from its first row"),
+        }));
+    };
+    if old.is_none() {
+        if super::rows::complete_lines(&runs).count() > 1 {
+            return Err(usage(format!(
+                "{d}/runs.csv has rows but no sweep.json beside it to say which sweep wrote them: nothing is kept; run without --resume (into another --out to keep the file)"
+            )));
+        }
+        return Ok(Found::Nothing(format!("nothing to resume: {d}/runs.csv holds no complete row; the sweep starts from its first row")));
+    }
+    let digest = read_optional(&out.join(super::digest::FILE))?;
+    let bad = |e: String| usage(format!("{d}/runs.csv: {e}; nothing is kept: run without --resume to start again"));
+    let kept = super::verify::kept_rows(sw, opts.shard, ids, &runs, super::verify::Carried::Disk(digest.as_deref())).map_err(bad)?;
+    let rechecked = super::verify::recheck(sw, ids, &runs, kept.rows, opts.recheck).map_err(bad)?;
+    Ok(Found::Rows(kept, rechecked, runs))
 }
 
 impl<'a> Job<'a> {
     /// Check `opts`, open `out` (a resume is checked before the directory is touched, so a
-    /// refused one changes nothing), write `sweep.json` and the header of `runs.csv`.
-    pub fn open(sw: &'a Sweep, out: &Path, opts: Options) -> Result<Self, JobError> {
+    /// refused one changes nothing), write `sweep.json` and the headers of `runs.csv` and
+    /// `runs.digest`.
+    ///
+    /// With `resume`: a directory holding this sweep complete, its manifest verified, is
+    /// [`Opened::Complete`] (nothing is written); an empty one, or one with no row yet, starts
+    /// from the first row ([`Resumed::Nothing`] says so); rows are kept only as
+    /// [`super::verify`] allows. Refused (exit 2, naming the cause): another command's result,
+    /// another sweep, rows without the `sweep.json` or the `runs.digest` that show whose they are,
+    /// a bad row, a finished sweep whose files no longer match its manifest.
+    pub fn open(sw: &'a Sweep, out: &Path, opts: Options) -> Result<Opened<'a>, JobError> {
         if opts.log_draws.len() > MAX_LOG_DRAWS {
             return Err(JobError::Usage(format!("--log-draws names {} draws; at most {MAX_LOG_DRAWS}", opts.log_draws.len())));
         }
@@ -82,41 +216,68 @@ impl<'a> Job<'a> {
         }
         let json = sw.sweep_json(opts.shard);
         let runs_path = out.join("runs.csv");
-        let mut kept = None;
+        let digest_path = out.join(super::digest::FILE);
+        let (mut kept, mut resumed, mut relog) = (None, Resumed::No, vec![]);
         if opts.resume {
-            let old = std::fs::read(out.join("sweep.json")).unwrap_or_default();
-            if !old.is_empty() && old != json.as_bytes() {
-                return Err(JobError::Usage(format!(
-                    "--resume: {} holds a different sweep (its sweep.json differs: another spec, shard, model or ftauv build); run it without --resume into another --out",
-                    out.display()
-                )));
-            }
-            if let Ok(bytes) = std::fs::read(&runs_path) {
-                let k = super::kept_prefix(sw, &ids, &bytes)
-                    .map_err(|e| JobError::Usage(format!("--resume: {}: {e}; run it without --resume", runs_path.display())))?;
-                kept = Some(k);
+            match inspect(sw, out, &opts, &ids, &json)? {
+                Found::Complete => return Ok(Opened::Complete),
+                Found::Nothing(why) => resumed = Resumed::Nothing(why),
+                Found::Rows(k, rechecked, runs) => {
+                    let s = sw.templates.len();
+                    let h = sw.header().len().min(runs.len());
+                    let lines: Vec<&[u8]> = super::rows::complete_lines(&runs[h..]).collect();
+                    relog = (0..k.rows)
+                        .filter(|u| opts.log_draws.contains(&ids[u / s]))
+                        .map(|u| (u, lines[u].to_vec()))
+                        .collect();
+                    resumed = Resumed::Kept { rows: k.rows, rechecked };
+                    kept = Some(k);
+                }
             }
         }
-        let keep: &[&str] = if opts.resume { &["runs.csv", "sweep.json", "logs/"] } else { &[] };
+        const RESUMABLE: [&str; 3] = ["runs.csv", super::digest::FILE, "sweep.json"];
+        let keep: &[&str] = if kept.is_some() { &RESUMABLE } else { &[] };
         let dir = OutDir::open_keeping(out, keep)?;
-        let mut from = 0;
-        match kept {
-            Some((n, len)) => {
-                let f = std::fs::OpenOptions::new().write(true).open(&runs_path).map_err(io)?;
-                f.set_len(len as u64).map_err(io)?;
-                from = n;
+        // what an interruption leaves: what --resume continues from
+        dir.keep_on_interrupt(RESUMABLE.iter().map(|s| s.to_string()).collect());
+        let (from, chain) = match kept {
+            Some(k) => {
+                for (p, len) in [(&runs_path, k.runs_len), (&digest_path, k.digest_len)] {
+                    if p.exists() {
+                        let f = std::fs::OpenOptions::new().write(true).open(p).map_err(io)?;
+                        f.set_len(len as u64).map_err(io)?;
+                    }
+                }
+                let chain = if k.digest_len == 0 {
+                    super::digest::Chain::new(json.as_bytes(), &sw.header())
+                } else {
+                    k.chain.clone()
+                };
+                (k.rows, chain)
             }
-            None if !opts.resume => {
-                let _ = std::fs::remove_file(&runs_path);
+            None => {
+                for p in [&runs_path, &digest_path] {
+                    let _ = std::fs::remove_file(p);
+                }
+                (0, super::digest::Chain::new(json.as_bytes(), &sw.header()))
             }
-            None => {}
-        }
+        };
         dir.put_bytes("sweep.json", json.as_bytes()).map_err(JobError::Io)?;
-        let mut file = dir.append("runs.csv").map_err(JobError::Io)?;
-        if from == 0 && std::fs::metadata(&runs_path).map_or(0, |m| m.len()) == 0 {
-            file.write_all(&sw.header()).map_err(io)?;
+        let mut runs = dir.append("runs.csv").map_err(JobError::Io)?;
+        if std::fs::metadata(&runs_path).map_or(0, |m| m.len()) == 0 {
+            runs.write_all(&sw.header()).map_err(io)?;
         }
-        Ok(Job { sw, dir, out: out.to_path_buf(), ids, from, file, opts })
+        let mut digest = dir.append(super::digest::FILE).map_err(JobError::Io)?;
+        if std::fs::metadata(&digest_path).map_or(0, |m| m.len()) == 0 {
+            digest.write_all(chain.line().as_bytes()).map_err(io)?;
+        }
+        let writer = Writer { runs, digest, chain };
+        Ok(Opened::Ready(Job { sw, dir, out: out.to_path_buf(), ids, from, writer, opts, resumed, relog }))
+    }
+
+    /// What `--resume` found.
+    pub fn resumed(&self) -> &Resumed {
+        &self.resumed
     }
 
     /// Rows in all (draws of the shard times schemes).
@@ -161,14 +322,31 @@ impl<'a> Job<'a> {
         };
         let logs = Logs { draws: self.opts.log_draws.clone(), write: &write_log };
         let logs = (!logs.draws.is_empty()).then_some(&logs);
-        let (sw, ids, from, file) = (self.sw, &self.ids, self.from, &mut self.file);
-        let work = || super::run(sw, ids, from, file, stop, logs, progress);
-        let r = match threads {
-            Some(0) => return Err(JobError::Usage("--threads must be at least 1".into())),
-            Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(io)?.install(work),
-            None => work(),
+        let (sw, ids, from, writer, relog) = (self.sw, &self.ids, self.from, &mut self.writer, &self.relog);
+        let out = self.out.join("runs.csv");
+        let work = || -> Result<Ended, JobError> {
+            // the kept rows of logged draws: run again for their logs, and they must give the
+            // kept row
+            let s = sw.templates.len();
+            let again: Vec<std::io::Result<Vec<u8>>> =
+                relog.par_iter().map(|(u, _)| sw.unit(ids[u / s], u % s, logs)).collect();
+            for ((u, kept), row) in relog.iter().zip(again) {
+                if row.map_err(io)? != *kept {
+                    return Err(JobError::Usage(format!(
+                        "--resume: row {} (draw {}, {}) kept from the interrupted sweep differs from its re-run for --log-draws: edited after it was written",
+                        u + 1,
+                        ids[u / s],
+                        sw.templates[u % s].scheme.name()
+                    )));
+                }
+            }
+            super::run(sw, ids, from, writer, stop, logs, progress)
+                .map_err(|e| JobError::Io(anyhow!("writing {}: {e}", out.display())))
         };
-        r.map_err(|e| JobError::Io(anyhow!("writing {}: {e}", self.out.join("runs.csv").display())))
+        match threads {
+            Some(n) => pool(n)?.install(work),
+            None => work(),
+        }
     }
 
     /// Complete the directory: for an unsharded sweep the aggregates, the report and the
@@ -229,16 +407,79 @@ pub fn check_shard(sw: &Sweep, sweep_json: &str) -> Result<Shard, String> {
     Ok(shard)
 }
 
-/// The shards' rows (each checked by [`super::merge_rows`]) merged into `out`: what the
-/// unsharded sweep writes, `manifest.json` aside (it records the command).
-pub fn merge(sw: &Sweep, out: &Path, shards: &[(Shard, Vec<u8>)]) -> Result<Aggregate, JobError> {
-    let merged = super::merge_rows(sw, shards).map_err(JobError::Usage)?;
+/// A shard's rows to merge: its `runs.csv` and where they come from.
+#[derive(Clone, Debug)]
+pub struct Part {
+    /// Which part of the sweep (from its checked `sweep.json`: [`check_shard`]).
+    pub shard: Shard,
+    /// Its `runs.csv`.
+    pub runs: Vec<u8>,
+    /// `Some(runs.digest)` for a shard read from a directory (`Some(None)`: it has none, which
+    /// is refused); `None` for rows handed back in memory by a worker of this process.
+    pub digest: Option<Option<Vec<u8>>>,
+}
+
+/// The shards' rows merged into `out`: what the unsharded sweep writes, `manifest.json` aside
+/// (it records the command). Each shard is checked by [`super::merge_rows`] (every row verified,
+/// `recheck` of each shard's rows run again); returns the aggregates and the rows re-run.
+pub fn merge(sw: &Sweep, out: &Path, parts: &[Part], recheck: usize) -> Result<(Aggregate, usize), JobError> {
+    let (merged, rechecked) = super::merge_rows(sw, parts, recheck).map_err(JobError::Usage)?;
     let dir = OutDir::open(out)?;
-    dir.put_bytes("sweep.json", sw.sweep_json(None).as_bytes()).map_err(JobError::Io)?;
+    let json = sw.sweep_json(None);
+    dir.put_bytes("sweep.json", json.as_bytes()).map_err(JobError::Io)?;
     dir.put_bytes("runs.csv", &merged).map_err(JobError::Io)?;
+    let mut chain = super::digest::Chain::new(json.as_bytes(), &sw.header());
+    let mut digest = chain.line();
+    for row in super::rows::complete_lines(&merged).skip(1) {
+        chain.push(row);
+        digest += &chain.line();
+    }
+    dir.put_bytes(super::digest::FILE, digest.as_bytes()).map_err(JobError::Io)?;
     let agg = finalize(sw, &dir, &merged[..])?;
     dir.finish().map_err(JobError::Io)?;
-    Ok(agg)
+    Ok((agg, rechecked))
+}
+
+/// How many worker threads a sweep may start per core (`--threads`): more than one per core
+/// gains nothing on runs that only compute; a few allow for cores shared with other work.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// The most worker threads a sweep may start here: [`MAX_THREADS_PER_CORE`] per core this
+/// process may use.
+pub fn max_threads() -> usize {
+    MAX_THREADS_PER_CORE * std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+}
+
+/// `n` worker threads are allowed: `1 ..= max_threads()`.
+pub fn check_threads(n: usize) -> Result<(), JobError> {
+    let max = max_threads();
+    if n == 0 || n > max {
+        return Err(JobError::Usage(format!(
+            "--threads {n} must lie in [1, {max}] ({MAX_THREADS_PER_CORE} per core; this machine gives {} cores)",
+            max / MAX_THREADS_PER_CORE
+        )));
+    }
+    Ok(())
+}
+
+/// The most rows `--recheck` may ask to run again.
+pub const MAX_RECHECK: usize = 1_000_000;
+
+/// `--recheck n` is allowed: at most [`MAX_RECHECK`].
+pub fn check_recheck(n: usize) -> Result<(), JobError> {
+    if n > MAX_RECHECK {
+        return Err(JobError::Usage(format!("--recheck {n}: at most {MAX_RECHECK} rows")));
+    }
+    Ok(())
+}
+
+/// A pool of `n` worker threads, `n` checked against [`max_threads`].
+fn pool(n: usize) -> Result<rayon::ThreadPool, JobError> {
+    check_threads(n)?;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| JobError::Io(anyhow!("cannot start {n} worker threads (--threads {n}): {e}")))
 }
 
 /// Shard `shard` run in memory on `threads` threads: its `sweep.json` and its complete
@@ -254,8 +495,7 @@ pub fn shard_rows(
     let mut rows = sw.header();
     let work = |rows: &mut Vec<u8>| super::run(sw, &ids, 0, rows, stop, None, |_| {});
     let ended = match threads {
-        Some(0) => return Err(JobError::Usage("threads must be at least 1".into())),
-        Some(n) => rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(io)?.install(|| work(&mut rows)),
+        Some(n) => pool(n)?.install(|| work(&mut rows)),
         None => work(&mut rows),
     }
     .map_err(io)?;

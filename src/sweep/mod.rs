@@ -19,24 +19,27 @@
 //! others one task each. A row depends only on the spec and its unit (a unit's row is the same
 //! in lanes, in any company, or alone), so the file's bytes do not depend on the thread count.
 //!
-//! **Resume.** `sweep.json` (written first) records everything that determines the rows; a
-//! resumed sweep must produce the same `sweep.json`, keeps the complete rows of `runs.csv`
-//! that are the expected units in order, cuts anything after them (a line a kill cut short),
-//! and runs the rest. The result equals an uninterrupted sweep's, byte for byte.
+//! **Resume.** `sweep.json` (written first) records everything that determines the rows, and
+//! `runs.digest` ([`digest`]) chains a SHA-256 over the rows as they are written; a resumed
+//! sweep must produce the same `sweep.json`, keeps only the rows [`verify`] accepts (each the
+//! next unit's, with this spec's draw, complete, continuing the chain; a sample run again), cuts
+//! anything after them (a line a kill cut short, rows written without their digests), and runs
+//! the rest. The result equals an uninterrupted sweep's, byte for byte.
 //!
-//! **Shards.** `k/N` runs draws `k-1, k-1+N, k-1+2N, ...` and writes `runs.csv` and
-//! `sweep.json` only; [`merge_rows`] checks that the shards are the `N` parts of one sweep, each
-//! complete, and writes what the unsharded sweep writes (`manifest.json` aside, which records
-//! the command).
+//! **Shards.** `k/N` runs draws `k-1, k-1+N, k-1+2N, ...` and writes `runs.csv`, `runs.digest`
+//! and `sweep.json` only; [`merge_rows`] checks that the shards are the `N` parts of one sweep,
+//! each complete and verified row by row, and writes what the unsharded sweep writes
+//! (`manifest.json` aside, which records the command).
 
 pub mod aggregate;
+pub mod digest;
 pub mod draw;
 pub mod job;
 pub mod rows;
 pub mod spec;
 pub mod stats;
+pub mod verify;
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -433,6 +436,19 @@ pub enum Ended {
     Stopped(usize),
 }
 
+/// Where the rows of a sweep go, block by block (each block whole rows, in unit order).
+pub trait RowSink {
+    /// Append one block of rows.
+    fn rows(&mut self, block: &[u8]) -> std::io::Result<()>;
+}
+
+impl RowSink for Vec<u8> {
+    fn rows(&mut self, block: &[u8]) -> std::io::Result<()> {
+        self.extend_from_slice(block);
+        Ok(())
+    }
+}
+
 /// Run units `from..` of the draws `ids` (unit `u` is draw `ids[u / S]` with scheme `u % S`),
 /// appending each row to `out` in unit order; `progress(rows written)` after each block; stop
 /// before the next unit once `stop` is set (the rows of the finished prefix are written). The
@@ -441,7 +457,7 @@ pub fn run(
     sweep: &Sweep,
     ids: &[usize],
     from: usize,
-    out: &mut dyn Write,
+    out: &mut dyn RowSink,
     stop: &AtomicBool,
     logs: Option<&Logs<'_>>,
     mut progress: impl FnMut(usize),
@@ -471,8 +487,7 @@ pub fn run(
             bytes.extend_from_slice(r);
             next += 1;
         }
-        out.write_all(&bytes)?;
-        out.flush()?;
+        out.rows(&bytes)?;
         progress(next);
     }
     Ok(Ended::Complete)
@@ -487,39 +502,16 @@ enum Task {
     Lanes(Vec<LaneUnit>),
 }
 
-/// The rows of `runs.csv` already there that are units `0..` of `ids` in order: the number of
-/// them and the byte length they take (header included). A line that is not the next unit's
-/// row (a cut line, a different sweep) ends the prefix.
-pub fn kept_prefix(sweep: &Sweep, ids: &[usize], bytes: &[u8]) -> Result<(usize, usize), String> {
-    let header = sweep.header();
-    if header.starts_with(bytes) {
-        // empty, or a header cut short: nothing to keep
-        return Ok((0, 0));
-    }
-    if !bytes.starts_with(&header) {
-        return Err("its header is not this sweep's".into());
-    }
-    let s = sweep.templates.len();
-    let schemes: Vec<&str> = sweep.schemes().collect();
-    let (mut n, mut len) = (0, header.len());
-    for line in rows::complete_lines(&bytes[header.len()..]) {
-        let Some(c) = rows::cells(line) else { break };
-        let want_draw = ids.get(n / s).map(|i| i.to_string());
-        if c.len() < 3 || Some(&c[0]) != want_draw.as_ref() || c[2] != schemes[n % s] {
-            break;
-        }
-        n += 1;
-        len += line.len();
-    }
-    Ok((n, len))
-}
-
-/// The rows of the shards' `runs.csv` files merged into unit order of the unsharded sweep.
-/// Every shard must be one of `1..=N` of this sweep, complete, and present once.
-pub fn merge_rows(sweep: &Sweep, shards: &[(Shard, Vec<u8>)]) -> Result<Vec<u8>, String> {
-    let Some(n) = shards.first().map(|(s, _)| s.n) else { return Err("no shard given".into()) };
+/// The rows of the shards' `runs.csv` files merged into unit order of the unsharded sweep, and
+/// how many rows were run again. Every shard must be one of `1..=N` of this sweep, present once,
+/// and complete, each row verified ([`verify::complete_rows`]) and `recheck` of its rows run
+/// again ([`verify::recheck`]).
+pub fn merge_rows(sweep: &Sweep, parts: &[job::Part], recheck: usize) -> Result<(Vec<u8>, usize), String> {
+    let Some(n) = parts.first().map(|p| p.shard.n) else { return Err("no shard given".into()) };
     let mut have = vec![None; n];
-    for (i, (sh, bytes)) in shards.iter().enumerate() {
+    let mut rechecked = 0;
+    for (i, p) in parts.iter().enumerate() {
+        let sh = p.shard;
         if sh.n != n {
             return Err(format!("shard {}/{} is of a {}-way split, the first of a {n}-way split", sh.k, sh.n, sh.n));
         }
@@ -527,12 +519,15 @@ pub fn merge_rows(sweep: &Sweep, shards: &[(Shard, Vec<u8>)]) -> Result<Vec<u8>,
             return Err(format!("shard {}/{} is given twice", sh.k, sh.n));
         }
         have[sh.k - 1] = Some(i);
-        let ids = sweep.ids(Some(*sh));
-        let (rows, _) = kept_prefix(sweep, &ids, bytes).map_err(|e| format!("shard {}/{n}: runs.csv: {e}", sh.k))?;
+        let ids = sweep.ids(Some(sh));
+        let carried = match &p.digest {
+            Some(d) => verify::Carried::Disk(d.as_deref()),
+            None => verify::Carried::Memory,
+        };
+        let bad = |e: String| format!("shard {}/{n}: runs.csv: {e}", sh.k);
+        verify::complete_rows(sweep, Some(sh), &ids, &p.runs, carried).map_err(bad)?;
         let want = ids.len() * sweep.templates.len();
-        if rows != want || rows::complete_lines(bytes).count() != want + 1 {
-            return Err(format!("shard {}/{n}: runs.csv has {} of its {want} rows in order", sh.k, rows));
-        }
+        rechecked += verify::recheck(sweep, &ids, &p.runs, want, recheck).map_err(bad)?.len();
     }
     if let Some(k) = have.iter().position(Option::is_none) {
         return Err(format!("shard {}/{n} is missing", k + 1));
@@ -541,7 +536,7 @@ pub fn merge_rows(sweep: &Sweep, shards: &[(Shard, Vec<u8>)]) -> Result<Vec<u8>,
     let s = sweep.templates.len();
     // each shard's rows, in its own order
     let mut lines: Vec<std::iter::Skip<_>> =
-        have.iter().map(|i| rows::complete_lines(&shards[i.expect("checked")].1).skip(1)).collect();
+        have.iter().map(|i| rows::complete_lines(&parts[i.expect("checked")].runs).skip(1)).collect();
     let mut out = header;
     for i in 0..sweep.spec.draws {
         let it = &mut lines[i % n];
@@ -549,5 +544,5 @@ pub fn merge_rows(sweep: &Sweep, shards: &[(Shard, Vec<u8>)]) -> Result<Vec<u8>,
             out.extend_from_slice(it.next().ok_or("a shard ran out of rows")?);
         }
     }
-    Ok(out)
+    Ok((out, rechecked))
 }
