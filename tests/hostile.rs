@@ -136,17 +136,23 @@ fn gains_below_the_theorem_bounds_warn_or_fail() {
 fn a_mujoco_reset_mid_step_is_one_clean_error_on_every_path() {
     let d = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string("models/kambara.xml").unwrap();
-    for (name, from, to) in [
-        ("buoyancy.xml", r#"name="kambara/buoyancy" data="1108""#, r#"name="kambara/buoyancy" data="1e30""#),
-        (
-            "added.xml",
-            r#"data="58.37655453618757 23.776554536187575 23.776554536187575 0 0 0""#,
-            r#"data="1e30 23.776554536187575 23.776554536187575 0 0 0""#,
-        ),
-    ] {
-        assert!(text.contains(from), "{from}");
+    // a vehicle inside the ranges a vehicle may have (src/vehicle/params.rs) that MuJoCo still
+    // cannot step: the least rotational inertia with the largest buoyancy moment (values beyond
+    // the ranges, such as B = 1e30, are refused before anything runs)
+    for (name, edits) in [(
+        "buoyancy.xml",
+        [
+            (r#"name="kambara/buoyancy" data="1108""#, r#"name="kambara/buoyancy" data="9e8""#),
+            (r#"diaginertia="14.08 12.98 16.07""#, r#"diaginertia="1e-6 1e-6 1e-6""#),
+        ],
+    )] {
+        let mut changed = text.clone();
+        for (from, to) in edits {
+            assert!(changed.contains(from), "{from}");
+            changed = changed.replacen(from, to, 1);
+        }
         let m = d.path().join(name);
-        std::fs::write(&m, text.replacen(from, to, 1)).unwrap();
+        std::fs::write(&m, changed).unwrap();
         let m = m.to_str().unwrap();
         for rate in ["continuous", "1000"] {
             let out = d.path().join(format!("{name}-{rate}"));

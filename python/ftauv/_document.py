@@ -10,7 +10,7 @@ and set with ``s["scheme.finite-time.k1"]`` or ``s.scheme["finite-time"]``.
 
 from __future__ import annotations
 
-from typing import Any, Dict, Iterator, TypeVar
+from typing import Any, Dict, Iterator, Mapping, TypeVar
 
 D = TypeVar("D", bound="Document")
 
@@ -100,7 +100,14 @@ class Document:
 
     def update(self, changes: Dict[str, Any]) -> None:
         """Set several fields (``{"dt_s": 0.002, "duration_s": 50}``) checked together: on an
-        error nothing changes."""
+        error nothing changes.  ``changes`` must be a mapping (``TypeError`` otherwise)."""
+        if not isinstance(changes, Mapping):
+            raise TypeError(
+                f"update() takes a mapping of field paths to values, e.g. {{'dt_s': 0.002}}, not {type(changes).__name__}"
+            )
+        for k in changes:
+            if not isinstance(k, str):
+                raise TypeError(f"update(): a field path is a str (e.g. 'limits.force_n'), not {type(k).__name__} {k!r}")
         self._native.update({k: (v.to_dict() if isinstance(v, Section) else v) for k, v in changes.items()})
 
     def to_dict(self) -> Dict[str, Any]:

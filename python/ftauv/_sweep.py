@@ -22,6 +22,18 @@ def _shard(source: str, k: int, n: int, threads: Optional[int]) -> Tuple[str, by
     return _native.sweep_shard(source, k, n, threads)
 
 
+def _count(name: str, value: Any, low: int = 1, optional: bool = True) -> Optional[int]:
+    """``value`` as an int of at least ``low`` (``None`` passes where ``optional``), or a
+    ``TypeError``/``ValueError`` naming the parameter."""
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise TypeError(f"{name} must be an int, not {type(value).__name__} {value!r}")
+    if value < low:
+        raise ValueError(f"{name} = {value} must be at least {low}")
+    return int(value)
+
+
 class SweepResult:
     """A finished sweep's directory: ``out`` (``runs.csv``, ``aggregate.json``, ``report.md``,
     the figures, ``sweep.json``, ``manifest.json``), ``aggregate`` (``aggregate.json``'s
@@ -97,6 +109,12 @@ def sweep(
     (``manifest.json`` aside: it records the command).  The workers need ``ftauv`` installed
     (the same build) and, for a MuJoCo sweep, the model file at the same path.
     """
+    threads = _count("threads", threads)
+    worker_threads = _count("worker_threads", worker_threads)
+    shards = _count("shards", shards)
+    if isinstance(log_draws, (str, bytes)):
+        raise TypeError("log_draws must be a sequence of draw ids (ints), not a string")
+    log_draws = [_count("log_draws[]", d, low=0, optional=False) for d in log_draws]  # type: ignore[misc]
     spec = os.fspath(spec)
     info = _native.sweep_info(spec)
     out_path = Path(out) if out is not None else Path("results") / f"sweep-{info['name']}"

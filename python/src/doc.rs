@@ -52,8 +52,37 @@ pub fn get<'py, T: Serialize>(py: Python<'py>, x: &T, path: &str) -> PyResult<Bo
     pythonize::pythonize(py, &root_at(x, path)?).map_err(|e| value_error(format!("{path}: {e}")))
 }
 
+/// Refuse a float in `value` that is not finite (NaN, inf, -inf): JSON has no such number, so
+/// it would reach the field as a null, which for a limit means "none" (no limit). `None` is the
+/// only way to say that.
+fn finite(value: &Bound<'_, PyAny>, path: &str) -> PyResult<()> {
+    use pyo3::types::{PyDict, PyFloat, PyList, PyTuple};
+    if let Ok(f) = value.cast::<PyFloat>() {
+        let x = f.value();
+        if !x.is_finite() {
+            return Err(value_error(format!(
+                "{path}: {x} is not a value a field takes (numbers must be finite; a limit is removed with None)"
+            )));
+        }
+    } else if let Ok(l) = value.cast::<PyList>() {
+        for (i, v) in l.iter().enumerate() {
+            finite(&v, &format!("{path}.{i}"))?;
+        }
+    } else if let Ok(t) = value.cast::<PyTuple>() {
+        for (i, v) in t.iter().enumerate() {
+            finite(&v, &format!("{path}.{i}"))?;
+        }
+    } else if let Ok(d) = value.cast::<PyDict>() {
+        for (k, v) in d.iter() {
+            finite(&v, &format!("{path}.{k}"))?;
+        }
+    }
+    Ok(())
+}
+
 /// `x` with the value at each path replaced by its Python value, deserialised back and
-/// checked by `validate`; errors name the field (`disturbance.scale: ...`).
+/// checked by `validate`; errors name the field (`disturbance.scale: ...`). A float that is not
+/// finite is refused, naming the field.
 pub fn set<T: Serialize + DeserializeOwned>(
     x: &T,
     changes: &[(String, Bound<'_, PyAny>)],
@@ -61,6 +90,7 @@ pub fn set<T: Serialize + DeserializeOwned>(
 ) -> PyResult<T> {
     let mut root = serde_json::to_value(x).map_err(value_error)?;
     for (path, value) in changes {
+        finite(value, path)?;
         let new: Value = pythonize::depythonize(value).map_err(|e| value_error(format!("{path}: {e}")))?;
         let k = keys(path)?;
         let Some((last, parents)) = k.split_last() else {

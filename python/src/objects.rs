@@ -107,7 +107,7 @@ pub struct Vehicle {
 
 fn check(f: &VehicleFile) -> Result<(), String> {
     ftauv::scenario::check_name(&f.name).map_err(|e| format!("name: {}", e.0))?;
-    f.params().validate().map_err(|e| e.to_string())
+    f.validate().map_err(|e| e.to_string())
 }
 
 impl Vehicle {

@@ -41,6 +41,11 @@ pub fn spec(
     vehicle: Option<&Vehicle>,
 ) -> PyResult<RunSpec> {
     let kind = plant_kind(plant)?;
+    if kind == PlantKind::Analytic && coupling_.is_some() {
+        return Err(value_error(
+            "coupling applies to the MuJoCo plant only (plant=\"mujoco\"), as --coupling does: drop it or set plant=\"mujoco\"",
+        ));
+    }
     let setup = PlantSetup::new(kind, coupling(coupling_)?, model.as_deref()).map_err(value_error)?;
     if vehicle.is_some() && (kind == PlantKind::Mujoco || setup.model.is_some()) {
         return Err(value_error(ExperimentError::VehicleTwice));

@@ -30,6 +30,12 @@ pub fn read(m: &Model, body: usize) -> Result<ThrusterLayout, MjError> {
             "the scenario uses thrusters but the model has no <actuator>: give a model with thrusters (e.g. models/kambara-thrusters.xml, models/bluerov2-heavy.xml)".into(),
         ));
     }
+    if m.nu() > super::layout::MAX_THRUSTERS {
+        return Err(err(
+            m,
+            format!("the model has {} actuators; a thruster layout has at most {}", m.nu(), super::layout::MAX_THRUSTERS),
+        ));
+    }
     let mut out = vec![];
     for id in 0..m.nu() {
         let a = m.actuator(id);
@@ -55,6 +61,15 @@ pub fn read(m: &Model, body: usize) -> Result<ThrusterLayout, MjError> {
                 DYNAMICS_FIELDS.join(" ")
             ));
         };
+        if !(values[4] > 0.0 && values[5] > 0.0) {
+            let zeros = values.iter().filter(|v| **v == 0.0).count();
+            return bad(format!(
+                "k_forward = {} and k_reverse = {} (user values 5 and 6) must be positive: its `user` values are missing or too few ({zeros} of the 8 read as 0; MuJoCo pads missing user values with zeros): give all 8, in this order: {}",
+                crate::input::num(values[4]),
+                crate::input::num(values[5]),
+                DYNAMICS_FIELDS.join(" ")
+            ));
+        }
         let (owner, pos) = m.site(site);
         if owner != body {
             return bad("its site must be on the vehicle body".into());

@@ -261,6 +261,32 @@ pub(crate) fn run_study(
     }
 }
 
+/// End a study whose report is written in `dir`: complete (`manifest.json`) if every run
+/// finished; otherwise `failure.json` lists the failed runs (`failed`: a label and the error
+/// each), the report stays beside it for what it shows of them, no manifest is written, and the
+/// study fails with exit 1, saying how many of its `total` runs failed.
+pub(crate) fn finish_study(dir: OutDir, failed: Vec<(String, String)>, total: usize) -> Result<(), Failure> {
+    if failed.is_empty() {
+        return dir.finish().map_err(Failure::Runtime);
+    }
+    let list: Vec<String> = failed.iter().map(|(l, e)| format!("{l}: {e}")).collect();
+    let msg = format!(
+        "{} of {total} runs failed (the report in {} shows them; it is not marked complete): {}",
+        failed.len(),
+        dir.root().display(),
+        list.iter().take(5).cloned().collect::<Vec<_>>().join("; ")
+            + if list.len() > 5 { format!("; and {} more in failure.json", list.len() - 5) } else { String::new() }.as_str()
+    );
+    let details = serde_json::json!({
+        "failed": failed.iter().map(|(l, e)| serde_json::json!({"run": l, "error": e})).collect::<Vec<_>>(),
+        "runs": total,
+    });
+    if let Err(w) = dir.fail(&msg, details) {
+        crate::errln!("warning: could not record the failure: {w:#}");
+    }
+    Err(Failure::Runtime(anyhow::anyhow!("{msg}")))
+}
+
 /// Warn (or, with `--strict-gains`, fail) when a finite-time scheme's gains are below the lower
 /// bounds of its theorems (sufficient conditions: the run may still converge).
 pub(crate) fn warn_gains(spec: &RunSpec, strict: bool) -> Result<(), Failure> {

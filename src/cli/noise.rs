@@ -38,7 +38,14 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     if a.overrides.sensors.is_some() || a.overrides.sensor_scale.is_some() {
         return Err(Failure::Usage(anyhow::anyhow!("--sensors and --sensor-scale are what `noise` varies: drop them")));
     }
-    let base = super::study_base(&a.scenario, &a.overrides)?;
+    // the study gives the base its sensors: --sensor-seed seeds those, even where the base's own
+    // are ideal
+    let mut overrides = a.overrides.clone();
+    let seed = overrides.sensor_seed.take();
+    let mut base = super::study_base(&a.scenario, &overrides)?;
+    if let Some(s) = seed {
+        base.sensors.seed = s;
+    }
     let schemes = super::scheme_names(&a.schemes, &noise::SCHEMES)?;
     a.plant.check()?;
     let plant = a.plant.setup()?;
@@ -61,7 +68,13 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     };
     let report = NoiseReport { plant: plant.name(), scenario: &base.name, sensors, rows: &rows, provenance: &provenance };
     noise_report::write(&dir, &report, &schemes).map_err(Failure::Runtime)?;
-    dir.finish().map_err(Failure::Runtime)?;
+    let failures: Vec<(String, String)> = rows
+        .iter()
+        .filter_map(|r| {
+            let sensors = r.scale.map_or("ideal sensors".into(), |v| format!("sensor noise x{}", crate::input::num(v)));
+            r.run.failure.as_ref().map(|f| (format!("{} with {sensors}", r.scheme.name()), f.clone()))
+        })
+        .collect();
     crate::outln!("{:<26} {:>10} {:>12} {:>12} {:>12} {:>8}", "scheme", "sensors", "tail e_r m", "tail r~ m", "TV F N/s", "sat F");
     let e = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.2e}"));
     for r in &rows {
@@ -75,12 +88,13 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
             r.run.saturated_force.map_or("-".into(), |x| format!("{:.1}%", 100.0 * x))
         );
     }
-    let failed = rows.iter().filter(|r| r.run.failure.is_some()).count();
+    let failed = failures.len();
     crate::outln!(
-        "{} runs in {:.1} s ({failed} failed); wrote {}/report.md, noise.csv, noise.json, noise.png (and SVG), manifest.json",
+        "{} runs in {:.1} s ({failed} failed); wrote {}/report.md, noise.csv, noise.json, noise.png (and SVG){}",
         rows.len(),
         t0.elapsed().as_secs_f64(),
-        a.out.display()
+        a.out.display(),
+        if failed == 0 { ", manifest.json" } else { ", failure.json" }
     );
-    Ok(())
+    super::finish_study(dir, failures, rows.len())
 }

@@ -150,6 +150,21 @@ impl Overrides {
 
     /// Refuse a flag that has no effect on `s` (after [`Overrides::apply`]).
     pub fn check_against(&self, s: &Scenario) -> Result<(), String> {
+        let c = &s.sensors;
+        let noisy = c.position.is_some() || c.depth.is_some() || c.attitude.is_some() || c.gyro.is_some() || c.dvl.is_some();
+        if !noisy {
+            for (given, flag) in [
+                (self.sensor_scale.map(crate::input::num), "--sensor-scale"),
+                (self.sensor_seed.map(|n| n.to_string()), "--sensor-seed"),
+            ] {
+                if let Some(v) = given {
+                    return Err(format!(
+                        "{flag} {v} has no effect: scenario `{}` has ideal sensors (no noise to scale or seed); add --sensors realistic, or drop it",
+                        crate::input::shown(&s.name)
+                    ));
+                }
+            }
+        }
         if let (Some(d), ControlTiming::Continuous) = (self.discretization, s.control) {
             return Err(format!(
                 "--discretization {} has no effect: scenario `{}` runs its control continuously (give --control-rate HZ for a sampled controller)",

@@ -299,7 +299,8 @@ mod imp {
         }
         let size = resvg::tiny_skia::IntSize::from_wh(w, h).ok_or_else(|| anyhow::anyhow!("a frame of {w} x {h}"))?;
         let pix = resvg::tiny_skia::Pixmap::from_vec(rgba, size).ok_or_else(|| anyhow::anyhow!("a frame of {w} x {h}"))?;
-        std::fs::write(path, pix.encode_png().map_err(|e| anyhow::anyhow!("encoding a frame: {e}"))?)?;
+        std::fs::write(path, pix.encode_png().map_err(|e| anyhow::anyhow!("encoding a frame: {e}"))?)
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         Ok(())
     }
 }

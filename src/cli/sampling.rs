@@ -81,7 +81,10 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
         provenance: &provenance,
     };
     sampling_report::write(&dir, &report, &schemes).map_err(Failure::Runtime)?;
-    dir.finish().map_err(Failure::Runtime)?;
+    let failures: Vec<(String, String)> = rows
+        .iter()
+        .filter_map(|r| r.run.failure.as_ref().map(|f| (format!("{} at {}", r.scheme.name(), r.variant.label()), f.clone())))
+        .collect();
     crate::outln!("{:<26} {:>24} {:>24} {:>18}", "scheme", "explicit: sound down to", "implicit: sound down to", "continuous: dt <=");
     let hz = |x: Option<f64>| x.map_or("none".into(), |v| format!("{} Hz", crate::input::num(v)));
     for t in &thresholds {
@@ -93,12 +96,13 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
             t.continuous_max_dt_s.map_or("none".into(), |d| format!("{} ms", crate::input::num(d * 1e3)))
         );
     }
-    let failed = rows.iter().filter(|r| r.run.failure.is_some()).count();
+    let failed = failures.len();
     crate::outln!(
-        "{} runs in {:.1} s ({failed} failed, reported as degraded); wrote {}/report.md, sampling.csv, sampling.json, rates.png, steps.png (and SVG), manifest.json",
+        "{} runs in {:.1} s ({failed} failed, reported as degraded); wrote {}/report.md, sampling.csv, sampling.json, rates.png, steps.png (and SVG){}",
         rows.len(),
         t0.elapsed().as_secs_f64(),
-        a.out.display()
+        a.out.display(),
+        if failed == 0 { ", manifest.json" } else { ", failure.json" }
     );
-    Ok(())
+    super::finish_study(dir, failures, rows.len())
 }

@@ -43,10 +43,10 @@ pub struct ViewArgs {
     /// Camera.
     #[arg(long, value_enum, default_value_t = CameraMode::Follow)]
     pub camera: CameraMode,
-    /// Stop after this many frames (else when the window is closed).
+    /// Stop after this many frames, 1 to 1000000 (else when the window is closed).
     #[arg(long)]
     pub frames: Option<usize>,
-    /// Write the last frame shown to this PNG file.
+    /// Write the last frame shown to this PNG file (needs `--frames`: the last of those).
     #[arg(long)]
     pub screenshot: Option<PathBuf>,
     /// Scenario overrides.
@@ -56,9 +56,25 @@ pub struct ViewArgs {
 
 /// Run `view`.
 pub fn view(a: &ViewArgs) -> Result<(), Failure> {
+    let usage = |m: String| Failure::Usage(anyhow::anyhow!(m));
     super::render::check_speed(a.speed)?;
-    if a.screenshot.as_ref().is_some_and(|p| p.extension().is_none_or(|e| e != "png")) {
-        return Err(Failure::Usage(anyhow::anyhow!("--screenshot writes a .png file")));
+    if let Some(n) = a.frames
+        && !(1..=MAX_FRAMES).contains(&n)
+    {
+        return Err(usage(format!("--frames {n} must lie in [1, {MAX_FRAMES}]")));
+    }
+    if let Some(p) = &a.screenshot {
+        if p.extension().is_none_or(|e| e != "png") {
+            return Err(usage(format!("--screenshot {}: a screenshot is a .png file", p.display())));
+        }
+        if a.frames.is_none() {
+            return Err(usage(format!(
+                "--screenshot {} is written at the last of --frames N frames: without --frames it would be ignored",
+                p.display()
+            )));
+        }
+        // where it goes must take a file before any frame is drawn
+        writable(p).map_err(|e| usage(format!("--screenshot {}: cannot write there: {e}", p.display())))?;
     }
     let sc = super::run::scenario(&a.scenario, &a.overrides)?;
     if a.coupling == Coupling::Xfrc && sc.control == crate::scenario::ControlTiming::Continuous {
@@ -67,6 +83,23 @@ pub fn view(a: &ViewArgs) -> Result<(), Failure> {
         )));
     }
     imp::view(a, sc)
+}
+
+/// The most frames `--frames` may ask for (4.6 h at 60 frames a second).
+pub const MAX_FRAMES: usize = 1_000_000;
+
+/// Whether a file can be written at `p`: its directory exists, and `p` is not a directory; a
+/// file created to find out is removed again.
+fn writable(p: &std::path::Path) -> std::io::Result<()> {
+    let existed = p.exists();
+    if p.is_dir() {
+        return Err(std::io::Error::other("it is a directory"));
+    }
+    std::fs::OpenOptions::new().create(true).append(true).open(p)?;
+    if !existed {
+        std::fs::remove_file(p)?;
+    }
+    Ok(())
 }
 
 #[cfg(feature = "mujoco")]

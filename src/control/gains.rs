@@ -83,6 +83,26 @@ pub enum GainError {
         /// Its value.
         value: f64,
     },
+    /// A bound that does not come out finite (inputs so large or small that its arithmetic
+    /// overflows): no bound is given rather than an `inf` or a `NaN`.
+    #[error(
+        "the bound {name} of {theorem} is {} for these inputs (phi1 = {}, m11..m33 = {}): they overflow its arithmetic, so there is no bound to give; check the vehicle's inertias and the initial observer error",
+        crate::input::num(*.value),
+        crate::input::num(*.phi1),
+        .m1
+    )]
+    NonFinite {
+        /// Which bound.
+        name: &'static str,
+        /// Its theorem.
+        theorem: &'static str,
+        /// What it came out as.
+        value: f64,
+        /// The observer-error bound used.
+        phi1: f64,
+        /// `diag(M1)`, shown.
+        m1: String,
+    },
 }
 
 /// Require `1/2 < p < 1`, a ratio of odd integers.
@@ -274,7 +294,7 @@ impl Bounds {
         let t1k1 = thm1_k1_min(p1, g.c1);
         let t2k3 = thm2_k3_min(p2, g.c2);
         let t4k1 = thm4_k1_min(p1, g.c1, g.l1, a1, phi1);
-        Ok(Bounds {
+        let b = Bounds {
             phi1,
             b1,
             thm1_k1_min: t1k1,
@@ -285,7 +305,24 @@ impl Bounds {
             thm4_k1_min: t4k1,
             thm4_k2_min: thm4_k2_min(p1, g.c1, g.l2, a1, phi1, b1, t4k1),
             thm4_k2_min_at_k1: thm4_k2_min(p1, g.c1, g.l2, a1, phi1, b1, g.k1),
-        })
+        };
+        let named = [
+            ("phi1", "Theorem 4", b.phi1),
+            ("b1", "Theorem 4", b.b1),
+            ("k1_min", "Theorem 1", b.thm1_k1_min),
+            ("k2_min", "Theorem 1", b.thm1_k2_min),
+            ("k3_min", "Theorem 2", b.thm2_k3_min),
+            ("k4_min", "Theorem 2", b.thm2_k4_min),
+            ("k4_min (at the chosen k3)", "Theorem 2", b.thm2_k4_min_at_k3),
+            ("k1_min", "Theorem 4", b.thm4_k1_min),
+            ("k2_min", "Theorem 4", b.thm4_k2_min),
+            ("k2_min (at the chosen k1)", "Theorem 4", b.thm4_k2_min_at_k1),
+        ];
+        if let Some((name, theorem, value)) = named.into_iter().find(|x| !x.2.is_finite()) {
+            let m1 = m1.iter().map(|m| crate::input::num(*m)).collect::<Vec<_>>().join(", ");
+            return Err(GainError::NonFinite { name, theorem, value, phi1, m1 });
+        }
+        Ok(b)
     }
 
     /// The gains of `g` below their lower bounds, as `(gain, value, bound, theorem)`: for output

@@ -42,6 +42,12 @@ pub fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N]
     d.deserialize_seq(Exact::<N>(PhantomData))
 }
 
+/// `deserialize_with` for an optional `[f64; N]` (with `#[serde(default)]`: a missing field is
+/// `None`): exactly `N` numbers when given.
+pub fn exact_opt<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<Option<[f64; N]>, D::Error> {
+    d.deserialize_seq(Exact::<N>(PhantomData)).map(Some)
+}
+
 #[cfg(test)]
 mod tests {
     use serde::Deserialize;
@@ -50,6 +56,22 @@ mod tests {
     struct T {
         #[serde(deserialize_with = "super::exact")]
         r: [f64; 3],
+    }
+
+    #[derive(Debug, Deserialize)]
+    struct O {
+        #[serde(default, deserialize_with = "super::exact_opt")]
+        r: Option<[f64; 2]>,
+    }
+
+    #[test]
+    fn optional_arrays_are_exact_too() {
+        assert_eq!(toml::from_str::<O>("").unwrap().r, None);
+        assert_eq!(toml::from_str::<O>("r = [1, 2]").unwrap().r, Some([1.0, 2.0]));
+        for bad in ["r = [1, 2, 3]", "r = [1]", "r = []"] {
+            let e = toml::from_str::<O>(bad).unwrap_err().to_string();
+            assert!(e.contains("exactly 2 numbers"), "{bad}: {e}");
+        }
     }
 
     #[test]

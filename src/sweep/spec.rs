@@ -177,16 +177,16 @@ impl ParameterDraw {
 #[serde(deny_unknown_fields)]
 pub struct InitialDraw {
     /// Position (m), NED.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub position_m: Option<[f64; 3]>,
     /// Roll, pitch, yaw offsets (deg).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub attitude_deg: Option<[f64; 3]>,
     /// Body velocity (m/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub velocity_mps: Option<[f64; 3]>,
     /// Body angular velocity (rad/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub angular_velocity_radps: Option<[f64; 3]>,
 }
 
@@ -195,10 +195,10 @@ pub struct InitialDraw {
 #[serde(deny_unknown_fields)]
 pub struct DisturbanceDraw {
     /// Amplitude factor.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub scale: Option<[f64; 2]>,
     /// Time shift (s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub phase_s: Option<[f64; 2]>,
 }
 
@@ -219,7 +219,7 @@ pub struct SensorDraw {
     /// The noise stream.
     pub seed: SeedChoice,
     /// Noise scale range (uniform), if varied.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub scale: Option<[f64; 2]>,
 }
 
@@ -231,10 +231,10 @@ pub struct CurrentDraw {
     pub seed: SeedChoice,
     /// A factor on the base speed (uniform range), if varied: it scales the mean speed and the
     /// variation's spread and range alike.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub speed_scale: Option<[f64; 2]>,
     /// The set (deg, uniform range), if varied.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "crate::input::arrays::exact_opt")]
     pub set_deg: Option<[f64; 2]>,
 }
 

@@ -99,6 +99,14 @@ impl VehicleFile {
         }
     }
 
+    /// Check the file as physics: [`VehicleParams::validate`] and a positive semi-definite added
+    /// mass ([`VehicleParams::validate_added_mass`]).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let p = self.params();
+        p.validate()?;
+        p.validate_added_mass()
+    }
+
     /// The parameters (not yet validated).
     pub fn params(&self) -> VehicleParams {
         VehicleParams {
@@ -124,7 +132,7 @@ impl VehicleParams {
         let f: VehicleFile =
             crate::input::parse_toml(&text).map_err(|error| VehicleError::Parse { path: shown.clone(), error })?;
         let p = f.params();
-        p.validate().map_err(|error| VehicleError::Invalid { path: shown, error })?;
+        f.validate().map_err(|error| VehicleError::Invalid { path: shown, error })?;
         Ok(p)
     }
 }

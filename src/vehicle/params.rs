@@ -35,6 +35,21 @@ pub struct VehicleParams {
     pub r_b: Vector3<f64>,
 }
 
+/// Standard gravity (m/s^2): the rigid-body mass of a vehicle file is `W / G` (as the MJCF models
+/// take it, `gravity="0 0 -9.81"`).
+pub const G: f64 = 9.81;
+
+/// The ranges [`VehicleParams::validate`] allows, by the parameter's first letter: far beyond any
+/// vehicle (a 100 kt submarine is 1e8 kg), close enough that every product in the dynamics stays
+/// finite.
+pub const RANGES: [(&str, f64, f64, &str); 5] = [
+    ("m1", 1e-3, 1e8, "a translational inertia (kg) must lie in [1e-3, 1e8]"),
+    ("m2", 1e-6, 1e10, "a rotational inertia (kg m^2) must lie in [1e-6, 1e10]"),
+    ("d", 0.0, 1e9, "damping must be non-negative and at most 1e9"),
+    ("WB", 1e-2, 1e9, "weight and buoyancy (N) must lie in [1e-2, 1e9]"),
+    ("r", -100.0, 100.0, "a centre of gravity or buoyancy (m) must lie within 100 m of the body origin"),
+];
+
 /// A parameter set that cannot describe a vehicle.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ParamError {
@@ -47,6 +62,20 @@ pub enum ParamError {
         value: f64,
         /// What is required of it.
         why: &'static str,
+    },
+    /// `M1` below the rigid-body mass `W / g`: a negative added mass (an indefinite `M_A`).
+    #[error(
+        "vehicle parameter `{name}` = {} kg is below the rigid-body mass W / g = {} kg: its added mass would be negative (M_A = M1 - (W/g) I must be positive semi-definite); raise it or lower W",
+        crate::input::num(*.value),
+        crate::input::num(*.rigid)
+    )]
+    NegativeAddedMass {
+        /// `m11`, `m22` or `m33`.
+        name: &'static str,
+        /// Its value (kg).
+        value: f64,
+        /// `W / g` (kg).
+        rigid: f64,
     },
 }
 
@@ -106,7 +135,9 @@ impl VehicleParams {
         out
     }
 
-    /// Check that inertias are positive, damping non-negative, W and B positive, all finite.
+    /// Check every parameter as physics: finite, inertias positive, damping non-negative,
+    /// weight and buoyancy positive, each within [`RANGES`]. (The added mass is checked where the
+    /// rigid mass is known: [`VehicleParams::validate_added_mass`].)
     pub fn validate(&self) -> Result<(), ParamError> {
         let mut err = None;
         let mut c = self.clone();
@@ -115,17 +146,15 @@ impl VehicleParams {
                 return;
             }
             let v = *x;
-            let why = if !v.is_finite() {
-                Some("must be finite")
-            } else if name.starts_with('m') && v <= 0.0 {
-                Some("inertia must be positive")
-            } else if name.starts_with('d') && v < 0.0 {
-                Some("damping must be non-negative")
-            } else if (name == "W" || name == "B") && v <= 0.0 {
-                Some("weight and buoyancy must be positive")
-            } else {
-                None
+            let class = match name {
+                "m11" | "m22" | "m33" => "m1",
+                "m44" | "m55" | "m66" => "m2",
+                "W" | "B" => "WB",
+                n if n.starts_with('d') => "d",
+                _ => "r",
             };
+            let (_, lo, hi, why) = RANGES.iter().find(|r| r.0 == class).copied().unwrap_or(("", f64::MIN, f64::MAX, ""));
+            let why = if !v.is_finite() { Some("must be finite") } else { (!(lo..=hi).contains(&v)).then_some(why) };
             if let Some(why) = why {
                 err = Some(ParamError::Invalid { name, value: v, why });
             }
@@ -134,6 +163,20 @@ impl VehicleParams {
             Some(e) => Err(e),
             None => Ok(()),
         }
+    }
+
+    /// Check that the added mass `M_A = M1 - (W / G) I` of a vehicle whose rigid-body mass is
+    /// `W / G` ([`G`]) is positive semi-definite: each `m11, m22, m33 >= W / G` (to 1e-9
+    /// relative). `M2` is all rigid in the models (its added inertia is taken as zero), so it
+    /// needs no such check.
+    pub fn validate_added_mass(&self) -> Result<(), ParamError> {
+        let rigid = self.weight / G;
+        for (name, value) in [("m11", self.m1.x), ("m22", self.m1.y), ("m33", self.m1.z)] {
+            if value < rigid * (1.0 - 1e-9) {
+                return Err(ParamError::NegativeAddedMass { name, value, rigid });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -158,5 +201,26 @@ mod tests {
         let e = p.validate().unwrap_err();
         assert!(e.to_string().contains("m55"), "{e}");
         assert!(VehicleParams::kambara().validate().is_ok());
+        assert!(VehicleParams::kambara().validate_added_mass().is_ok());
+        for (f, v, needle) in [
+            ("m11", 1e308, "m11` = 1e308 is invalid: a translational inertia (kg) must lie in [1e-3, 1e8]"),
+            ("m11", 1e-300, "must lie in [1e-3, 1e8]"),
+            ("W", 1e308, "`W` = 1e308 is invalid: weight and buoyancy"),
+            ("dq2", -1.0, "damping must be non-negative"),
+            ("zB", 1e6, "within 100 m"),
+        ] {
+            let mut p = VehicleParams::kambara();
+            p.for_each_mut(|n, x| {
+                if n == f {
+                    *x = v;
+                }
+            });
+            let e = p.validate().unwrap_err().to_string();
+            assert!(e.contains(needle), "{f} = {v}: {e}");
+        }
+        let mut p = VehicleParams::kambara();
+        p.m1.y = 50.0;
+        let e = p.validate_added_mass().unwrap_err().to_string();
+        assert!(e.contains("`m22` = 50 kg is below the rigid-body mass W / g = 117.023"), "{e}");
     }
 }
