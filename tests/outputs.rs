@@ -118,16 +118,67 @@ fn interrupt_while_writing(signal: &str, code: i32) {
     assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
     let f = json(&out.join("failure.json"));
     assert_eq!(f["status"], "interrupted");
-    // whatever was renamed into place is whole (the CSV, if it got that far, parses to its end)
-    if out.join("timeseries.csv").exists() {
-        let mut r = csv::Reader::from_path(out.join("timeseries.csv")).unwrap();
-        assert_eq!(r.records().filter(|x| x.is_err()).count(), 0);
-    }
+    // the rule for interrupted outputs: every file the run wrote is gone, the user's stays
+    let visible: Vec<String> = left.into_iter().filter(|n| !n.starts_with('.')).collect();
+    assert_eq!(visible, ["failure.json", "notes.txt"], "what an interrupted run leaves");
+    assert_eq!(f["details"]["left"], serde_json::json!([]));
     // the next run cleans up and completes
     let o = ftauv(&["run", "--duration", "5", "--decimation", "1", "--out", out_s]);
     assert!(o.status.success(), "{}", stderr(&o));
     consistent_run(&out);
     assert!(!out.join("failure.json").exists());
+}
+
+/// The same rule for `replay` (its trajectory.csv and replay.json) and a study (`paper`, its
+/// run directories and reports): after the signal only `failure.json` is left.
+#[test]
+fn interrupted_replays_and_studies_leave_only_their_failure() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let mut csv = String::from("t,fx,fy,fz,mx,my,mz\n");
+    for k in 0..=200_000 {
+        csv.push_str(&format!("{},{},0,0,0,0,0\n", k as f64 * 1e-3, (k % 100) as f64));
+    }
+    std::fs::write(p("w.csv"), csv).unwrap();
+    let (replay, paper) = (p("replay"), p("paper"));
+    for (args, out) in [
+        (vec!["replay", "--input", &p("w.csv"), "--out", &replay], &replay),
+        (vec!["paper", "--plant", "analytic", "--out", &paper], &paper),
+    ] {
+        let mut child = bin().args(&args).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
+        let t0 = Instant::now();
+        // until it has written a file of its own (not only its lock and list)
+        while !Path::new(out).exists()
+            || !names(Path::new(out)).iter().any(|n| !n.starts_with('.') || n.contains(".ftauv-tmp-"))
+        {
+            assert!(t0.elapsed() < Duration::from_secs(120) && child.try_wait().unwrap().is_none(), "{args:?}");
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        std::thread::sleep(Duration::from_millis(300));
+        assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "{args:?}");
+        let mut files = vec![];
+        for e in walk(Path::new(out)) {
+            let n = e.strip_prefix(out).unwrap().to_string_lossy().into_owned();
+            if !n.rsplit('/').next().unwrap().starts_with('.') {
+                files.push(n);
+            }
+        }
+        assert_eq!(files, ["failure.json"], "{args:?}: what an interrupted command leaves");
+        assert_eq!(json(&Path::new(out).join("failure.json"))["status"], "interrupted");
+    }
+}
+
+/// Every file under `dir`.
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut out = vec![];
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() { out.extend(walk(&p)) } else { out.push(p) }
+    }
+    out.sort();
+    out
 }
 
 #[test]

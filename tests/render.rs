@@ -178,3 +178,127 @@ fn frames_are_spaced_by_the_speed() {
         assert!((track.poses[k].t - 0.2 * i as f64).abs() < 1e-9, "frame {i}: t = {}", track.poses[k].t);
     }
 }
+
+/// `--out` equal to, inside or around `--run` (also through `..` and a symbolic link) is exit
+/// 2 and leaves the run as it was; the frame count and size are bounded before anything is
+/// allocated, each refusal naming its flags.
+#[test]
+fn render_never_writes_into_its_input_and_bounds_its_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let run_dir = dir.path().join("run");
+    let r = run_dir.to_str().unwrap();
+    let o = ftauv(&["run", "--plant", "analytic", "--duration", "6", "--out", r]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let link = dir.path().join("link");
+    std::os::unix::fs::symlink(&run_dir, &link).unwrap();
+    let inside = run_dir.join("render");
+    let dotted = format!("{}/../run/.", r);
+    for out in [r, inside.to_str().unwrap(), dir.path().to_str().unwrap(), &dotted, link.to_str().unwrap()] {
+        let o = ftauv(&["render", "--run", r, "--out", out, "--size", "64x36", "--fps", "1"]);
+        assert_eq!(o.status.code(), Some(2), "--out {out}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("would clear or write into its own input"), "{out}");
+    }
+    ftauv::output::verify(&run_dir).expect("the run is as it was");
+    assert!(!inside.exists());
+    let out = dir.path().join("out");
+    let out = out.to_str().unwrap();
+    for (extra, needle) in [
+        (vec!["--speed", "1e-9"], "--speed 1e-9 must lie in [0.001, 1000]"),
+        (vec!["--fps", "1e-300"], "--fps 1e-300 must lie in [1, 240]"),
+        (vec!["--fps", "nan"], "--fps NaN must lie in [1, 240]"),
+        (vec!["--speed", "0.001", "--fps", "30"], "the render would have 180001 frames"),
+        (vec!["--size", "4096x4096", "--speed", "0.01", "--fps", "30"], "pixels in all"),
+        (vec!["--frames-only", "--size", "1920x1080", "--speed", "0.01"], "PNG frames (--frames/--frames-only)"),
+    ] {
+        let mut a = vec!["render", "--run", r, "--out", out];
+        a.extend(extra);
+        let o = ftauv(&a);
+        assert_eq!(o.status.code(), Some(2), "{a:?}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(needle), "{needle}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(!Path::new(out).exists(), "refused before the output directory is made");
+    }
+}
+
+/// SIGINT or SIGTERM at moments spread over a render (before the first frame, while drawing, while
+/// ffmpeg finishes the file): it ends with 128 + the signal within 10 s, the renderer torn down on
+/// its own thread (no crash, no hang), and nothing that reads as a result is left: no video, no
+/// render.json, no frames, no manifest; failure.json says "interrupted". A render the signal came
+/// too late for is complete and verified. 20 trials (about 20 s); `FTAUV_RENDER_TRIALS=50` for more.
+#[test]
+fn an_interrupted_render_ends_at_once_and_leaves_no_result() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let run_dir = dir.path().join("run");
+    let r = run_dir.to_str().unwrap();
+    assert!(ftauv(&["run", "--plant", "analytic", "--duration", "4", "--out", r]).status.success());
+    let out = dir.path().join("out");
+    let args = |format: &str| {
+        let o = out.to_str().unwrap().to_string();
+        ["render", "--run", r, "--out", &o, "--size", "160x90", "--fps", "10", "--speed", "1", "--frames", "--format", format]
+            .map(String::from)
+    };
+    // how long a whole render takes here: the moments are spread over it
+    let t0 = Instant::now();
+    assert!(ftauv(&args("gif").iter().map(String::as_str).collect::<Vec<_>>()).status.success());
+    let whole = t0.elapsed().as_secs_f64();
+    let trials: usize = std::env::var("FTAUV_RENDER_TRIALS").ok().and_then(|v| v.parse().ok()).unwrap_or(20);
+    let (mut interrupted, mut finished, mut early) = (0, 0, 0);
+    for i in 0..trials {
+        let _ = std::fs::remove_dir_all(&out);
+        let (signal, code) = if i % 2 == 0 { ("INT", 130) } else { ("TERM", 143) };
+        let format = if i % 4 < 2 { "gif" } else { "mp4" };
+        let mut child = Command::new(env!("CARGO_BIN_EXE_ftauv"))
+            .args(args(format))
+            .env_remove("DISPLAY")
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_secs_f64(whole * 1.1 * i as f64 / trials as f64));
+        let _ = Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status();
+        let sent = Instant::now();
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break s;
+            }
+            if sent.elapsed() > Duration::from_secs(10) {
+                let _ = child.kill();
+                panic!("trial {i} ({signal}, {format}): no exit within 10 s of the signal");
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        };
+        if status.code() == Some(0) {
+            finished += 1;
+            ftauv::output::verify(&out).unwrap();
+            continue;
+        }
+        // a signal before the handler is installed (the first milliseconds) takes the default
+        // action: the process ends by the signal, before it has written anything
+        if std::os::unix::process::ExitStatusExt::signal(&status) == Some(code - 128) {
+            assert!(!out.exists(), "trial {i}: killed by the signal after it had opened its output");
+            early += 1;
+            continue;
+        }
+        assert_eq!(status.code(), Some(code), "trial {i} ({signal}, {format}): {status:?}");
+        interrupted += 1;
+        if out.exists() {
+            let mut left: Vec<String> = std::fs::read_dir(&out)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .filter(|n| n != ".ftauv.lock" && n != ".ftauv-files")
+                .collect();
+            left.sort();
+            assert!(left.is_empty() || left == ["failure.json"], "trial {i} ({signal}, {format}): left {left:?}");
+            if !left.is_empty() {
+                let f: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("failure.json")).unwrap()).unwrap();
+                assert_eq!(f["status"], "interrupted", "trial {i}");
+            }
+        }
+    }
+    eprintln!(
+        "{trials} trials: {interrupted} interrupted cleanly, {early} stopped by the signal before its handler was installed, {finished} finished first"
+    );
+    assert!(interrupted >= trials / 2, "{interrupted} of {trials} trials interrupted ({finished} finished first)");
+}

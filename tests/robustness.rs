@@ -367,6 +367,37 @@ fn every_fixed_length_array_rejects_extra_elements() {
     assert!(e.contains("r: invalid length 4"), "{e}");
 }
 
+/// Every fixed-length array of a sweep spec (with the commented-out tables switched on) rejects
+/// an extra and a missing element, naming the field.
+#[test]
+fn every_fixed_length_array_of_a_sweep_spec_is_exact() {
+    let text = std::fs::read_to_string("sweeps/paper-robustness.toml").unwrap();
+    // the optional tables' arrays, switched on (their tables' other fields are not needed to parse)
+    let text = ["# [sensors]", "# seed = \"per-draw\"           # or", "# scale = [0.5, 2.0]", "# [current]", "# seed", "# speed_scale", "# set_deg"]
+        .iter()
+        .fold(text, |t, c| t.replace(c, c.trim_start_matches("# ")));
+    let mut table = String::new();
+    let mut checked = 0;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            table = line.trim_matches(['[', ']']).to_string();
+        }
+        let Some((key, value)) = line.split_once(" = ") else { continue };
+        let value = value.split('#').next().unwrap().trim();
+        if !value.starts_with("[0") && !value.starts_with("[1") {
+            continue;
+        }
+        let field = format!("{table}.{key}");
+        let inner = value.trim_matches(['[', ']']);
+        for bad in [format!("[{inner}, 1.0]"), format!("[{}]", inner.split(',').next().unwrap())] {
+            let e = ftauv::sweep::SweepSpec::from_toml(&text.replacen(line, &format!("{key} = {bad}"), 1)).unwrap_err();
+            assert!(e.starts_with(&format!("{field}: invalid length")), "{field} = {bad}: {e}");
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 9, "the spec has 9 fixed-length arrays");
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 300, ..config() })]
 

@@ -339,6 +339,12 @@ fn a_killed_or_interrupted_sweep_resumes_into_the_uninterrupted_one() {
             assert_eq!(f["status"], "interrupted");
             // after SIGINT the rows written are complete lines
             assert_eq!(kept.last(), Some(&b'\n'));
+            // and what is left is what --resume continues from, and the failure, nothing else
+            let left: Vec<String> = files(&out).into_iter().map(|f| f.0).collect();
+            assert_eq!(left, ["failure.json", "runs.csv", "runs.digest", "sweep.json"]);
+            let mut listed: Vec<String> = serde_json::from_value(f["details"]["left"].clone()).unwrap();
+            listed.sort();
+            assert_eq!(listed, ["runs.csv", "runs.digest", "sweep.json"]);
         }
         // a cut line at the end (what a kill in the middle of a write leaves) is dropped
         let mut f = std::fs::OpenOptions::new().append(true).open(out.join("runs.csv")).unwrap();
@@ -625,4 +631,335 @@ fn current_draws_on_thrusters() {
         assert!(!r[col("thrusters.energy_j")].is_empty());
     }
     assert_ne!(rows[0][col("current_seed")], rows[1][col("current_seed")]);
+}
+
+/// `dir/runs.csv` with its line `k` (0 is the header) changed by `f`, or cut to `keep` lines.
+fn edit_rows(dir: &Path, keep: usize, f: impl Fn(usize, &[String], Vec<String>) -> Vec<String>) {
+    let text = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let header: Vec<String> = lines[0].split(',').map(str::to_string).collect();
+    lines.truncate(keep);
+    for (k, l) in lines.iter_mut().enumerate().skip(1) {
+        let cells: Vec<String> = l.split(',').map(str::to_string).collect();
+        *l = f(k, &header, cells).join(",");
+    }
+    std::fs::write(dir.join("runs.csv"), lines.join("\n") + "\n").unwrap();
+}
+
+/// Recompute `runs.digest` (and the manifest, if any) for the edited `runs.csv` of `dir`: what
+/// someone who forges a sweep would do.
+fn forge(dir: &Path) {
+    use sha2::Digest;
+    let json = std::fs::read(dir.join("sweep.json")).unwrap();
+    let runs = std::fs::read(dir.join("runs.csv")).unwrap();
+    let mut lines = runs.split_inclusive(|&b| b == b'\n');
+    let header = lines.next().unwrap();
+    let mut h: [u8; 32] = sha2::Sha256::new()
+        .chain_update(b"ftauv runs.csv chain v1\0")
+        .chain_update(&json)
+        .chain_update(header)
+        .finalize()
+        .into();
+    let hex = |h: &[u8; 32]| h.iter().map(|b| format!("{b:02x}")).collect::<String>();
+    let mut out = format!("0 {}\n", hex(&h));
+    for (i, l) in lines.enumerate() {
+        h = sha2::Sha256::new().chain_update(h).chain_update(l).finalize().into();
+        out += &format!("{} {}\n", i + 1, hex(&h));
+    }
+    std::fs::write(dir.join("runs.digest"), out).unwrap();
+    let m = dir.join("manifest.json");
+    if m.exists() {
+        let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&m).unwrap()).unwrap();
+        for f in v["files"].as_array_mut().unwrap() {
+            let b = std::fs::read(dir.join(f["path"].as_str().unwrap())).unwrap();
+            f["bytes"] = b.len().into();
+            f["sha256"] = ftauv::provenance::sha256_hex(&b).into();
+        }
+        std::fs::write(&m, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+    }
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_file() && p.file_name().unwrap() != ".ftauv.lock" {
+            std::fs::copy(&p, to.join(p.file_name().unwrap())).unwrap();
+        }
+    }
+}
+
+#[test]
+fn resume_keeps_only_rows_it_can_show_this_sweep_wrote() {
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, whole) = whole_sweep(dir.path(), 20);
+    let s = spec.to_str().unwrap();
+    let elsewhere = dir.path().join("elsewhere");
+    std::fs::create_dir(&elsewhere).unwrap();
+    let other_spec = write_spec(&elsewhere, &spec_text(20, TWO).replace("seed = 11", "seed = 12"));
+    let other = dir.path().join("other");
+    let o = ftauv(&["sweep", "--spec", other_spec.to_str().unwrap(), "--out", other.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
+    // an interrupted sweep: the first 15 rows of the whole one, without its manifest
+    let cut = |name: &str| {
+        let d = dir.path().join(name);
+        copy_dir(&whole, &d);
+        for f in ["manifest.json", "aggregate.json", "report.md"] {
+            let _ = std::fs::remove_file(d.join(f));
+        }
+        edit_rows(&d, 16, |_, _, c| c);
+        d
+    };
+    let resume = |d: &Path, extra: &[&str]| {
+        let mut a = vec!["sweep", "--spec", s, "--out", d.to_str().unwrap(), "--resume"];
+        a.extend(extra);
+        ftauv(&a)
+    };
+    let refused = |d: &Path, needle: &str| {
+        let before = files(d);
+        let o = resume(d, &[]);
+        assert_eq!(o.status.code(), Some(2), "{needle}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "`{needle}` not in {}", stderr(&o));
+        assert_eq!(files(d), before, "a refused resume changes nothing");
+    };
+    // the untouched interrupted sweep resumes into the whole one, a sample of its rows re-run
+    let ok = cut("ok");
+    let o = resume(&ok, &["--recheck", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("15 rows verified") && stderr(&o).contains("3 of them run again and equal"), "{}", stderr(&o));
+    assert_same_files(&whole, &ok, "the resumed sweep");
+    // rows of another master seed under this sweep's sweep.json
+    let d = cut("foreign");
+    std::fs::copy(other.join("runs.csv"), d.join("runs.csv")).unwrap();
+    refused(&d, "row 1 (draw 0, ft-output): seed is `");
+    // sweep.json deleted
+    let d = cut("no-json");
+    std::fs::remove_file(d.join("sweep.json")).unwrap();
+    refused(&d, "has rows but no sweep.json beside it");
+    // runs.digest deleted
+    let d = cut("no-digest");
+    std::fs::remove_file(d.join("runs.digest")).unwrap();
+    refused(&d, "there is no runs.digest to show that this sweep wrote them");
+    // a metric edited, a NaN, a status flipped, a drawn value edited, two rows swapped
+    let d = cut("metric");
+    edit_rows(&d, 16, |k, h, mut c| {
+        if k == 5 {
+            let i = col(h, "tail20_mean.e_r");
+            c[i] = format!("{:?}", c[i].parse::<f64>().unwrap() * 1.01);
+        }
+        c
+    });
+    refused(&d, "row 5 (draw 2, ft-output): its bytes are not the ones this sweep wrote");
+    let d = cut("nan");
+    edit_rows(&d, 16, |k, h, mut c| {
+        if k == 3 {
+            c[col(h, "tail20_mean.e_r")] = "NaN".into();
+        }
+        c
+    });
+    refused(&d, "row 3 (draw 1, ft-output): tail20_mean.e_r = `NaN` is not a value ftauv writes");
+    let d = cut("status");
+    edit_rows(&d, 16, |k, h, mut c| {
+        if k == 4 {
+            c[col(h, "status")] = "failed".into();
+        }
+        c
+    });
+    refused(&d, "row 4 (draw 1, backstepping): its status is `failed` but it has no failure text");
+    let d = cut("drawn");
+    edit_rows(&d, 16, |k, h, mut c| {
+        if k == 7 {
+            c[col(h, "d_m11")] = "0.5".into();
+        }
+        c
+    });
+    refused(&d, "row 7 (draw 3, ft-output): d_m11 is `0.5`, but this spec's draw 3");
+    let d = cut("swapped");
+    let text = std::fs::read_to_string(d.join("runs.csv")).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.swap(3, 5);
+    std::fs::write(d.join("runs.csv"), lines.join("\n") + "\n").unwrap();
+    refused(&d, "row 3 (draw 1, ft-output): draw is `2`");
+    // an edit whose author recomputed the chain: caught by the rows run again
+    let d = cut("forged");
+    edit_rows(&d, 16, |_, h, mut c| {
+        let i = col(h, "tail20_mean.e_r");
+        c[i] = format!("{:?}", c[i].parse::<f64>().unwrap() * 0.5);
+        c
+    });
+    forge(&d);
+    let o = resume(&d, &["--recheck", "1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("run again, it gives another row: tail20_mean.e_r is `"), "{}", stderr(&o));
+    // rows written but killed before their digests: not kept, they run again
+    let d = cut("undigested");
+    let digest = std::fs::read_to_string(d.join("runs.digest")).unwrap();
+    std::fs::write(d.join("runs.digest"), digest.lines().take(11).collect::<Vec<_>>().join("\n") + "\n").unwrap();
+    let o = resume(&d, &[]);
+    assert!(o.status.success() && stderr(&o).contains("10 rows verified"), "{}", stderr(&o));
+    assert_same_files(&whole, &d, "resumed from the digested rows");
+    // a finished sweep edited after it was written, and another command's result
+    let d = dir.path().join("finished");
+    copy_dir(&whole, &d);
+    edit_rows(&d, 41, |k, h, mut c| {
+        if k == 2 {
+            c[col(h, "final_e_eta")] = "0.5".into();
+        }
+        c
+    });
+    refused(&d, "holds this sweep, finished, but");
+    let run = dir.path().join("a-run");
+    assert!(ftauv(&["run", "--duration", "1", "--out", run.to_str().unwrap()]).status.success());
+    refused(&run, "holds another command's complete result");
+    ftauv::output::verify(&run).unwrap();
+    // nothing there: said so, and the sweep runs from its first row
+    let fresh = dir.path().join("fresh");
+    let o = resume(&fresh, &[]);
+    assert!(o.status.success() && stderr(&o).contains("nothing to resume"), "{}", stderr(&o));
+    assert_same_files(&whole, &fresh, "a resume of nothing");
+}
+
+#[test]
+fn merge_refuses_edited_forged_and_cut_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let (spec, whole) = whole_sweep(dir.path(), 12);
+    let s = spec.to_str().unwrap();
+    let mut shards = vec![];
+    for k in 1..=2 {
+        let d = dir.path().join(format!("shard{k}"));
+        let o = ftauv(&["sweep", "--spec", s, "--out", d.to_str().unwrap(), "--shard", &format!("{k}/2")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        shards.push(d);
+    }
+    let merge = |first: &Path, extra: &[&str]| {
+        let out = dir.path().join("merged");
+        let mut a = vec!["merge", "--spec", s, "--out", out.to_str().unwrap()];
+        a.extend(extra);
+        a.extend([first.to_str().unwrap(), shards[1].to_str().unwrap()]);
+        (ftauv(&a), out)
+    };
+    let (o, out) = merge(&shards[0], &[]);
+    assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("4 rows run again and equal"), "{}", stderr(&o));
+    assert_same_files(&whole, &out, "merged");
+    let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
+    let halve = |_: usize, h: &[String], mut c: Vec<String>| {
+        let i = col(h, "tail20_mean.e_r");
+        c[i] = format!("{:?}", c[i].parse::<f64>().unwrap() * 0.5);
+        c
+    };
+    // edited, the manifest re-hashed but not the chain
+    let d = dir.path().join("edited");
+    copy_dir(&shards[0], &d);
+    edit_rows(&d, 13, |k, h, c| if k == 4 { halve(k, h, c) } else { c });
+    let digest = std::fs::read(d.join("runs.digest")).unwrap();
+    forge(&d);
+    std::fs::write(d.join("runs.digest"), &digest).unwrap();
+    forge_manifest_only(&d);
+    let (o, _) = merge(&d, &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("shard 1/2: runs.csv: row 4 (draw 2, backstepping): its bytes are not the ones"), "{}", stderr(&o));
+    // forged throughout (chain and manifest recomputed): the rows run again catch it
+    let d = dir.path().join("forged");
+    copy_dir(&shards[0], &d);
+    edit_rows(&d, 13, halve);
+    forge(&d);
+    let (o, _) = merge(&d, &["--recheck", "1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("run again, it gives another row"), "{}", stderr(&o));
+    // with the re-runs switched off a forged shard is trusted: documented, and so tested
+    let (o, _) = merge(&d, &["--recheck", "0"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // cut short (rows and digests, re-hashed)
+    let d = dir.path().join("cut");
+    copy_dir(&shards[0], &d);
+    edit_rows(&d, 9, |_, _, c| c);
+    forge(&d);
+    let (o, _) = merge(&d, &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("has 8 of its 12 rows"), "{}", stderr(&o));
+    // the output directory may not be a shard
+    let o = ftauv(&["merge", "--spec", s, "--out", shards[0].to_str().unwrap(), shards[0].to_str().unwrap(), shards[1].to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("the merge would clear its own input"), "{}", stderr(&o));
+    ftauv::output::verify(&shards[0]).unwrap();
+}
+
+/// Recompute only `manifest.json` of `dir` for its files as they are.
+fn forge_manifest_only(dir: &Path) {
+    let m = dir.join("manifest.json");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&m).unwrap()).unwrap();
+    for f in v["files"].as_array_mut().unwrap() {
+        let b = std::fs::read(dir.join(f["path"].as_str().unwrap())).unwrap();
+        f["bytes"] = b.len().into();
+        f["sha256"] = ftauv::provenance::sha256_hex(&b).into();
+    }
+    std::fs::write(&m, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+}
+
+/// Every file under `dir` (relative path, bytes), hidden files and the manifest aside; the
+/// command line a log's summary.json records (which differs between a run and its resume) left out.
+fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    fn walk(root: &Path, d: &Path, out: &mut Vec<(String, Vec<u8>)>) {
+        for e in std::fs::read_dir(d).unwrap() {
+            let p = e.unwrap().path();
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            if name.starts_with('.') || name == "manifest.json" {
+                continue;
+            }
+            if p.is_dir() {
+                walk(root, &p, out);
+            } else {
+                let mut bytes = std::fs::read(&p).unwrap();
+                if name == "summary.json" {
+                    let text = String::from_utf8(bytes).unwrap();
+                    bytes = text.lines().filter(|l| !l.trim_start().starts_with("\"command\":")).collect::<Vec<_>>().join("\n").into();
+                }
+                out.push((p.strip_prefix(root).unwrap().to_string_lossy().into_owned(), bytes));
+            }
+        }
+    }
+    let mut v = vec![];
+    walk(dir, dir, &mut v);
+    v.sort();
+    v
+}
+
+/// A resume with `--log-draws` runs the kept rows of the logged draws again for their logs (and
+/// they must give the kept rows): the resumed directory equals the uninterrupted one, logs
+/// included; a kept row of a logged draw that its re-run contradicts is refused.
+#[test]
+fn a_resume_writes_the_logs_of_kept_draws_again_and_checks_their_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(dir.path(), &spec_text(8, TWO));
+    let s = spec.to_str().unwrap();
+    let whole = dir.path().join("whole");
+    assert!(ftauv(&["sweep", "--spec", s, "--out", whole.to_str().unwrap(), "--log-draws", "1,6"]).status.success());
+    let cut = |name: &str| {
+        let d = dir.path().join(name);
+        copy_dir(&whole, &d);
+        for f in ["manifest.json", "aggregate.json", "report.md"] {
+            let _ = std::fs::remove_file(d.join(f));
+        }
+        edit_rows(&d, 9, |_, _, c| c);
+        d
+    };
+    let d = cut("resumed");
+    let o = ftauv(&["sweep", "--spec", s, "--out", d.to_str().unwrap(), "--resume", "--log-draws", "1,6"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(tree(&whole) == tree(&d), "the resumed sweep with its logs differs from the uninterrupted one");
+    ftauv::output::verify(&d).unwrap();
+    // draw 1's kept row edited and the chain forged, no random re-run: the log's re-run catches it
+    let d = cut("forged");
+    edit_rows(&d, 9, |k, h, mut c| {
+        if k == 3 {
+            let i = h.iter().position(|x| x == "final_e_eta").unwrap();
+            c[i] = "0.25".into();
+        }
+        c
+    });
+    forge(&d);
+    let o = ftauv(&["sweep", "--spec", s, "--out", d.to_str().unwrap(), "--resume", "--recheck", "0", "--log-draws", "1,6"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("row 3 (draw 1, ft-output) kept from the interrupted sweep differs from its re-run"), "{}", stderr(&o));
 }

@@ -82,6 +82,8 @@ def test_a_diverging_run_raises_run_error_with_its_trajectory():
         ({"plant": "mujoco"}, "model"),
         ({"model": "/no/such/model.xml"}, "model.xml"),
         ({"coupling": "glue"}, "coupling"),
+        ({"coupling": "xfrc"}, "coupling applies to the MuJoCo plant only"),
+        ({"coupling": "callback"}, "coupling applies to the MuJoCo plant only"),
     ],
 )
 def test_bad_arguments_are_value_errors_naming_the_cause(kwargs, match):

@@ -115,3 +115,38 @@ def test_vehicles():
     with pytest.raises(ValueError, match="m1"):
         k.m1 = [1.0, 1.0]
     assert ftauv.Vehicle.from_toml(b.to_toml()) == b
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), float("-inf")])
+def test_a_limit_is_never_removed_by_a_number_that_is_not_finite(value):
+    s = ftauv.Scenario.preset("paper")
+    with pytest.raises(ValueError, match="limits.force_n: .* is not a value a field takes"):
+        s.limits.force_n = value
+    assert s.limits.force_n == 500.0
+    with pytest.raises(ValueError, match="initial.r.1"):
+        s.initial.r = [0.0, value, 0.0]
+    with pytest.raises(ValueError, match="limits.moment_nm"):
+        s.update({"limits": {"force_n": 1.0, "moment_nm": value, "mode": "per-axis"}})
+    # None (or "none") is the one way to remove a limit
+    s.limits.force_n = None
+    assert s.limits.force_n == "none"
+
+
+def test_update_takes_a_mapping_of_paths():
+    s = ftauv.Scenario.preset("paper")
+    with pytest.raises(TypeError, match="update\\(\\) takes a mapping"):
+        s.update("dt_s")  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="a field path is a str"):
+        s.update({1: 2.0})  # type: ignore[dict-item]
+    assert s.dt_s == 0.001
+
+
+def test_vehicles_are_checked_as_physics():
+    k = ftauv.Vehicle.kambara()
+    with pytest.raises(ValueError, match="`m22` = 50 kg is below the rigid-body mass W / g"):
+        k.m1 = [175.4, 50.0, 140.8]
+    with pytest.raises(ValueError, match="`W` = 1e308 is invalid"):
+        k.weight = 1e308
+    with pytest.raises(ValueError, match="weight: inf is not a value a field takes"):
+        k.weight = float("inf")
+    assert k == ftauv.Vehicle.kambara()

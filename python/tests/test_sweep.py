@@ -11,7 +11,7 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import pytest
 
 import ftauv
-from conftest import assert_same_dirs, write_spec
+from conftest import assert_same_dirs, cli, write_spec
 
 
 def test_a_local_sweep_equals_the_command_lines(tmp_path, cli_sweep):
@@ -89,6 +89,23 @@ def test_bad_specs_and_arguments(tmp_path, cli_sweep):
         ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", executor=object())  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="threads"):
         ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", threads=0)
+    with pytest.raises(ValueError, match="threads = -1 must be at least 1"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", threads=-1)
+    with pytest.raises(ValueError, match="--threads 100000 must lie in"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", threads=100_000)
+    with pytest.raises(TypeError, match="threads must be an int"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", threads="2")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="worker_threads = -3"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", worker_threads=-3)
+    with pytest.raises(ValueError, match=r"log_draws\[\] = -1"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", log_draws=[-1])
+    # a resume of another command's result: refused, and the result left as it was
+    run_dir = tmp_path / "a-run"
+    cli("run", "--duration", "1", "--out", str(run_dir))
+    before = sorted(p.name for p in run_dir.iterdir())
+    with pytest.raises(ValueError, match="holds another command's complete result"):
+        ftauv.sweep(cli_sweep["spec"], out=run_dir, resume=True)
+    assert sorted(p.name for p in run_dir.iterdir()) == before
     f = tmp_path / "a-file"
     f.write_text("")
     with pytest.raises(OSError, match="not a directory"):
