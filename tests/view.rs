@@ -54,3 +54,43 @@ fn view_shows_the_run_in_a_window_under_xvfb() {
     let colours: std::collections::BTreeSet<[u8; 3]> = pix.pixels().iter().map(|p| [p.red(), p.green(), p.blue()]).collect();
     assert!(colours.len() > 100, "{} colours: a blank window", colours.len());
 }
+
+/// SIGINT or SIGTERM while the window shows the run: the window is closed on its own thread and
+/// the process exits with 128 + the signal within 10 s (no crash, no hang), 4 times each.
+#[test]
+fn an_interrupted_view_closes_its_window_and_exits() {
+    use std::time::{Duration, Instant};
+    for (i, (signal, code)) in [("INT", 130), ("TERM", 143)].iter().cycle().take(4).enumerate() {
+        // Xvfb with ftauv as its child: the signal goes to ftauv itself
+        let mut child = Command::new("xvfb-run")
+            .args(["-a", "-s", "-screen 0 640x480x24", env!("CARGO_BIN_EXE_ftauv")])
+            .args(["view", "--speed", "4", "--size", "320x180", "--duration", "100"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        // until ftauv runs (xvfb-run's child, beside Xvfb: found by its parent and its arguments)
+        let t0 = Instant::now();
+        let pid = loop {
+            let o = Command::new("pgrep").args(["-P", &child.id().to_string(), "-f", "ftauv view"]).output();
+            let pid = o.ok().and_then(|o| String::from_utf8_lossy(&o.stdout).trim().parse::<u32>().ok());
+            if let Some(p) = pid {
+                break p;
+            }
+            assert!(t0.elapsed() < Duration::from_secs(60), "view never started");
+            std::thread::sleep(Duration::from_millis(50));
+        };
+        std::thread::sleep(Duration::from_millis(700 + 400 * i as u64));
+        assert!(Command::new("kill").args([format!("-{signal}"), pid.to_string()]).status().unwrap().success());
+        let sent = Instant::now();
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break s;
+            }
+            assert!(sent.elapsed() < Duration::from_secs(10), "trial {i} ({signal}): no exit within 10 s");
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        assert_eq!(status.code(), Some(*code), "trial {i} ({signal})");
+    }
+}

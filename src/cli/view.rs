@@ -207,8 +207,18 @@ mod imp {
                 r
             })
         };
-        let result = show(a, &mut renderer, &mut shot, &rx, reference.as_ref(), &failure);
+        // a signal stops the window between frames: the renderer and its window go on this
+        // thread before the signal handler exits the process
+        let grace = crate::output::signals::Grace::register();
+        let result = show(a, &mut renderer, &mut shot, &rx, reference.as_ref(), &failure, grace.stop_flag());
         drop(rx);
+        drop(renderer);
+        if grace.leave() {
+            grace.drained();
+            loop {
+                std::thread::park();
+            }
+        }
         let sim = sim.join().map_err(|_| Failure::Runtime(anyhow::anyhow!("the simulation thread panicked")))?;
         result?;
         sim.map_err(|e| Failure::Runtime(anyhow::anyhow!("the run failed: {e}")))
@@ -221,6 +231,7 @@ mod imp {
         rx: &Receiver<Record>,
         reference: &dyn Reference,
         failure: &Mutex<Option<String>>,
+        stop: &std::sync::atomic::AtomicBool,
     ) -> Result<(), Failure> {
         let rt = |e: crate::mujoco::MjError| Failure::Runtime(e.into());
         let mut track = Track { poses: vec![], sha256: String::new() };
@@ -231,6 +242,9 @@ mod imp {
         let mut rgb = vec![];
         let started = Instant::now();
         loop {
+            if stop.load(std::sync::atomic::Ordering::SeqCst) {
+                return Ok(());
+            }
             let now = Instant::now();
             if !paused {
                 sim_t += now.duration_since(last).as_secs_f64() * speed;

@@ -327,13 +327,17 @@ fn failure_json(status: &str, error: &str, details: serde_json::Value) -> String
 
 impl Drop for OutDir {
     /// A directory dropped without [`OutDir::finish`] or [`OutDir::fail`] (an error returned
-    /// early) gets a `failure.json` too: nothing that stops before the end is left unmarked.
+    /// early, or a library caller's stop such as a `KeyboardInterrupt` in Python) is treated as
+    /// an interrupted one: every file the command wrote is removed but what it registered to be
+    /// resumed ([`OutDir::keep_on_interrupt`]), and `failure.json` ("incomplete") lists what is
+    /// left: nothing that stops before the end is left unmarked or reads as a result.
     fn drop(&mut self) {
         if !self.closed {
+            let (left, removed) = signals::clear_interrupted(&self.root, &signals::keep_of(&self.root));
             let json = failure_json(
                 "incomplete",
                 "the command stopped before it finished (see its error message)",
-                serde_json::Value::Null,
+                serde_json::json!({ "removed_files": removed, "left": left }),
             );
             let _ = self.put_bytes(FAILURE, json.as_bytes());
         }

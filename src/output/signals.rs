@@ -108,6 +108,11 @@ pub(super) fn keep(root: &Path, keep: Vec<String>) {
     }
 }
 
+/// What an interruption leaves in `root` (empty if it is not open).
+pub(super) fn keep_of(root: &Path) -> Vec<String> {
+    state().roots.iter().find(|(r, _)| r == root).map(|(_, k)| k.clone()).unwrap_or_default()
+}
+
 /// Whether `name` (a relative path) is kept by `keep`.
 pub(super) fn kept(keep: &[impl AsRef<str>], name: &str) -> bool {
     keep.iter().map(AsRef::as_ref).any(|k| k == name || (k.ends_with('/') && name.starts_with(k)))
@@ -116,7 +121,7 @@ pub(super) fn kept(keep: &[impl AsRef<str>], name: &str) -> bool {
 /// Apply the rule for interrupted outputs to `root` (the module docs): remove every file of the
 /// in-progress list that `keep` does not keep (and the directories that leaves empty); returns
 /// the kept files that are there.
-fn clear_interrupted(root: &Path, keep: &[String]) -> (Vec<String>, usize) {
+pub(super) fn clear_interrupted(root: &Path, keep: &[String]) -> (Vec<String>, usize) {
     let list = std::fs::read_to_string(root.join(super::IN_PROGRESS)).unwrap_or_default();
     let (mut left, mut removed) = (vec![], 0);
     for name in list.lines() {
