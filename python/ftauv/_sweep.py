@@ -109,6 +109,8 @@ def sweep(
     (``manifest.json`` aside: it records the command).  The workers need ``ftauv`` installed
     (the same build) and, for a MuJoCo sweep, the model file at the same path.
     """
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be callable as progress(done, total), not {type(progress).__name__}")
     threads = _count("threads", threads)
     worker_threads = _count("worker_threads", worker_threads)
     shards = _count("shards", shards)

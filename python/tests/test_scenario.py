@@ -127,6 +127,8 @@ def test_a_limit_is_never_removed_by_a_number_that_is_not_finite(value):
         s.initial.r = [0.0, value, 0.0]
     with pytest.raises(ValueError, match="limits.moment_nm"):
         s.update({"limits": {"force_n": 1.0, "moment_nm": value, "mode": "per-axis"}})
+    with pytest.raises(ValueError, match='limits.force_n: invalid type: boolean `true`, expected a limit: a number, or "none"'):
+        s.limits.force_n = True
     # None (or "none") is the one way to remove a limit
     s.limits.force_n = None
     assert s.limits.force_n == "none"

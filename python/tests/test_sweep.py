@@ -97,6 +97,8 @@ def test_bad_specs_and_arguments(tmp_path, cli_sweep):
         ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", threads="2")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="worker_threads = -3"):
         ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", worker_threads=-3)
+    with pytest.raises(TypeError, match="progress must be callable"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", progress=5)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"log_draws\[\] = -1"):
         ftauv.sweep(cli_sweep["spec"], out=tmp_path / "x", log_draws=[-1])
     # a resume of another command's result: refused, and the result left as it was

@@ -181,6 +181,10 @@ mod imp {
     struct Stopped;
 
     pub(super) fn render(a: &RenderArgs, track: &Track, n: usize, out: &Path) -> Result<(), Failure> {
+        // from here a signal only asks to stop: the renderer is made, used and dropped on this
+        // thread, which stops between frames (a process exit while OSMesa renders on another
+        // thread crashes or deadlocks in its teardown)
+        let grace = crate::output::signals::Grace::register();
         let runtime = |e: anyhow::Error| Failure::Runtime(e);
         let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
         let (w, h) = a.size;
@@ -192,7 +196,6 @@ mod imp {
         let dir = OutDir::open(out).map_err(super::super::output_failure)?;
         // a signal stops the render between frames, on this thread: the renderer and ffmpeg
         // are torn down here before the signal handler records the interruption and exits
-        let grace = crate::output::signals::Grace::register();
         let stop = grace.stop_flag();
         let stopped = || stop.load(std::sync::atomic::Ordering::SeqCst);
         let gl = GlContext::offscreen(w, h).map_err(|e| Failure::Runtime(e.into()))?;

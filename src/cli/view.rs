@@ -104,6 +104,7 @@ fn writable(p: &std::path::Path) -> std::io::Result<()> {
 
 #[cfg(feature = "mujoco")]
 mod imp {
+    use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::mpsc::{Receiver, TryRecvError, sync_channel};
     use std::sync::{Arc, Mutex};
     use std::time::{Duration, Instant};
@@ -124,12 +125,22 @@ mod imp {
     struct ToWindow {
         tx: std::sync::mpsc::SyncSender<Record>,
         gone: bool,
+        /// Set by the window on a signal: the loop parks at its next record, outside MuJoCo,
+        /// and says so in `halted`, so that the process exits with no thread inside a library.
+        halt: Arc<AtomicBool>,
+        halted: Arc<AtomicBool>,
     }
 
     impl Recorder for ToWindow {
         fn thrusters(&mut self, _: &crate::actuation::ThrusterLayout, _: usize) {}
         fn thrust(&mut self, _: &crate::actuation::Thrusts, _: &crate::actuation::Thrusts) {}
         fn record(&mut self, rec: Record, _: &PlantState, _: bool, _: Option<&Target>) {
+            if self.halt.load(Ordering::SeqCst) {
+                self.halted.store(true, Ordering::SeqCst);
+                loop {
+                    std::thread::park();
+                }
+            }
             // the window was closed: the loop finishes unthrottled, unseen
             if !self.gone && self.tx.send(rec).is_err() {
                 self.gone = true;
@@ -168,6 +179,10 @@ mod imp {
     }
 
     pub(super) fn view(a: &ViewArgs, sc: Scenario) -> Result<(), Failure> {
+        // from here a signal only asks to stop: the window and its OpenGL context are made,
+        // used and dropped on this thread, which stops between frames (a process exit while
+        // GLFW or Mesa is in use on another thread can crash in their teardown)
+        let grace = crate::output::signals::Grace::register();
         let setup = PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(&a.model)).map_err(super::super::experiment_failure)?;
         let spec = RunSpec::new(setup, &a.scheme, sc).map_err(super::super::experiment_failure)?;
         let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
@@ -188,16 +203,18 @@ mod imp {
         let (tx, rx) = sync_channel::<Record>(256);
         // why the loop stopped early, for the window to say (set before the channel closes)
         let failure: Arc<Mutex<Option<String>>> = Arc::default();
+        let (halt, halted) = (Arc::new(AtomicBool::new(false)), Arc::new(AtomicBool::new(false)));
         let sim = {
             let spec = spec.clone();
             let reference = reference.clone();
             let failure = failure.clone();
+            let (halt, halted) = (halt.clone(), halted.clone());
             std::thread::spawn(move || -> Result<(), String> {
                 let run = || -> Result<(), String> {
                     let sc = &spec.scenario;
                     let params = sc.uncertainty.apply(&spec.nominal).map_err(|e| e.to_string())?;
                     let mut plant = spec.plant.build(&params, sc.dt_s, 0.0, &sc.initial_state()).map_err(|e| e.to_string())?;
-                    let mut to = ToWindow { tx, gone: false };
+                    let mut to = ToWindow { tx, gone: false, halt, halted };
                     run_into(plant.as_mut(), &spec, &reference, &mut to).map_err(|e| e.to_string())
                 };
                 let r = run();
@@ -209,11 +226,27 @@ mod imp {
         };
         // a signal stops the window between frames: the renderer and its window go on this
         // thread before the signal handler exits the process
-        let grace = crate::output::signals::Grace::register();
         let result = show(a, &mut renderer, &mut shot, &rx, reference.as_ref(), &failure, grace.stop_flag());
+        // on a signal the loop parks at its next record (a send blocked on a full channel
+        // returns once the receiver is dropped): at most 10 s for it to get there
+        let halt_sim = || {
+            halt.store(true, Ordering::SeqCst);
+            let t0 = Instant::now();
+            while !halted.load(Ordering::SeqCst) && !sim.is_finished() && t0.elapsed() < Duration::from_secs(10) {
+                std::thread::sleep(Duration::from_millis(2));
+            }
+        };
+        let stopping = grace.stop_flag().load(Ordering::SeqCst);
+        if stopping {
+            halt.store(true, Ordering::SeqCst);
+        }
         drop(rx);
+        if stopping {
+            halt_sim();
+        }
         drop(renderer);
         if grace.leave() {
+            halt_sim();
             grace.drained();
             loop {
                 std::thread::park();

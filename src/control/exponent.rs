@@ -100,16 +100,26 @@ impl Serialize for Exponent {
 
 impl<'de> Deserialize<'de> for Exponent {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        #[derive(Deserialize)]
-        #[serde(untagged)]
-        enum Raw {
-            Text(String),
-            Number(f64),
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Exponent;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an exponent: a ratio such as \"15/17\", or a number")
+            }
+            fn visit_str<E: serde::de::Error>(self, t: &str) -> Result<Exponent, E> {
+                t.parse().map_err(E::custom)
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Exponent, E> {
+                format!("{v}").parse().map_err(E::custom)
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Exponent, E> {
+                format!("{v}").parse().map_err(E::custom)
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Exponent, E> {
+                format!("{v}").parse().map_err(E::custom)
+            }
         }
-        match Raw::deserialize(d)? {
-            Raw::Text(t) => t.parse().map_err(serde::de::Error::custom),
-            Raw::Number(v) => format!("{v}").parse().map_err(serde::de::Error::custom),
-        }
+        d.deserialize_any(V)
     }
 }
 

@@ -49,7 +49,7 @@ pub struct SaturationError {
 /// A limit in a file: a number, or the string `"none"`; the field is required either way. (A
 /// null, which TOML cannot write, is also none: the Python package's `None`.)
 mod limit_serde {
-    use serde::{Deserialize, Deserializer, Serializer};
+    use serde::{Deserializer, Serializer};
 
     pub fn serialize<S: Serializer>(l: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
         match l {
@@ -59,19 +59,36 @@ mod limit_serde {
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
-        #[derive(Deserialize)]
-        #[serde(untagged)]
-        enum Raw {
-            Number(f64),
-            Text(String),
-            Null(()),
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Option<f64>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a limit: a number, or \"none\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Self::Value, E> {
+                Ok(Some(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Self::Value, E> {
+                Ok(Some(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Self::Value, E> {
+                Ok(Some(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, t: &str) -> Result<Self::Value, E> {
+                if t == "none" {
+                    Ok(None)
+                } else {
+                    Err(E::custom(format!("limit `{}`: expected a number or \"none\"", crate::input::shown(t))))
+                }
+            }
+            fn visit_unit<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+                Ok(None)
+            }
+            fn visit_none<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+                Ok(None)
+            }
         }
-        match Raw::deserialize(d)? {
-            Raw::Number(v) => Ok(Some(v)),
-            Raw::Text(t) if t == "none" => Ok(None),
-            Raw::Null(()) => Ok(None),
-            Raw::Text(t) => Err(serde::de::Error::custom(format!("limit `{t}`: expected a number or \"none\""))),
-        }
+        d.deserialize_any(V)
     }
 }
 
