@@ -878,6 +878,16 @@ fn merge_refuses_edited_forged_and_cut_shards() {
     let (o, _) = merge(&d, &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("has 8 of its 12 rows"), "{}", stderr(&o));
+    // a shard whose sweep.json names a split into 10^18 parts (nothing is allocated for them)
+    let d = dir.path().join("huge");
+    copy_dir(&shards[0], &d);
+    let mut j: serde_json::Value = serde_json::from_slice(&std::fs::read(d.join("sweep.json")).unwrap()).unwrap();
+    j["shard"]["n"] = 1_000_000_000_000_000_000u64.into();
+    std::fs::write(d.join("sweep.json"), serde_json::to_string_pretty(&j).unwrap() + "\n").unwrap();
+    forge_manifest_only(&d);
+    let (o, _) = merge(&d, &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("a sweep is split into at most 100000 parts"), "{}", stderr(&o));
     // the output directory may not be a shard
     let o = ftauv(&["merge", "--spec", s, "--out", shards[0].to_str().unwrap(), shards[0].to_str().unwrap(), shards[1].to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));

@@ -129,6 +129,9 @@ pub fn sweep_local<'py>(
 }
 
 fn shard_of((k, n): (usize, usize)) -> PyResult<Shard> {
+    if n > job::MAX_SHARDS {
+        return Err(value_error(format!("shard {k}/{n}: a sweep is split into at most {} parts", job::MAX_SHARDS)));
+    }
     if k == 0 || k > n {
         return Err(value_error(format!("shard {k}/{n}: must be k/N with 1 <= k <= N")));
     }

@@ -15,7 +15,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::Failure;
-use crate::sweep::job::{Job, JobError, Opened, Resumed};
+use crate::sweep::job::{Job, JobError, MAX_SHARDS, Opened, Resumed};
 use crate::sweep::{self, Ended, Shard, Sweep};
 
 /// Arguments of `sweep`.
@@ -71,8 +71,6 @@ pub struct MergeArgs {
     pub recheck: usize,
 }
 
-/// The most shard directories `merge` takes (and the most parts `--shard k/N` may split into).
-pub const MAX_SHARDS: usize = 100_000;
 
 fn usage(e: impl std::fmt::Display) -> Failure {
     Failure::Usage(anyhow!("{e}"))

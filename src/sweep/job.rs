@@ -389,8 +389,11 @@ pub fn finalize(sw: &Sweep, dir: &OutDir, runs: impl std::io::BufRead) -> Result
     Ok(agg)
 }
 
+/// The most parts a sweep may be split into (`--shard k/N`, `merge`'s shard directories).
+pub const MAX_SHARDS: usize = 100_000;
+
 /// The shard a shard's `sweep.json` names, checked to be of this sweep (same spec, model and
-/// ftauv build).
+/// ftauv build) and to split it into at most [`MAX_SHARDS`] parts.
 pub fn check_shard(sw: &Sweep, sweep_json: &str) -> Result<Shard, String> {
     let shard: Option<Shard> = serde_json::from_str::<serde_json::Value>(sweep_json)
         .ok()
@@ -398,6 +401,9 @@ pub fn check_shard(sw: &Sweep, sweep_json: &str) -> Result<Shard, String> {
     let Some(shard) = shard else {
         return Err("it is not a shard of a sweep (its sweep.json names no shard)".into());
     };
+    if shard.n > MAX_SHARDS {
+        return Err(format!("it names shard {}/{}: a sweep is split into at most {MAX_SHARDS} parts", shard.k, shard.n));
+    }
     if shard.n == 0 || shard.k == 0 || shard.k > shard.n || sweep_json != sw.sweep_json(Some(shard)) {
         return Err(format!(
             "shard {}/{} is not of this sweep: its sweep.json differs from the spec's (another spec, model or ftauv build)",
