@@ -813,6 +813,11 @@ fn resume_keeps_only_rows_it_can_show_this_sweep_wrote() {
     assert!(ftauv(&["run", "--duration", "1", "--out", run.to_str().unwrap()]).status.success());
     refused(&run, "holds another command's complete result");
     ftauv::output::verify(&run).unwrap();
+    // a runs.csv that is a device (it would never end) or a FIFO: refused at once
+    let d = cut("device");
+    std::fs::remove_file(d.join("runs.csv")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", d.join("runs.csv")).unwrap();
+    refused(&d, "runs.csv is not a regular file");
     // nothing there: said so, and the sweep runs from its first row
     let fresh = dir.path().join("fresh");
     let o = resume(&fresh, &[]);
@@ -888,6 +893,16 @@ fn merge_refuses_edited_forged_and_cut_shards() {
     let (o, _) = merge(&d, &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("a sweep is split into at most 100000 parts"), "{}", stderr(&o));
+    // a manifest that lists a path outside the shard (a device that never ends)
+    let d = dir.path().join("escape");
+    copy_dir(&shards[0], &d);
+    let m = d.join("manifest.json");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&m).unwrap()).unwrap();
+    v["files"].as_array_mut().unwrap().push(serde_json::json!({"path": "/dev/zero", "bytes": 1, "sha256": "00"}));
+    std::fs::write(&m, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
+    let (o, _) = merge(&d, &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("which is not a path inside the directory"), "{}", stderr(&o));
     // the output directory may not be a shard
     let o = ftauv(&["merge", "--spec", s, "--out", shards[0].to_str().unwrap(), shards[0].to_str().unwrap(), shards[1].to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));

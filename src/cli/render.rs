@@ -131,7 +131,8 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
     }
     let ts = a.run.join("timeseries.csv");
     if !ts.is_file() {
-        return Err(usage(format!("{}: no timeseries.csv (give --run a run's output directory)", a.run.display())));
+        let why = if ts.exists() { "its timeseries.csv is not a regular file" } else { "no timeseries.csv" };
+        return Err(usage(format!("{}: {why} (give --run a run's output directory)", a.run.display())));
     }
     let name = a.run.file_name().map_or_else(|| "run".to_string(), |n| n.to_string_lossy().into_owned());
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("results/render-{name}")));

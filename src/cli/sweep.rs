@@ -261,12 +261,14 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
     for d in &a.shards {
         let bad = |e: String| usage(format!("shard {}: {e}", d.display()));
         crate::output::verify(d).map_err(|e| bad(format!("{e:#}")))?;
+        // every file read was checked by the manifest's verification: regular files of its size
         let read = |name: &str| std::fs::read(d.join(name)).map_err(|e| bad(format!("{name}: {e}")));
         let json = String::from_utf8(read("sweep.json")?).map_err(|_| bad("sweep.json is not UTF-8".into()))?;
         let shard = sweep::job::check_shard(&sw, &json).map_err(|e| usage(format!("{}: {e}", d.display())))?;
         let runs = read("runs.csv")?;
-        let digest = match std::fs::read(d.join(sweep::digest::FILE)) {
-            Ok(b) => Some(b),
+        let digest = match d.join(sweep::digest::FILE).symlink_metadata() {
+            Ok(m) if m.is_file() => Some(read(sweep::digest::FILE)?),
+            Ok(_) => return Err(bad(format!("{} is not a regular file", sweep::digest::FILE))),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
             Err(e) => return Err(bad(format!("{}: {e}", sweep::digest::FILE))),
         };

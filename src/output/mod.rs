@@ -345,15 +345,28 @@ impl Drop for OutDir {
     }
 }
 
-/// Check a finished directory: `manifest.json` exists and every file it lists has the recorded
-/// size and SHA-256. Returns the entries.
+/// The most bytes a `manifest.json` may have when it is read back.
+const MAX_MANIFEST_BYTES: u64 = 64 << 20;
+
+/// Check a finished directory: `manifest.json` exists and every file it lists is a regular file
+/// inside the directory (not a link, a device or a path that leaves it) with the recorded size
+/// and SHA-256; a size that differs is found before the file is read. Returns the entries.
 pub fn verify(root: &Path) -> anyhow::Result<Vec<ManifestEntry>> {
-    let bytes = std::fs::read(root.join(MANIFEST))
-        .map_err(|e| anyhow::anyhow!("{} has no {MANIFEST} ({e}): it is not a complete result", root.display()))?;
-    let m: Manifest = serde_json::from_slice(&bytes)?;
+    let path = root.join(MANIFEST);
+    if !path.symlink_metadata().is_ok_and(|m| m.is_file()) {
+        anyhow::bail!("{} has no {MANIFEST} (as a regular file): it is not a complete result", root.display());
+    }
+    let bytes = crate::input::read_capped(&path, MAX_MANIFEST_BYTES, "manifest").map_err(|e| anyhow::anyhow!("{e}"))?;
+    let m: Manifest = serde_json::from_slice(&bytes).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     anyhow::ensure!(m.complete, "{}/{MANIFEST} does not say complete", root.display());
     for f in &m.files {
-        let b = std::fs::read(root.join(&f.path))?;
+        let rel = checked_rel(Path::new(&f.path))
+            .map_err(|_| anyhow::anyhow!("{}/{MANIFEST} lists `{}`, which is not a path inside the directory", root.display(), crate::input::shown(&f.path)))?;
+        let p = root.join(rel);
+        let meta = p.symlink_metadata().map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        anyhow::ensure!(meta.is_file(), "{} is not a regular file (a link, a directory or a device)", p.display());
+        anyhow::ensure!(meta.len() == f.bytes, "{}/{} does not match the manifest (its size)", root.display(), f.path);
+        let b = std::fs::read(&p)?;
         anyhow::ensure!(
             b.len() as u64 == f.bytes && sha256_hex(&b) == f.sha256,
             "{}/{} does not match the manifest",

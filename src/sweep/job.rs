@@ -134,12 +134,21 @@ enum Found {
     Rows(super::verify::Kept, Vec<usize>, Vec<u8>),
 }
 
+/// A file a resume reads back, if it is there: a regular file (not a link, a device or a FIFO,
+/// which could never end).
 fn read_optional(p: &Path) -> Result<Option<Vec<u8>>, JobError> {
-    match std::fs::read(p) {
-        Ok(b) => Ok(Some(b)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(JobError::Usage(format!("--resume: cannot read {}: {e}", p.display()))),
+    match p.symlink_metadata() {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(JobError::Usage(format!("--resume: cannot read {}: {e}", p.display()))),
+        Ok(m) if !m.is_file() => {
+            return Err(JobError::Usage(format!(
+                "--resume: {} is not a regular file (a link, a directory or a device): ftauv did not write it",
+                p.display()
+            )));
+        }
+        Ok(_) => {}
     }
+    std::fs::read(p).map(Some).map_err(|e| JobError::Usage(format!("--resume: cannot read {}: {e}", p.display())))
 }
 
 /// What `--resume` finds in `out` for the sweep whose `sweep.json` is `json`: the sweep
