@@ -5,14 +5,15 @@
 //! (`benches/c_reference/fossen_rk4.c`). Results: README, "Performance".
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ftauv::experiment::{self, RunSpec};
-use ftauv::plant::{AnalyticPlant, HeldForces, Plant, StageForces};
-use ftauv::reference::Target;
-use ftauv::scenario::{ControlTiming, Scenario};
-use ftauv::scheme::{FtOutputFeedback, Scheme, SchemeKind};
-use ftauv::sensing::{Measurement, OutputMeasurement};
-use ftauv::vehicle::VehicleParams;
-use ftauv::wrench::Wrench;
+use ftauv::sim::experiment::{self, RunSpec};
+use ftauv::model::plant::{AnalyticPlant, HeldForces, Plant, StageForces};
+use ftauv::gnc::reference::Target;
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::gnc::scheme::{FtOutputFeedback, Scheme};
+use ftauv::sim::registry::SchemeName;
+use ftauv::gnc::sensing::{Measurement, OutputMeasurement};
+use ftauv::model::vehicle::VehicleParams;
+use ftauv::base::wrench::Wrench;
 use nalgebra::Vector3;
 use std::hint::black_box;
 
@@ -51,7 +52,7 @@ fn scheme_eval(c: &mut Criterion) {
     });
     // the sampled law per sample: explicit (the continuous law) and implicit (six scalar
     // backward-Euler solves, src/control/discrete.rs)
-    for d in [ftauv::control::Discretization::Explicit, ftauv::control::Discretization::Implicit] {
+    for d in [ftauv::gnc::control::Discretization::Explicit, ftauv::gnc::control::Discretization::Implicit] {
         c.bench_function(&format!("ft-output sampled command, {}", d.name()), |b| {
             b.iter(|| {
                 let tg = target(black_box(1.234));
@@ -64,7 +65,7 @@ fn scheme_eval(c: &mut Criterion) {
 /// The sensors per plant step: ideal (a pass-through) and realistic (five sensors at their rates,
 /// averaged over a second of steps: most steps only hold).
 fn sensors(c: &mut Criterion) {
-    use ftauv::sensors::{Sensors, SensorsConfig};
+    use ftauv::gnc::sensors::{Sensors, SensorsConfig};
     let x = Scenario::paper().initial_state();
     for (name, cfg) in [("ideal", SensorsConfig::ideal()), ("realistic", SensorsConfig::realistic())] {
         c.bench_function(&format!("sensors {name}: 1000 steps of update + read"), |b| {
@@ -84,7 +85,7 @@ fn sensors(c: &mut Criterion) {
 /// The 8 thrusters of `models/kambara-thrusters.xml` (read through MuJoCo): allocation and response.
 #[cfg(feature = "mujoco")]
 fn thrusters(c: &mut Criterion) {
-    use ftauv::actuation::{AllocationMethod, Allocator, MAX_THRUSTERS, Priority, ThrusterBank, ThrusterModel, from_mjcf};
+    use ftauv::gnc::actuation::{AllocationMethod, Allocator, MAX_THRUSTERS, Priority, ThrusterBank, ThrusterModel, from_mjcf};
     let layout = from_mjcf::load(std::path::Path::new("models/kambara-thrusters.xml")).unwrap();
     let reachable = Wrench::new(Vector3::new(600.0, -300.0, 150.0), Vector3::new(60.0, -40.0, 30.0));
     let beyond = Wrench::new(Vector3::new(1500.0, -1300.0, 1200.0), Vector3::new(300.0, -250.0, 220.0));
@@ -129,7 +130,7 @@ fn actuation(c: &mut Criterion) {
     c.bench_function("current flow at a stage (Gauss-Markov, piecewise linear)", |b| {
         b.iter(|| black_box(current.flow(black_box(12.345), &q)))
     });
-    let d = ftauv::disturbance::Disturbance { scale: 0.7, phase_s: 1.3, ..ftauv::disturbance::Disturbance::paper() };
+    let d = ftauv::model::disturbance::Disturbance { scale: 0.7, phase_s: 1.3, ..ftauv::model::disturbance::Disturbance::paper() };
     c.bench_function("disturbance tau_d(t) of Sec. V-B (one stage time)", |b| b.iter(|| black_box(d.at(black_box(12.345)))));
     let p = sc.uncertainty.apply(&VehicleParams::kambara()).unwrap();
     let mut input = HeldForces(StageForces {
@@ -151,7 +152,7 @@ fn actuation(c: &mut Criterion) {
 }
 
 fn whole_scenario(c: &mut Criterion) {
-    use ftauv::control::Discretization;
+    use ftauv::gnc::control::Discretization;
     let mut g = c.benchmark_group("paper scenario 100 s at 1 ms (ft-output, analytic)");
     g.sample_size(20);
     for (name, timing) in [
@@ -161,7 +162,7 @@ fn whole_scenario(c: &mut Criterion) {
     ] {
         let mut sc = Scenario::paper();
         sc.control = timing;
-        let spec = RunSpec::analytic(SchemeKind::FtOutput, sc);
+        let spec = RunSpec::analytic(SchemeName::FT_OUTPUT, sc);
         g.bench_function(format!("{name}: closed loop + log"), |b| {
             b.iter(|| {
                 let p = spec.scenario.uncertainty.apply(&spec.nominal).unwrap();
@@ -173,16 +174,16 @@ fn whole_scenario(c: &mut Criterion) {
     }
     // the same run on the eight thrusters, and on them in a current (continuous control)
     #[cfg(feature = "mujoco")]
-    let model = ftauv::experiment::PlantSetup::new(
-        ftauv::experiment::PlantKind::Analytic,
-        ftauv::plant::Coupling::Callback,
+    let model = ftauv::sim::experiment::PlantSetup::new(
+        ftauv::sim::experiment::PlantKind::Analytic,
+        ftauv::model::plant::Coupling::Callback,
         Some(std::path::Path::new("models/kambara-thrusters.xml")),
     )
     .unwrap();
     #[cfg(feature = "mujoco")]
     for sc in [Scenario::paper_thrusters(), Scenario::paper_thrusters_current()] {
         let name = sc.name.clone();
-        let spec = RunSpec::new(model.clone(), SchemeKind::FtOutput, sc).unwrap();
+        let spec = RunSpec::new(model.clone(), SchemeName::FT_OUTPUT, sc).unwrap();
         g.bench_function(format!("continuous, {name}: + metrics + feasibility"), |b| {
             b.iter(|| black_box(experiment::run(&spec).unwrap()))
         });
@@ -197,19 +198,19 @@ fn whole_scenario(c: &mut Criterion) {
 /// and with it drawn as in `sweeps/paper-robustness.toml`.
 fn sweep_runs(c: &mut Criterion) {
     use criterion::Throughput;
-    use ftauv::control::Discretization;
+    use ftauv::gnc::control::Discretization;
     let mut g = c.benchmark_group("sweep run: paper 100 s at 1 ms, 1 kHz explicit, ft-output, analytic");
     g.sample_size(10);
     let mut sc = Scenario::paper();
     sc.limits.force_n = Some(1000.0);
     sc.control = ControlTiming::Sampled { rate_hz: 1000.0, discretization: Discretization::Explicit };
-    let spec = RunSpec::analytic(SchemeKind::FtOutput, sc);
+    let spec = RunSpec::analytic(SchemeName::FT_OUTPUT, sc);
     g.bench_function("one run, metrics online", |b| b.iter(|| black_box(experiment::run_metrics(&spec).unwrap())));
     g.bench_function("one run, log then metrics", |b| b.iter(|| black_box(experiment::run(&spec).unwrap().metrics)));
     // four runs (the same scenario) in the lanes of one loop: a quarter of this is one run's cost
     let four = [&spec, &spec, &spec, &spec];
     g.bench_function("four runs in lanes, metrics online (lanes::closed_loop)", |b| {
-        b.iter(|| black_box(ftauv::lanes::closed_loop::run_metrics(&four)))
+        b.iter(|| black_box(ftauv::sim::lanes::closed_loop::run_metrics(&four)))
     });
     // a sweep's runs through `sweep::run` on all threads, undisturbed (the paper's Sec. V-A) and
     // with the Sec. V-B disturbance drawn in amplitude and phase (`sweeps/paper-robustness.toml`)
@@ -230,7 +231,7 @@ position_m = [0.5, 0.5, 0.5]
 "#;
     let disturbed = format!("{text}[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]\n");
     for (name, text) in [("", text.to_string()), (", disturbed", disturbed)] {
-        let sw = ftauv::sweep::Sweep::new(ftauv::input::parse_toml(&text).unwrap(), std::path::Path::new(".")).unwrap();
+        let sw = ftauv::studies::sweep::Sweep::new(ftauv::io::input::parse_toml(&text).unwrap(), std::path::Path::new(".")).unwrap();
         let ids = sw.ids(None);
         let block = 4 * rayon::current_num_threads();
         g.throughput(Throughput::Elements(block as u64));
@@ -242,7 +243,7 @@ position_m = [0.5, 0.5, 0.5]
                 // a fresh block of draws each time (the first 992 of 1000, cycled)
                 let block_ids = &ids[from..from + block];
                 from = (from + block) % (ids.len() - ids.len() % block);
-                black_box(ftauv::sweep::run(&sw, block_ids, 0, &mut out, &stop, None, |_| {}).unwrap());
+                black_box(ftauv::studies::sweep::run(&sw, block_ids, 0, &mut out, &stop, None, |_| {}).unwrap());
                 black_box(out)
             })
         });

@@ -6,14 +6,14 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ftauv::disturbance::Disturbance;
-use ftauv::experiment::{self, PlantKind, PlantSetup, RunSpec};
-use ftauv::mujoco::{Data, Integrator, Model};
-use ftauv::plant::{Coupling, MujocoPlant, Plant, PlantState, StageForces, StageInput};
-use ftauv::scenario::{ControlTiming, Scenario};
-use ftauv::scheme::SchemeKind;
-use ftauv::vehicle::VehicleParams;
-use ftauv::wrench::Wrench;
+use ftauv::model::disturbance::Disturbance;
+use ftauv::sim::experiment::{self, PlantKind, PlantSetup, RunSpec};
+use ftauv::model::mujoco::{Data, Integrator, Model};
+use ftauv::model::plant::{Coupling, MujocoPlant, Plant, PlantState, StageForces, StageInput};
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::sim::registry::SchemeName;
+use ftauv::model::vehicle::VehicleParams;
+use ftauv::base::wrench::Wrench;
 use nalgebra::Vector3;
 
 const MODEL: &str = "models/kambara.xml";
@@ -39,7 +39,7 @@ fn steps(c: &mut Criterion) {
     bare.set_integrator(Integrator::Rk4);
     bare.set_timestep(1e-3);
     let mut data = Data::new(std::sync::Arc::new(bare)).unwrap();
-    let (qpos, qvel) = ftauv::frames::state_to_mujoco(&x0);
+    let (qpos, qvel) = ftauv::base::frames::state_to_mujoco(&x0);
     data.qpos_mut()[..7].copy_from_slice(&qpos);
     data.qvel_mut()[..6].copy_from_slice(&qvel);
     g.bench_function("bare mj_step", |b| b.iter(|| data.step().unwrap()));
@@ -75,7 +75,7 @@ fn scenario(c: &mut Criterion) {
         sc.control = timing;
         sc.limits.force_n = Some(1000.0);
         let setup = PlantSetup::new(PlantKind::Mujoco, coupling, Some(Path::new(MODEL))).unwrap();
-        let spec = RunSpec::new(setup, SchemeKind::FtOutput, sc).unwrap();
+        let spec = RunSpec::new(setup, SchemeName::FT_OUTPUT, sc).unwrap();
         g.bench_function(name, |b| b.iter(|| black_box(experiment::run(&spec).unwrap())));
     }
     g.finish();

@@ -6,10 +6,10 @@
 //! cargo build --release --example plant_steps
 //! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/plant_steps 1000000
 //! ```
-use ftauv::plant::{AnalyticPlant, HeldForces, Plant, StageForces};
-use ftauv::scenario::Scenario;
-use ftauv::vehicle::VehicleParams;
-use ftauv::wrench::Wrench;
+use ftauv::model::plant::{AnalyticPlant, HeldForces, Plant, StageForces};
+use ftauv::sim::scenario::Scenario;
+use ftauv::model::vehicle::VehicleParams;
+use ftauv::base::wrench::Wrench;
 use nalgebra::Vector3;
 
 fn main() {

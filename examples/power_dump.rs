@@ -1,4 +1,4 @@
-//! Draws of `x^a` by [`ftauv::power::pow_pos`] and by the C library's `powf`, as hex bits, for
+//! Draws of `x^a` by [`ftauv::base::power::pow_pos`] and by the C library's `powf`, as hex bits, for
 //! `scripts/power_accuracy.py` to hold against a 50-digit reference (the accuracy stated in
 //! `src/power.rs`):
 //!
@@ -26,7 +26,7 @@ fn main() {
     for i in 0..n {
         let x = if i % 2 == 0 { 10f64.powf(-300.0 + 600.0 * next()) } else { 10f64.powf(-3.0 + 4.0 * next()) };
         let a = if i % 4 < 2 { 0.3 + 1.7 * next() } else { used[(next() * 8.0) as usize] };
-        let p = ftauv::power::pow_pos(x, a);
+        let p = ftauv::base::power::pow_pos(x, a);
         let line = writeln!(out, "{:016x} {:016x} {:016x} {:016x}", x.to_bits(), a.to_bits(), p.to_bits(), x.powf(a).to_bits());
         if line.is_err() {
             return; // the reader closed the pipe

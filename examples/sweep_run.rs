@@ -9,10 +9,10 @@
 //! cargo build --release --example sweep_run
 //! valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/sweep_run lanes 5
 //! ```
-use ftauv::control::Discretization;
-use ftauv::experiment::{self, RunSpec};
-use ftauv::scenario::{ControlTiming, Scenario};
-use ftauv::scheme::SchemeKind;
+use ftauv::gnc::control::Discretization;
+use ftauv::sim::experiment::{self, RunSpec};
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::sim::registry::SchemeName;
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -22,14 +22,14 @@ fn main() {
     sc.duration_s = seconds;
     sc.limits.force_n = Some(1000.0);
     sc.control = ControlTiming::Sampled { rate_hz: 1000.0, discretization: Discretization::Explicit };
-    let spec = RunSpec::analytic(SchemeKind::FtOutput, sc);
+    let spec = RunSpec::analytic(SchemeName::FT_OUTPUT, sc);
     match mode.as_str() {
         "single" => {
             let m = experiment::run_metrics(&spec).expect("the paper scenario runs");
             println!("1 run of {seconds} s: tail e_r {:e}", m.tail20_mean.e_r);
         }
         "lanes" => {
-            let m = ftauv::lanes::closed_loop::run_metrics(&[&spec, &spec, &spec, &spec]);
+            let m = ftauv::sim::lanes::closed_loop::run_metrics(&[&spec, &spec, &spec, &spec]);
             let m = m[0].as_ref().expect("the paper scenario runs");
             println!("4 runs of {seconds} s in lanes: tail e_r {:e}", m.tail20_mean.e_r);
         }

@@ -43,44 +43,11 @@
 // `!(x <= limit)` is used on purpose: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod actuation;
+pub mod base;
+pub mod io;
+pub mod model;
+pub mod gnc;
+pub mod sim;
+pub mod outputs;
+pub mod studies;
 pub mod cli;
-pub mod compare;
-pub mod control;
-pub mod current;
-pub mod disturbance;
-pub mod experiment;
-pub mod feasibility;
-pub mod frames;
-pub mod hydro;
-pub mod input;
-pub mod integrate;
-pub mod lanes;
-pub mod log;
-pub mod math;
-pub mod metrics;
-#[cfg(feature = "mujoco")]
-#[allow(unsafe_code)]
-pub mod mujoco;
-pub mod noise;
-pub mod observer;
-pub mod output;
-pub mod plant;
-pub mod power;
-pub mod provenance;
-pub mod reference;
-pub mod replay;
-pub mod report;
-pub mod roughness;
-pub mod runner;
-pub mod sampling;
-pub mod scenario;
-pub mod scheme;
-pub mod sensing;
-pub mod sensors;
-pub mod state;
-pub mod study;
-pub mod sweep;
-pub mod vehicle;
-pub mod video;
-pub mod wrench;

@@ -2,9 +2,9 @@
 
 mod common;
 
-use ftauv::control::Saturation;
-use ftauv::scenario::Scenario;
-use ftauv::scheme::SchemeKind;
+use ftauv::gnc::control::Saturation;
+use ftauv::sim::scenario::Scenario;
+use ftauv::sim::registry::SchemeName;
 
 /// Least-squares slope and R^2 of y against x.
 fn fit(x: &[f64], y: &[f64]) -> (f64, f64) {
@@ -21,13 +21,13 @@ fn fit(x: &[f64], y: &[f64]) -> (f64, f64) {
 /// straight line in log scale, fitted), and the tracking error converges.
 #[test]
 fn backstepping_observer_is_exponential_and_tracking_converges() {
-    let o = common::run(SchemeKind::Backstepping, common::ideal(100.0));
+    let o = common::run(SchemeName::BACKSTEPPING, common::ideal(100.0));
     let s: Vec<_> = o.log.samples().collect();
     let pts: Vec<(f64, f64)> = s
         .iter()
         .filter_map(|x| {
             let z = (x.r_tilde()?.norm_squared()
-                + (x.x.q.rot() * ftauv::vehicle::VehicleParams::kambara().m1.component_mul(&x.v_tilde()?)).norm_squared())
+                + (x.x.q.rot() * ftauv::model::vehicle::VehicleParams::kambara().m1.component_mul(&x.v_tilde()?)).norm_squared())
             .sqrt();
             (z > 1e-10 && z < 1e-1).then_some((x.t, z.ln()))
         })
@@ -52,9 +52,9 @@ fn backstepping_observer_is_exponential_and_tracking_converges() {
 #[test]
 fn backstepping_stays_bounded_with_model_error() {
     for sc in [Scenario::paper(), Scenario::paper_disturbed()] {
-        let o = common::run(SchemeKind::Backstepping, sc);
+        let o = common::run(SchemeName::BACKSTEPPING, sc);
         let s: Vec<_> = o.log.samples().collect();
-        let max = |f: &dyn Fn(&ftauv::log::Sample) -> f64| s.iter().map(f).fold(0.0, f64::max);
+        let max = |f: &dyn Fn(&ftauv::sim::log::Sample) -> f64| s.iter().map(f).fold(0.0, f64::max);
         assert!(max(&|x| x.e_r.norm()) < 15.0);
         assert!(max(&|x| x.e_v.norm()) < 10.0);
         assert!(max(&|x| x.e_w.norm()) < 10.0);
@@ -75,8 +75,8 @@ fn feasible(mut s: Scenario) -> Scenario {
 fn finite_time_beats_backstepping_at_a_feasible_limit() {
     for sc in [Scenario::paper(), Scenario::paper_disturbed()] {
         let name = sc.name.clone();
-        let ft = common::run(SchemeKind::FtOutput, feasible(sc.clone()));
-        let bs = common::run(SchemeKind::Backstepping, feasible(sc));
+        let ft = common::run(SchemeName::FT_OUTPUT, feasible(sc.clone()));
+        let bs = common::run(SchemeName::BACKSTEPPING, feasible(sc));
         let (tf, tb) =
             (ft.metrics.settle_s.e_r_005.expect("finite-time settles"), bs.metrics.settle_s.e_r_005.unwrap_or(f64::INFINITY));
         eprintln!(
@@ -101,10 +101,10 @@ fn the_laws_set_the_convergence_time_the_observer_part_of_the_accuracy() {
         let name = sc.name.clone();
         let disturbed = sc.disturbance.enabled;
         let run = |k| common::run(k, feasible(sc.clone()));
-        let (ft, bs) = (run(SchemeKind::FtOutput), run(SchemeKind::Backstepping));
-        let (pft, ftbs) = (run(SchemeKind::PassiveObserverFt), run(SchemeKind::FtObserverBackstepping));
-        let settle = |o: &ftauv::experiment::Outcome| o.metrics.settle_s.e_r_005;
-        let tail = |o: &ftauv::experiment::Outcome| o.metrics.tail20_mean.e_r;
+        let (ft, bs) = (run(SchemeName::FT_OUTPUT), run(SchemeName::BACKSTEPPING));
+        let (pft, ftbs) = (run(SchemeName::PASSIVE_OBSERVER_FT), run(SchemeName::FT_OBSERVER_BACKSTEPPING));
+        let settle = |o: &ftauv::sim::experiment::Outcome| o.metrics.settle_s.e_r_005;
+        let tail = |o: &ftauv::sim::experiment::Outcome| o.metrics.tail20_mean.e_r;
         eprintln!(
             "{name}: FT laws settle {:?} / {:?} s, backstepping laws {:?} / {:?} s (observer 42 / 50); tail {:.3e} / {:.3e}, {:.3e} / {:.3e} m",
             settle(&ft),
@@ -199,7 +199,7 @@ fn paper_command_writes_the_report() {
     let dir = out.join("paper-500N").join("figures");
     let svg = std::fs::read_to_string(dir.join("fig07_control.svg")).unwrap();
     let png = std::fs::read(dir.join("fig07_control.png")).unwrap();
-    assert!(png == ftauv::report::raster::png(&svg).unwrap(), "fig07_control.png is not its SVG rasterised");
+    assert!(png == ftauv::outputs::report::raster::png(&svg).unwrap(), "fig07_control.png is not its SVG rasterised");
     // lines join and end round (SVG's default miter joins drew spurs at a chattering law's turns)
     assert_eq!(
         svg.matches("<polyline ").count(),
@@ -238,7 +238,7 @@ fn the_paper_figures_read_as_a_journal_would_print_them() {
             let p = e.unwrap().path();
             if p.extension().is_some_and(|x| x == "svg") {
                 let svg = std::fs::read_to_string(&p).unwrap();
-                for (text, b) in ftauv::report::raster::text_outside_canvas(&svg).unwrap() {
+                for (text, b) in ftauv::outputs::report::raster::text_outside_canvas(&svg).unwrap() {
                     cut.push(format!("{}: `{text}` at {b:?}", p.display()));
                 }
                 // every title names its case and its plant
@@ -247,7 +247,7 @@ fn the_paper_figures_read_as_a_journal_would_print_them() {
                     "{}: the title names no case and plant",
                     p.display()
                 );
-                for (c, text) in ftauv::report::raster::missing_glyphs(&svg).unwrap() {
+                for (c, text) in ftauv::outputs::report::raster::missing_glyphs(&svg).unwrap() {
                     missing.push(format!("{}: `{c}` in `{text}`", p.display()));
                 }
                 check_data(&p, &svg, &mut outside, &mut fractional);
@@ -264,8 +264,8 @@ fn the_paper_figures_read_as_a_journal_would_print_them() {
 /// The data of one figure: every point inside its panel, legends outside every panel, and the
 /// colours of the schemes where they belong.
 fn check_data(p: &std::path::Path, svg: &str, outside: &mut Vec<String>, fractional: &mut usize) {
-    use ftauv::report::style::{LIMIT, REFERENCE, component, hex, scheme_colour};
-    let panels = ftauv::report::fine::panels(svg);
+    use ftauv::outputs::report::style::{LIMIT, REFERENCE, component, hex, scheme_colour};
+    let panels = ftauv::outputs::report::fine::panels(svg);
     assert!(!panels.is_empty(), "{}: no data panel", p.display());
     for (r, pts) in &panels {
         for &(x, y) in pts {

@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use ftauv::scenario::Scenario;
-use ftauv::vehicle::VehicleParams;
+use ftauv::sim::scenario::Scenario;
+use ftauv::model::vehicle::VehicleParams;
 
 const VEHICLE: &str = "vehicles/bluerov2-heavy.toml";
 const SCENARIO: &str = "scenarios/bluerov2-heavy.toml";
@@ -42,7 +42,7 @@ fn the_vehicle_file_sums_the_published_values() {
 #[test]
 fn the_reference_is_feasible_with_margin() {
     let s = scenario();
-    let f = ftauv::feasibility::assess(&vehicle(), &s.reference, s.duration_s, 0.01, &s.limits);
+    let f = ftauv::gnc::feasibility::assess(&vehicle(), &s.reference, s.duration_s, 0.01, &s.limits);
     assert!(f.feasible);
     let (fl, ml) = (s.limits.force_n.unwrap(), s.limits.moment_nm.unwrap());
     for (need, lim) in f.required_force_n.iter().map(|x| (x, fl)).chain(f.required_moment_nm.iter().map(|x| (x, ml))) {
@@ -58,7 +58,7 @@ fn the_reference_is_feasible_with_margin() {
 #[test]
 fn the_gains_satisfy_the_theorems_for_this_vehicle() {
     let (s, p) = (scenario(), vehicle());
-    let b = ftauv::control::gains::Bounds::compute(&s.scheme.finite_time, &p.m1, &s.observer_error(&p)).unwrap();
+    let b = ftauv::gnc::control::gains::Bounds::compute(&s.scheme.finite_time, &p.m1, &s.observer_error(&p)).unwrap();
     assert!(b.satisfied_by(&s.scheme.finite_time), "{:?}", b.violations(&s.scheme.finite_time));
     assert!((b.thm4_k1_min - 7.3560).abs() < 1e-4 && (b.thm4_k2_min_at_k1 - 216.86).abs() < 0.01, "{b:?}");
 }
@@ -68,11 +68,11 @@ fn the_gains_satisfy_the_theorems_for_this_vehicle() {
 /// scheme sees only r and q).
 #[test]
 fn ft_output_tracks_the_bluerov2_on_the_analytic_plant() {
-    use ftauv::experiment::{PlantKind, PlantSetup, RunSpec, run};
-    use ftauv::plant::Coupling;
+    use ftauv::sim::experiment::{PlantKind, PlantSetup, RunSpec, run};
+    use ftauv::model::plant::Coupling;
     let setup =
         PlantSetup::new(PlantKind::Analytic, Coupling::Callback, None).unwrap().with_vehicle_file(Path::new(VEHICLE)).unwrap();
-    let o = run(&RunSpec::new(setup, ftauv::scheme::SchemeKind::FtOutput, scenario()).unwrap()).unwrap();
+    let o = run(&RunSpec::new(setup, ftauv::sim::registry::SchemeName::FT_OUTPUT, scenario()).unwrap()).unwrap();
     let settle = o.metrics.settle_s.e_r_001.expect("settles to 1 cm");
     assert!(settle < 5.0, "settles at {settle} s");
     assert!(o.metrics.tail20_mean.e_r < 2e-3, "tail {}", o.metrics.tail20_mean.e_r);
@@ -83,11 +83,11 @@ fn ft_output_tracks_the_bluerov2_on_the_analytic_plant() {
 mod mujoco {
     use std::path::Path;
 
-    use ftauv::compare::{TOLERANCES, closed_loop::ClosedLoopComparison};
-    use ftauv::experiment::{PlantKind, PlantSetup, RunSpec, run};
-    use ftauv::frames::flip;
-    use ftauv::mujoco::Model;
-    use ftauv::plant::Coupling;
+    use ftauv::studies::compare::{TOLERANCES, closed_loop::ClosedLoopComparison};
+    use ftauv::sim::experiment::{PlantKind, PlantSetup, RunSpec, run};
+    use ftauv::base::frames::flip;
+    use ftauv::model::mujoco::Model;
+    use ftauv::model::plant::Coupling;
     use nalgebra::{Matrix6, SMatrix, SymmetricEigen, Vector3, Vector6};
 
     use super::{MODEL, VEHICLE, scenario, vehicle};
@@ -99,7 +99,7 @@ mod mujoco {
     /// The MJCF and the vehicle file describe the same vehicle.
     #[test]
     fn the_model_is_the_vehicle_file() {
-        let from_model = ftauv::plant::mjcf::load_params(Path::new(MODEL)).unwrap();
+        let from_model = ftauv::model::plant::mjcf::load_params(Path::new(MODEL)).unwrap();
         let from_file = vehicle();
         for ((name, a), (_, b)) in from_model.named_values().iter().zip(from_file.named_values()) {
             assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{name}: model {a}, file {b}");
@@ -170,7 +170,7 @@ mod mujoco {
         let b = thruster_matrix();
         let s = scenario();
         let (f, m) = (s.limits.force_n.unwrap(), s.limits.moment_nm.unwrap());
-        assert_eq!(s.limits.mode, ftauv::control::SaturationMode::PerAxis);
+        assert_eq!(s.limits.mode, ftauv::gnc::control::SaturationMode::PerAxis);
         assert!(corners(f, m).all(|t| deliverable(&b, &t, T200_N)), "a corner of the scenario's box is out of reach");
         let side = std::f64::consts::SQRT_2 * T200_N;
         assert!(corners(side - 0.01, m).all(|t| deliverable(&b, &t, T200_N)));
@@ -184,7 +184,7 @@ mod mujoco {
     #[test]
     fn ft_output_tracks_the_bluerov2_on_mujoco() {
         let mj = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(Path::new(MODEL))).unwrap();
-        let o = run(&RunSpec::new(mj, ftauv::scheme::SchemeKind::FtOutput, scenario()).unwrap()).unwrap();
+        let o = run(&RunSpec::new(mj, ftauv::sim::registry::SchemeName::FT_OUTPUT, scenario()).unwrap()).unwrap();
         assert!(o.metrics.settle_s.e_r_001.is_some_and(|t| t < 5.0), "{:?}", o.metrics.settle_s);
         assert!(o.metrics.tail20_mean.e_r < 2e-3, "tail {}", o.metrics.tail20_mean.e_r);
         // and the analytic plant of the vehicle file gives the same metrics
@@ -192,8 +192,8 @@ mod mujoco {
             .unwrap()
             .with_vehicle_file(Path::new(VEHICLE))
             .unwrap();
-        let a = run(&RunSpec::new(an, ftauv::scheme::SchemeKind::FtOutput, scenario()).unwrap()).unwrap();
-        let c: ClosedLoopComparison = ftauv::compare::closed_loop::compare_outcomes(&a, &o);
+        let a = run(&RunSpec::new(an, ftauv::sim::registry::SchemeName::FT_OUTPUT, scenario()).unwrap()).unwrap();
+        let c: ClosedLoopComparison = ftauv::studies::compare::closed_loop::compare_outcomes(&a, &o);
         assert!(c.within_tolerance, "{:?}", c.metrics);
     }
 
@@ -203,14 +203,14 @@ mod mujoco {
     #[test]
     fn compare_passes_for_the_bluerov2() {
         let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(Path::new(MODEL))).unwrap();
-        let r = ftauv::compare::run(&setup, &scenario(), TOLERANCES.duration_s, |_| {}).unwrap();
+        let r = ftauv::studies::compare::run(&setup, &scenario(), TOLERANCES.duration_s, |_| {}).unwrap();
         assert!(r.all_within_tolerance);
         assert_eq!(r.skipped.len(), 1);
         assert_eq!(r.skipped[0].coupling, Coupling::Xfrc);
         assert!(r.skipped[0].reason.contains("1.384 translational"), "{}", r.skipped[0].reason);
         let at_1ms = r.open_loop.iter().find(|x| x.dt == 1e-3).unwrap();
         assert_eq!(at_1ms.within_tolerance, Some(true));
-        assert_eq!(r.closed_loop.len(), 2 * ftauv::scheme::SchemeKind::PAPER.len());
+        assert_eq!(r.closed_loop.len(), 2 * ftauv::sim::registry::SchemeName::PAPER.len());
         assert!(r.closed_loop.iter().any(|c| c.scenario == "bluerov2-heavy-disturbed"));
     }
 
@@ -219,8 +219,8 @@ mod mujoco {
     fn the_xfrc_coupling_refuses_it_with_the_reason() {
         let mj = PlantSetup::new(PlantKind::Mujoco, Coupling::Xfrc, Some(Path::new(MODEL))).unwrap();
         let mut s = scenario();
-        s.control = ftauv::scenario::ControlTiming::Sampled { rate_hz: 1000.0, discretization: Default::default() };
-        let e = run(&RunSpec::new(mj, ftauv::scheme::SchemeKind::FtOutput, s).unwrap()).unwrap_err();
+        s.control = ftauv::sim::scenario::ControlTiming::Sampled { rate_hz: 1000.0, discretization: Default::default() };
+        let e = run(&RunSpec::new(mj, ftauv::sim::registry::SchemeName::FT_OUTPUT, s).unwrap()).unwrap_err();
         let e = format!("{:#}", anyhow::Error::from(e));
         assert!(e.contains("xfrc coupling cannot simulate this vehicle") && e.contains("callback"), "{e}");
     }

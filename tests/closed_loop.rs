@@ -2,14 +2,14 @@
 
 mod common;
 
-use ftauv::control::FiniteTimeGains;
-use ftauv::math::{sgn_nonzero, sig_v};
-use ftauv::metrics::{settle_hold, settle_time};
-use ftauv::plant::state_rate;
-use ftauv::reference::{Reference, Spiral};
-use ftauv::scenario::Scenario;
-use ftauv::scheme::SchemeKind;
-use ftauv::vehicle::VehicleParams;
+use ftauv::gnc::control::FiniteTimeGains;
+use ftauv::base::math::{sgn_nonzero, sig_v};
+use ftauv::sim::metrics::{settle_hold, settle_time};
+use ftauv::model::plant::state_rate;
+use ftauv::gnc::reference::{Reference, Spiral};
+use ftauv::sim::scenario::Scenario;
+use ftauv::sim::registry::SchemeName;
+use ftauv::model::vehicle::VehicleParams;
 
 /// With the exact model, the true velocity and no saturation, (35) makes the translational error
 /// a double integrator driven by (A.15): d/dt beta2 = -k2 sig^(2p1-1)(phi); and (39) gives (B.19):
@@ -25,14 +25,14 @@ fn state_feedback_closed_loop_identities() {
     let p = VehicleParams::kambara();
     let spiral = Spiral::paper();
     let (p1, p2) = (g.p1.value(), g.p2.value());
-    let terms = |x: &ftauv::log::Sample, s: f64| {
+    let terms = |x: &ftauv::sim::log::Sample, s: f64| {
         let beta2 = x.x.q.rot() * x.x.v - spiral.at(x.t).r_d_dot;
         let phi = sig_v(&beta2, 1.0 / p1) + x.e_r * g.k1.powf(1.0 / p1);
         let xi = sig_v(&x.e_w, 1.0 / p2) + x.e_q.eps * (s * g.k3.powf(1.0 / p2));
         (beta2, phi, -g.k2 * sig_v(&phi, 2.0 * p1 - 1.0), -g.k4 * sig_v(&xi, 2.0 * p2 - 1.0))
     };
 
-    let o = common::run(SchemeKind::FtState, common::ideal(3.0));
+    let o = common::run(SchemeName::FT_STATE, common::ideal(3.0));
     let s = sgn_nonzero(o.log.sample(0).e_q.eta);
     let mut worst_exact = 0f64;
     for x in &o.log.samples().collect::<Vec<_>>() {
@@ -49,7 +49,7 @@ fn state_feedback_closed_loop_identities() {
 
     let mut sc = common::ideal(0.014);
     sc.dt_s = 1e-5;
-    let o = common::run(SchemeKind::FtState, sc);
+    let o = common::run(SchemeName::FT_STATE, sc);
     let smp: Vec<_> = o.log.samples().collect();
     let (mut worst_fd, mut checked) = (0f64, 0);
     for k in 1..smp.len() - 1 {
@@ -72,7 +72,7 @@ fn state_feedback_closed_loop_identities() {
 /// equilibrium [sgn(e_eta(0)), 0] (Remark 1); here e_eta(0) < 0.
 #[test]
 fn state_feedback_settles_in_finite_time_to_the_nearer_equilibrium() {
-    let o = common::run(SchemeKind::FtState, common::ideal(30.0));
+    let o = common::run(SchemeName::FT_STATE, common::ideal(30.0));
     let s: Vec<_> = o.log.samples().collect();
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
     let e_r = settle_time(&t, s.iter().map(|x| x.e_r.norm()), 1e-6, settle_hold(t[t.len() - 1])).expect("e_r settles");
@@ -93,7 +93,7 @@ fn attitude_goes_to_plus_one_from_the_other_side() {
     let mut sc = common::ideal(15.0);
     let q = sc.initial.q;
     sc.initial.q = [-q[0], -q[1], -q[2], -q[3]];
-    let o = common::run(SchemeKind::FtState, sc);
+    let o = common::run(SchemeName::FT_STATE, sc);
     assert!(o.log.sample(0).e_q.eta > 0.0);
     assert!((o.metrics.final_e_eta - 1.0).abs() < 1e-9, "final e_eta {}", o.metrics.final_e_eta);
 }
@@ -106,7 +106,7 @@ fn output_feedback_settles_with_exact_model() {
     let mut sc = common::ideal(40.0);
     sc.limits.force_n = Some(1000.0);
     sc.limits.moment_nm = Some(200.0);
-    let o = common::run(SchemeKind::FtOutput, sc);
+    let o = common::run(SchemeName::FT_OUTPUT, sc);
     let s: Vec<_> = o.log.samples().collect();
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
     let e_r = settle_time(&t, s.iter().map(|x| x.e_r.norm()), 1e-6, settle_hold(t[t.len() - 1])).expect("e_r settles");
@@ -128,7 +128,7 @@ fn feasible_limit_tracks_within_5_cm_well_inside_10_s() {
         sc.limits.force_n = Some(1000.0);
         sc.uncertainty.delta = delta;
         let name = format!("{} delta={delta}", sc.name);
-        let o = common::run(SchemeKind::FtOutput, sc);
+        let o = common::run(SchemeName::FT_OUTPUT, sc);
         let t = o.metrics.settle_s.e_r_005.unwrap_or(f64::INFINITY);
         assert!(t < 6.0, "{name}: ||e_r|| < 0.05 m after {t} s");
         assert!(o.metrics.tail20_max.e_r < 0.05, "{name}: tail max {}", o.metrics.tail20_max.e_r);

@@ -1,14 +1,14 @@
 //! The analytic and the MuJoCo plant against each other, with the tolerances of the project
-//! (`ftauv::compare::TOLERANCES`): the CI guard of their agreement.
+//! (`ftauv::studies::compare::TOLERANCES`): the CI guard of their agreement.
 #![cfg(feature = "mujoco")]
 
 use std::path::Path;
 
-use ftauv::compare::{TOLERANCES, closed_loop, open_loop};
-use ftauv::experiment::{PlantKind, PlantSetup};
-use ftauv::plant::Coupling;
-use ftauv::scenario::Scenario;
-use ftauv::scheme::SchemeKind;
+use ftauv::studies::compare::{TOLERANCES, closed_loop, open_loop};
+use ftauv::sim::experiment::{PlantKind, PlantSetup};
+use ftauv::model::plant::Coupling;
+use ftauv::sim::scenario::Scenario;
+use ftauv::sim::registry::SchemeName;
 
 const MODEL: &str = "models/kambara.xml";
 
@@ -70,11 +70,11 @@ fn closed_loop_agreement() {
         &setup(Coupling::Callback),
         &[Coupling::Callback, Coupling::Xfrc],
         &[Scenario::paper(), Scenario::paper_disturbed()],
-        &SchemeKind::PAPER,
+        &SchemeName::PAPER,
         |_| {},
     )
     .unwrap();
-    assert_eq!(cmp.len(), 2 * 2 * SchemeKind::PAPER.len());
+    assert_eq!(cmp.len(), 2 * 2 * SchemeName::PAPER.len());
     for c in &cmp {
         for m in &c.metrics {
             assert!(

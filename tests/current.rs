@@ -1,13 +1,13 @@
-//! The ocean current (`ftauv::current`) on both plants: the drift invariant, the initial
+//! The ocean current (`ftauv::model::current`) on both plants: the drift invariant, the initial
 //! acceleration set by the lumped inertia `M1` (not the rigid mass), the two plants in lockstep
 //! with a varying current and a rotating vehicle, and still water unchanged.
 
 use nalgebra::Vector3;
 
-use ftauv::current::{Current, CurrentConfig};
-use ftauv::plant::{AnalyticPlant, HeldForces, Plant, PlantState, StageForces};
-use ftauv::scenario::Scenario;
-use ftauv::vehicle::VehicleParams;
+use ftauv::model::current::{Current, CurrentConfig};
+use ftauv::model::plant::{AnalyticPlant, HeldForces, Plant, PlantState, StageForces};
+use ftauv::sim::scenario::Scenario;
+use ftauv::model::vehicle::VehicleParams;
 
 /// Kambara made neutrally buoyant with `r_B = r_G` (no restoring force or moment at all).
 fn neutral() -> VehicleParams {
@@ -53,8 +53,8 @@ fn a_neutral_vehicle_drifts_with_the_water() {
 #[cfg(feature = "mujoco")]
 #[test]
 fn a_neutral_vehicle_drifts_with_the_water_in_mujoco() {
-    use ftauv::plant::{Coupling, MujocoPlant};
-    let model = ftauv::mujoco::Model::load(std::path::Path::new("models/kambara.xml")).unwrap();
+    use ftauv::model::plant::{Coupling, MujocoPlant};
+    let model = ftauv::model::mujoco::Model::load(std::path::Path::new("models/kambara.xml")).unwrap();
     let c = Current::new(&CurrentConfig { speed_mps: 0.5, set_deg: -60.0, dip_deg: -5.0, variation: None }, 0.0, 400.0).unwrap();
     let vc_n = c.velocity(0.0);
     let mut m = MujocoPlant::new(&model, &neutral(), Coupling::Callback, 0.01, 0.0, &tilted_at_rest()).unwrap();
@@ -72,7 +72,7 @@ fn the_initial_acceleration_uses_the_total_mass() {
     let p = neutral();
     let x = PlantState { v: Vector3::zeros(), w: Vector3::zeros(), ..Scenario::paper().initial_state() };
     let c = Current::new(&CurrentConfig::constant(0.8, 120.0), 0.0, 10.0).unwrap();
-    let rate = ftauv::plant::state_rate_in_current(&p, &c, 0.0, &x, &Default::default());
+    let rate = ftauv::model::plant::state_rate_in_current(&p, &c, 0.0, &x, &Default::default());
     let vc = c.flow(0.0, &x.q).v_c;
     let drag = (p.d1_lin + p.d1_quad.component_mul(&vc.abs())).component_mul(&vc);
     let expect = drag.component_div(&p.m1);
@@ -102,10 +102,10 @@ fn still_water_is_the_paper_model() {
 #[cfg(feature = "mujoco")]
 #[test]
 fn both_plants_agree_in_a_varying_current() {
-    use ftauv::compare::{TOLERANCES, open_loop};
-    use ftauv::current::Variation;
-    use ftauv::experiment::{PlantKind, PlantSetup};
-    use ftauv::plant::Coupling;
+    use ftauv::studies::compare::{TOLERANCES, open_loop};
+    use ftauv::model::current::Variation;
+    use ftauv::sim::experiment::{PlantKind, PlantSetup};
+    use ftauv::model::plant::Coupling;
     let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(std::path::Path::new("models/kambara.xml"))).unwrap();
     let p = setup.nominal().unwrap();
     let cfg = CurrentConfig {

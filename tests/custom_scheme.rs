@@ -6,15 +6,16 @@
 
 mod common;
 
-use ftauv::control::Controller;
-use ftauv::control::pid::{Pid, PidGains};
-use ftauv::experiment::{self, Outcome, RunSpec};
-use ftauv::observer::{Measured, Observer, Seen};
-use ftauv::reference::Target;
-use ftauv::scenario::Scenario;
-use ftauv::scheme::{Composed, SchemeName, register, register_with_gains};
-use ftauv::sensing::OutputMeasurement;
-use ftauv::wrench::Wrench;
+use ftauv::gnc::control::Controller;
+use ftauv::gnc::control::pid::{Pid, PidGains};
+use ftauv::sim::experiment::{self, Outcome, RunSpec};
+use ftauv::gnc::observer::{Measured, Observer, Seen};
+use ftauv::gnc::reference::Target;
+use ftauv::sim::scenario::Scenario;
+use ftauv::gnc::scheme::Composed;
+use ftauv::sim::registry::{SchemeName, register, register_with_gains};
+use ftauv::gnc::sensing::OutputMeasurement;
+use ftauv::base::wrench::Wrench;
 
 /// A PD on position and attitude, nothing else: what a first attempt looks like.
 struct PlainPd {
@@ -69,7 +70,7 @@ fn schemes_defined_outside_the_crate_run_by_name() {
     let plain = run("outside-plain-pd", feasible(Scenario::paper()));
     let pid = run("pid", feasible(Scenario::paper()));
     let unclamped = run("outside-pid-unclamped", feasible(Scenario::paper()));
-    let ft = common::run(ftauv::scheme::SchemeKind::FtOutput, feasible(Scenario::paper()));
+    let ft = common::run(ftauv::sim::registry::SchemeName::FT_OUTPUT, feasible(Scenario::paper()));
     let show = |n: &str, o: &Outcome| {
         eprintln!(
             "{n}: settle {:?} s, tail mean e_r {:.3e} m, tail mean e_eps {:.3e}",
@@ -116,7 +117,7 @@ fn a_registered_scheme_reads_its_own_gains_table() {
     let name = SchemeName::new("outside-pd-gains").unwrap();
     let mut sc = feasible(Scenario::paper());
     sc.duration_s = 10.0;
-    let spec = |sc: &Scenario| RunSpec::new(ftauv::experiment::PlantSetup::analytic(), &name, sc.clone());
+    let spec = |sc: &Scenario| RunSpec::new(ftauv::sim::experiment::PlantSetup::analytic(), &name, sc.clone());
     let e = spec(&sc).unwrap_err().to_string();
     assert!(e.contains("needs a [scheme.custom.outside-pd-gains] table"), "{e}");
     let table: toml::Table = toml::from_str("kp = 2.0\nkd = 0").unwrap();

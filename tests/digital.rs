@@ -5,10 +5,10 @@
 
 use std::process::Command;
 
-use ftauv::control::Discretization;
-use ftauv::experiment::{Outcome, RunSpec, run};
-use ftauv::scenario::{ControlTiming, Scenario};
-use ftauv::scheme::SchemeKind;
+use ftauv::gnc::control::Discretization;
+use ftauv::sim::experiment::{Outcome, RunSpec, run};
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::sim::registry::SchemeName;
 
 /// Sec. V at the feasible limit (1000 N / 200 N m), 3 % all-positive, as in the issue.
 fn scenario(control: ControlTiming) -> Scenario {
@@ -18,7 +18,7 @@ fn scenario(control: ControlTiming) -> Scenario {
     s
 }
 
-fn outcome(scheme: SchemeKind, control: ControlTiming) -> Outcome {
+fn outcome(scheme: SchemeName, control: ControlTiming) -> Outcome {
     run(&RunSpec::analytic(scheme, scenario(control))).unwrap()
 }
 
@@ -32,12 +32,12 @@ fn sampled(rate_hz: f64, discretization: Discretization) -> ControlTiming {
 /// it settles to 1 cm no later than 1.05 x the continuous run.
 #[test]
 fn the_implicit_discretisation_does_not_chatter() {
-    let c = outcome(SchemeKind::FtOutput, ControlTiming::Continuous);
+    let c = outcome(SchemeName::FT_OUTPUT, ControlTiming::Continuous);
     let (tv_c, e_c, s_c) =
         (c.metrics.roughness.force.tv_per_s_tail, c.metrics.tail20_mean.e_r, c.metrics.settle_s.e_r_001.unwrap());
     assert!((tv_c - 84.4).abs() < 1.0 && (e_c - 7.52e-3).abs() < 1e-4, "continuous: {tv_c} N/s, {e_c} m");
     for rate in [100.0, 1000.0] {
-        let o = outcome(SchemeKind::FtOutput, sampled(rate, Discretization::Implicit));
+        let o = outcome(SchemeName::FT_OUTPUT, sampled(rate, Discretization::Implicit));
         let m = &o.metrics;
         let tv = m.roughness.force.tv_per_s_tail;
         assert!(tv <= 1.2 * tv_c, "{rate} Hz: TV {tv} N/s against {tv_c}");
@@ -52,21 +52,21 @@ fn the_implicit_discretisation_does_not_chatter() {
 /// 100 Hz (the issue measured 5.6e4 and 4.3e5), bang-bang at 100 Hz (98.7 % saturated).
 #[test]
 fn the_explicit_discretisation_chatters_as_measured() {
-    let k = outcome(SchemeKind::FtOutput, sampled(1000.0, Discretization::Explicit));
+    let k = outcome(SchemeName::FT_OUTPUT, sampled(1000.0, Discretization::Explicit));
     let tv = k.metrics.roughness.force.tv_per_s_tail;
     assert!((tv / 5.03e4 - 1.0).abs() < 0.02, "1 kHz: {tv}");
     assert!((k.metrics.tail20_mean.e_r - 7.52e-3).abs() < 1e-4);
-    let h = outcome(SchemeKind::FtOutput, sampled(100.0, Discretization::Explicit));
+    let h = outcome(SchemeName::FT_OUTPUT, sampled(100.0, Discretization::Explicit));
     let tv = h.metrics.roughness.force.tv_per_s_tail;
     assert!((tv / 4.28e5 - 1.0).abs() < 0.02, "100 Hz: {tv}");
     assert!((h.metrics.tail20_mean.e_r - 9.0e-3).abs() < 1e-4);
     assert!(h.metrics.saturated_fraction.force > 0.98 && h.metrics.roughness.chatters());
     // the other laws do not chatter at 1 kHz either way (one discretisation)
-    for s in [SchemeKind::FtState, SchemeKind::Backstepping] {
+    for s in [SchemeName::FT_STATE, SchemeName::BACKSTEPPING] {
         let o = outcome(s, sampled(1000.0, Discretization::Explicit));
         assert!(o.metrics.roughness.force.tv_per_s_tail < 90.0, "{s:?}: {}", o.metrics.roughness.force.tv_per_s_tail);
         let i = outcome(s, sampled(1000.0, Discretization::Implicit));
-        if s == SchemeKind::Backstepping {
+        if s == SchemeName::BACKSTEPPING {
             assert_eq!(o.log.records, i.log.records, "backstepping has one discretisation");
         }
     }
@@ -77,12 +77,12 @@ fn the_explicit_discretisation_chatters_as_measured() {
 /// backstepping laws does not chatter: the finite-time laws on a zero-order hold are the cause.
 #[test]
 fn the_laws_not_the_observer_chatter() {
-    let ft_obs_bs = outcome(SchemeKind::FtObserverBackstepping, sampled(1000.0, Discretization::Explicit));
+    let ft_obs_bs = outcome(SchemeName::FT_OBSERVER_BACKSTEPPING, sampled(1000.0, Discretization::Explicit));
     assert!(ft_obs_bs.metrics.roughness.force.tv_per_s_tail < 90.0);
-    let passive_ft = outcome(SchemeKind::PassiveObserverFt, sampled(1000.0, Discretization::Explicit));
+    let passive_ft = outcome(SchemeName::PASSIVE_OBSERVER_FT, sampled(1000.0, Discretization::Explicit));
     assert!(passive_ft.metrics.roughness.force.tv_per_s_tail > 1e4);
     // and the finite-time laws with the exact state chatter at 100 Hz, not at 1 kHz
-    let st = |r| outcome(SchemeKind::FtState, sampled(r, Discretization::Explicit)).metrics.roughness.force.tv_per_s_tail;
+    let st = |r| outcome(SchemeName::FT_STATE, sampled(r, Discretization::Explicit)).metrics.roughness.force.tv_per_s_tail;
     assert!(st(1000.0) < 90.0 && st(100.0) > 1e5);
 }
 

@@ -1,9 +1,9 @@
 //! The gain calculator (Theorems 1, 2, 4) against Table I, and its input validation.
 
-use ftauv::control::gains::{Bounds, ObserverErrorBound};
-use ftauv::control::{Exponent, FiniteTimeGains, GainError};
-use ftauv::scenario::Scenario;
-use ftauv::vehicle::VehicleParams;
+use ftauv::gnc::control::gains::{Bounds, ObserverErrorBound};
+use ftauv::gnc::control::{Exponent, FiniteTimeGains, GainError};
+use ftauv::sim::scenario::Scenario;
+use ftauv::model::vehicle::VehicleParams;
 
 fn bounds(g: &FiniteTimeGains) -> Result<Bounds, GainError> {
     let sc = Scenario::paper();

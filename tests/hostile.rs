@@ -24,7 +24,7 @@ fn expect(o: &Output, code: i32, needle: &str) {
 }
 
 fn scenario_with(dir: &Path, name: &str, from: &str, to: &str) -> String {
-    let text = ftauv::scenario::Scenario::paper().to_toml();
+    let text = ftauv::sim::scenario::Scenario::paper().to_toml();
     assert!(text.contains(from), "{from}");
     let p = dir.join(name);
     std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
@@ -266,7 +266,7 @@ mod random_arguments {
                 prop_assert!(e.contains("error"), "{argv:?}: {e}");
                 prop_assert!(!out.join("manifest.json").exists(), "{argv:?}");
             } else {
-                prop_assert!(ftauv::output::verify(&out).is_ok(), "{argv:?}");
+                prop_assert!(ftauv::io::output::verify(&out).is_ok(), "{argv:?}");
             }
         }
     }
@@ -327,7 +327,7 @@ fn a_closed_stdout_or_stderr_never_panics_and_the_results_are_complete() {
             assert_eq!(o.status.code(), Some(0), "{args:?} with a closed {which}: {:?} {}", o.status, stderr(&o));
             assert!(!stderr(&o).contains("panicked"), "{args:?}: {}", stderr(&o));
             if let Some(out) = out {
-                ftauv::output::verify(Path::new(out)).unwrap_or_else(|e| panic!("{args:?} with a closed {which}: {e:#}"));
+                ftauv::io::output::verify(Path::new(out)).unwrap_or_else(|e| panic!("{args:?} with a closed {which}: {e:#}"));
             }
         }
     }

@@ -109,7 +109,7 @@ fn sweep_report_html_loads_and_draws_every_plot() {
     for f in ["settle_ecdf.svg", "tail_error_box.svg", "failure_driver.svg"] {
         let svg = std::fs::read_to_string(out.join(f)).unwrap();
         assert!(svg.contains("html, analytic plant"), "{f}: the title names no plant");
-        assert_eq!(ftauv::report::raster::text_outside_canvas(&svg).unwrap(), vec![], "{f}: text cut off");
+        assert_eq!(ftauv::outputs::report::raster::text_outside_canvas(&svg).unwrap(), vec![], "{f}: text cut off");
     }
 }
 

@@ -2,9 +2,9 @@
 //! give each draw's metrics to the bit, whatever shares its batch; a run the lanes cannot take
 //! is left to the single-run path.
 
-use ftauv::experiment::{self, RunSpec};
-use ftauv::lanes::{self, closed_loop};
-use ftauv::sweep::Sweep;
+use ftauv::sim::experiment::{self, RunSpec};
+use ftauv::sim::lanes::{self, closed_loop};
+use ftauv::studies::sweep::Sweep;
 
 fn sweep(extra: &str, base: &str) -> Sweep {
     sweep_of(extra, base, 12.0)
@@ -31,11 +31,11 @@ angular_velocity_radps = [0.05, 0.05, 0.05]
 {extra}
 "#
     );
-    Sweep::new(ftauv::input::parse_toml(&text).unwrap(), std::path::Path::new(".")).unwrap()
+    Sweep::new(ftauv::io::input::parse_toml(&text).unwrap(), std::path::Path::new(".")).unwrap()
 }
 
 /// The metrics as text: `Debug` prints every `f64` so that it reads back to the same bits.
-fn bits(m: &ftauv::metrics::Metrics) -> String {
+fn bits(m: &ftauv::sim::metrics::Metrics) -> String {
     format!("{m:?}")
 }
 
@@ -96,12 +96,12 @@ discretization = "explicit"
 distribution = "normal"
 relative = 0.1
 "#;
-    let mut sw = Sweep::new(ftauv::input::parse_toml(text).unwrap(), std::path::Path::new(".")).unwrap();
-    sw.base.limits.mode = ftauv::control::SaturationMode::Norm;
+    let mut sw = Sweep::new(ftauv::io::input::parse_toml(text).unwrap(), std::path::Path::new(".")).unwrap();
+    sw.base.limits.mode = ftauv::gnc::control::SaturationMode::Norm;
     let specs: Vec<RunSpec> = (0..4)
         .map(|i| {
             let mut s = sw.run_spec(i, 0);
-            s.scenario.limits.mode = ftauv::control::SaturationMode::Norm;
+            s.scenario.limits.mode = ftauv::gnc::control::SaturationMode::Norm;
             s
         })
         .collect();

@@ -1,8 +1,8 @@
 //! Invariants of the kinematic algebra (Sec. III-A): (9)-(14), (28), sig^a.
 
 use approx::assert_relative_eq;
-use ftauv::integrate::{RK4, step};
-use ftauv::math::{Quat, sig, skew};
+use ftauv::base::integrate::{RK4, step};
+use ftauv::base::math::{Quat, sig, skew};
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 
@@ -74,7 +74,7 @@ proptest! {
     #[test]
     fn fast_power_matches_powf(e in -300.0..300.0f64, a in 0.3..2.0f64) {
         let x = 10f64.powf(e);
-        let (fast, exact) = (ftauv::math::pow_pos(x, a), x.powf(a));
+        let (fast, exact) = (ftauv::base::math::pow_pos(x, a), x.powf(a));
         let ulps = fast.to_bits().abs_diff(exact.to_bits());
         if exact.is_finite() && exact >= f64::MIN_POSITIVE {
             prop_assert!(ulps <= 1, "x = {x}, a = {a}: {fast} vs {exact} ({ulps} ulps)");
@@ -87,7 +87,7 @@ proptest! {
     #[test]
     fn fast_power_of_subnormals(m in 1.0..1e8f64, a in 0.3..1.0f64) {
         let x = m * 4.9e-324;
-        let (fast, exact) = (ftauv::math::pow_pos(x, a), x.powf(a));
+        let (fast, exact) = (ftauv::base::math::pow_pos(x, a), x.powf(a));
         prop_assert!(fast.to_bits().abs_diff(exact.to_bits()) <= 1, "x = {x:e}, a = {a}: {fast} vs {exact}");
     }
 

@@ -7,12 +7,12 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use ftauv::experiment::{PlantKind, PlantSetup, RunSpec, run_on};
-use ftauv::mujoco::{Data, MjError, Model};
-use ftauv::plant::{AnalyticPlant, Coupling, MujocoPlant, Plant, mjcf};
-use ftauv::scenario::{ControlTiming, Scenario};
-use ftauv::scheme::SchemeKind;
-use ftauv::vehicle::{Uncertainty, UncertaintyMode, VehicleParams};
+use ftauv::sim::experiment::{PlantKind, PlantSetup, RunSpec, run_on};
+use ftauv::model::mujoco::{Data, MjError, Model};
+use ftauv::model::plant::{AnalyticPlant, Coupling, MujocoPlant, Plant, mjcf};
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::sim::registry::SchemeName;
+use ftauv::model::vehicle::{Uncertainty, UncertaintyMode, VehicleParams};
 
 const MODEL: &str = "models/kambara.xml";
 
@@ -36,7 +36,7 @@ fn close(a: &VehicleParams, b: &VehicleParams, tol: f64) -> Result<(), String> {
 
 #[test]
 fn library_is_mujoco_2_2_2() {
-    assert_eq!(ftauv::mujoco::version().unwrap(), "2.2.2");
+    assert_eq!(ftauv::model::mujoco::version().unwrap(), "2.2.2");
 }
 
 /// The MJCF file carries exactly the paper's Sec. V parameters (the built-in set).
@@ -237,10 +237,10 @@ fn xfrc_coupling_needs_sampled_control() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
-fn mujoco_run(scenario: Scenario, scheme: SchemeKind) -> ftauv::log::Log {
+fn mujoco_run(scenario: Scenario, scheme: SchemeName) -> ftauv::sim::log::Log {
     let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(Path::new(MODEL))).unwrap();
     let spec = RunSpec::new(setup, scheme, scenario).unwrap();
-    ftauv::experiment::run(&spec).unwrap().log
+    ftauv::sim::experiment::run(&spec).unwrap().log
 }
 
 /// The passive callback is process-global; two plants stepping at once in two threads get
@@ -253,15 +253,15 @@ fn two_plants_in_two_threads_match_sequential_runs() {
     let mut b = Scenario::paper_disturbed();
     b.duration_s = 10.0;
     b.uncertainty.mode = UncertaintyMode::Random { seed: 5 };
-    let seq_a = mujoco_run(a.clone(), SchemeKind::FtOutput);
-    let seq_b = mujoco_run(b.clone(), SchemeKind::FtState);
+    let seq_a = mujoco_run(a.clone(), SchemeName::FT_OUTPUT);
+    let seq_b = mujoco_run(b.clone(), SchemeName::FT_STATE);
     let (par_a, par_b) = std::thread::scope(|s| {
-        let ha = s.spawn(|| mujoco_run(a.clone(), SchemeKind::FtOutput));
-        let hb = s.spawn(|| mujoco_run(b.clone(), SchemeKind::FtState));
+        let ha = s.spawn(|| mujoco_run(a.clone(), SchemeName::FT_OUTPUT));
+        let hb = s.spawn(|| mujoco_run(b.clone(), SchemeName::FT_STATE));
         (ha.join().unwrap(), hb.join().unwrap())
     });
     // bit for bit (NaN estimates of the state-feedback scheme included)
-    let bits = |l: &ftauv::log::Log| format!("{:?}", l.records);
+    let bits = |l: &ftauv::sim::log::Log| format!("{:?}", l.records);
     assert!(bits(&seq_a) == bits(&par_a), "thread A differs from its sequential run");
     assert!(bits(&seq_b) == bits(&par_b), "thread B differs from its sequential run");
     assert!(bits(&seq_a) != bits(&seq_b));
@@ -275,8 +275,8 @@ fn mujoco_tracks_like_the_analytic_plant() {
     sc.duration_s = 30.0;
     sc.limits.force_n = Some(1000.0);
     let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(Path::new(MODEL))).unwrap();
-    let mj = ftauv::experiment::run(&RunSpec::new(setup, SchemeKind::FtOutput, sc.clone()).unwrap()).unwrap();
-    let an = common::run(SchemeKind::FtOutput, sc.clone());
+    let mj = ftauv::sim::experiment::run(&RunSpec::new(setup, SchemeName::FT_OUTPUT, sc.clone()).unwrap()).unwrap();
+    let an = common::run(SchemeName::FT_OUTPUT, sc.clone());
     let (tm, ta) = (mj.metrics.settle_s.e_r_005.unwrap(), an.metrics.settle_s.e_r_005.unwrap());
     assert!(tm < 6.0, "MuJoCo settles at {tm} s");
     assert!((tm - ta).abs() <= 0.01 * ta, "settle {tm} (MuJoCo) vs {ta} (analytic)");
@@ -284,7 +284,7 @@ fn mujoco_tracks_like_the_analytic_plant() {
     // and in the xfrc coupling with the control sampled at 1 kHz
     sc.control = ControlTiming::Sampled { rate_hz: 1000.0, discretization: Default::default() };
     let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Xfrc, Some(Path::new(MODEL))).unwrap();
-    let x = ftauv::experiment::run(&RunSpec::new(setup, SchemeKind::FtOutput, sc).unwrap()).unwrap();
+    let x = ftauv::sim::experiment::run(&RunSpec::new(setup, SchemeName::FT_OUTPUT, sc).unwrap()).unwrap();
     assert!(x.metrics.settle_s.e_r_005.unwrap() < 6.0);
 }
 
@@ -295,7 +295,7 @@ fn output_feedback_on_mujoco_never_reads_velocity() {
     let mut sc = Scenario::paper();
     sc.duration_s = 3.0;
     let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(Path::new(MODEL))).unwrap();
-    let spec = RunSpec::new(setup, SchemeKind::FtOutput, sc.clone()).unwrap();
+    let spec = RunSpec::new(setup, SchemeName::FT_OUTPUT, sc.clone()).unwrap();
     let truth = sc.uncertainty.apply(&spec.nominal).unwrap();
     let x0 = sc.initial_state();
     let m1 = Model::load(Path::new(MODEL)).unwrap();
@@ -352,8 +352,8 @@ fn added_mass_stability_limits() {
     let mut an = AnalyticPlant::new(heavy.clone(), 1e-3, 0.0, x0).unwrap();
     let mut worst = 0f64;
     for _ in 0..5000 {
-        mj.step(&mut ftauv::compare::open_loop::MultiSine::default()).unwrap();
-        an.step(&mut ftauv::compare::open_loop::MultiSine::default()).unwrap();
+        mj.step(&mut ftauv::studies::compare::open_loop::MultiSine::default()).unwrap();
+        an.step(&mut ftauv::studies::compare::open_loop::MultiSine::default()).unwrap();
         worst = worst.max((mj.state().r - an.state().r).norm());
     }
     assert!(worst < 1e-4, "callback with M_A = 5 m: {worst:e} m");

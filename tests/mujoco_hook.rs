@@ -8,12 +8,12 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 use std::sync::Arc;
 
-use ftauv::experiment::{PlantKind, PlantSetup};
-use ftauv::mujoco::{Data, Integrator, MjError, Model, PassiveHook, PassiveStage};
-use ftauv::plant::{Coupling, HeldForces, MujocoPlant, Plant, StageForces};
-use ftauv::scenario::Scenario;
-use ftauv::vehicle::VehicleParams;
-use ftauv::wrench::Wrench;
+use ftauv::sim::experiment::{PlantKind, PlantSetup};
+use ftauv::model::mujoco::{Data, Integrator, MjError, Model, PassiveHook, PassiveStage};
+use ftauv::model::plant::{Coupling, HeldForces, MujocoPlant, Plant, StageForces};
+use ftauv::sim::scenario::Scenario;
+use ftauv::model::vehicle::VehicleParams;
+use ftauv::base::wrench::Wrench;
 
 const MODEL: &str = "models/kambara.xml";
 

@@ -3,15 +3,16 @@
 
 mod common;
 
-use ftauv::control::{FiniteTimeGains, Saturation};
-use ftauv::experiment::{RunSpec, run_on};
-use ftauv::metrics::{settle_hold, settle_time};
-use ftauv::observer::FtObserver;
-use ftauv::plant::AnalyticPlant;
-use ftauv::scenario::Scenario;
-use ftauv::scheme::{FtOutputFeedback, Scheme, SchemeKind};
-use ftauv::sensing::{Measurement, OutputMeasurement};
-use ftauv::vehicle::{Uncertainty, VehicleParams};
+use ftauv::gnc::control::{FiniteTimeGains, Saturation};
+use ftauv::sim::experiment::{RunSpec, run_on};
+use ftauv::sim::metrics::{settle_hold, settle_time};
+use ftauv::gnc::observer::FtObserver;
+use ftauv::model::plant::AnalyticPlant;
+use ftauv::sim::scenario::Scenario;
+use ftauv::gnc::scheme::{FtOutputFeedback, Scheme};
+use ftauv::sim::registry::SchemeName;
+use ftauv::gnc::sensing::{Measurement, OutputMeasurement};
+use ftauv::model::vehicle::{Uncertainty, VehicleParams};
 
 /// Exact model, no disturbance, the paper's limits: the observer error z~ = (z~1, z~2) reaches
 /// 1e-8 in finite time and stays there; V_ob (C.1) never increases by more than 1e-12 of V_ob(0)
@@ -21,18 +22,18 @@ fn observer_converges_in_finite_time_and_v_ob_decreases() {
     let mut sc = Scenario::paper();
     sc.uncertainty = Uncertainty::exact();
     sc.duration_s = 30.0;
-    let o = common::run(SchemeKind::FtOutput, sc);
+    let o = common::run(SchemeName::FT_OUTPUT, sc);
     let p = VehicleParams::kambara();
     let g = FiniteTimeGains::table1();
     let obs = FtObserver::new(g.l1, g.l2, g.alpha1.value(), &p);
     let s: Vec<_> = o.log.samples().collect();
-    let z = |x: &ftauv::log::Sample| {
+    let z = |x: &ftauv::sim::log::Sample| {
         let z1 = x.r_tilde().unwrap();
         let z2 = x.x.q.rot() * p.m1.component_mul(&x.v_tilde().unwrap());
         (z1, z2)
     };
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
-    let norm = |x: &ftauv::log::Sample| {
+    let norm = |x: &ftauv::sim::log::Sample| {
         let (a, b) = z(x);
         (a.norm_squared() + b.norm_squared()).sqrt()
     };
@@ -72,7 +73,7 @@ fn output_feedback_is_blind_to_velocity_end_to_end() {
 
     // every scheme built on an observer, the paper's and the two other pairings
     for scheme in
-        [SchemeKind::FtOutput, SchemeKind::Backstepping, SchemeKind::FtObserverBackstepping, SchemeKind::PassiveObserverFt]
+        [SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING, SchemeName::FT_OBSERVER_BACKSTEPPING, SchemeName::PASSIVE_OBSERVER_FT]
     {
         let normal = run_on(&mut mk(), &spec(scheme)).unwrap();
         let blinded = run_on(&mut common::VelocityBlind(&mut mk()), &spec(scheme)).unwrap();
@@ -83,6 +84,6 @@ fn output_feedback_is_blind_to_velocity_end_to_end() {
             assert_eq!(a.x.q, b.x.q);
         }
     }
-    let poisoned = run_on(&mut common::VelocityBlind(&mut mk()), &spec(SchemeKind::FtState));
+    let poisoned = run_on(&mut common::VelocityBlind(&mut mk()), &spec(SchemeName::FT_STATE));
     assert!(poisoned.is_err() || poisoned.unwrap().records.iter().any(|s| !s.tau_cmd.is_finite()));
 }

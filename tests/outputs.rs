@@ -10,7 +10,7 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use ftauv::output;
+use ftauv::io::output;
 
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_ftauv"))
@@ -45,7 +45,7 @@ fn json(p: &Path) -> serde_json::Value {
 fn consistent_run(dir: &Path) {
     output::verify(dir).expect("the manifest matches the files");
     let summary = json(&dir.join("summary.json"));
-    let sc = ftauv::scenario::Scenario::load(dir.join("scenario.toml").to_str().unwrap()).unwrap();
+    let sc = ftauv::sim::scenario::Scenario::load(dir.join("scenario.toml").to_str().unwrap()).unwrap();
     assert_eq!(summary["run"]["uncertainty"]["delta"].as_f64().unwrap(), sc.uncertainty.delta);
     let rows = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap().lines().count() - 1;
     let (last, dec) = (sc.steps(), sc.output.decimation);
@@ -199,7 +199,7 @@ fn a_failed_run_replaces_an_earlier_success_and_keeps_its_trajectory() {
     let o = ftauv(&["run", "--duration", "2", "--out", out_s]);
     assert!(o.status.success(), "{}", stderr(&o));
     // gains far beyond anything stable, no limits: diverges within a few steps
-    let text = ftauv::scenario::Scenario::paper().to_toml().replacen("k2 = 240.0121", "k2 = 1e12", 1);
+    let text = ftauv::sim::scenario::Scenario::paper().to_toml().replacen("k2 = 240.0121", "k2 = 1e12", 1);
     let sc = dir.path().join("wild.toml");
     std::fs::write(&sc, text).unwrap();
     let o = ftauv(&[

@@ -1,10 +1,10 @@
 //! Physics of the analytic plant (24)-(25): energy, skew-symmetry of C, inertia, quaternion norm,
 //! the restoring forces (19), and the integrator's convergence order.
 
-use ftauv::math::Quat;
-use ftauv::plant::{AnalyticPlant, HeldForces, Plant, PlantState, StageForces, StageInput};
-use ftauv::vehicle::{VehicleParams, coriolis, kinetic_energy, restoring, restoring_eq19};
-use ftauv::wrench::Wrench;
+use ftauv::base::math::Quat;
+use ftauv::model::plant::{AnalyticPlant, HeldForces, Plant, PlantState, StageForces, StageInput};
+use ftauv::model::vehicle::{VehicleParams, coriolis, kinetic_energy, restoring, restoring_eq19};
+use ftauv::base::wrench::Wrench;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 
@@ -102,7 +102,7 @@ fn restoring_force_signs_in_ned() {
 
 #[test]
 fn inertia_is_symmetric_positive_definite() {
-    for p in [VehicleParams::kambara(), ftauv::vehicle::Uncertainty::default().apply(&VehicleParams::kambara()).unwrap()] {
+    for p in [VehicleParams::kambara(), ftauv::model::vehicle::Uncertainty::default().apply(&VehicleParams::kambara()).unwrap()] {
         let m = p.mass_matrix();
         assert_eq!(m, m.transpose());
         assert!(m.cholesky().is_some());

@@ -2,10 +2,10 @@
 
 mod common;
 
-use ftauv::reference::{Desired, Reference, Spiral};
-use ftauv::scenario::Scenario;
-use ftauv::scheme::SchemeKind;
-use ftauv::vehicle::VehicleParams;
+use ftauv::gnc::reference::{Desired, Reference, Spiral};
+use ftauv::sim::scenario::Scenario;
+use ftauv::sim::registry::SchemeName;
+use ftauv::model::vehicle::VehicleParams;
 
 /// z_2d = R(q) M1 R^T(q) r_d_dot depends on the measured attitude; its derivative
 /// z_2d_dot = R [S(w) M1 - M1 S(w)] R^T r_d_dot + R M1 R^T r_d_ddot must match a central
@@ -17,7 +17,7 @@ fn z2d_dot_matches_finite_difference_along_a_run() {
     sc.duration_s = 5.0;
     sc.dt_s = 1e-4;
     sc.limits.force_n = Some(1000.0);
-    let o = common::run(SchemeKind::FtOutput, sc);
+    let o = common::run(SchemeName::FT_OUTPUT, sc);
     let m1 = VehicleParams::kambara().m1;
     let spiral = Spiral::paper();
     let z2d = |k: usize| {

@@ -7,11 +7,11 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
-use ftauv::experiment::{RunSpec, run};
-use ftauv::mujoco::{GlContext, Model, Renderer};
-use ftauv::scenario::Scenario;
-use ftauv::video::shot::{CameraMode, Shot, body_point, frame_indices};
-use ftauv::video::track::Track;
+use ftauv::sim::experiment::{RunSpec, run};
+use ftauv::model::mujoco::{GlContext, Model, Renderer};
+use ftauv::sim::scenario::Scenario;
+use ftauv::outputs::video::shot::{CameraMode, Shot, body_point, frame_indices};
+use ftauv::outputs::video::track::Track;
 
 const MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models/kambara.xml");
 
@@ -30,7 +30,7 @@ fn pixel(rgb: &[u8], w: u32, x: f64, y: f64) -> &[u8] {
 fn track() -> Track {
     let mut sc = Scenario::paper();
     sc.duration_s = 6.0;
-    Track::from_log(&run(&RunSpec::analytic(ftauv::scheme::SchemeKind::FtOutput, sc)).unwrap().log)
+    Track::from_log(&run(&RunSpec::analytic(ftauv::sim::registry::SchemeName::FT_OUTPUT, sc)).unwrap().log)
 }
 
 /// The hulls' centre lines in the paper's body frame (the MJCF's `fromto` points, y and z
@@ -61,7 +61,7 @@ fn a_frame_shows_the_vehicle_where_the_log_has_it() {
         for t in [0.0, 2.0, 4.0, 6.0] {
             let k = track.index_at(t);
             let p = &track.poses[k];
-            r.set_qpos(&ftauv::video::shot::qpos(p)).unwrap();
+            r.set_qpos(&ftauv::outputs::video::shot::qpos(p)).unwrap();
             r.draw(&shot.camera_at(p), &[], "").unwrap();
             r.read_rgb(&mut rgb).unwrap();
             assert_eq!(rgb.len(), (w * h * 3) as usize);
@@ -198,7 +198,7 @@ fn render_never_writes_into_its_input_and_bounds_its_size() {
         assert_eq!(o.status.code(), Some(2), "--out {out}: {}", String::from_utf8_lossy(&o.stderr));
         assert!(String::from_utf8_lossy(&o.stderr).contains("would clear or write into its own input"), "{out}");
     }
-    ftauv::output::verify(&run_dir).expect("the run is as it was");
+    ftauv::io::output::verify(&run_dir).expect("the run is as it was");
     assert!(!inside.exists());
     let out = dir.path().join("out");
     let out = out.to_str().unwrap();
@@ -271,7 +271,7 @@ fn an_interrupted_render_ends_at_once_and_leaves_no_result() {
         };
         if status.code() == Some(0) {
             finished += 1;
-            ftauv::output::verify(&out).unwrap();
+            ftauv::io::output::verify(&out).unwrap();
             continue;
         }
         // a signal before the handler is installed (the first milliseconds) takes the default

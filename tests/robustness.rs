@@ -4,13 +4,13 @@
 //! silently changed value. proptest counts a panic as a failure and shrinks it to a minimal case.
 //!
 //! What "clear" means here: one line, naming what is wrong, of bounded length (values it quotes
-//! are cut, `ftauv::input::echo`). What "valid" means: the accepted scenario round-trips through
+//! are cut, `ftauv::io::input::echo`). What "valid" means: the accepted scenario round-trips through
 //! the echoed `scenario.toml` unchanged, and a short run of it either finishes or fails with an
 //! error (divergence, engine), not a panic.
 
-use ftauv::experiment::{self, RunSpec};
-use ftauv::scenario::Scenario;
-use ftauv::scheme::SchemeKind;
+use ftauv::sim::experiment::{self, RunSpec};
+use ftauv::sim::scenario::Scenario;
+use ftauv::sim::registry::SchemeName;
 use proptest::prelude::*;
 
 /// Values a mutation puts where a value was.
@@ -208,7 +208,7 @@ proptest! {
                 prop_assert_eq!(&back, &s, "the echoed scenario.toml changed a value");
                 prop_assert_eq!(back.to_toml(), echoed);
                 if let Some(q) = short(&s) {
-                    for scheme in SchemeKind::ALL {
+                    for scheme in SchemeName::ALL {
                         if let Err(e) = experiment::run(&RunSpec::analytic(scheme, q.clone())) {
                             assert_clear(&format!("{:#}", anyhow::Error::from(e)));
                         }
@@ -233,15 +233,15 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("w.csv");
         std::fs::write(&path, &bytes).unwrap();
-        match ftauv::replay::WrenchLog::from_csv(&path) {
+        match ftauv::studies::replay::WrenchLog::from_csv(&path) {
             Err(e) => assert_clear(&e.to_string()),
             Ok(log) => {
                 let (t0, t1) = log.span();
                 if (t1 - t0) <= 1.0 && log.skipped_rows(1e-3).0 == 0 {
                     let x0 = Scenario::paper().initial_state();
-                    let p = ftauv::vehicle::VehicleParams::kambara();
-                    let mut plant = ftauv::plant::AnalyticPlant::new(p, 1e-3, t0, x0).unwrap();
-                    if let Err(e) = ftauv::replay::replay(&mut plant, &log, ftauv::disturbance::Disturbance::off()) {
+                    let p = ftauv::model::vehicle::VehicleParams::kambara();
+                    let mut plant = ftauv::model::plant::AnalyticPlant::new(p, 1e-3, t0, x0).unwrap();
+                    if let Err(e) = ftauv::studies::replay::replay(&mut plant, &log, ftauv::model::disturbance::Disturbance::off()) {
                         assert_clear(&e.to_string());
                     }
                 }
@@ -257,7 +257,7 @@ fn mutated_model_runs(
     model: &str,
     ms: &[Mutation],
     s: &Scenario,
-    setups: &[(ftauv::experiment::PlantKind, ftauv::plant::Coupling)],
+    setups: &[(ftauv::sim::experiment::PlantKind, ftauv::model::plant::Coupling)],
 ) {
     let mut text = std::fs::read(model).unwrap();
     for m in ms {
@@ -267,8 +267,8 @@ fn mutated_model_runs(
     let path = dir.path().join("m.xml");
     std::fs::write(&path, &text).unwrap();
     for &(kind, coupling) in setups {
-        let r = ftauv::experiment::PlantSetup::new(kind, coupling, Some(std::path::Path::new(&path)))
-            .and_then(|p| RunSpec::new(p, SchemeKind::FtOutput, s.clone()))
+        let r = ftauv::sim::experiment::PlantSetup::new(kind, coupling, Some(std::path::Path::new(&path)))
+            .and_then(|p| RunSpec::new(p, SchemeName::FT_OUTPUT, s.clone()))
             .and_then(|spec| experiment::run(&spec).map(|_| ()));
         if let Err(e) = r {
             assert_clear(&format!("{:#}", anyhow::Error::from(e)));
@@ -284,11 +284,11 @@ proptest! {
     /// built from that runs briefly on MuJoCo (or fails cleanly), with either coupling.
     #[test]
     fn mutated_models_error_clearly_or_run(ms in proptest::collection::vec(mutation(), 1..3)) {
-        use ftauv::experiment::PlantKind;
-        use ftauv::plant::Coupling;
+        use ftauv::sim::experiment::PlantKind;
+        use ftauv::model::plant::Coupling;
         let mut s = Scenario::paper();
         s.duration_s = 0.05;
-        s.control = ftauv::scenario::ControlTiming::Sampled { rate_hz: 1000.0, discretization: Default::default() };
+        s.control = ftauv::sim::scenario::ControlTiming::Sampled { rate_hz: 1000.0, discretization: Default::default() };
         mutated_model_runs("models/kambara.xml", &ms, &s, &[(PlantKind::Mujoco, Coupling::Callback), (PlantKind::Mujoco, Coupling::Xfrc)]);
     }
 }
@@ -301,8 +301,8 @@ proptest! {
     /// error, or thrusters both plants fly briefly in a current (or fail cleanly).
     #[test]
     fn mutated_thruster_models_error_clearly_or_run(ms in proptest::collection::vec(mutation(), 1..3)) {
-        use ftauv::experiment::PlantKind;
-        use ftauv::plant::Coupling;
+        use ftauv::sim::experiment::PlantKind;
+        use ftauv::model::plant::Coupling;
         let mut s = Scenario::load("scenarios/bluerov2-heavy-thrusters.toml").unwrap();
         s.duration_s = 0.05;
         mutated_model_runs("models/bluerov2-heavy.xml", &ms, &s, &[(PlantKind::Analytic, Coupling::Callback), (PlantKind::Mujoco, Coupling::Callback)]);
@@ -312,8 +312,8 @@ proptest! {
     /// error, or a scenario that round-trips and runs briefly on the thrusters (or fails cleanly).
     #[test]
     fn mutated_thruster_scenarios_error_clearly_or_run(ms in proptest::collection::vec(mutation(), 1..4)) {
-        use ftauv::experiment::{PlantKind, PlantSetup};
-        use ftauv::plant::Coupling;
+        use ftauv::sim::experiment::{PlantKind, PlantSetup};
+        use ftauv::model::plant::Coupling;
         let mut text = Scenario::paper_thrusters_current().to_toml().into_bytes();
         for m in &ms {
             text = apply(&text, m, b'=');
@@ -328,7 +328,7 @@ proptest! {
                 prop_assert_eq!(&back, &s);
                 if let Some(q) = short(&s) {
                     let p = PlantSetup::new(PlantKind::Analytic, Coupling::Callback, Some(std::path::Path::new("models/kambara-thrusters.xml"))).unwrap();
-                    let r = RunSpec::new(p, SchemeKind::FtOutput, q).and_then(|spec| experiment::run(&spec).map(|_| ()));
+                    let r = RunSpec::new(p, SchemeName::FT_OUTPUT, q).and_then(|spec| experiment::run(&spec).map(|_| ()));
                     if let Err(e) = r {
                         assert_clear(&format!("{:#}", anyhow::Error::from(e)));
                     }
@@ -363,7 +363,7 @@ fn every_fixed_length_array_rejects_extra_elements() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("init.toml");
     std::fs::write(&p, init).unwrap();
-    let e = ftauv::replay::InitialState::from_file(&p).unwrap_err().to_string();
+    let e = ftauv::studies::replay::InitialState::from_file(&p).unwrap_err().to_string();
     assert!(e.contains("r: invalid length 4"), "{e}");
 }
 
@@ -390,7 +390,7 @@ fn every_fixed_length_array_of_a_sweep_spec_is_exact() {
         let field = format!("{table}.{key}");
         let inner = value.trim_matches(['[', ']']);
         for bad in [format!("[{inner}, 1.0]"), format!("[{}]", inner.split(',').next().unwrap())] {
-            let e = ftauv::sweep::SweepSpec::from_toml(&text.replacen(line, &format!("{key} = {bad}"), 1)).unwrap_err();
+            let e = ftauv::studies::sweep::SweepSpec::from_toml(&text.replacen(line, &format!("{key} = {bad}"), 1)).unwrap_err();
             assert!(e.starts_with(&format!("{field}: invalid length")), "{field} = {bad}: {e}");
         }
         checked += 1;
@@ -413,7 +413,7 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("spec.toml");
         std::fs::write(&path, &text).unwrap();
-        match ftauv::sweep::Sweep::open(&path) {
+        match ftauv::studies::sweep::Sweep::open(&path) {
             Err(e) => assert_clear(&format!("{e:#}")),
             Ok(sw) => {
                 let n = sw.spec.draws.min(3);

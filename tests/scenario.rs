@@ -1,7 +1,7 @@
 //! Scenario files: the example files, and clear errors for bad ones.
 
-use ftauv::scenario::{ControlTiming, Scenario};
-use ftauv::vehicle::UncertaintyMode;
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::model::vehicle::UncertaintyMode;
 
 #[test]
 fn example_file_equals_the_preset() {
@@ -23,7 +23,7 @@ fn signs_table_parses() {
     let t = Scenario::paper().to_toml().replace("mode = \"all-positive\"", "mode = { signs = { m11 = -1, W = 0 } }");
     let s = Scenario::from_toml(&t).unwrap();
     s.validate().unwrap();
-    let p = s.uncertainty.apply(&ftauv::vehicle::VehicleParams::kambara()).unwrap();
+    let p = s.uncertainty.apply(&ftauv::model::vehicle::VehicleParams::kambara()).unwrap();
     assert!((p.m1.x - 175.4 * 0.97).abs() < 1e-12 && p.weight == 1148.0);
 }
 

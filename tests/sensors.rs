@@ -6,14 +6,14 @@ use std::process::Command;
 
 use nalgebra::Vector3;
 
-use ftauv::math::Quat;
-use ftauv::plant::PlantState;
-use ftauv::sensors::attitude::Attitude;
-use ftauv::sensors::depth::Depth;
-use ftauv::sensors::dvl::Dvl;
-use ftauv::sensors::gyro::Gyro;
-use ftauv::sensors::position_fix::PositionFix;
-use ftauv::sensors::{AttitudeConfig, DepthConfig, DvlConfig, GyroConfig, PositionFixConfig, Sensors, SensorsConfig};
+use ftauv::base::math::Quat;
+use ftauv::model::plant::PlantState;
+use ftauv::gnc::sensors::attitude::Attitude;
+use ftauv::gnc::sensors::depth::Depth;
+use ftauv::gnc::sensors::dvl::Dvl;
+use ftauv::gnc::sensors::gyro::Gyro;
+use ftauv::gnc::sensors::position_fix::PositionFix;
+use ftauv::gnc::sensors::{AttitudeConfig, DepthConfig, DvlConfig, GyroConfig, PositionFixConfig, Sensors, SensorsConfig};
 
 const N: usize = 200_000;
 

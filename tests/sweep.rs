@@ -8,10 +8,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::atomic::AtomicBool;
 
-use ftauv::experiment::{self, RunSpec};
-use ftauv::metrics::Metrics;
-use ftauv::scenario::{ControlTiming, Scenario};
-use ftauv::sweep::{self, Sweep, SweepSpec};
+use ftauv::sim::experiment::{self, RunSpec};
+use ftauv::sim::metrics::Metrics;
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::studies::sweep::{self, Sweep, SweepSpec};
 
 fn ftauv(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ftauv")).args(args).output().expect("runs")
@@ -59,7 +59,7 @@ fn write_spec(dir: &Path, text: &str) -> PathBuf {
 }
 
 fn sweep_in(dir: &Path, text: &str) -> Sweep {
-    Sweep::new(ftauv::input::parse_toml::<SweepSpec>(text).unwrap(), dir).unwrap()
+    Sweep::new(ftauv::io::input::parse_toml::<SweepSpec>(text).unwrap(), dir).unwrap()
 }
 
 const TWO: &str = r#""ft-output", "backstepping""#;
@@ -70,7 +70,7 @@ fn online_metrics_equal_the_logs_to_the_bit() {
     let mut sampled = Scenario::paper_disturbed();
     sampled.duration_s = 30.0;
     sampled.limits.force_n = Some(1000.0);
-    sampled.control = ControlTiming::Sampled { rate_hz: 250.0, discretization: ftauv::control::Discretization::Explicit };
+    sampled.control = ControlTiming::Sampled { rate_hz: 250.0, discretization: ftauv::gnc::control::Discretization::Explicit };
     cases.push(("ft-output", sampled.clone()));
     cases.push(("backstepping", sampled));
     let mut continuous = Scenario::paper();
@@ -78,18 +78,18 @@ fn online_metrics_equal_the_logs_to_the_bit() {
     cases.push(("ft-output", continuous.clone()));
     cases.push(("pid", continuous));
     // every registered built-in scheme with ideal sensors, continuous and sampled
-    for scheme in ftauv::scheme::registry::names() {
+    for scheme in ftauv::sim::registry::names() {
         let mut sc = Scenario::paper_disturbed();
         sc.duration_s = 21.0;
         cases.push((Box::leak(scheme.clone().into_boxed_str()) as &str, sc.clone()));
-        sc.control = ControlTiming::Sampled { rate_hz: 1000.0, discretization: ftauv::control::Discretization::Implicit };
+        sc.control = ControlTiming::Sampled { rate_hz: 1000.0, discretization: ftauv::gnc::control::Discretization::Implicit };
         cases.push((Box::leak(scheme.into_boxed_str()) as &str, sc));
     }
     let mut realistic = Scenario::paper_realistic();
     realistic.duration_s = 22.0;
     cases.push(("ft-state-differentiated", realistic));
     for (scheme, sc) in cases {
-        let spec = RunSpec::analytic(ftauv::scheme::SchemeName::new(scheme).unwrap(), sc);
+        let spec = RunSpec::analytic(ftauv::sim::registry::SchemeName::new(scheme).unwrap(), sc);
         let full = experiment::run(&spec).unwrap().metrics;
         let online: Metrics = experiment::run_metrics(&spec).unwrap();
         assert_eq!(online, full, "{scheme} in {}", spec.scenario.name);
@@ -101,13 +101,13 @@ fn online_metrics_equal_the_logs_to_the_bit() {
 fn online_metrics_with_thrusters_equal_the_logs() {
     let plant = experiment::PlantSetup::new(
         experiment::PlantKind::Analytic,
-        ftauv::plant::Coupling::Callback,
+        ftauv::model::plant::Coupling::Callback,
         Some(Path::new("models/kambara-thrusters.xml")),
     )
     .unwrap();
     let mut sc = Scenario::paper_thrusters_current();
     sc.duration_s = 24.0;
-    let spec = RunSpec::new(plant, ftauv::scheme::SchemeKind::FtOutput, sc).unwrap();
+    let spec = RunSpec::new(plant, ftauv::sim::registry::SchemeName::FT_OUTPUT, sc).unwrap();
     let full = experiment::run(&spec).unwrap().metrics;
     assert!(full.thrusters.is_some());
     assert_eq!(experiment::run_metrics(&spec).unwrap(), full);
@@ -198,13 +198,13 @@ fn a_draw_re_runs_from_its_scenario_and_gives_its_row() {
         }
     }
     // and the drawn values are the scenario's: the initial position, the disturbance
-    let sc: Scenario = ftauv::input::parse_toml(&String::from_utf8(std::fs::read(&toml).unwrap()).unwrap()).unwrap();
+    let sc: Scenario = ftauv::io::input::parse_toml(&String::from_utf8(std::fs::read(&toml).unwrap()).unwrap()).unwrap();
     assert_eq!(col("r0_x").parse::<f64>().unwrap(), sc.initial.r[0]);
     assert_eq!(col("disturbance_phase_s").parse::<f64>().unwrap(), sc.disturbance.phase_s);
     assert_eq!(
         col("d_m11").parse::<f64>().unwrap(),
         match &sc.uncertainty.mode {
-            ftauv::vehicle::UncertaintyMode::Given(g) => g["m11"],
+            ftauv::model::vehicle::UncertaintyMode::Given(g) => g["m11"],
             m => panic!("{m:?}"),
         }
     );
@@ -257,21 +257,21 @@ fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
     }
     // the same shards in memory, from the spec's text carried to another place (what a Python
     // worker does): the bytes of the shards' files, and merged, the unsharded sweep's
-    let source = ftauv::sweep::job::Source::read(&spec).unwrap();
-    let carried: ftauv::sweep::job::Source = serde_json::from_str(&serde_json::to_string(&source).unwrap()).unwrap();
+    let source = ftauv::studies::sweep::job::Source::read(&spec).unwrap();
+    let carried: ftauv::studies::sweep::job::Source = serde_json::from_str(&serde_json::to_string(&source).unwrap()).unwrap();
     let sw = Sweep::from_source(&carried).unwrap();
     let never = std::sync::atomic::AtomicBool::new(false);
     let mut parts = vec![];
     for (k, d) in [3, 1, 2].into_iter().zip(&shard_dirs) {
-        let shard = ftauv::sweep::Shard { k, n: 3 };
-        let (json, rows) = ftauv::sweep::job::shard_rows(&sw, shard, Some(2), &never).unwrap().unwrap();
+        let shard = ftauv::studies::sweep::Shard { k, n: 3 };
+        let (json, rows) = ftauv::studies::sweep::job::shard_rows(&sw, shard, Some(2), &never).unwrap().unwrap();
         assert_eq!(json.as_bytes(), std::fs::read(Path::new(d).join("sweep.json")).unwrap(), "shard {k}'s sweep.json");
         assert_eq!(rows, std::fs::read(Path::new(d).join("runs.csv")).unwrap(), "shard {k}'s rows");
-        assert_eq!(ftauv::sweep::job::check_shard(&sw, &json).unwrap(), shard);
-        parts.push(ftauv::sweep::job::Part { shard, runs: rows, digest: None });
+        assert_eq!(ftauv::studies::sweep::job::check_shard(&sw, &json).unwrap(), shard);
+        parts.push(ftauv::studies::sweep::job::Part { shard, runs: rows, digest: None });
     }
     let in_memory = dir.path().join("in-memory");
-    ftauv::sweep::job::merge(&sw, &in_memory, &parts, 2).unwrap();
+    ftauv::studies::sweep::job::merge(&sw, &in_memory, &parts, 2).unwrap();
     assert_same_files(&whole, &in_memory, "the unsharded sweep against the in-memory shards merged");
     let merged = dir.path().join("merged");
     let mut args = vec!["merge", "--spec", s, "--out", merged.to_str().unwrap()];
@@ -279,7 +279,7 @@ fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
     let o = ftauv(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_same_files(&whole, &merged, "the unsharded against the merged sweep");
-    ftauv::output::verify(&merged).unwrap();
+    ftauv::io::output::verify(&merged).unwrap();
     // a missing shard, a shard twice, a shard of another sweep: refused (exit 2)
     let o = ftauv(&["merge", "--spec", s, "--out", dir.path().join("m2").to_str().unwrap(), &shard_dirs[0], &shard_dirs[1]]);
     assert_eq!(o.status.code(), Some(2));
@@ -367,7 +367,7 @@ fn a_killed_or_interrupted_sweep_resumes_into_the_uninterrupted_one() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("different sweep"), "{}", stderr(&o));
     // and leaves the finished sweep as it was
-    ftauv::output::verify(&whole).unwrap();
+    ftauv::io::output::verify(&whole).unwrap();
     assert!(!whole.join("failure.json").exists());
     // resuming a finished sweep runs nothing and writes the same result
     let before = files(&whole);
@@ -560,7 +560,7 @@ fn logs_when_asked_for_and_the_same_rows() {
     }
     assert!(!logged.join("logs/draw-0").exists());
     // the logs are listed in the manifest; a draw outside the sweep or the shard is refused
-    let files: Vec<String> = ftauv::output::verify(&logged).unwrap().into_iter().map(|f| f.path).collect();
+    let files: Vec<String> = ftauv::io::output::verify(&logged).unwrap().into_iter().map(|f| f.path).collect();
     assert!(files.contains(&"logs/draw-4/ft-output/timeseries.csv".to_string()), "{files:?}");
     let o = ftauv(&["sweep", "--spec", s, "--out", dir.path().join("x").to_str().unwrap(), "--log-draws", "6"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
@@ -673,7 +673,7 @@ fn forge(dir: &Path) {
         for f in v["files"].as_array_mut().unwrap() {
             let b = std::fs::read(dir.join(f["path"].as_str().unwrap())).unwrap();
             f["bytes"] = b.len().into();
-            f["sha256"] = ftauv::provenance::sha256_hex(&b).into();
+            f["sha256"] = ftauv::io::provenance::sha256_hex(&b).into();
         }
         std::fs::write(&m, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
     }
@@ -812,7 +812,7 @@ fn resume_keeps_only_rows_it_can_show_this_sweep_wrote() {
     let run = dir.path().join("a-run");
     assert!(ftauv(&["run", "--duration", "1", "--out", run.to_str().unwrap()]).status.success());
     refused(&run, "holds another command's complete result");
-    ftauv::output::verify(&run).unwrap();
+    ftauv::io::output::verify(&run).unwrap();
     // a runs.csv that is a device (it would never end) or a FIFO: refused at once
     let d = cut("device");
     std::fs::remove_file(d.join("runs.csv")).unwrap();
@@ -907,7 +907,7 @@ fn merge_refuses_edited_forged_and_cut_shards() {
     let o = ftauv(&["merge", "--spec", s, "--out", shards[0].to_str().unwrap(), shards[0].to_str().unwrap(), shards[1].to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("the merge would clear its own input"), "{}", stderr(&o));
-    ftauv::output::verify(&shards[0]).unwrap();
+    ftauv::io::output::verify(&shards[0]).unwrap();
 }
 
 /// Recompute only `manifest.json` of `dir` for its files as they are.
@@ -917,7 +917,7 @@ fn forge_manifest_only(dir: &Path) {
     for f in v["files"].as_array_mut().unwrap() {
         let b = std::fs::read(dir.join(f["path"].as_str().unwrap())).unwrap();
         f["bytes"] = b.len().into();
-        f["sha256"] = ftauv::provenance::sha256_hex(&b).into();
+        f["sha256"] = ftauv::io::provenance::sha256_hex(&b).into();
     }
     std::fs::write(&m, serde_json::to_vec_pretty(&v).unwrap()).unwrap();
 }
@@ -973,7 +973,7 @@ fn a_resume_writes_the_logs_of_kept_draws_again_and_checks_their_rows() {
     let o = ftauv(&["sweep", "--spec", s, "--out", d.to_str().unwrap(), "--resume", "--log-draws", "1,6"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(tree(&whole) == tree(&d), "the resumed sweep with its logs differs from the uninterrupted one");
-    ftauv::output::verify(&d).unwrap();
+    ftauv::io::output::verify(&d).unwrap();
     // draw 1's kept row edited and the chain forged, no random re-run: the log's re-run catches it
     let d = cut("forged");
     edit_rows(&d, 9, |k, h, mut c| {

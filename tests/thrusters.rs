@@ -1,4 +1,4 @@
-//! Thrusters (`ftauv::actuation`) as the MJCF files describe them, checked against MuJoCo's own
+//! Thrusters (`ftauv::gnc::actuation`) as the MJCF files describe them, checked against MuJoCo's own
 //! actuator transmission, the boxes they can deliver, and the closed loop on both plants.
 #![cfg(feature = "mujoco")]
 
@@ -7,13 +7,13 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use ftauv::actuation::{AllocationMethod, Allocator, MAX_THRUSTERS, Priority, ThrusterLayout, from_mjcf};
-use ftauv::experiment::{self, ExperimentError, PlantKind, PlantSetup, RunSpec};
-use ftauv::frames::{self, flip};
-use ftauv::mujoco::{Data, Model};
-use ftauv::plant::Coupling;
-use ftauv::scenario::Scenario;
-use ftauv::wrench::Wrench;
+use ftauv::gnc::actuation::{AllocationMethod, Allocator, MAX_THRUSTERS, Priority, ThrusterLayout, from_mjcf};
+use ftauv::sim::experiment::{self, ExperimentError, PlantKind, PlantSetup, RunSpec};
+use ftauv::base::frames::{self, flip};
+use ftauv::model::mujoco::{Data, Model};
+use ftauv::model::plant::Coupling;
+use ftauv::sim::scenario::Scenario;
+use ftauv::base::wrench::Wrench;
 
 const KAMBARA: &str = "models/kambara-thrusters.xml";
 const BLUEROV: &str = "models/bluerov2-heavy.xml";
@@ -56,11 +56,11 @@ fn b_matches_mujocos_transmission() {
         let x = Scenario::paper().initial_state();
         let (qpos, _) = frames::state_to_mujoco(&x);
         d.qpos_mut()[..7].copy_from_slice(&qpos);
-        let mut rng = ftauv::sensors::stream(5, path);
+        let mut rng = ftauv::base::rng::stream(5, path);
         for _ in 0..10 {
             let mut u = [0.0; MAX_THRUSTERS];
             for (i, t) in l.thrusters.iter().enumerate() {
-                u[i] = (ftauv::sensors::normal(&mut rng) * 0.3 * t.reverse_n).clamp(-t.reverse_n, t.forward_n);
+                u[i] = (ftauv::base::rng::normal(&mut rng) * 0.3 * t.reverse_n).clamp(-t.reverse_n, t.forward_n);
             }
             d.ctrl_mut().copy_from_slice(&u[..l.len()]);
             d.forward().unwrap();
@@ -102,8 +102,8 @@ fn the_sized_boxes_are_deliverable() {
 /// The variant is Kambara: the same vehicle parameters as `models/kambara.xml`, bit for bit.
 #[test]
 fn the_variant_is_the_same_vehicle() {
-    let a = ftauv::plant::mjcf::load_params(Path::new("models/kambara.xml")).unwrap();
-    let b = ftauv::plant::mjcf::load_params(Path::new(KAMBARA)).unwrap();
+    let a = ftauv::model::plant::mjcf::load_params(Path::new("models/kambara.xml")).unwrap();
+    let b = ftauv::model::plant::mjcf::load_params(Path::new(KAMBARA)).unwrap();
     assert_eq!(a, b);
 }
 
@@ -120,13 +120,13 @@ fn ideal_thrusters_reproduce_the_papers_mode() {
     paper.limits.force_n = Some(1000.0);
     paper.duration_s = 30.0;
     let mut ideal = paper.clone();
-    ideal.actuation = ftauv::actuation::ActuationConfig::Thrusters {
+    ideal.actuation = ftauv::gnc::actuation::ActuationConfig::Thrusters {
         allocation: AllocationMethod::Qp,
         priority: Priority::Attitude,
-        response: ftauv::actuation::ThrusterModel::Ideal,
+        response: ftauv::gnc::actuation::ThrusterModel::Ideal,
     };
     let run = |s: Scenario| {
-        experiment::run(&RunSpec::new(setup(PlantKind::Analytic, KAMBARA), ftauv::scheme::SchemeKind::FtOutput, s).unwrap())
+        experiment::run(&RunSpec::new(setup(PlantKind::Analytic, KAMBARA), ftauv::sim::registry::SchemeName::FT_OUTPUT, s).unwrap())
             .unwrap()
     };
     let (a, b) = (run(paper), run(ideal));
@@ -142,10 +142,10 @@ fn both_plants_agree_on_thrusters_in_a_current() {
     let mut s = Scenario::paper_thrusters_current();
     s.duration_s = 30.0;
     let run = |kind| {
-        experiment::run(&RunSpec::new(setup(kind, KAMBARA), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap()
+        experiment::run(&RunSpec::new(setup(kind, KAMBARA), ftauv::sim::registry::SchemeName::FT_OUTPUT, s.clone()).unwrap()).unwrap()
     };
     let (a, m) = (run(PlantKind::Analytic), run(PlantKind::Mujoco));
-    let c = ftauv::compare::closed_loop::compare_outcomes(&a, &m);
+    let c = ftauv::studies::compare::closed_loop::compare_outcomes(&a, &m);
     assert!(c.within_tolerance, "{c:?}");
     let (ua, um) = (a.metrics.thrusters.unwrap(), m.metrics.thrusters.unwrap());
     assert_eq!(ua.thrusters.len(), 8);
@@ -158,9 +158,9 @@ fn both_plants_agree_on_thrusters_in_a_current() {
 #[test]
 fn thrusters_without_a_thruster_model_are_refused() {
     let s = Scenario::paper_thrusters();
-    let e = RunSpec::new(PlantSetup::analytic(), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap_err();
+    let e = RunSpec::new(PlantSetup::analytic(), ftauv::sim::registry::SchemeName::FT_OUTPUT, s.clone()).unwrap_err();
     assert!(matches!(e, ExperimentError::NeedsThrusterModel), "{e}");
-    let e = RunSpec::new(setup(PlantKind::Analytic, "models/kambara.xml"), ftauv::scheme::SchemeKind::FtOutput, s).unwrap_err();
+    let e = RunSpec::new(setup(PlantKind::Analytic, "models/kambara.xml"), ftauv::sim::registry::SchemeName::FT_OUTPUT, s).unwrap_err();
     assert!(e.to_string().contains("no <actuator>"), "{e}");
 }
 
@@ -170,15 +170,15 @@ fn thrusters_without_a_thruster_model_are_refused() {
 /// left out of the verdict rather than counted as a plant disagreement.
 #[test]
 fn compare_marks_the_limit_cycle_as_sensitive() {
-    use ftauv::compare::closed_loop;
-    use ftauv::scheme::SchemeKind;
+    use ftauv::studies::compare::closed_loop;
+    use ftauv::sim::registry::SchemeName;
     let mut s = Scenario::paper_thrusters_current();
     s.duration_s = 40.0;
     let c = closed_loop::compare(
         &setup(PlantKind::Mujoco, KAMBARA),
         &[Coupling::Callback],
         &[s],
-        &[SchemeKind::FtOutput, SchemeKind::FtState],
+        &[SchemeName::FT_OUTPUT, SchemeName::FT_STATE],
         |_| {},
     )
     .unwrap();
@@ -194,10 +194,10 @@ fn the_bluerov2_flies_on_its_thrusters_on_both_plants() {
     let mut s = Scenario::load("scenarios/bluerov2-heavy-thrusters.toml").unwrap();
     s.duration_s = 30.0;
     let run = |kind| {
-        experiment::run(&RunSpec::new(setup(kind, BLUEROV), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap()
+        experiment::run(&RunSpec::new(setup(kind, BLUEROV), ftauv::sim::registry::SchemeName::FT_OUTPUT, s.clone()).unwrap()).unwrap()
     };
     let (a, m) = (run(PlantKind::Analytic), run(PlantKind::Mujoco));
-    let c = ftauv::compare::closed_loop::compare_outcomes(&a, &m);
+    let c = ftauv::studies::compare::closed_loop::compare_outcomes(&a, &m);
     assert!(c.within_tolerance, "{c:?}");
     let tl = a.log.thrusters.as_ref().unwrap();
     for (k, t) in tl.thrust.iter().enumerate() {
@@ -252,16 +252,16 @@ fn bad_thrusters_are_named() {
 fn the_propeller_model_flies_with_its_dead_zone() {
     let mut s = Scenario::load("scenarios/bluerov2-heavy-thrusters.toml").unwrap();
     s.duration_s = 30.0;
-    s.actuation = ftauv::actuation::ActuationConfig::Thrusters {
+    s.actuation = ftauv::gnc::actuation::ActuationConfig::Thrusters {
         allocation: AllocationMethod::Qp,
         priority: Priority::Attitude,
-        response: ftauv::actuation::ThrusterModel::Propeller,
+        response: ftauv::gnc::actuation::ThrusterModel::Propeller,
     };
     let run = |kind| {
-        experiment::run(&RunSpec::new(setup(kind, BLUEROV), ftauv::scheme::SchemeKind::FtOutput, s.clone()).unwrap()).unwrap()
+        experiment::run(&RunSpec::new(setup(kind, BLUEROV), ftauv::sim::registry::SchemeName::FT_OUTPUT, s.clone()).unwrap()).unwrap()
     };
     let (a, m) = (run(PlantKind::Analytic), run(PlantKind::Mujoco));
-    assert!(ftauv::compare::closed_loop::compare_outcomes(&a, &m).within_tolerance);
+    assert!(ftauv::studies::compare::closed_loop::compare_outcomes(&a, &m).within_tolerance);
     let tl = a.log.thrusters.as_ref().unwrap();
     let (fwd, rev) = (3.84e-4 * 20.0 * 20.0, 3.00e-4 * 20.0 * 20.0);
     let mut silent = 0;

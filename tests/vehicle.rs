@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use ftauv::vehicle::VehicleParams;
+use ftauv::model::vehicle::VehicleParams;
 
 fn ftauv(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_ftauv")).args(args).output().expect("binary runs")

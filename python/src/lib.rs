@@ -20,7 +20,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("GIT", ftauv::provenance::GIT)?;
+    m.add("GIT", ftauv::io::provenance::GIT)?;
     m.add("MUJOCO", cfg!(feature = "mujoco"))?;
     m.add_class::<objects::Scenario>()?;
     m.add_class::<objects::Vehicle>()?;

@@ -1,17 +1,17 @@
 //! Scenarios and vehicles as Python objects (`ftauv._native.Scenario`, `ftauv._native.Vehicle`);
 //! the `ftauv` package wraps them with attribute access (`ftauv.Scenario`, `ftauv.Vehicle`).
 //!
-//! A scenario is [`ftauv::scenario::Scenario`] (Sec. V as data; its TOML format is
-//! `scenarios/paper.toml`); a vehicle is a [`ftauv::vehicle::file::VehicleFile`] (the parameters
+//! A scenario is [`ftauv::sim::scenario::Scenario`] (Sec. V as data; its TOML format is
+//! `scenarios/paper.toml`); a vehicle is a [`ftauv::model::vehicle::file::VehicleFile`] (the parameters
 //! of (18)-(20), (24)-(25), SI units, body frame; the format of `vehicles/*.toml`). Changes go
 //! through [`crate::doc::set`]: every change is checked as a file would be ([`Scenario::validate`],
 //! [`VehicleParams::validate`]) and a `ValueError` names the field.
 
 use std::path::PathBuf;
 
-use ftauv::scenario::Scenario as RsScenario;
-use ftauv::vehicle::VehicleFile;
-use ftauv::vehicle::VehicleParams;
+use ftauv::sim::scenario::Scenario as RsScenario;
+use ftauv::model::vehicle::VehicleFile;
+use ftauv::model::vehicle::VehicleParams;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -34,8 +34,8 @@ impl Scenario {
     /// A preset by name (`presets()` lists them).
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
-        if !ftauv::scenario::PRESETS.contains(&name) {
-            return Err(value_error(format!("no preset `{name}`: the presets are {}", ftauv::scenario::PRESETS.join(", "))));
+        if !ftauv::sim::scenario::PRESETS.contains(&name) {
+            return Err(value_error(format!("no preset `{name}`: the presets are {}", ftauv::sim::scenario::PRESETS.join(", "))));
         }
         Ok(Scenario { inner: RsScenario::load(name).map_err(value_error)? })
     }
@@ -43,7 +43,7 @@ impl Scenario {
     /// The presets' names.
     #[staticmethod]
     fn presets() -> Vec<&'static str> {
-        ftauv::scenario::PRESETS.to_vec()
+        ftauv::sim::scenario::PRESETS.to_vec()
     }
 
     /// Parse and check TOML text (every field required, as in a file).
@@ -106,7 +106,7 @@ pub struct Vehicle {
 }
 
 fn check(f: &VehicleFile) -> Result<(), String> {
-    ftauv::scenario::check_name(&f.name).map_err(|e| format!("name: {}", e.0))?;
+    ftauv::sim::scenario::check_name(&f.name).map_err(|e| format!("name: {}", e.0))?;
     f.validate().map_err(|e| e.to_string())
 }
 
@@ -128,7 +128,7 @@ impl Vehicle {
     /// Read and check a vehicle file (`vehicles/bluerov2-heavy.toml`).
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        let text = ftauv::input::files::read_text(&path, ftauv::input::MAX_TOML_BYTES, "vehicle file").map_err(value_error)?;
+        let text = ftauv::io::input::files::read_text(&path, ftauv::io::input::MAX_TOML_BYTES, "vehicle file").map_err(value_error)?;
         let v = Vehicle::from_toml(&text).map_err(|e| value_error(format!("vehicle file {}: {e}", path.display())))?;
         Ok(v)
     }
@@ -136,7 +136,7 @@ impl Vehicle {
     /// Parse and check vehicle TOML text.
     #[staticmethod]
     fn from_toml(text: &str) -> PyResult<Self> {
-        let f: VehicleFile = ftauv::input::parse_toml(text).map_err(|e| value_error(e.0))?;
+        let f: VehicleFile = ftauv::io::input::parse_toml(text).map_err(|e| value_error(e.0))?;
         check(&f).map_err(value_error)?;
         Ok(Vehicle { inner: f })
     }
@@ -144,9 +144,9 @@ impl Vehicle {
     /// The vehicle of an MJCF model (what the MuJoCo plant simulates; needs the `mujoco` feature).
     #[staticmethod]
     fn from_model(path: PathBuf) -> PyResult<Self> {
-        let setup = ftauv::experiment::PlantSetup::new(
-            ftauv::experiment::PlantKind::Analytic,
-            ftauv::plant::Coupling::Callback,
+        let setup = ftauv::sim::experiment::PlantSetup::new(
+            ftauv::sim::experiment::PlantKind::Analytic,
+            ftauv::model::plant::Coupling::Callback,
             Some(&path),
         )
         .map_err(value_error)?;

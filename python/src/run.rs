@@ -1,4 +1,4 @@
-//! `ftauv._native.run`: one closed-loop run ([`ftauv::experiment::run`]), the GIL released while
+//! `ftauv._native.run`: one closed-loop run ([`ftauv::sim::experiment::run`]), the GIL released while
 //! it runs. Returns a dict: `summary` (what `summary.json` holds), `columns` and `data` (the time
 //! series of `timeseries.csv`: every `output.decimation`-th sample and the last, as
 //! little-endian `f64` bytes, row-major, one row per sample), and `error` (`None`, or the
@@ -7,8 +7,8 @@
 
 use std::path::PathBuf;
 
-use ftauv::experiment::{self, ExperimentError, PlantKind, PlantSetup, RunSpec};
-use ftauv::plant::Coupling;
+use ftauv::sim::experiment::{self, ExperimentError, PlantKind, PlantSetup, RunSpec};
+use ftauv::model::plant::Coupling;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
@@ -50,7 +50,7 @@ pub fn spec(
     if vehicle.is_some() && (kind == PlantKind::Mujoco || setup.model.is_some()) {
         return Err(value_error(ExperimentError::VehicleTwice));
     }
-    let name = ftauv::scheme::SchemeName::new(scheme).map_err(|e| value_error(ExperimentError::UnknownScheme(e)))?;
+    let name = ftauv::sim::registry::SchemeName::new(scheme).map_err(|e| value_error(ExperimentError::UnknownScheme(e)))?;
     scenario.inner.validate().map_err(value_error)?;
     let mut spec = RunSpec::new(setup, name, scenario.inner.clone()).map_err(value_error)?;
     if let Some(v) = vehicle {
@@ -59,11 +59,11 @@ pub fn spec(
     Ok(spec)
 }
 
-fn table<'py>(py: Python<'py>, log: &ftauv::log::Log, decimation: usize, d: &Bound<'py, PyDict>) -> PyResult<()> {
-    let columns = ftauv::report::timeseries::columns(log);
+fn table<'py>(py: Python<'py>, log: &ftauv::sim::log::Log, decimation: usize, d: &Bound<'py, PyDict>) -> PyResult<()> {
+    let columns = ftauv::outputs::report::timeseries::columns(log);
     let mut bytes = Vec::with_capacity(columns.len() * 8 * (log.len() / decimation.max(1) + 1));
     let mut rows = 0usize;
-    for r in ftauv::report::timeseries::rows(log, decimation) {
+    for r in ftauv::outputs::report::timeseries::rows(log, decimation) {
         for x in r {
             bytes.extend_from_slice(&x.to_le_bytes());
         }
@@ -93,7 +93,7 @@ pub fn run<'py>(
     let d = PyDict::new(py);
     match result {
         Ok(o) => {
-            let summary = ftauv::report::Summary::of(&o);
+            let summary = ftauv::outputs::report::Summary::of(&o);
             // through a JSON value, so that the dict is what json.load of summary.json gives (lists,
             // and a NaN as None)
             let v = serde_json::to_value(&summary).map_err(value_error)?;
@@ -123,5 +123,5 @@ pub fn run<'py>(
 /// The registered schemes' names.
 #[pyfunction]
 pub fn schemes() -> Vec<String> {
-    ftauv::scheme::registry::names()
+    ftauv::sim::registry::names()
 }

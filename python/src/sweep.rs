@@ -1,4 +1,4 @@
-//! Monte Carlo sweeps from Python ([`ftauv::sweep`], [`ftauv::sweep::job`]):
+//! Monte Carlo sweeps from Python ([`ftauv::studies::sweep`], [`ftauv::studies::sweep::job`]):
 //!
 //! - `sweep_info(spec)`: the spec checked and set up; its name, draws, schemes, and its
 //!   [`Source`] as JSON (what a worker needs);
@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
-use ftauv::sweep::job::{self, Job, JobError, Options, Source};
-use ftauv::sweep::{Shard, Sweep};
+use ftauv::studies::sweep::job::{self, Job, JobError, Options, Source};
+use ftauv::studies::sweep::{Shard, Sweep};
 use pyo3::exceptions::{PyOSError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
@@ -118,7 +118,7 @@ pub fn sweep_local<'py>(
         drop(job);
         return Err(e);
     }
-    if ended != ftauv::sweep::Ended::Complete {
+    if ended != ftauv::studies::sweep::Ended::Complete {
         return Err(PyRuntimeError::new_err("the sweep stopped before it finished"));
     }
     let agg = py.detach(|| job.finish()).map_err(job_err)?;

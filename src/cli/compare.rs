@@ -8,9 +8,9 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{Failure, Overrides};
-use crate::compare::verdict;
-use crate::experiment::{PlantKind, PlantSetup};
-use crate::plant::Coupling;
+use crate::studies::compare::verdict;
+use crate::sim::experiment::{PlantKind, PlantSetup};
+use crate::model::plant::Coupling;
 
 /// Arguments of `compare`.
 #[derive(Args, Debug)]
@@ -41,20 +41,20 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
     }
     let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(&a.model)).map_err(super::experiment_failure)?;
     setup.nominal().map_err(super::experiment_failure)?;
-    let scenario = crate::scenario::Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
-    for mut s in [scenario.clone(), crate::compare::disturbed(&scenario)] {
+    let scenario = crate::sim::scenario::Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
+    for mut s in [scenario.clone(), crate::studies::compare::disturbed(&scenario)] {
         a.overrides.apply(&mut s);
         s.validate().map_err(|e| Failure::Usage(e.into()))?;
         a.overrides.check_against(&s).map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
     }
     a.overrides.check().map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
-    let dir = crate::output::OutDir::open(&a.out).map_err(super::output_failure)?;
+    let dir = crate::io::output::OutDir::open(&a.out).map_err(super::output_failure)?;
     crate::errln!(
         "comparing the analytic and the MuJoCo plant (open loop at 10, 1, 0.1 ms; closed loop on {0}, {0}-disturbed) ...",
         scenario.name
     );
     let report = run(&setup, &scenario, a)?;
-    crate::compare::write(&report, &dir).map_err(Failure::Runtime)?;
+    crate::studies::compare::write(&report, &dir).map_err(Failure::Runtime)?;
     // a complete report, whatever its verdict
     dir.finish().map_err(Failure::Runtime)?;
     crate::out!("{}", summary(&report));
@@ -72,18 +72,18 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
 #[cfg(feature = "mujoco")]
 fn run(
     setup: &PlantSetup,
-    scenario: &crate::scenario::Scenario,
+    scenario: &crate::sim::scenario::Scenario,
     a: &CompareArgs,
-) -> Result<crate::compare::CompareReport, Failure> {
-    crate::compare::run(setup, scenario, a.open_loop_duration, |s| a.overrides.apply(s)).map_err(super::experiment_failure)
+) -> Result<crate::studies::compare::CompareReport, Failure> {
+    crate::studies::compare::run(setup, scenario, a.open_loop_duration, |s| a.overrides.apply(s)).map_err(super::experiment_failure)
 }
 
 #[cfg(not(feature = "mujoco"))]
-fn run(_: &PlantSetup, _: &crate::scenario::Scenario, _: &CompareArgs) -> Result<crate::compare::CompareReport, Failure> {
-    Err(super::experiment_failure(crate::experiment::ExperimentError::NoMujoco))
+fn run(_: &PlantSetup, _: &crate::sim::scenario::Scenario, _: &CompareArgs) -> Result<crate::studies::compare::CompareReport, Failure> {
+    Err(super::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
 }
 
-fn summary(r: &crate::compare::CompareReport) -> String {
+fn summary(r: &crate::studies::compare::CompareReport) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let _ = writeln!(
@@ -111,7 +111,7 @@ fn summary(r: &crate::compare::CompareReport) -> String {
     for b in &r.breakdown {
         let _ = writeln!(s, "{}: largest per-term difference in `{}` (see compare.md)", b.coupling.name(), b.largest);
     }
-    let name = |c: &crate::compare::closed_loop::ClosedLoopComparison| {
+    let name = |c: &crate::studies::compare::closed_loop::ClosedLoopComparison| {
         format!("{} {} {}", c.scheme.name(), c.scenario, c.coupling.name())
     };
     let bad: Vec<String> = r.closed_loop.iter().filter(|c| !c.passes()).map(name).collect();

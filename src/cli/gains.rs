@@ -4,10 +4,10 @@
 use clap::Args;
 
 use super::Failure;
-use crate::control::gains::{Bounds, ObserverErrorBound};
-use crate::report;
-use crate::scenario::Scenario;
-use crate::vehicle::VehicleParams;
+use crate::gnc::control::gains::{Bounds, ObserverErrorBound};
+use crate::outputs::report;
+use crate::sim::scenario::Scenario;
+use crate::model::vehicle::VehicleParams;
 
 /// Arguments of `gains`.
 #[derive(Args, Debug)]
@@ -36,7 +36,7 @@ pub fn gains(a: &GainsArgs) -> Result<(), Failure> {
     let nominal = match (&a.vehicle, &a.model) {
         (Some(v), _) => VehicleParams::from_file(v).map_err(|e| Failure::Usage(e.into()))?,
         (None, Some(m)) => {
-            crate::experiment::PlantSetup::new(crate::experiment::PlantKind::Analytic, crate::plant::Coupling::Callback, Some(m))
+            crate::sim::experiment::PlantSetup::new(crate::sim::experiment::PlantKind::Analytic, crate::model::plant::Coupling::Callback, Some(m))
                 .and_then(|s| s.nominal())
                 .map_err(super::experiment_failure)?
         }

@@ -7,12 +7,12 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{Failure, Overrides};
-use crate::experiment::{PlantKind, PlantSetup};
-use crate::output::OutDir;
-use crate::plant::Coupling;
-use crate::report;
-use crate::scheme::SchemeKind;
-use crate::study;
+use crate::sim::experiment::{PlantKind, PlantSetup};
+use crate::io::output::OutDir;
+use crate::model::plant::Coupling;
+use crate::outputs::report;
+use crate::sim::registry::SchemeName;
+use crate::studies::study;
 
 /// Options of the main command.
 #[derive(Args, Debug)]
@@ -48,7 +48,7 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     let xfrc = kind == PlantKind::Mujoco && coupling == Coupling::Xfrc;
     let cases = super::paper_cases(a.feasible_force, &a.overrides, xfrc)?;
     let plant = PlantSetup::new(kind, coupling, Some(&a.model)).map_err(super::experiment_failure)?;
-    let schemes = SchemeKind::PAPER;
+    let schemes = SchemeName::PAPER;
     let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
     crate::errln!(
         "running {} schemes x {} cases on the {} plant ({}), {} s each ...",
@@ -63,11 +63,11 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     let elapsed = t0.elapsed();
     study::write(&dir, &cases, &outcomes).map_err(Failure::Runtime)?;
     // the interactive page: summary.md's table and every run's plots
-    let refs: Vec<&crate::experiment::Outcome> = outcomes.iter().collect();
+    let refs: Vec<&crate::sim::experiment::Outcome> = outcomes.iter().collect();
     let footer = outcomes.first().map_or(String::new(), |o| o.provenance.footer());
-    let page = crate::report::html::page(
+    let page = crate::outputs::report::html::page(
         "ftauv: the paper's Sec. V study on the MuJoCo plant",
-        &crate::report::markdown_summary(&refs),
+        &crate::outputs::report::markdown_summary(&refs),
         &study::case_plots(&cases, &outcomes),
         &footer,
     )

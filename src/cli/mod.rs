@@ -25,13 +25,13 @@ use std::path::Path;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
-use crate::control::gains::Bounds;
-use crate::experiment::{ExperimentError, Outcome, PlantSetup, RunSpec};
-use crate::output::{OutDir, OutputError};
-use crate::report;
-use crate::scenario::ControlTiming;
-use crate::scheme::SchemeKind;
-use crate::study;
+use crate::gnc::control::gains::Bounds;
+use crate::sim::experiment::{ExperimentError, Outcome, PlantSetup, RunSpec};
+use crate::io::output::{OutDir, OutputError};
+use crate::outputs::report;
+use crate::sim::scenario::ControlTiming;
+use crate::sim::registry::SchemeName;
+use crate::studies::study;
 
 pub use overrides::Overrides;
 
@@ -125,7 +125,7 @@ pub(crate) fn paper_cases(feasible_force: f64, overrides: &Overrides, xfrc: bool
     if !(feasible_force.is_finite() && feasible_force > 0.0 && feasible_force <= MAX_FEASIBLE_FORCE) {
         return Err(Failure::Usage(anyhow::anyhow!(
             "--feasible-force {} must lie in (0, {MAX_FEASIBLE_FORCE:e}] N",
-            crate::input::num(feasible_force)
+            crate::io::input::num(feasible_force)
         )));
     }
     overrides.check().map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
@@ -141,7 +141,7 @@ pub(crate) fn paper_cases(feasible_force: f64, overrides: &Overrides, xfrc: bool
 
 /// The command line's overrides on a study case (with the xfrc coupling, continuous control
 /// becomes sampled at the plant rate).
-fn adjust_case(overrides: &Overrides, xfrc: bool, s: &mut crate::scenario::Scenario) {
+fn adjust_case(overrides: &Overrides, xfrc: bool, s: &mut crate::sim::scenario::Scenario) {
     overrides.apply(s);
     if xfrc && s.control == ControlTiming::Continuous {
         s.control =
@@ -157,14 +157,14 @@ fn check_cases(cases: &[study::Case], overrides: &Overrides) -> Result<(), Failu
     Ok(())
 }
 
-/// The cases of `paper`'s thruster section ([`crate::report::thruster_report::CASES`]): the
+/// The cases of `paper`'s thruster section ([`crate::outputs::report::thruster_report::CASES`]): the
 /// feasible case (1000 N / 200 N m) with the paper's wrench, on thrusters, and on thrusters in a
 /// current, with the command line's overrides; directories `thrusters/<label>`.
 pub(crate) fn thruster_cases(overrides: &Overrides, xfrc: bool) -> Result<Vec<study::Case>, Failure> {
-    use crate::report::thruster_report::{CASES, scenario_name};
-    use crate::scenario::Scenario;
+    use crate::outputs::report::thruster_report::{CASES, scenario_name};
+    use crate::sim::scenario::Scenario;
     let mut wrench = Scenario::paper_thrusters();
-    wrench.actuation = crate::actuation::ActuationConfig::Paper;
+    wrench.actuation = crate::gnc::actuation::ActuationConfig::Paper;
     let bases = [wrench, Scenario::paper_thrusters(), Scenario::paper_thrusters_current()];
     let cases: Vec<study::Case> = CASES
         .iter()
@@ -181,7 +181,7 @@ pub(crate) fn thruster_cases(overrides: &Overrides, xfrc: bool) -> Result<Vec<st
 
 /// A study's base scenario: `spec` with the overrides, and a force limit of 1000 N (where the
 /// paper's reference is feasible: it needs 600 N) unless `--limit-force` gives one.
-pub(crate) fn study_base(spec: &str, overrides: &Overrides) -> Result<crate::scenario::Scenario, Failure> {
+pub(crate) fn study_base(spec: &str, overrides: &Overrides) -> Result<crate::sim::scenario::Scenario, Failure> {
     let mut base = run::scenario(spec, overrides)?;
     if overrides.limit_force.is_none() {
         base.limits.force_n = Some(1000.0);
@@ -190,9 +190,9 @@ pub(crate) fn study_base(spec: &str, overrides: &Overrides) -> Result<crate::sce
 }
 
 /// The schemes named by `--schemes` (registered names), or `default` when none is given.
-pub(crate) fn scheme_names(given: &[String], default: &[&str]) -> Result<Vec<crate::scheme::SchemeName>, Failure> {
+pub(crate) fn scheme_names(given: &[String], default: &[&str]) -> Result<Vec<crate::sim::registry::SchemeName>, Failure> {
     let names: Vec<&str> = if given.is_empty() { default.to_vec() } else { given.iter().map(String::as_str).collect() };
-    names.iter().map(|s| crate::scheme::SchemeName::new(s).map_err(|e| Failure::Usage(e.into()))).collect()
+    names.iter().map(|s| crate::sim::registry::SchemeName::new(s).map_err(|e| Failure::Usage(e.into()))).collect()
 }
 
 /// The most a `--feasible-force` may be (N): far beyond any thruster, and short enough to name a
@@ -234,13 +234,13 @@ pub(crate) fn record_failure(dir: OutDir, spec: &RunSpec, e: ExperimentError) ->
 pub(crate) fn run_study(
     dir: OutDir,
     plant: &PlantSetup,
-    schemes: &[SchemeKind],
+    schemes: &[SchemeName],
     cases: &[study::Case],
     strict_gains: bool,
 ) -> Result<(OutDir, Vec<Outcome>), Failure> {
     let mut warned = vec![];
     for c in cases {
-        for &s in schemes {
+        for s in schemes {
             let spec = RunSpec::new(plant.clone(), s, c.scenario.clone()).map_err(experiment_failure)?;
             if let Some(w) = gains_warning(&spec).filter(|w| !warned.contains(w)) {
                 report_gains(&w, strict_gains)?;
@@ -345,7 +345,7 @@ fn numeric(a: &clap::Arg) -> bool {
         TypeId::of::<(u32, u32)>(),
         TypeId::of::<ControlTiming>(),
         TypeId::of::<overrides::LimitArg>(),
-        TypeId::of::<crate::sweep::Shard>(),
+        TypeId::of::<crate::studies::sweep::Shard>(),
     ]
     .iter()
     .any(|id| t == *id)
@@ -374,18 +374,18 @@ pub fn main() -> ExitCode {
             if code == 0 {
                 crate::out!("{text}");
             } else {
-                crate::errout!("{}", crate::input::echo::shorten_message(&text) + "\n");
+                crate::errout!("{}", crate::io::input::echo::shorten_message(&text) + "\n");
             }
             return ExitCode::from(code as u8);
         }
     };
-    if let Err(e) = crate::output::signals::install() {
+    if let Err(e) = crate::io::output::signals::install() {
         crate::errln!("warning: cannot handle interrupts ({e}): an interrupted run leaves temporary files");
     }
     // at start-up: the MuJoCo library must be the 2.2.2 the bindings were generated for, and its
     // error and warning handlers are installed before anything else can call into it
     #[cfg(feature = "mujoco")]
-    if let Err(e) = crate::mujoco::init() {
+    if let Err(e) = crate::model::mujoco::init() {
         crate::errln!("error: {e}");
         return ExitCode::from(2);
     }
@@ -402,14 +402,14 @@ pub fn main() -> ExitCode {
         Some(Command::Render(a)) => render::render(&a),
         Some(Command::View(a)) => view::view(&a),
         Some(Command::Schemes) => {
-            for name in crate::scheme::registry::names() {
-                if let Ok(d) = crate::scheme::registry::find(&name) {
+            for name in crate::sim::registry::names() {
+                if let Ok(d) = crate::sim::registry::find(&name) {
                     crate::outln!("{name:<26} {}", d.about());
                 }
             }
             Ok(())
         }
-        Some(Command::Scenario { scenario }) => match crate::scenario::Scenario::load(&scenario) {
+        Some(Command::Scenario { scenario }) => match crate::sim::scenario::Scenario::load(&scenario) {
             Ok(s) => {
                 crate::out!("{}", s.to_toml());
                 Ok(())
@@ -424,7 +424,7 @@ pub fn main() -> ExitCode {
             let code = f.code();
             let (Failure::Usage(e) | Failure::Runtime(e)) = f;
             // whatever a message quotes of the user's input, it stays readable
-            crate::errln!("error: {}", crate::input::echo::shorten_message(&format!("{e:#}")));
+            crate::errln!("error: {}", crate::io::input::echo::shorten_message(&format!("{e:#}")));
             ExitCode::from(code)
         }
     }

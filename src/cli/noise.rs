@@ -1,5 +1,5 @@
 //! `ftauv noise [--plant ..] [--scenario paper] [--out results/noise]`: what the realistic
-//! sensors do to each scheme at noise scales 0-3 ([`crate::noise`]); `report.md`, `noise.csv`,
+//! sensors do to each scheme at noise scales 0-3 ([`crate::studies::noise`]); `report.md`, `noise.csv`,
 //! `noise.json`, `noise.png`/`.svg`.
 
 use std::path::PathBuf;
@@ -8,9 +8,9 @@ use clap::Args;
 
 use super::plant_args::PlantArgs;
 use super::{Failure, Overrides};
-use crate::noise;
-use crate::output::OutDir;
-use crate::report::noise_report::{self, NoiseReport};
+use crate::studies::noise;
+use crate::io::output::OutDir;
+use crate::studies::noise_report::{self, NoiseReport};
 
 /// Arguments of `noise`.
 #[derive(Args, Debug)]
@@ -60,18 +60,18 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     );
     let t0 = std::time::Instant::now();
     let rows = noise::run(&plant, &schemes, &base).map_err(super::experiment_failure)?;
-    let provenance = crate::provenance::Provenance::new(&(&plant, &base, &schemes, "noise"), None);
-    let sensors = crate::sensors::SensorsConfig {
+    let provenance = crate::io::provenance::Provenance::new(&(&plant, &base, &schemes, "noise"), None);
+    let sensors = crate::gnc::sensors::SensorsConfig {
         seed: base.sensors.seed,
         filter_s: base.sensors.filter_s,
-        ..crate::sensors::SensorsConfig::realistic()
+        ..crate::gnc::sensors::SensorsConfig::realistic()
     };
     let report = NoiseReport { plant: plant.name(), scenario: &base.name, sensors, rows: &rows, provenance: &provenance };
     noise_report::write(&dir, &report, &schemes).map_err(Failure::Runtime)?;
     let failures: Vec<(String, String)> = rows
         .iter()
         .filter_map(|r| {
-            let sensors = r.scale.map_or("ideal sensors".into(), |v| format!("sensor noise x{}", crate::input::num(v)));
+            let sensors = r.scale.map_or("ideal sensors".into(), |v| format!("sensor noise x{}", crate::io::input::num(v)));
             r.run.failure.as_ref().map(|f| (format!("{} with {sensors}", r.scheme.name()), f.clone()))
         })
         .collect();
@@ -81,7 +81,7 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
         crate::outln!(
             "{:<26} {:>10} {:>12} {:>12} {:>12} {:>8}",
             r.scheme.name(),
-            r.scale.map_or("ideal".into(), |v| format!("x{}", crate::input::num(v))),
+            r.scale.map_or("ideal".into(), |v| format!("x{}", crate::io::input::num(v))),
             e(r.run.tail_e_r_m),
             e(r.run.tail_r_tilde_m),
             e(r.run.roughness.map(|g| g.force.tv_per_s_tail)),

@@ -9,10 +9,10 @@ use clap::Args;
 
 use super::plant_args::PlantArgs;
 use super::{Failure, Overrides};
-use crate::output::OutDir;
-use crate::report::{paper_figures, paper_report};
-use crate::scheme::SchemeKind;
-use crate::study;
+use crate::io::output::OutDir;
+use crate::studies::{paper_figures, paper_report};
+use crate::sim::registry::SchemeName;
+use crate::studies::study;
 
 /// Arguments of `paper`.
 #[derive(Args, Debug)]
@@ -53,13 +53,13 @@ const KAMBARA_THRUSTERS: &str = "models/kambara-thrusters.xml";
 /// The model the thruster section flies: `--thruster-model` (whose vehicle must be the studied
 /// one: a usage error otherwise), or Kambara's variant when the studied vehicle is Kambara and the
 /// file is there; `Ok(Err(why))` when the section is left out.
-fn thruster_model(a: &PaperArgs, plant: &crate::experiment::PlantSetup) -> Result<Result<PathBuf, String>, Failure> {
-    use crate::experiment::{PlantKind, PlantSetup};
+fn thruster_model(a: &PaperArgs, plant: &crate::sim::experiment::PlantSetup) -> Result<Result<PathBuf, String>, Failure> {
+    use crate::sim::experiment::{PlantKind, PlantSetup};
     let studied = plant.nominal().map_err(super::experiment_failure)?;
     let explicit = a.thruster_model.is_some();
     let path = a.thruster_model.clone().unwrap_or_else(|| PathBuf::from(KAMBARA_THRUSTERS));
     let theirs =
-        match PlantSetup::new(PlantKind::Analytic, crate::plant::Coupling::Callback, Some(&path)).and_then(|s| s.nominal()) {
+        match PlantSetup::new(PlantKind::Analytic, crate::model::plant::Coupling::Callback, Some(&path)).and_then(|s| s.nominal()) {
             Ok(p) => p,
             Err(e) if explicit => return Err(super::experiment_failure(e)),
             Err(e) => return Ok(Err(format!("the default thruster model could not be read ({e}); give --thruster-model FILE"))),
@@ -76,15 +76,15 @@ fn thruster_model(a: &PaperArgs, plant: &crate::experiment::PlantSetup) -> Resul
 
 /// The thruster section: its runs (on the plant of `a` with the thruster model), their files,
 /// `thrusters/thrusters.json`, the figure, and the markdown.
-fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<crate::experiment::Outcome>, String), Failure> {
-    use crate::report::thruster_report;
+fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<crate::sim::experiment::Outcome>, String), Failure> {
+    use crate::outputs::report::thruster_report;
     let cases = super::thruster_cases(&a.overrides, a.plant.needs_sampled_control())?;
     let mut args = a.plant.clone();
     args.model = Some(model.to_path_buf());
     args.vehicle = None;
     let plant = args.setup()?;
     crate::errln!("running the thruster section ({} cases) on the {} plant ...", cases.len(), plant.name());
-    let schemes = [SchemeKind::FtOutput, SchemeKind::Backstepping, SchemeKind::Pid];
+    let schemes = [SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING, SchemeName::PID];
     let (dir, outcomes) = super::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
     let labels: Vec<&str> = thruster_report::CASES.iter().map(|(l, _)| *l).collect();
     let rows = thruster_report::rows(&labels, &outcomes);
@@ -123,11 +123,11 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         Some(thruster_model(a, &plant)?)
     };
     let schemes = [
-        SchemeKind::FtOutput,
-        SchemeKind::Backstepping,
-        SchemeKind::FtObserverBackstepping,
-        SchemeKind::PassiveObserverFt,
-        SchemeKind::Pid,
+        SchemeName::FT_OUTPUT,
+        SchemeName::BACKSTEPPING,
+        SchemeName::FT_OBSERVER_BACKSTEPPING,
+        SchemeName::PASSIVE_OBSERVER_FT,
+        SchemeName::PID,
     ];
     let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
     crate::errln!(
@@ -171,7 +171,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     }
     crate::errln!("running the {} feasible cases again over {LONGER} times the horizon ...", long.len());
     let (dir, long_outcomes) =
-        super::run_study(dir, &plant, &[SchemeKind::FtOutput, SchemeKind::Backstepping], &long, a.overrides.strict_gains)?;
+        super::run_study(dir, &plant, &[SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING], &long, a.overrides.strict_gains)?;
     let long_labels: Vec<(String, bool)> = long.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
     let long_pairs = paper_report::pair(&long_labels, &long_outcomes);
     let short: Vec<&paper_report::CaseResult> = long
@@ -199,7 +199,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     let mut plots = study::case_plots(&cases, &outcomes);
     plots.extend(study::case_plots(&long, &long_outcomes));
     let footer = outcomes.first().map_or(String::new(), |o| o.provenance.footer());
-    let page = crate::report::html::page(
+    let page = crate::outputs::report::html::page(
         &format!("ftauv paper: finite-time vs backstepping, {} plant", plant.name()),
         &md,
         &plots,
@@ -209,7 +209,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
-    crate::out!("{}", crate::report::summary_table(&refs));
+    crate::out!("{}", crate::outputs::report::summary_table(&refs));
     for c in &pairs {
         crate::outln!("{}", paper_report::claims(c));
     }
@@ -218,9 +218,9 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     }
     if !thruster_outcomes.is_empty() {
         let refs: Vec<_> = thruster_outcomes.iter().collect();
-        crate::out!("{}", crate::report::summary_table(&refs));
+        crate::out!("{}", crate::outputs::report::summary_table(&refs));
     }
-    for w in outcomes.iter().chain(&thruster_outcomes).filter_map(crate::report::chatter_warning) {
+    for w in outcomes.iter().chain(&thruster_outcomes).filter_map(crate::outputs::report::chatter_warning) {
         crate::errln!("{w}");
     }
     crate::outln!(

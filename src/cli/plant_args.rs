@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::Failure;
-use crate::experiment::{PlantKind, PlantSetup};
-use crate::plant::Coupling;
+use crate::sim::experiment::{PlantKind, PlantSetup};
+use crate::model::plant::Coupling;
 
 /// `--plant`, `--model`, `--coupling`.
 #[derive(Args, Debug, Clone)]

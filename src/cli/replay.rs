@@ -7,17 +7,17 @@ use clap::Args;
 
 use super::Failure;
 use super::plant_args::PlantArgs;
-use crate::disturbance::Disturbance;
-use crate::experiment::PlantKind;
-use crate::output::OutDir;
-use crate::provenance::Provenance;
-use crate::replay::{InitialState, WrenchLog, replay, write_trajectory};
-use crate::vehicle::Uncertainty;
+use crate::model::disturbance::Disturbance;
+use crate::sim::experiment::PlantKind;
+use crate::io::output::OutDir;
+use crate::io::provenance::Provenance;
+use crate::studies::replay::{InitialState, WrenchLog, replay, write_trajectory};
+use crate::model::vehicle::Uncertainty;
 
 fn parse_vec<const N: usize>(s: &str) -> Result<[f64; N], String> {
     let v: Vec<f64> = s
         .split(',')
-        .map(|c| c.trim().parse::<f64>().map_err(|_| format!("`{}` is not a number", crate::input::shown(c))))
+        .map(|c| c.trim().parse::<f64>().map_err(|_| format!("`{}` is not a number", crate::io::input::shown(c))))
         .collect::<Result<_, _>>()?;
     v.try_into().map_err(|v: Vec<f64>| format!("expected {N} comma-separated numbers, got {}", v.len()))
 }
@@ -64,17 +64,17 @@ pub struct ReplayArgs {
 pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     let usage = |e: String| Failure::Usage(anyhow::anyhow!(e));
     if !(a.dt > 0.0 && a.dt <= 0.1) {
-        return Err(usage(format!("--dt {} must lie in (0, 0.1] s", crate::input::num(a.dt))));
+        return Err(usage(format!("--dt {} must lie in (0, 0.1] s", crate::io::input::num(a.dt))));
     }
     let log = WrenchLog::from_csv(&a.input).map_err(|e| Failure::Usage(e.into()))?;
     let (t0, t1) = log.span();
     let steps = (t1 - t0) / a.dt;
-    if steps > crate::scenario::MAX_STEPS as f64 {
+    if steps > crate::sim::scenario::MAX_STEPS as f64 {
         return Err(usage(format!(
             "the input spans {} s, {steps:.0} steps of {} s: at most {} steps",
             t1 - t0,
             a.dt,
-            crate::scenario::MAX_STEPS
+            crate::sim::scenario::MAX_STEPS
         )));
     }
     if (steps - steps.round()).abs() > 1e-6 {
@@ -94,7 +94,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
             log.rows.len() - 1
         )));
     }
-    let sc = crate::scenario::Scenario::paper();
+    let sc = crate::sim::scenario::Scenario::paper();
     let mut init = match &a.initial {
         Some(p) => InitialState::from_file(p).map_err(|e| Failure::Usage(e.into()))?,
         None => sc.initial.clone(),

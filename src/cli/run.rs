@@ -6,11 +6,11 @@ use clap::Args;
 
 use super::plant_args::PlantArgs;
 use super::{Failure, Overrides};
-use crate::experiment::{self, RunSpec};
-use crate::output::OutDir;
-use crate::report;
-use crate::scenario::Scenario;
-use crate::scheme::SchemeName;
+use crate::sim::experiment::{self, RunSpec};
+use crate::io::output::OutDir;
+use crate::outputs::report;
+use crate::sim::scenario::Scenario;
+use crate::sim::registry::SchemeName;
 
 /// Arguments of `run`.
 #[derive(Args, Debug)]

@@ -1,5 +1,5 @@
 //! `ftauv sweep --spec FILE.toml --out DIR [--shard k/N] [--resume] [--threads N]`: a Monte
-//! Carlo sweep ([`crate::sweep`]); `ftauv sweep --spec FILE.toml --draw I`: print draw `I`'s
+//! Carlo sweep ([`crate::studies::sweep`]); `ftauv sweep --spec FILE.toml --draw I`: print draw `I`'s
 //! complete scenario (to re-run it with `ftauv run --scenario`); `ftauv merge --spec FILE.toml
 //! --out DIR SHARD_DIR...`: the shards' outputs merged into what the unsharded sweep writes.
 //!
@@ -15,8 +15,8 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::Failure;
-use crate::sweep::job::{Job, JobError, MAX_SHARDS, Opened, Resumed};
-use crate::sweep::{self, Ended, Shard, Sweep};
+use crate::studies::sweep::job::{Job, JobError, MAX_SHARDS, Opened, Resumed};
+use crate::studies::sweep::{self, Ended, Shard, Sweep};
 
 /// Arguments of `sweep`.
 #[derive(Args, Debug)]
@@ -174,7 +174,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         total,
         if from > 0 { format!(", {from} kept from the interrupted sweep") } else { String::new() }
     );
-    let grace = crate::output::signals::Grace::register();
+    let grace = crate::io::output::signals::Grace::register();
     let t0 = Instant::now();
     let ended = {
         let mut bar = Progress::new(total as u64, from as u64);
@@ -248,7 +248,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
     }
     sweep::job::check_recheck(a.recheck).map_err(job_failure)?;
     for d in &a.shards {
-        if crate::output::nested(&a.out, d) {
+        if crate::io::output::nested(&a.out, d) {
             return Err(usage(format!(
                 "--out {} and the shard {} are the same directory or one holds the other: the merge would clear its own input; choose another --out",
                 a.out.display(),
@@ -260,7 +260,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
     let mut parts = vec![];
     for d in &a.shards {
         let bad = |e: String| usage(format!("shard {}: {e}", d.display()));
-        crate::output::verify(d).map_err(|e| bad(format!("{e:#}")))?;
+        crate::io::output::verify(d).map_err(|e| bad(format!("{e:#}")))?;
         // every file read was checked by the manifest's verification: regular files of its size
         let read = |name: &str| std::fs::read(d.join(name)).map_err(|e| bad(format!("{name}: {e}")));
         let json = String::from_utf8(read("sweep.json")?).map_err(|_| bad("sweep.json is not UTF-8".into()))?;

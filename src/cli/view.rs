@@ -15,9 +15,9 @@ use clap::Args;
 
 use super::Failure;
 use super::overrides::Overrides;
-use crate::plant::Coupling;
-use crate::scheme::SchemeName;
-use crate::video::CameraMode;
+use crate::model::plant::Coupling;
+use crate::sim::registry::SchemeName;
+use crate::outputs::video::CameraMode;
 
 /// Arguments of `view`.
 #[derive(Args, Debug)]
@@ -77,7 +77,7 @@ pub fn view(a: &ViewArgs) -> Result<(), Failure> {
         writable(p).map_err(|e| usage(format!("--screenshot {}: cannot write there: {e}", p.display())))?;
     }
     let sc = super::run::scenario(&a.scenario, &a.overrides)?;
-    if a.coupling == Coupling::Xfrc && sc.control == crate::scenario::ControlTiming::Continuous {
+    if a.coupling == Coupling::Xfrc && sc.control == crate::sim::scenario::ControlTiming::Continuous {
         return Err(Failure::Usage(anyhow::anyhow!(
             "the xfrc coupling needs sampled control: add --control-rate HZ, or use --coupling callback"
         )));
@@ -110,16 +110,16 @@ mod imp {
     use std::time::{Duration, Instant};
 
     use super::{Failure, ViewArgs};
-    use crate::experiment::{PlantKind, PlantSetup, RunSpec, run_into};
-    use crate::log::Record;
-    use crate::math::Quat;
-    use crate::mujoco::{GlContext, Key, Model, Renderer};
-    use crate::plant::PlantState;
-    use crate::reference::{Reference, Target};
-    use crate::runner::Recorder;
-    use crate::scenario::Scenario;
-    use crate::video::shot::Shot;
-    use crate::video::track::{Pose, Track};
+    use crate::sim::experiment::{PlantKind, PlantSetup, RunSpec, run_into};
+    use crate::sim::log::Record;
+    use crate::base::math::Quat;
+    use crate::model::mujoco::{GlContext, Key, Model, Renderer};
+    use crate::model::plant::PlantState;
+    use crate::gnc::reference::{Reference, Target};
+    use crate::sim::log::Recorder;
+    use crate::sim::scenario::Scenario;
+    use crate::outputs::video::shot::Shot;
+    use crate::outputs::video::track::{Pose, Track};
 
     /// Hands every record of the loop to the window; the channel's bound throttles the loop.
     struct ToWindow {
@@ -132,8 +132,8 @@ mod imp {
     }
 
     impl Recorder for ToWindow {
-        fn thrusters(&mut self, _: &crate::actuation::ThrusterLayout, _: usize) {}
-        fn thrust(&mut self, _: &crate::actuation::Thrusts, _: &crate::actuation::Thrusts) {}
+        fn thrusters(&mut self, _: &crate::gnc::actuation::ThrusterLayout, _: usize) {}
+        fn thrust(&mut self, _: &crate::gnc::actuation::Thrusts, _: &crate::gnc::actuation::Thrusts) {}
         fn record(&mut self, rec: Record, _: &PlantState, _: bool, _: Option<&Target>) {
             if self.halt.load(Ordering::SeqCst) {
                 self.halted.store(true, Ordering::SeqCst);
@@ -182,7 +182,7 @@ mod imp {
         // from here a signal only asks to stop: the window and its OpenGL context are made,
         // used and dropped on this thread, which stops between frames (a process exit while
         // GLFW or Mesa is in use on another thread can crash in their teardown)
-        let grace = crate::output::signals::Grace::register();
+        let grace = crate::io::output::signals::Grace::register();
         let setup = PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(&a.model)).map_err(super::super::experiment_failure)?;
         let spec = RunSpec::new(setup, &a.scheme, sc).map_err(super::super::experiment_failure)?;
         let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
@@ -191,7 +191,7 @@ mod imp {
         let gl = GlContext::window(w, h, &title).map_err(|e| Failure::Usage(e.into()))?;
         let mut renderer = Renderer::new(&model, gl, w, h).map_err(|e| Failure::Runtime(e.into()))?;
         let reference: Arc<dyn Reference> = Arc::new(spec.scenario.reference.clone());
-        let c = crate::report::style::scheme_colour(a.scheme.name());
+        let c = crate::outputs::report::style::scheme_colour(a.scheme.name());
         let mut shot = Shot::new(
             &reference_track(&spec.scenario),
             a.camera,
@@ -266,7 +266,7 @@ mod imp {
         failure: &Mutex<Option<String>>,
         stop: &std::sync::atomic::AtomicBool,
     ) -> Result<(), Failure> {
-        let rt = |e: crate::mujoco::MjError| Failure::Runtime(e.into());
+        let rt = |e: crate::model::mujoco::MjError| Failure::Runtime(e.into());
         let mut track = Track { poses: vec![], sha256: String::new() };
         let (mut speed, mut paused, mut ended) = (a.speed, false, false);
         let (mut sim_t, mut last) = (0.0_f64, Instant::now());
@@ -303,7 +303,7 @@ mod imp {
                         None => "   run ended".to_string(),
                     }
                 } else {
-                    format!("   x{}", crate::input::num(speed))
+                    format!("   x{}", crate::io::input::num(speed))
                 };
                 shot.draw(r, &track, k, &format!("{state}   [space: pause, arrows: speed, esc: quit]")).map_err(rt)?;
             }
@@ -350,7 +350,7 @@ mod imp {
 mod imp {
     use super::{Failure, ViewArgs};
 
-    pub(super) fn view(_: &ViewArgs, _: crate::scenario::Scenario) -> Result<(), Failure> {
-        Err(super::super::experiment_failure(crate::experiment::ExperimentError::NoMujoco))
+    pub(super) fn view(_: &ViewArgs, _: crate::sim::scenario::Scenario) -> Result<(), Failure> {
+        Err(super::super::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
     }
 }

@@ -1,13 +1,13 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use ftauv::control::Saturation;
-use ftauv::experiment::{self, Outcome, RunSpec};
-use ftauv::integrate::Tableau;
-use ftauv::plant::{Plant, PlantError, PlantState, StageForces, StageInput};
-use ftauv::scenario::{ControlTiming, Scenario};
-use ftauv::scheme::SchemeKind;
-use ftauv::vehicle::{Uncertainty, VehicleParams};
+use ftauv::gnc::control::Saturation;
+use ftauv::sim::experiment::{self, Outcome, RunSpec};
+use ftauv::base::integrate::Tableau;
+use ftauv::model::plant::{Plant, PlantError, PlantState, StageForces, StageInput};
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::sim::registry::SchemeName;
+use ftauv::model::vehicle::{Uncertainty, VehicleParams};
 
 /// The paper scenario with the exact model, no disturbance and no saturation.
 pub fn ideal(duration_s: f64) -> Scenario {
@@ -20,7 +20,7 @@ pub fn ideal(duration_s: f64) -> Scenario {
 }
 
 /// Run a scheme on the analytic plant.
-pub fn run(scheme: SchemeKind, scenario: Scenario) -> Outcome {
+pub fn run(scheme: SchemeName, scenario: Scenario) -> Outcome {
     let spec = RunSpec::analytic(scheme, scenario);
     experiment::run(&spec).expect("run succeeds")
 }
@@ -63,10 +63,10 @@ impl<P: Plant> Plant for VelocityBlind<'_, P> {
     fn stage_tableau(&self) -> Option<&'static Tableau> {
         self.0.stage_tableau()
     }
-    fn set_current(&mut self, c: Option<ftauv::current::Current>) -> Result<(), PlantError> {
+    fn set_current(&mut self, c: Option<ftauv::model::current::Current>) -> Result<(), PlantError> {
         self.0.set_current(c)
     }
-    fn current(&self) -> Option<&ftauv::current::Current> {
+    fn current(&self) -> Option<&ftauv::model::current::Current> {
         self.0.current()
     }
     fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {

@@ -1,0 +1,197 @@
+//! The finite-time laws in a digital controller: how the feedback of (35)/(46) and (39)/(47) is
+//! computed when the control is sampled every `h` seconds and held (zero-order hold).
+//!
+//! **Explicit** (the continuous law evaluated at the sample, as in the paper): with the exact
+//! model the closed loop (A.15), (B.19) becomes the forward-Euler map
+//! ```text
+//!   e+ = e + h beta,   beta+ = beta - h k2 sig^(2p1-1)(sig^(1/p1)(beta) + k1^(1/p1) e)
+//! ```
+//! whose gain `d beta+/d beta = 1 - h k2 (2p1-1)/p1 |phi|^(2p1-2) |beta|^(1/p1-1)` is unbounded as
+//! the error goes to zero (the fractional power): below some error it exceeds 2 in magnitude and
+//! the sampled loop oscillates from sample to sample. With Table I's `k2 = 240` even the linear
+//! part is too fast for 100 Hz (`h k2 = 2.4 > 2`). Saturation bounds the oscillation at the
+//! limits: that is the chattering (README, "The finite-time laws in a digital controller").
+//!
+//! **Implicit** (backward Euler, the chattering-free discretisation of set-valued and
+//! finite-time feedback: V. Acary, B. Brogliato, "Implicit Euler numerical scheme and
+//! chattering-free implementation of sliding mode systems", *Systems & Control Letters*
+//! 59(5):284-293, 2010; A. Polyakov, D. Efimov, B. Brogliato, "Consistent discretization of
+//! finite-time and fixed-time stable systems", *SIAM J. Control Optim.* 57(1):78-103, 2019): the
+//! feedback is chosen so that the nominal error follows the backward-Euler map of the same
+//! closed loop,
+//! ```text
+//!   e+ = e + h beta+,   beta+ = beta - h k2 sig^(2p1-1)(sig^(1/p1)(beta+) + k1^(1/p1) e+)
+//! ```
+//! i.e. the commanded acceleration is `a = (beta+ - beta)/h` with `beta+` the root of one scalar,
+//! strictly increasing equation per axis ([`Feedback::implicit_rate`]). Its gain is `1/(1 + h g)` with
+//! `g >= 0`: never above one, whatever `h` and however small the error, so the held command
+//! cannot oscillate; it tends to the explicit law as `h -> 0` (consistent), and uses the same
+//! measurement, estimate and model terms. The rotational law is discretised the same way on
+//! `e_w` and `s e_eps`, with the kinematics `e_eps+ = e_eps + h (e_eta/2) e_w+` (the first-order
+//! part of (28): the cross term `S(e_eps) e_w / 2` is second order in the error; `s e_eta/2` is
+//! taken as 0 where negative, which keeps the equation monotone).
+
+use serde::{Deserialize, Serialize};
+
+use crate::base::math::{pow_pos, sig};
+
+/// How a sampled controller computes its finite-time feedback.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Discretization {
+    /// Backward Euler of the closed loop (chattering-free); the default.
+    #[default]
+    Implicit,
+    /// The continuous law evaluated at the sample (what the paper's formulas give).
+    Explicit,
+}
+
+impl Discretization {
+    /// Name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Discretization::Implicit => "implicit",
+            Discretization::Explicit => "explicit",
+        }
+    }
+}
+
+/// One axis of a finite-time feedback `x_dot = -k sig^q(sig^(1/p)(x) + c y)`, `q = 2p - 1`,
+/// `0 < q <= 1`, `k, c > 0`: (A.15) with `x = beta2_i`, `y = e_z1,i`, `k = k2`, `c = k1^(1/p1)`;
+/// (B.19) with `x = e_w,i`, `y = s e_eps,i`, `k = k4`, `c = k3^(1/p2)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Feedback {
+    /// `k`.
+    pub k: f64,
+    /// `q = 2p - 1`.
+    pub q: f64,
+    /// `1/p`.
+    pub inv_p: f64,
+    /// `c`.
+    pub c: f64,
+}
+
+impl Feedback {
+    /// The explicit feedback `-k sig^q(sig^(1/p)(x) + c y)`.
+    #[inline]
+    pub fn explicit_rate(&self, x: f64, y: f64) -> f64 {
+        -self.k * sig(sig(x, self.inv_p) + self.c * y, self.q)
+    }
+
+    /// The rate `(x+ - x)/h` of its backward-Euler step over `h > 0`, with `y_dot = m x`
+    /// (`m >= 0`), i.e. with `x+` the root of
+    /// ```text
+    ///   F(x+) = x+ - x + h k sig^q(sig^(1/p)(x+) + c (y + h m x+)) = 0.
+    /// ```
+    /// `F` is continuous and strictly increasing, so the root is unique; it lies between `x`
+    /// and the zero of the argument of `sig^q`, and is found by Newton's method safeguarded by
+    /// bisection on that bracket, to `1e-13 max(|x|, |x - x+|)` (at most 100 iterations; about 7 in
+    /// practice).
+    pub fn implicit_rate(&self, x: f64, y: f64, m: f64, h: f64) -> f64 {
+        let Feedback { k, q, inv_p, c } = *self;
+        // Solved for w = x - x+ = h k sig^q(arg(x+)) rather than x+: with arg(b) =
+        // sig^(1/p)(b) + c (y + h m b), the root is the zero of
+        //   G(w) = arg(x - w) - sig^(1/q)(w / (h k)),
+        // strictly decreasing with a finite, continuous slope (1/p, 1/q > 1), where F itself is
+        // infinitely steep at its root whenever arg(x+) = 0 (the steady state), which would make
+        // Newton on F converge only linearly.
+        let hk = h * k;
+        let inv_q = 1.0 / q;
+        // G(w) and G'(w) = -(|x - w|^(1/p - 1)/p + c h m) - |w/(h k)|^(1/q - 1) / (q h k), from
+        // one power per term (|a|^(r-1) = |a|^r / |a|)
+        let g_and_slope = |w: f64| {
+            let (a, b) = ((x - w).abs(), (w / hk).abs());
+            let (pa, pb) = (if a > 0.0 { pow_pos(a, inv_p) } else { 0.0 }, if b > 0.0 { pow_pos(b, inv_q) } else { 0.0 });
+            let g = (x - w).signum() * pa + c * (y + h * m * (x - w)) - w.signum() * pb;
+            let da = if a > 0.0 { inv_p * pa / a } else { 0.0 };
+            let db = if b > 0.0 { inv_q * pb / b / hk } else { 0.0 };
+            (g, -(da + c * h * m) - db)
+        };
+        // The root x+ lies between x and the zero b0 of arg, and |b0| <= (c |y|)^p (the term
+        // c h m b only brings b0 nearer 0): x+ in [min(x, -B), max(x, B)], B = (c |y|)^p, so
+        // w in [x - max(x, B), x - min(x, -B)], with G >= 0 at the left end and <= 0 at the right.
+        let big_b = pow_pos(c * y.abs(), 1.0 / inv_p);
+        let (mut lo, mut hi) = (x - x.max(big_b), x - x.min(-big_b));
+        // start from the explicit step, the root when h is small
+        let explicit = hk * sig(sig(x, inv_p) + c * y, q);
+        let mut w = if explicit > lo && explicit < hi { explicit } else { 0.5 * (lo + hi) };
+        for _ in 0..100 {
+            let (gw, slope) = g_and_slope(w);
+            if gw == 0.0 {
+                break;
+            }
+            if gw > 0.0 {
+                lo = w;
+            } else {
+                hi = w;
+            }
+            let newton = if slope < 0.0 { w - gw / slope } else { f64::NAN };
+            // converged: a Newton step below 1e-13 max(|w|, |x|), the accuracy x+ = x - w can
+            // have (G is evaluated to rounding of its terms, which may be much larger than G
+            // near the root; such a step may also land on the bracket's end w itself)
+            if (newton - w).abs() <= 1e-13 * w.abs().max(x.abs()) {
+                break;
+            }
+            let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if hi - lo <= 4.0 * f64::EPSILON * w.abs().max(f64::MIN_POSITIVE) {
+                w = next;
+                break;
+            }
+            w = next;
+        }
+        -w / h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const P: f64 = 15.0 / 17.0;
+
+    fn law(k: f64, c: f64) -> Feedback {
+        Feedback { k, q: 2.0 * P - 1.0, inv_p: 1.0 / P, c }
+    }
+
+    /// `x+` is the root of `F`: `F` changes sign within `1e-12 max(|x+|, |x - x+|)` of it (the
+    /// residual itself is no measure: `F` is infinitely steep where `sig^q`'s argument is 0).
+    #[test]
+    fn the_root_solves_the_backward_euler_equation() {
+        let (k, c, m) = (240.0, 10.4, 1.0);
+        let f = |x: f64, y: f64, h: f64, b: f64| b - x + h * k * sig(sig(b, 1.0 / P) + c * (y + h * m * b), 2.0 * P - 1.0);
+        for &(x, y) in &[(1.0, 0.0), (-0.3, 2.0), (1e-9, -1e-7), (0.0, 1e-3), (5.0, -5.0), (1e-300, 0.0), (0.0, 0.0)] {
+            for &h in &[1e-4, 1e-3, 1e-2, 0.1] {
+                let b = x + h * law(k, c).implicit_rate(x, y, m, h);
+                if x == 0.0 && y == 0.0 {
+                    assert_eq!(b, 0.0);
+                    continue;
+                }
+                // the solver's accuracy is relative to the step w = x - x+ (what the rate is)
+                let d = 1e-12 * b.abs().max((x - b).abs()).max(1e-300);
+                assert!(f(x, y, h, b - d) <= 0.0 && f(x, y, h, b + d) >= 0.0, "x {x} y {y} h {h}: x+ = {b} is not the root");
+            }
+        }
+    }
+
+    /// The backward-Euler gain never exceeds one: from any error, `|x+| <= |x|` when `y = 0`, and
+    /// `x+` has the sign of `x` (no overshoot, so no sample-to-sample oscillation).
+    #[test]
+    fn no_overshoot() {
+        for &x in &[1.0, 1e-3, 1e-8, -2.0, -1e-12] {
+            for &h in &[1e-3, 1e-2, 0.1, 1.0] {
+                let b = x + h * law(240.0, 10.4).implicit_rate(x, 0.0, 1.0, h);
+                assert!(b.abs() <= x.abs() && b * x >= 0.0, "x {x} h {h}: x+ {b}");
+            }
+        }
+    }
+
+    /// Consistent: as `h -> 0` the implicit rate tends to the explicit law `-k sig^q(...)`.
+    #[test]
+    fn tends_to_the_explicit_law() {
+        let (x, y, k, c) = (0.2, -0.05, 240.0, 10.4);
+        let explicit = law(k, c).explicit_rate(x, y);
+        let err = |h: f64| (law(k, c).implicit_rate(x, y, 1.0, h) - explicit).abs();
+        assert!(err(1e-6) < 1e-2 * explicit.abs());
+        assert!(err(1e-7) < 0.2 * err(1e-6));
+    }
+}

@@ -1,0 +1,167 @@
+//! Actuator limits of Sec. V: "the control forces tau1 are limited not to exceed 500 N, and the
+//! control moments tau2 are limited not to exceed 200 Nm". The text does not say per axis or in
+//! norm; both are offered:
+//!
+//! - [`SaturationMode::PerAxis`]: `tau_i <- clamp(tau_i, -L, L)` for each body axis (default);
+//! - [`SaturationMode::Norm`]: `tau <- tau min(1, L/|tau|)` (direction kept).
+//!
+//! Forces and moments are limited separately, each optionally (`None` = unlimited).
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::base::wrench::Wrench;
+
+/// How a limit applies to a 3-vector.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum SaturationMode {
+    /// Clamp each component.
+    PerAxis,
+    /// Scale the vector to the limit norm.
+    Norm,
+}
+
+/// Force and moment limits.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Saturation {
+    /// Force limit (N); `None` = unlimited (`"none"` in files).
+    #[serde(with = "limit_serde")]
+    pub force_n: Option<f64>,
+    /// Moment limit (N m); `None` = unlimited (`"none"` in files).
+    #[serde(with = "limit_serde")]
+    pub moment_nm: Option<f64>,
+    /// Per axis or in norm.
+    pub mode: SaturationMode,
+}
+
+/// A limit that cannot be applied.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("{name} limit = {} must be positive and finite (omit it for no limit)", crate::io::input::num(*.value))]
+pub struct SaturationError {
+    /// `force` or `moment`.
+    pub name: &'static str,
+    /// Its value.
+    pub value: f64,
+}
+
+/// A limit in a file: a number, or the string `"none"`; the field is required either way. (A
+/// null, which TOML cannot write, is also none: the Python package's `None`.)
+mod limit_serde {
+    use serde::{Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(l: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match l {
+            Some(v) => s.serialize_f64(*v),
+            None => s.serialize_str("none"),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Option<f64>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a limit: a number, or \"none\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Self::Value, E> {
+                Ok(Some(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Self::Value, E> {
+                Ok(Some(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Self::Value, E> {
+                Ok(Some(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, t: &str) -> Result<Self::Value, E> {
+                if t == "none" {
+                    Ok(None)
+                } else {
+                    Err(E::custom(format!("limit `{}`: expected a number or \"none\"", crate::io::input::shown(t))))
+                }
+            }
+            fn visit_unit<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+                Ok(None)
+            }
+            fn visit_none<E: serde::de::Error>(self) -> Result<Self::Value, E> {
+                Ok(None)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+#[inline]
+fn limit(x: &Vector3<f64>, l: Option<f64>, mode: SaturationMode) -> Vector3<f64> {
+    match (l, mode) {
+        (None, _) => *x,
+        (Some(l), SaturationMode::PerAxis) => x.map(|c| c.clamp(-l, l)),
+        (Some(l), SaturationMode::Norm) => {
+            let n = x.norm();
+            if n > l { x * (l / n) } else { *x }
+        }
+    }
+}
+
+#[inline]
+fn exceeds(x: &Vector3<f64>, l: Option<f64>, mode: SaturationMode) -> bool {
+    match (l, mode) {
+        (None, _) => false,
+        (Some(l), SaturationMode::PerAxis) => x.amax() > l,
+        (Some(l), SaturationMode::Norm) => x.norm() > l,
+    }
+}
+
+impl Saturation {
+    /// The paper's limits, 500 N and 200 N m per axis.
+    pub fn paper() -> Self {
+        Saturation { force_n: Some(500.0), moment_nm: Some(200.0), mode: SaturationMode::PerAxis }
+    }
+
+    /// No limits.
+    pub fn none() -> Self {
+        Saturation { force_n: None, moment_nm: None, mode: SaturationMode::PerAxis }
+    }
+
+    /// Check that given limits are positive.
+    pub fn validate(&self) -> Result<(), SaturationError> {
+        for (name, l) in [("force", self.force_n), ("moment", self.moment_nm)] {
+            if let Some(value) = l
+                && !(value.is_finite() && value > 0.0)
+            {
+                return Err(SaturationError { name, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// The applied wrench for the commanded one.
+    #[inline]
+    pub fn apply(&self, cmd: &Wrench) -> Wrench {
+        Wrench { force: limit(&cmd.force, self.force_n, self.mode), moment: limit(&cmd.moment, self.moment_nm, self.mode) }
+    }
+
+    /// `(force saturated, moment saturated)` for a commanded wrench.
+    pub fn is_active(&self, cmd: &Wrench) -> (bool, bool) {
+        (exceeds(&cmd.force, self.force_n, self.mode), exceeds(&cmd.moment, self.moment_nm, self.mode))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn per_axis_and_norm() {
+        let w = Wrench::new(Vector3::new(600.0, -700.0, 10.0), Vector3::new(0.0, 0.0, -300.0));
+        let a = Saturation::paper().apply(&w);
+        assert_eq!(a.force, Vector3::new(500.0, -500.0, 10.0));
+        assert_eq!(a.moment.z, -200.0);
+        let n = Saturation { mode: SaturationMode::Norm, ..Saturation::paper() }.apply(&w);
+        assert!((n.force.norm() - 500.0).abs() < 1e-9);
+        assert!((n.force.normalize() - w.force.normalize()).norm() < 1e-12);
+        assert_eq!(Saturation::none().apply(&w), w);
+        assert_eq!(Saturation::paper().is_active(&w), (true, true));
+    }
+}

@@ -1,0 +1,125 @@
+//! The finite-time convergent observer (42)-(44) for the translational subsystem (33).
+//!
+//! In the coordinates `z1 = r`, `z2 = R(q) M1 v` (32) the Coriolis term cancels (33), and with
+//! `z~1 = r - z^1` (the text's `f_i(z^_1)` is a typo for `f_i(z~_1)`):
+//! ```text
+//! z^1_dot = R M1^-1 R^T z^2 + l1 sig^alpha1(z~1)                                 (42), (43)
+//! z^2_dot = R [tau1 - D1(v^) v^ - g1(q)] + l2 R M1^-1 R^T sig^alpha2(z~1)         (42), (44)
+//! v^ = M1^-1 R^T z^2,   r^ = z^1,   alpha2 = 2 alpha1 - 1
+//! ```
+//! `tau1` is the *applied* (saturated) force. Inputs: `r` (m, inertial), `q` (body -> inertial);
+//! nominal parameters throughout. Theorem 3: with the exact model and `tau_d1 = 0` the error
+//! `(z~1, z~2)` reaches zero in finite time; `V_ob` of (C.1) is non-increasing along it.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::{Estimate, Observer, ObserverInit, ObserverState, ZModel};
+use crate::base::math::{Quat, sum_abs_pow};
+use crate::gnc::sensing::OutputMeasurement;
+use crate::model::vehicle::VehicleParams;
+
+/// `(sig^a1(x), sig^a2(x))` with `a2 = 2 a1 - 1`, from one power per component:
+/// `|x|^a2 = (|x|^a1)^2 / |x|`.
+#[inline]
+fn sig_pair(x: &Vector3<f64>, a1: f64) -> (Vector3<f64>, Vector3<f64>) {
+    // the three powers in the lanes of one evaluation ([`crate::base::power::pow4`])
+    let v = crate::base::simd::F4([x.x, x.y, x.z, x.z]);
+    let p = crate::base::power::pow4(v.abs(), a1);
+    let mut s1 = Vector3::zeros();
+    let mut s2 = Vector3::zeros();
+    for i in 0..3 {
+        let a = x[i].abs();
+        if a > 0.0 {
+            let p = p.0[i];
+            s1[i] = x[i].signum() * p;
+            s2[i] = x[i].signum() * (p * p / a);
+        }
+    }
+    (s1, s2)
+}
+
+/// The observer (42)-(44) with its gains and the nominal model.
+#[derive(Clone, Debug)]
+pub struct FtObserver {
+    nominal: VehicleParams,
+    // read by the lanes' copy of the observer (`crate::sim::lanes`)
+    pub(crate) l1: f64,
+    pub(crate) l2: f64,
+    pub(crate) a1: f64,
+    a2: f64,
+}
+
+impl FtObserver {
+    /// From validated gains `l1`, `l2 > 0`, `alpha1` in `[p1, 1)` (Theorem 4; checked with the
+    /// other gains by `FiniteTimeGains::validate`) and the nominal parameters; `alpha2 = 2 alpha1 - 1`.
+    pub fn new(l1: f64, l2: f64, alpha1: f64, nominal: &VehicleParams) -> Self {
+        FtObserver { nominal: nominal.clone(), l1, l2, a1: alpha1, a2: 2.0 * alpha1 - 1.0 }
+    }
+
+    /// Initial state from `r^(0)` and `v^(0)`: `z^1 = r^(0)`, `z^2 = R(q0) M1 v^(0)`.
+    pub fn initial(&self, q0: &Quat, r_hat0: &Vector3<f64>, v_hat0: &Vector3<f64>) -> ObserverState {
+        ObserverState::initial(&self.nominal.m1, q0, r_hat0, v_hat0)
+    }
+
+    /// `v^ = M1^-1 R^T z^2` (m/s, body).
+    #[inline]
+    pub fn v_hat(&self, q: &Quat, x: &ObserverState) -> Vector3<f64> {
+        x.v_hat(&self.nominal.m1, q)
+    }
+
+    /// `(z^1_dot, z^2_dot)` of (42) for measured `r`, `q` (`rot = R(q)`) and applied `tau1`
+    /// (N, body).
+    #[inline]
+    pub fn rate_with(
+        &self,
+        r: &Vector3<f64>,
+        q: &Quat,
+        rot: &Matrix3<f64>,
+        x: &ObserverState,
+        tau1: &Vector3<f64>,
+    ) -> ObserverState {
+        let model = ZModel::with_rotation(&self.nominal, q, rot, x, tau1);
+        let (s1, s2) = sig_pair(&(r - x.z1), self.a1);
+        ObserverState { z1: model.z1_dot + s1 * self.l1, z2: model.z2_dot + model.rmr(&s2) * self.l2 }
+    }
+
+    /// `V_ob = l2/(1+alpha2) sum_i |z~1i|^(1+alpha2) + 1/2 z~2^T z~2` (C.1).
+    pub fn lyapunov(&self, z1_tilde: &Vector3<f64>, z2_tilde: &Vector3<f64>) -> f64 {
+        self.l2 / (1.0 + self.a2) * sum_abs_pow(z1_tilde, 1.0 + self.a2) + 0.5 * z2_tilde.norm_squared()
+    }
+}
+
+impl Observer for FtObserver {
+    type Meas = OutputMeasurement;
+    type State = ObserverState;
+
+    fn init(&self, y0: &OutputMeasurement, init: &ObserverInit) -> ObserverState {
+        self.initial(&y0.q, &init.r_hat, &init.v_hat)
+    }
+
+    #[inline]
+    fn rate(&self, y: &OutputMeasurement, rot: &Matrix3<f64>, x: &ObserverState, tau1: &Vector3<f64>) -> ObserverState {
+        self.rate_with(&y.r, &y.q, rot, x, tau1)
+    }
+
+    #[inline]
+    fn estimate(&self, _: &OutputMeasurement, rot: &Matrix3<f64>, x: &ObserverState) -> (Vector3<f64>, Vector3<f64>) {
+        x.estimate(&self.nominal.m1, rot)
+    }
+
+    #[inline]
+    fn z2(&self, _: &OutputMeasurement, _: &Matrix3<f64>, x: &ObserverState) -> Vector3<f64> {
+        x.z2
+    }
+
+    /// `M1^-1 R^T l2 sig^alpha2(z~1)` (44).
+    #[inline]
+    fn injection(&self, y: &OutputMeasurement, rot: &Matrix3<f64>, x: &ObserverState) -> Vector3<f64> {
+        let (_, s2) = sig_pair(&(y.r - x.z1), self.a1);
+        (rot.transpose() * (s2 * self.l2)).component_div(&self.nominal.m1)
+    }
+
+    fn logged(&self, y: &OutputMeasurement, x: &ObserverState) -> Option<Estimate> {
+        Some(Estimate { r_hat: x.z1, v_hat: self.v_hat(&y.q, x) })
+    }
+}

@@ -1,0 +1,126 @@
+//! The analytic plant: (24)-(25) with the restoring forces (19), integrated by classical RK4 at
+//! a fixed step, the quaternion renormalised after every step.
+//!
+//! ```text
+//!   r_dot = R(q) v                 q_dot = 1/2 U(q) omega                       (9), (10)
+//!   M1 v_dot = (M1 v) x omega - D1(v) v - g1(q) + tau1 + tau_d1                    (24)
+//!   M2 omega_dot = (M1 v) x v + (M2 omega) x omega - D2(omega) omega - g2(q) + tau2 + tau_d2  (25)
+//! ```
+//! The forces are asked for at each of the four RK4 stages (stage time and stage state).
+//!
+//! With an ocean current ([`crate::model::current`]) the dynamic terms take the relative velocity
+//! `v_r = v - R^T v_c^n` and `v_dot = v_r_dot + v_c x omega + R^T a_c^n`; the state keeps the
+//! ground-relative `v`. Without one the step is the one above, unchanged.
+
+use crate::model::current::Current;
+use crate::base::integrate::{self, RK4, Tableau};
+use crate::model::vehicle::{VehicleParams, accelerations};
+use crate::base::wrench::Wrench;
+
+use super::{Clock, Plant, PlantError, PlantState, StageInput, check_new_state, check_state};
+
+/// `x_dot` with the current `c` at time `t` (the relative-velocity form of [`crate::model::current`]).
+#[inline]
+pub fn state_rate_in_current(p: &VehicleParams, c: &Current, t: f64, x: &PlantState, tau_total: &Wrench) -> PlantState {
+    let flow = c.flow(t, &x.q);
+    let (vr_dot, w_dot) = accelerations(p, &x.q, &(x.v - flow.v_c), &x.w, tau_total);
+    PlantState { r: x.q.rot() * x.v, q: x.q.rate(&x.w), v: vr_dot + flow.rate(&x.w), w: w_dot }
+}
+
+/// Pure-Rust RK4 integration of (24)-(25).
+#[derive(Clone, Debug)]
+pub struct AnalyticPlant {
+    params: VehicleParams,
+    dt: f64,
+    clock: Clock,
+    x: PlantState,
+    current: Option<Current>,
+}
+
+/// `x_dot` of (9), (10), (24), (25) for the total generalized force `tau + tau_d` (B frame).
+#[inline]
+pub fn state_rate(p: &VehicleParams, x: &PlantState, tau_total: &Wrench) -> PlantState {
+    let (v_dot, w_dot) = accelerations(p, &x.q, &x.v, &x.w, tau_total);
+    PlantState { r: x.q.rot() * x.v, q: x.q.rate(&x.w), v: v_dot, w: w_dot }
+}
+
+impl AnalyticPlant {
+    /// A plant with parameters `params`, step `dt` (s), at time `t0` in state `x0`.
+    pub fn new(params: VehicleParams, dt: f64, t0: f64, x0: PlantState) -> Result<Self, PlantError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(PlantError::Setup(format!("step dt = {dt} s must be positive")));
+        }
+        params.validate().map_err(|e| PlantError::Setup(e.to_string()))?;
+        let mut p = AnalyticPlant { params, dt, clock: Clock::new(t0, dt), x: x0, current: None };
+        p.set_state(t0, &x0)?;
+        Ok(p)
+    }
+
+    /// The same plant in the ocean current `current` (`None`: still water).
+    pub fn with_current(mut self, current: Option<Current>) -> Self {
+        self.current = current;
+        self
+    }
+}
+
+impl Plant for AnalyticPlant {
+    fn name(&self) -> &'static str {
+        "analytic"
+    }
+
+    fn time(&self) -> f64 {
+        self.clock.time()
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn state(&self) -> PlantState {
+        self.x
+    }
+
+    fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+
+    fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
+        check_new_state(t, x)?;
+        self.clock.reset(t);
+        self.x = *x;
+        Ok(())
+    }
+
+    fn stage_tableau(&self) -> Option<&'static Tableau> {
+        Some(&RK4)
+    }
+
+    fn set_current(&mut self, current: Option<Current>) -> Result<(), PlantError> {
+        self.current = current;
+        Ok(())
+    }
+
+    fn current(&self) -> Option<&Current> {
+        self.current.as_ref()
+    }
+
+    #[inline]
+    fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
+        let p = &self.params;
+        let mut x = match &self.current {
+            None => integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
+                let f = input.forces(stage, t, xs);
+                state_rate(p, xs, &(f.control + f.disturbance))
+            }),
+            Some(c) => integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
+                let f = input.forces(stage, t, xs);
+                state_rate_in_current(p, c, t, xs, &(f.control + f.disturbance))
+            }),
+        };
+        x.q = x.q.normalized();
+        check_state(self.clock.next(), &x)?;
+        self.clock.advance();
+        self.x = x;
+        Ok(())
+    }
+}

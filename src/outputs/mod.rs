@@ -1,0 +1,4 @@
+//! What runs are written as: CSV and JSON, tables, figures, HTML pages, video.
+
+pub mod report;
+pub mod video;

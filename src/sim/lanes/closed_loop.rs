@@ -1,0 +1,249 @@
+//! The sampled closed loop of [`crate::sim::runner`] for four runs of `ft-output` at once: at every
+//! control instant sense -> reference -> (46), (47) -> saturate -> observer (42) by one
+//! forward-Euler step of the sample period; between them the applied wrench is held; the plant
+//! (24)-(25) takes RK4 steps of `dt` with the disturbance at its stage times. The records go
+//! to the lanes' accumulator ([`Metrics4`]) with what the single-run loop hands its
+//! [`crate::sim::metrics::online::OnlineMetrics`] (the same record, the same desired motion at
+//! control instants), so each lane's metrics are that run's to the bit.
+
+use std::sync::Arc;
+
+use super::F4;
+use super::ft_output::{Desired4, FtOutput4, Z4};
+use super::metrics::{Metrics4, Sample4};
+use super::plant::{P4, W4, X4, from_lanes3, lane3, plausible, rk4_step};
+use crate::gnc::control::{Discretization, FtLaws};
+use crate::sim::experiment::RunSpec;
+use crate::base::math::sgn_nonzero;
+use crate::sim::metrics::Metrics;
+use crate::gnc::observer::FtObserver;
+use crate::model::plant::PlantState;
+use crate::gnc::reference::{Reference, Target};
+
+use crate::sim::scenario::ControlTiming;
+use crate::base::wrench::Wrench;
+
+/// What one record of the four lanes holds.
+struct Rec<'a> {
+    t: f64,
+    x: &'a X4,
+    z1: &'a super::plant::V3,
+    v_hat: &'a super::plant::V3,
+    cmd: &'a W4,
+    app: &'a W4,
+    target: Option<(&'a crate::gnc::reference::RefSample, &'a Desired4)>,
+}
+
+/// One lane's run, set up as `experiment::run_metrics` sets it up.
+struct Setup {
+    params: crate::model::vehicle::VehicleParams,
+    x0: PlantState,
+    z0: crate::gnc::observer::ObserverState,
+    s: f64,
+    disturbance: crate::model::disturbance::Disturbance,
+}
+
+/// `spec`'s true plant, initial state, observer start and `s = sgn(e_eta(0))`; `None` where the
+/// single-run path would fail before its first step (it then reports the error itself).
+fn setup(spec: &RunSpec, reference: &dyn Reference, observer: &FtObserver) -> Option<Setup> {
+    let sc = &spec.scenario;
+    let params = sc.uncertainty.apply(&spec.nominal).ok()?;
+    params.validate().ok()?;
+    let x0 = sc.initial_state();
+    crate::model::plant::check_new_state(0.0, &x0).ok()?;
+    let init = sc.observer_init();
+    // Composed::init: the observer's and the laws' (FtLaws::init)
+    let z0 = observer.initial(&x0.q, &init.r_hat, &init.v_hat);
+    let target0 = Target::new(reference, 0.0, &spec.nominal.m1, &x0.q, &x0.w);
+    Some(Setup { params, x0, z0, s: sgn_nonzero(target0.des.e_q.eta), disturbance: sc.disturbance })
+}
+
+/// Run `specs` (1 to 4, batchable together: [`super::batch_key`] equal) and return each one's
+/// metrics, or `None` for a run that failed (set-up or divergence), which the caller runs on
+/// its own to report the failure as the single-run path does.
+pub fn run_metrics(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
+    // the loop compiled for the widest SIMD the CPU has (AVX2: one instruction per lane
+    // operation; SSE2: two): the same IEEE operations, so the same bits, at any width
+    pulp::Arch::new().dispatch(Batch(specs))
+}
+
+/// The loop as pulp's unit of dispatch: `with_simd` is instantiated once per SIMD level, each
+/// compiled with that level's instructions, and the loop (all `inline(always)`) is inlined
+/// into it (a closure would not be: the compiler keeps a body this large out of line, compiled
+/// for the baseline).
+struct Batch<'a>(&'a [&'a RunSpec]);
+
+impl pulp::WithSimd for Batch<'_> {
+    type Output = Vec<Option<Metrics>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        run_lanes(self.0)
+    }
+}
+
+#[inline(always)]
+fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
+    assert!((1..=4).contains(&specs.len()), "1 to 4 runs in the lanes");
+    let first = specs[0];
+    let sc = &first.scenario;
+    let ControlTiming::Sampled { rate_hz, discretization: Discretization::Explicit } = sc.control else {
+        return vec![None; specs.len()];
+    };
+    let dt = sc.dt_s;
+    let m = 1.0 / (rate_hz * dt);
+    if m < 1.0 - 1e-9 || (m - m.round()).abs() > 1e-6 {
+        return vec![None; specs.len()];
+    }
+    let every = m.round() as usize;
+    let ts = every as f64 * dt;
+    let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
+    let laws = FtLaws::new(&sc.scheme.finite_time, &first.nominal);
+    let g = &sc.scheme.finite_time;
+    let observer = FtObserver::new(g.l1, g.l2, g.alpha1.value(), &first.nominal);
+    let scheme = FtOutput4::new(&laws, &observer, &first.nominal, sc.limits);
+    let setups: Vec<Option<Setup>> = specs.iter().map(|s| setup(s, &*reference, &observer)).collect();
+    // lanes without a run (fewer than 4, or a failed set-up) repeat a lane that has one
+    let Some(filler) = setups.iter().position(Option::is_some) else {
+        return vec![None; specs.len()];
+    };
+    let pick = |i: usize| setups.get(i).and_then(Option::as_ref).unwrap_or_else(|| setups[filler].as_ref().expect("some"));
+    let p = P4::from_lanes(|i| pick(i).params.clone());
+    let mut x = X4::from_lanes(|i| pick(i).x0);
+    let mut xc = Z4 { z1: from_lanes3(|i| pick(i).z0.z1), z2: from_lanes3(|i| pick(i).z0.z2) };
+    let s = F4::from_fn(|i| pick(i).s);
+    let dist: [crate::model::disturbance::Disturbance; 4] = std::array::from_fn(|i| pick(i).disturbance);
+    let disturbed = dist.iter().any(|d| d.enabled);
+    let mut alive: [bool; 4] = std::array::from_fn(|i| setups.get(i).is_some_and(Option::is_some));
+
+    let steps = sc.steps();
+    let end = steps as f64 * dt;
+    let mut online = Metrics4::new(&sc.limits, sc.steps_per_sample(), end);
+    let mut clock = crate::model::plant::Clock::new(0.0, dt);
+    let m1 = *scheme.m1();
+
+    let zero = W4 { force: super::plant::V3::zeros(), moment: super::plant::V3::zeros() };
+    let (mut cmd, mut app) = (zero, zero);
+    let mut xc_logged = xc;
+    let mut cached: Option<(f64, W4)> = None;
+    for k in 0..steps {
+        let t = clock.time();
+        let mut target = None;
+        let v_hat_logged;
+        if k % every == 0 {
+            let (rs, des, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
+            xc_logged = xc;
+            (cmd, app) = (c, a);
+            let rate = scheme.observer_rate(&x.r, &x.q, &des.rot, &xc, &app.force);
+            xc = xc.add_scaled(&rate, ts);
+            v_hat_logged = v_hat;
+            target = Some((rs, des));
+        } else {
+            v_hat_logged = xc_logged.v_hat(&m1, &x.q.rot());
+        }
+        let held = app;
+        // the applied wrench held over the step, plus each lane's disturbance at the stage times
+        let tau = |ts: f64| if disturbed { held.add(&disturbance(&dist, &mut cached, ts)) } else { held.add(&zero) };
+        let next = rk4_step(&p, &x, t, dt, tau);
+        let target = target.as_ref().map(|(r, d)| (r, d));
+        record(
+            &mut online,
+            &*reference,
+            &m1,
+            Rec { t, x: &x, z1: &xc_logged.z1, v_hat: &v_hat_logged, cmd: &cmd, app: &app, target },
+        );
+        let ok = plausible(&next);
+        for i in 0..4 {
+            alive[i] &= ok[i];
+        }
+        if !alive.iter().any(|a| *a) {
+            return vec![None; specs.len()];
+        }
+        // a lane that failed goes on with a copy of a live one's state (no NaN or overflow in
+        // its arithmetic); nothing of it is recorded
+        x = next;
+        if ok.iter().any(|o| !o) {
+            let live = (0..4).find(|&i| alive[i]).expect("one is alive");
+            let (xs, zs) = (x.lane(live), (lane3(&xc.z1, live), lane3(&xc.z2, live)));
+            x = X4::from_lanes(|i| if ok[i] { x.lane(i) } else { xs });
+            let z = |v: &super::plant::V3, w: nalgebra::Vector3<f64>| from_lanes3(|i| if ok[i] { lane3(v, i) } else { w });
+            xc = Z4 { z1: z(&xc.z1, zs.0), z2: z(&xc.z2, zs.1) };
+        }
+        clock.advance();
+    }
+    // the final instant, with the sampled law
+    let t = clock.time();
+    let (rs, des, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
+    record(
+        &mut online,
+        &*reference,
+        &m1,
+        Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some((&rs, &des)) },
+    );
+    (0..specs.len()).map(|i| alive[i].then(|| online.finish(i))).collect()
+}
+
+/// sense -> target -> command -> saturate at `(t, x)` with the observer state `xc`
+/// (`LoopConfig::evaluate` of the single-run loop): the reference sample, the desired motion,
+/// the estimate `v^`, the commanded and the applied wrench.
+#[inline(always)]
+fn evaluate(
+    scheme: &FtOutput4,
+    reference: &dyn Reference,
+    s: F4,
+    t: f64,
+    x: &X4,
+    xc: &Z4,
+) -> (crate::gnc::reference::RefSample, Desired4, super::plant::V3, W4, W4) {
+    let m1 = scheme.m1();
+    let rs = reference.at(t);
+    let des = Desired4::new(&rs, m1, &x.q, &x.w);
+    let v_hat = xc.v_hat(m1, &des.rot);
+    let cmd = scheme.command(&rs, &des, s, x, &xc.z1, &v_hat);
+    let app = scheme.saturate(&cmd);
+    (rs, des, v_hat, cmd, app)
+}
+
+/// The disturbance of each lane at the stage time `ts`, computed once per distinct time
+/// (the single-run loop's `DisturbanceCache`: RK4's middle stages share `t + dt/2`).
+fn disturbance(dist: &[crate::model::disturbance::Disturbance; 4], cached: &mut Option<(f64, W4)>, ts: f64) -> W4 {
+    match *cached {
+        Some((t0, w)) if t0 == ts => w,
+        _ => {
+            let w: [Wrench; 4] = std::array::from_fn(|i| dist[i].at(ts));
+            let d = W4 { force: from_lanes3(|i| w[i].force), moment: from_lanes3(|i| w[i].moment) };
+            *cached = Some((ts, d));
+            d
+        }
+    }
+}
+
+/// A record of every lane (a lane that failed is recorded too, and its metrics are dropped):
+/// the state at `t`, the estimate, the wrenches, and the desired motion at each lane's state:
+/// at a control instant the one the scheme derived there (the single-run loop's `Target`), else
+/// derived here (`Sample::new`'s `Tracking::new`).
+#[inline(always)]
+fn record(online: &mut Metrics4, reference: &dyn Reference, m1: &super::plant::V3, rec: Rec<'_>) {
+    let own;
+    let (rs, des) = match rec.target {
+        Some(target) => target,
+        None => {
+            let rs = reference.at(rec.t);
+            let des = Desired4::new(&rs, m1, &rec.x.q, &rec.x.w);
+            own = (rs, des);
+            (&own.0, &own.1)
+        }
+    };
+    online.push(&Sample4 {
+        t: rec.t,
+        x: rec.x,
+        r_d: &rs.r_d,
+        e_q: &des.e_q,
+        v_d: &des.v_d,
+        omega_d: &des.omega_d,
+        r_hat: rec.z1,
+        v_hat: rec.v_hat,
+        cmd: rec.cmd,
+        app: rec.app,
+    });
+}

@@ -1,0 +1,67 @@
+//! Several runs of a sweep in the lanes of one computation: four draws of `ft-output` on the
+//! analytic plant stepped together, each lane a whole run (its own parameters, initial state,
+//! disturbance and observer), through the same formulas as the single-run loop in the same
+//! order, so that every lane's metrics equal the single run's to the bit (`tests/lanes.rs`).
+//!
+//! - [`f64x4`]: the lane type [`F4`] (four `f64`, lane-wise IEEE arithmetic; a scalar to
+//!   nalgebra);
+//! - [`plant`]: (9), (10), (24), (25), (19) and the RK4 step;
+//! - [`ft_output`]: (26)-(32), (46), (47), the saturation and the observer (42)-(44);
+//! - [`metrics`]: the runs' online metrics ([`crate::sim::metrics::MetricsAcc`] in lanes);
+//! - [`closed_loop`]: the sampled loop of [`crate::sim::runner`].
+//!
+//! What runs in lanes ([`batch_key`]): `ft-output` on the analytic plant in still water, ideal
+//! sensors, the wrench at the CG (no thrusters), control sampled with the explicit law. Runs
+//! batch together when their scenarios differ only in what a sweep draws (the plant's
+//! parameters, the initial state, the disturbance's amplitude and phase, the observer's start).
+//! Anything else runs one at a time, as does a run that fails (set-up or divergence), so that
+//! its row reports the failure the single-run path reports.
+//!
+//! Why: a sweep's runs are the same arithmetic on different numbers. Four of them in the lanes
+//! of SIMD instructions cost little more than one. The fractional powers, 15 a step, were calls
+//! into the C library that cannot share an instruction (1,300 of a lane-run's 3,222
+//! instructions a step); they are now plain arithmetic ([`crate::base::power`]), the same code and
+//! the same bits in the lanes and in the single run: 2,294 instructions a lane-run step; with
+//! the metrics in lanes too ([`metrics`]), 1,702 (callgrind, `examples/sweep_run.rs`; the single
+//! run: 5,939).
+
+pub mod closed_loop;
+
+pub mod ft_output;
+pub mod metrics;
+pub mod plant;
+
+pub use crate::base::simd::{F4, LANES};
+
+use crate::gnc::control::Discretization;
+use crate::sim::experiment::{PlantKind, RunSpec};
+use crate::sim::scenario::{ControlTiming, Scenario};
+
+/// What runs batched together must share: the scenario with the drawn parts cleared, and the
+/// nominal vehicle. `None` for a run that does not run in lanes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchKey {
+    scenario: Scenario,
+    nominal: crate::model::vehicle::VehicleParams,
+}
+
+/// The key of `spec`, if it runs in lanes.
+pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
+    let sc = &spec.scenario;
+    let eligible = spec.plant.kind == PlantKind::Analytic
+        && spec.scheme.name() == "ft-output"
+        && spec.thrusters.is_none()
+        && sc.current.is_none()
+        && sc.sensors.is_ideal()
+        && matches!(sc.control, ControlTiming::Sampled { discretization: Discretization::Explicit, .. });
+    if !eligible {
+        return None;
+    }
+    let mut s = sc.clone();
+    s.name.clear();
+    s.uncertainty = Scenario::paper().uncertainty;
+    s.initial = Scenario::paper().initial;
+    s.observer = Scenario::paper().observer;
+    s.disturbance = crate::model::disturbance::Disturbance::off();
+    Some(BatchKey { scenario: s, nominal: spec.nominal.clone() })
+}

@@ -1,0 +1,371 @@
+//! Summary metrics of a run, computed from the [`Log`] alone.
+//!
+//! - settle time of a norm for a threshold: the earliest time after which the norm stays below the
+//!   threshold until the end of the run, counted only if it has stayed below for at least the
+//!   hold `min(HOLD_S, HOLD_SHARE * T)` (10 s of a 100 s run) when the run ends; `None`, "not
+//!   settled within T", otherwise (an error that first stays below 5 cm 0.5 s before the end of
+//!   a run has not shown that it settled);
+//! - tail statistics: mean and maximum of each norm over the last `tail_s` seconds;
+//! - peak commanded/applied force and moment: `max_t max_i |tau_i|` (body axes);
+//! - saturated fraction: share of samples where the commanded force (moment) exceeded its limit;
+//! - the final `e_eta` (which equilibrium `e_q = [+-1, 0]` the attitude went to);
+//! - the roughness of the applied control ([`crate::sim::metrics::roughness`]).
+
+use serde::Serialize;
+
+use crate::gnc::control::Saturation;
+use crate::sim::log::{Log, Sample};
+
+pub mod online;
+pub mod roughness;
+pub mod thruster_usage;
+use crate::sim::metrics::roughness::Roughness;
+
+/// Settle times (s) for the issue's thresholds; `None` = not settled within the run (not below
+/// the threshold for the last [`Metrics::settle_hold_s`] of it).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SettleTimes {
+    /// `||e_r|| < 0.05 m`.
+    #[serde(rename = "e_r<0.05")]
+    pub e_r_005: Option<f64>,
+    /// `||e_r|| < 0.01 m`.
+    #[serde(rename = "e_r<0.01")]
+    pub e_r_001: Option<f64>,
+    /// `||r~|| < 0.01 m`.
+    #[serde(rename = "r_tilde<0.01")]
+    pub r_tilde_001: Option<f64>,
+    /// `||v~|| < 0.01 m/s`.
+    #[serde(rename = "v_tilde<0.01")]
+    pub v_tilde_001: Option<f64>,
+}
+
+/// Tail statistic of each error norm.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TailStats {
+    /// `||e_r||` (m).
+    pub e_r: f64,
+    /// `||e_v||` (m/s).
+    pub e_v: f64,
+    /// `||e_eps||`.
+    pub e_eps: f64,
+    /// `||e_omega||` (rad/s).
+    pub e_omega: f64,
+    /// `||r~||` (m); `None` without observer.
+    pub r_tilde: Option<f64>,
+    /// `||v~||` (m/s); `None` without observer.
+    pub v_tilde: Option<f64>,
+}
+
+/// Peak force and moment components.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Peak {
+    /// `max_t max_i |tau1_i|` (N).
+    #[serde(rename = "force_N")]
+    pub force_n: f64,
+    /// `max_t max_i |tau2_i|` (N m).
+    #[serde(rename = "moment_Nm")]
+    pub moment_nm: f64,
+}
+
+/// Share of samples with the limit active.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SaturatedFraction {
+    /// Force.
+    pub force: f64,
+    /// Moment.
+    pub moment: f64,
+}
+
+/// All metrics of one run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Settle times.
+    pub settle_s: SettleTimes,
+    /// The hold a settle time needs (s): the norm must have stayed below its threshold for at
+    /// least this long when the run ends ([`settle_hold`]).
+    pub settle_hold_s: f64,
+    /// Mean over the tail.
+    pub tail20_mean: TailStats,
+    /// Maximum over the tail.
+    pub tail20_max: TailStats,
+    /// Peak commanded.
+    pub peak_commanded: Peak,
+    /// Peak applied.
+    pub peak_applied: Peak,
+    /// Saturation share.
+    pub saturated_fraction: SaturatedFraction,
+    /// `e_eta` at the end.
+    pub final_e_eta: f64,
+    /// How rough the applied control is ([`crate::sim::metrics::roughness`]).
+    pub roughness: Roughness,
+    /// What the thrusters did (runs with thrusters only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thrusters: Option<crate::sim::metrics::thruster_usage::ThrusterUsage>,
+}
+
+/// Length of the tail window (s).
+pub const TAIL_S: f64 = 20.0;
+
+/// The longest hold a settle time needs (s).
+pub const HOLD_S: f64 = 10.0;
+
+/// The hold as a share of the run, for runs shorter than `HOLD_S / HOLD_SHARE`.
+pub const HOLD_SHARE: f64 = 0.1;
+
+/// The hold a settle time needs in a run of `horizon` seconds: `min(HOLD_S, HOLD_SHARE *
+/// horizon)` (10 s of a 100 s or 200 s run, 0.5 s of a 5 s one).
+pub fn settle_hold(horizon: f64) -> f64 {
+    HOLD_S.min(HOLD_SHARE * horizon)
+}
+
+/// The error norms of one sample: `||e_r||, ||e_v||, ||e_eps||, ||e_omega||, ||r~||, ||v~||`
+/// (observer errors NaN without observer).
+fn norms(s: &Sample) -> [f64; 6] {
+    let (rt, vt) = (s.r_tilde().map_or(f64::NAN, |v| v.norm()), s.v_tilde().map_or(f64::NAN, |v| v.norm()));
+    [s.e_r.norm(), s.e_v.norm(), s.e_q.eps.norm(), s.e_w.norm(), rt, vt]
+}
+
+/// The earliest time after which `values` stays below `threshold` to the end, if it has stayed
+/// below for at least `hold` at the last sample; `None` otherwise (NaN counts as not below). `t`
+/// and `values` have equal length.
+pub fn settle_time(t: &[f64], values: impl IntoIterator<Item = f64>, threshold: f64, hold: f64) -> Option<f64> {
+    let mut s = Settle::new(threshold);
+    for (&t, v) in t.iter().zip(values) {
+        s.push(t, v);
+    }
+    s.time(t.last().copied().unwrap_or(f64::NAN), hold)
+}
+
+/// [`settle_time`] one sample at a time.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Settle {
+    threshold: f64,
+    /// The time of the first sample after the last one not below the threshold, if the latest
+    /// sample is below it.
+    pub(crate) since: Option<f64>,
+}
+
+impl Settle {
+    fn new(threshold: f64) -> Self {
+        Settle { threshold, since: None }
+    }
+
+    #[inline]
+    fn push(&mut self, t: f64, v: f64) {
+        if !(v < self.threshold) {
+            self.since = None;
+        } else if self.since.is_none() {
+            self.since = Some(t);
+        }
+    }
+
+    /// The settle time, for a run whose last sample is at `end`, with the hold `hold` (a
+    /// nanosecond's slack for the sum of steps).
+    fn time(&self, end: f64, hold: f64) -> Option<f64> {
+        self.since.filter(|s| end - s >= hold - 1e-9)
+    }
+}
+
+/// The first time of the tail window of a run that ends at `end`.
+pub(crate) fn tail_from(end: f64) -> f64 {
+    end - TAIL_S - 1e-9
+}
+
+/// Sum, count and maximum of the six norms over the tail.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TailAcc {
+    pub(crate) sum: [f64; 6],
+    pub(crate) max: [f64; 6],
+    pub(crate) n: usize,
+}
+
+impl TailAcc {
+    fn stats(&self, has_est: bool, of: impl Fn(usize) -> f64) -> TailStats {
+        TailStats {
+            e_r: of(0),
+            e_v: of(1),
+            e_eps: of(2),
+            e_omega: of(3),
+            r_tilde: has_est.then(|| of(4)),
+            v_tilde: has_est.then(|| of(5)),
+        }
+    }
+}
+
+/// The metrics of a run, one sample at a time: what [`Metrics::from_log`] computes from a whole
+/// log, and what [`online::OnlineMetrics`] computes while the run goes, without keeping it (one
+/// code path for both, so they agree to the bit). [`crate::sim::lanes::metrics::Metrics4`] holds the
+/// same sums for four runs in lanes and finishes each lane here (hence the crate-visible fields).
+#[derive(Clone, Debug)]
+pub struct MetricsAcc {
+    saturation: Saturation,
+    every: usize,
+    tail_from: f64,
+    hold: f64,
+    pub(crate) last_t: f64,
+    pub(crate) count: usize,
+    pub(crate) has_est: Option<bool>,
+    pub(crate) settle: [Settle; 4],
+    pub(crate) tail: TailAcc,
+    pub(crate) sat: (usize, usize),
+    pub(crate) peak_cmd: Peak,
+    pub(crate) peak_app: Peak,
+    pub(crate) final_e_eta: f64,
+    pub(crate) rough: crate::sim::metrics::roughness::RoughnessAcc,
+    /// The latest record's applied wrench if it was not a control instant (the final record is
+    /// one whatever its index).
+    pending_rough: Option<(f64, crate::base::wrench::Wrench)>,
+    thrusters: Option<crate::sim::metrics::thruster_usage::UsageAcc>,
+}
+
+impl MetricsAcc {
+    /// For a run that ends at `end` (s), under `saturation`, with `control_every` plant steps per
+    /// control sample.
+    pub fn new(saturation: &Saturation, control_every: usize, end: f64) -> Self {
+        let zero = Peak { force_n: 0.0, moment_nm: 0.0 };
+        MetricsAcc {
+            saturation: *saturation,
+            every: control_every.max(1),
+            tail_from: tail_from(end),
+            hold: settle_hold(end),
+            last_t: f64::NAN,
+            count: 0,
+            has_est: None,
+            settle: [Settle::new(0.05), Settle::new(0.01), Settle::new(0.01), Settle::new(0.01)],
+            tail: TailAcc { sum: [0.0; 6], max: [f64::NEG_INFINITY; 6], n: 0 },
+            sat: (0, 0),
+            peak_cmd: zero.clone(),
+            peak_app: zero,
+            final_e_eta: f64::NAN,
+            rough: crate::sim::metrics::roughness::RoughnessAcc::new(end),
+            pending_rough: None,
+            thrusters: None,
+        }
+    }
+
+    /// The run has thrusters (their names, limits and power coefficients).
+    pub fn with_thrusters(&mut self, layout: &crate::gnc::actuation::ThrusterLayout) {
+        self.thrusters = Some(crate::sim::metrics::thruster_usage::UsageAcc::new(layout));
+    }
+
+    /// The thrusters' set-points and thrusts at the next sample's time.
+    #[inline]
+    pub fn thrust(&mut self, set: &[f64], thrust: &[f64]) {
+        if let Some(u) = &mut self.thrusters {
+            u.thrust(set, thrust);
+        }
+    }
+
+    /// The next sample, in time order.
+    #[inline]
+    pub fn push(&mut self, x: &Sample) {
+        let k = self.count;
+        self.count += 1;
+        if self.has_est.is_none() {
+            self.has_est = Some(x.est.is_some());
+        }
+        let n = norms(x);
+        self.last_t = x.t;
+        for (s, j) in self.settle.iter_mut().zip([0, 0, 4, 5]) {
+            s.push(x.t, n[j]);
+        }
+        if x.t >= self.tail_from {
+            for (j, v) in n.iter().enumerate() {
+                self.tail.sum[j] += v;
+                self.tail.max[j] = self.tail.max[j].max(*v);
+            }
+            self.tail.n += 1;
+        }
+        let (f, m) = self.saturation.is_active(&x.tau_cmd);
+        self.sat.0 += f as usize;
+        self.sat.1 += m as usize;
+        self.peak_cmd.force_n = self.peak_cmd.force_n.max(x.tau_cmd.force.amax());
+        self.peak_cmd.moment_nm = self.peak_cmd.moment_nm.max(x.tau_cmd.moment.amax());
+        self.peak_app.force_n = self.peak_app.force_n.max(x.tau_app.force.amax());
+        self.peak_app.moment_nm = self.peak_app.moment_nm.max(x.tau_app.moment.amax());
+        self.final_e_eta = x.e_q.eta;
+        if k.is_multiple_of(self.every) {
+            self.rough.push(x.t, x.tau_app);
+            self.pending_rough = None;
+        } else {
+            self.pending_rough = Some((x.t, x.tau_app));
+        }
+        if let Some(u) = &mut self.thrusters {
+            let sat = self.saturation.apply(&x.tau_cmd);
+            u.record(x.t, &sat, &x.tau_app);
+        }
+    }
+
+    /// The metrics of the samples pushed.
+    pub fn finish(mut self) -> Metrics {
+        if let Some((t, w)) = self.pending_rough.take() {
+            self.rough.push(t, w);
+        }
+        let has_est = self.has_est.unwrap_or(false);
+        let tail = self.tail;
+        let n = self.count.max(1) as f64;
+        Metrics {
+            settle_s: SettleTimes {
+                e_r_005: self.settle[0].time(self.last_t, self.hold),
+                e_r_001: self.settle[1].time(self.last_t, self.hold),
+                r_tilde_001: self.settle[2].time(self.last_t, self.hold),
+                v_tilde_001: self.settle[3].time(self.last_t, self.hold),
+            },
+            settle_hold_s: self.hold,
+            tail20_mean: tail.stats(has_est, |j| if tail.n == 0 { f64::NAN } else { tail.sum[j] / tail.n as f64 }),
+            tail20_max: tail.stats(has_est, |j| tail.max[j]),
+            peak_commanded: self.peak_cmd,
+            peak_applied: self.peak_app,
+            saturated_fraction: SaturatedFraction { force: self.sat.0 as f64 / n, moment: self.sat.1 as f64 / n },
+            final_e_eta: self.final_e_eta,
+            roughness: self.rough.finish(),
+            thrusters: self.thrusters.map(|u| u.finish(self.count)),
+        }
+    }
+}
+
+impl Metrics {
+    /// Compute from a log, the limits that were in force, and the number of plant steps per
+    /// control sample (1 for continuous control; the roughness is read at the control instants).
+    pub fn from_log(log: &Log, saturation: &Saturation, control_every: usize) -> Self {
+        let end = log.records.last().map_or(0.0, |r| r.t);
+        let mut acc = MetricsAcc::new(saturation, control_every, end);
+        let tl = log.thrusters.as_ref();
+        if let Some(tl) = tl {
+            acc.thrusters = Some(crate::sim::metrics::thruster_usage::UsageAcc::from_log(tl));
+        }
+        for (k, x) in log.samples().enumerate() {
+            if let Some(tl) = tl
+                && (k + 1) * tl.n() <= tl.thrust.len()
+            {
+                acc.thrust(tl.set_at(k), tl.thrust_at(k));
+            }
+            acc.push(&x);
+        }
+        acc.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settle_time_definition() {
+        let t = [0.0, 1.0, 2.0, 3.0, 4.0];
+        // without a hold: the first time after which the norm stays below
+        assert_eq!(settle_time(&t, [1.0, 0.5, 0.01, 0.2, 0.01].into_iter(), 0.1, 0.0), Some(4.0));
+        assert_eq!(settle_time(&t, [1.0, 0.05, 0.01, 0.02, 0.01].into_iter(), 0.1, 0.0), Some(1.0));
+        assert_eq!(settle_time(&t, [0.0; 5].into_iter(), 0.1, 0.0), Some(0.0));
+        assert_eq!(settle_time(&t, [0.0, 0.0, 0.0, 0.0, 1.0].into_iter(), 0.1, 0.0), None);
+        assert_eq!(settle_time(&t, [0.0, 0.0, f64::NAN, 0.0, 0.0].into_iter(), 0.1, 0.0), Some(3.0));
+        // with one: only if it has stayed below for at least the hold at the end
+        assert_eq!(settle_time(&t, [1.0, 0.05, 0.01, 0.02, 0.01].into_iter(), 0.1, 3.0), Some(1.0));
+        assert_eq!(settle_time(&t, [1.0, 0.05, 0.01, 0.02, 0.01].into_iter(), 0.1, 3.5), None);
+        assert_eq!(settle_time(&t, [1.0, 0.5, 0.01, 0.2, 0.01].into_iter(), 0.1, 1.0), None);
+        assert_eq!(settle_time(&t, [1.0, 0.5, 0.01, 0.01, 0.01].into_iter(), 0.1, 2.0), Some(2.0));
+        assert_eq!(settle_hold(100.0), 10.0);
+        assert_eq!(settle_hold(200.0), 10.0);
+        assert_eq!(settle_hold(5.0), 0.5);
+    }
+}

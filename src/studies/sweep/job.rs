@@ -1,0 +1,557 @@
+//! A sweep written into an output directory, as a library: what `ftauv sweep` and `ftauv merge`
+//! do, and what the Python package's `ftauv.sweep` calls (locally, or shard by shard on any
+//! executor and merged here). The command line adds only its progress bar, its signal handling
+//! and its printed summary.
+//!
+//! - [`Job`]: open (and check a resume), run (in parallel, stoppable), finish (aggregates,
+//!   report, figures, manifest);
+//! - [`Source`]: a sweep's inputs as text, for a worker in another process or on another machine;
+//! - [`shard_rows`]: one shard's `sweep.json` and `runs.csv` in memory (what a worker returns);
+//! - [`check_shard`] and [`merge`]: shards back into what the unsharded sweep writes.
+
+use std::collections::BTreeSet;
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+use anyhow::anyhow;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::aggregate::Aggregate;
+use super::{Ended, Logs, Shard, Sweep, SweepError};
+use crate::sim::experiment::{ExperimentError, Outcome, RunSpec};
+use crate::io::output::{OutDir, OutputError};
+
+/// The most draws a job may keep the whole log of.
+pub const MAX_LOG_DRAWS: usize = 100;
+
+/// Why a job could not be done.
+#[derive(Debug, thiserror::Error)]
+pub enum JobError {
+    /// Something the caller can fix: a bad option, a resume of another sweep, a bad shard set.
+    #[error("{0}")]
+    Usage(String),
+    /// The output directory (busy, not a directory, another tool's).
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// Writing or reading the outputs.
+    #[error("{0:#}")]
+    Io(anyhow::Error),
+}
+
+fn io(e: impl Into<anyhow::Error>) -> JobError {
+    JobError::Io(e.into())
+}
+
+/// The rows of kept units a resume runs again by default ([`super::verify::recheck`]).
+pub const DEFAULT_RECHECK: usize = 2;
+
+/// What a job runs beyond the spec.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Only this part of the draws.
+    pub shard: Option<Shard>,
+    /// Complete the interrupted sweep in the directory (its finished rows are kept, once
+    /// verified: [`super::verify`]).
+    pub resume: bool,
+    /// Keep the whole log of these draws (at most [`MAX_LOG_DRAWS`]), in `logs/draw-<I>/<scheme>/`.
+    pub log_draws: BTreeSet<usize>,
+    /// How many of the rows a resume keeps it runs again to compare (at random).
+    pub recheck: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { shard: None, resume: false, log_draws: BTreeSet::new(), recheck: DEFAULT_RECHECK }
+    }
+}
+
+/// What `--resume` found.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Resumed {
+    /// No resume was asked for.
+    No,
+    /// Nothing to resume (why): the sweep starts from its first row.
+    Nothing(String),
+    /// This many rows kept (verified), and the units of those run again to compare.
+    Kept {
+        /// Rows kept.
+        rows: usize,
+        /// The units re-run and found equal.
+        rechecked: Vec<usize>,
+    },
+}
+
+/// A job, or a directory that already holds this sweep complete.
+pub enum Opened<'a> {
+    /// Ready to run.
+    Ready(Job<'a>),
+    /// `--resume` found the sweep complete (its manifest verified): nothing to do, nothing written.
+    Complete,
+}
+
+/// `runs.csv` and `runs.digest`, written together block by block ([`super::RowSink`]).
+struct Writer {
+    runs: File,
+    digest: File,
+    chain: super::digest::Chain,
+}
+
+impl super::RowSink for Writer {
+    fn rows(&mut self, block: &[u8]) -> std::io::Result<()> {
+        self.runs.write_all(block)?;
+        self.runs.flush()?;
+        let mut lines = String::new();
+        for row in super::rows::complete_lines(block) {
+            self.chain.push(row);
+            lines += &self.chain.line();
+        }
+        self.digest.write_all(lines.as_bytes())?;
+        self.digest.flush()
+    }
+}
+
+/// A sweep being written into its directory.
+pub struct Job<'a> {
+    sw: &'a Sweep,
+    dir: OutDir,
+    out: PathBuf,
+    ids: Vec<usize>,
+    from: usize,
+    writer: Writer,
+    opts: Options,
+    resumed: Resumed,
+    /// Kept rows whose draws' logs are asked for: run again with their logs (and compared).
+    relog: Vec<(usize, Vec<u8>)>,
+}
+
+/// What is in `out` for `--resume` (see [`Job::open`]).
+enum Found {
+    Complete,
+    Nothing(String),
+    Rows(super::verify::Kept, Vec<usize>, Vec<u8>),
+}
+
+/// A file a resume reads back, if it is there: a regular file (not a link, a device or a FIFO,
+/// which could never end).
+fn read_optional(p: &Path) -> Result<Option<Vec<u8>>, JobError> {
+    match p.symlink_metadata() {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(JobError::Usage(format!("--resume: cannot read {}: {e}", p.display()))),
+        Ok(m) if !m.is_file() => {
+            return Err(JobError::Usage(format!(
+                "--resume: {} is not a regular file (a link, a directory or a device): ftauv did not write it",
+                p.display()
+            )));
+        }
+        Ok(_) => {}
+    }
+    std::fs::read(p).map(Some).map_err(|e| JobError::Usage(format!("--resume: cannot read {}: {e}", p.display())))
+}
+
+/// What `--resume` finds in `out` for the sweep whose `sweep.json` is `json`: the sweep
+/// complete (its manifest verified), nothing to resume, or the rows to keep (verified, and a
+/// sample run again); anything else is refused, naming the cause.
+fn inspect(sw: &Sweep, out: &Path, opts: &Options, ids: &[usize], json: &str) -> Result<Found, JobError> {
+    let usage = |m: String| JobError::Usage(format!("--resume: {m}"));
+    let d = out.display();
+    let old = read_optional(&out.join("sweep.json"))?;
+    let different = || {
+        usage(format!(
+            "{d} holds a different sweep (its sweep.json differs: another spec, shard, model or ftauv build); run it without --resume into another --out"
+        ))
+    };
+    if out.join(crate::io::output::MANIFEST).exists() {
+        return match old {
+            None => Err(usage(format!(
+                "{d} holds another command's complete result (a manifest.json, no sweep.json): there is no sweep to resume; run without --resume to replace it, or choose another --out"
+            ))),
+            Some(j) if j != json.as_bytes() => Err(different()),
+            Some(_) => match crate::io::output::verify(out) {
+                Ok(_) => Ok(Found::Complete),
+                Err(e) => Err(usage(format!(
+                    "{d} holds this sweep, finished, but {e:#}: it was changed after it was written, and nothing is kept; run without --resume to run it again"
+                ))),
+            },
+        };
+    }
+    if old.as_ref().is_some_and(|j| j != json.as_bytes()) {
+        return Err(different());
+    }
+    let Some(runs) = read_optional(&out.join("runs.csv"))? else {
+        return Ok(Found::Nothing(match old {
+            Some(_) => format!("{d} holds this sweep's sweep.json but no row yet: the sweep starts from its first row"),
+            None => format!("nothing to resume: {d} holds no sweep (no sweep.json, no runs.csv); the sweep starts from its first row"),
+        }));
+    };
+    if old.is_none() {
+        if super::rows::complete_lines(&runs).count() > 1 {
+            return Err(usage(format!(
+                "{d}/runs.csv has rows but no sweep.json beside it to say which sweep wrote them: nothing is kept; run without --resume (into another --out to keep the file)"
+            )));
+        }
+        return Ok(Found::Nothing(format!("nothing to resume: {d}/runs.csv holds no complete row; the sweep starts from its first row")));
+    }
+    let digest = read_optional(&out.join(super::digest::FILE))?;
+    let bad = |e: String| usage(format!("{d}/runs.csv: {e}; nothing is kept: run without --resume to start again"));
+    let kept = super::verify::kept_rows(sw, opts.shard, ids, &runs, super::verify::Carried::Disk(digest.as_deref())).map_err(bad)?;
+    let rechecked = super::verify::recheck(sw, ids, &runs, kept.rows, opts.recheck).map_err(bad)?;
+    Ok(Found::Rows(kept, rechecked, runs))
+}
+
+impl<'a> Job<'a> {
+    /// Check `opts`, open `out` (a resume is checked before the directory is touched, so a
+    /// refused one changes nothing), write `sweep.json` and the headers of `runs.csv` and
+    /// `runs.digest`.
+    ///
+    /// With `resume`: a directory holding this sweep complete, its manifest verified, is
+    /// [`Opened::Complete`] (nothing is written); an empty one, or one with no row yet, starts
+    /// from the first row ([`Resumed::Nothing`] says so); rows are kept only as
+    /// [`super::verify`] allows. Refused (exit 2, naming the cause): another command's result,
+    /// another sweep, rows without the `sweep.json` or the `runs.digest` that show whose they are,
+    /// a bad row, a finished sweep whose files no longer match its manifest.
+    pub fn open(sw: &'a Sweep, out: &Path, opts: Options) -> Result<Opened<'a>, JobError> {
+        if opts.log_draws.len() > MAX_LOG_DRAWS {
+            return Err(JobError::Usage(format!("--log-draws names {} draws; at most {MAX_LOG_DRAWS}", opts.log_draws.len())));
+        }
+        let ids = sw.ids(opts.shard);
+        if let Some(i) = opts.log_draws.iter().find(|i| ids.binary_search(i).is_err()) {
+            return Err(JobError::Usage(match opts.shard {
+                None => format!("--log-draws {i}: the sweep has draws 0 to {}", sw.spec.draws - 1),
+                Some(Shard { k, n }) => format!("--log-draws {i}: draw {i} is not in shard {k}/{n}"),
+            }));
+        }
+        let json = sw.sweep_json(opts.shard);
+        let runs_path = out.join("runs.csv");
+        let digest_path = out.join(super::digest::FILE);
+        let (mut kept, mut resumed, mut relog) = (None, Resumed::No, vec![]);
+        if opts.resume {
+            match inspect(sw, out, &opts, &ids, &json)? {
+                Found::Complete => return Ok(Opened::Complete),
+                Found::Nothing(why) => resumed = Resumed::Nothing(why),
+                Found::Rows(k, rechecked, runs) => {
+                    let s = sw.templates.len();
+                    let h = sw.header().len().min(runs.len());
+                    let lines: Vec<&[u8]> = super::rows::complete_lines(&runs[h..]).collect();
+                    relog = (0..k.rows)
+                        .filter(|u| opts.log_draws.contains(&ids[u / s]))
+                        .map(|u| (u, lines[u].to_vec()))
+                        .collect();
+                    resumed = Resumed::Kept { rows: k.rows, rechecked };
+                    kept = Some(k);
+                }
+            }
+        }
+        const RESUMABLE: [&str; 3] = ["runs.csv", super::digest::FILE, "sweep.json"];
+        let keep: &[&str] = if kept.is_some() { &RESUMABLE } else { &[] };
+        let dir = OutDir::open_keeping(out, keep)?;
+        // what an interruption leaves: what --resume continues from
+        dir.keep_on_interrupt(RESUMABLE.iter().map(|s| s.to_string()).collect());
+        let (from, chain) = match kept {
+            Some(k) => {
+                for (p, len) in [(&runs_path, k.runs_len), (&digest_path, k.digest_len)] {
+                    if p.exists() {
+                        let f = std::fs::OpenOptions::new().write(true).open(p).map_err(io)?;
+                        f.set_len(len as u64).map_err(io)?;
+                    }
+                }
+                let chain = if k.digest_len == 0 {
+                    super::digest::Chain::new(json.as_bytes(), &sw.header())
+                } else {
+                    k.chain.clone()
+                };
+                (k.rows, chain)
+            }
+            None => {
+                for p in [&runs_path, &digest_path] {
+                    let _ = std::fs::remove_file(p);
+                }
+                (0, super::digest::Chain::new(json.as_bytes(), &sw.header()))
+            }
+        };
+        dir.put_bytes("sweep.json", json.as_bytes()).map_err(JobError::Io)?;
+        let mut runs = dir.append("runs.csv").map_err(JobError::Io)?;
+        if std::fs::metadata(&runs_path).map_or(0, |m| m.len()) == 0 {
+            runs.write_all(&sw.header()).map_err(io)?;
+        }
+        let mut digest = dir.append(super::digest::FILE).map_err(JobError::Io)?;
+        if std::fs::metadata(&digest_path).map_or(0, |m| m.len()) == 0 {
+            digest.write_all(chain.line().as_bytes()).map_err(io)?;
+        }
+        let writer = Writer { runs, digest, chain };
+        Ok(Opened::Ready(Job { sw, dir, out: out.to_path_buf(), ids, from, writer, opts, resumed, relog }))
+    }
+
+    /// What `--resume` found.
+    pub fn resumed(&self) -> &Resumed {
+        &self.resumed
+    }
+
+    /// Rows in all (draws of the shard times schemes).
+    pub fn total(&self) -> usize {
+        self.ids.len() * self.sw.spec.schemes.len()
+    }
+
+    /// Rows kept from the interrupted sweep.
+    pub fn kept(&self) -> usize {
+        self.from
+    }
+
+    /// Draws this job runs.
+    pub fn draws(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// Run the rows not yet there on `threads` threads (default: rayon's pool, one per core),
+    /// appending them to `runs.csv` in unit order; `progress(rows in the file)` after each
+    /// block. Once `stop` is set, the runs in flight finish, the finished prefix is written and
+    /// this returns [`Ended::Stopped`].
+    pub fn run(
+        &mut self,
+        threads: Option<usize>,
+        stop: &AtomicBool,
+        progress: impl FnMut(usize) + Send,
+    ) -> Result<Ended, JobError> {
+        let dir = &self.dir;
+        let write_log = |draw: usize, spec: &RunSpec, r: &Result<Outcome, ExperimentError>| {
+            let sub = Path::new("logs").join(format!("draw-{draw}")).join(spec.scheme.name());
+            match r {
+                Ok(o) => crate::outputs::report::write_run(o, dir, &sub),
+                Err(e) => {
+                    let log = match e {
+                        ExperimentError::Run { log, .. } => log.as_deref(),
+                        _ => None,
+                    };
+                    let details = crate::outputs::report::write_failed_run(spec, log, dir, &sub)?;
+                    dir.put_failure(&sub, &format!("{:#}", anyhow!("{e}")), details)
+                }
+            }
+        };
+        let logs = Logs { draws: self.opts.log_draws.clone(), write: &write_log };
+        let logs = (!logs.draws.is_empty()).then_some(&logs);
+        let (sw, ids, from, writer, relog) = (self.sw, &self.ids, self.from, &mut self.writer, &self.relog);
+        let out = self.out.join("runs.csv");
+        let work = || -> Result<Ended, JobError> {
+            // the kept rows of logged draws: run again for their logs, and they must give the
+            // kept row
+            let s = sw.templates.len();
+            let again: Vec<std::io::Result<Vec<u8>>> =
+                relog.par_iter().map(|(u, _)| sw.unit(ids[u / s], u % s, logs)).collect();
+            for ((u, kept), row) in relog.iter().zip(again) {
+                if row.map_err(io)? != *kept {
+                    return Err(JobError::Usage(format!(
+                        "--resume: row {} (draw {}, {}) kept from the interrupted sweep differs from its re-run for --log-draws: edited after it was written",
+                        u + 1,
+                        ids[u / s],
+                        sw.templates[u % s].scheme.name()
+                    )));
+                }
+            }
+            super::run(sw, ids, from, writer, stop, logs, progress)
+                .map_err(|e| JobError::Io(anyhow!("writing {}: {e}", out.display())))
+        };
+        match threads {
+            Some(n) => pool(n)?.install(work),
+            None => work(),
+        }
+    }
+
+    /// Complete the directory: for an unsharded sweep the aggregates, the report and the
+    /// figures from `runs.csv` (returned), then `manifest.json`.
+    pub fn finish(self) -> Result<Option<Aggregate>, JobError> {
+        let agg = match self.opts.shard {
+            Some(_) => None,
+            None => {
+                let f = File::open(self.out.join("runs.csv")).map_err(io)?;
+                Some(finalize(self.sw, &self.dir, std::io::BufReader::new(f))?)
+            }
+        };
+        self.dir.finish().map_err(JobError::Io)?;
+        Ok(agg)
+    }
+
+    /// The open directory, unfinished (a stopped job: dropping it, or a signal handler, records
+    /// the interruption).
+    pub fn into_dir(self) -> OutDir {
+        self.dir
+    }
+}
+
+/// `aggregate.json`, `report.md` and the figures from the rows `runs`.
+pub fn finalize(sw: &Sweep, dir: &OutDir, runs: impl std::io::BufRead) -> Result<Aggregate, JobError> {
+    let schemes: Vec<String> = sw.schemes().map(String::from).collect();
+    let table = super::aggregate::Table::read(runs, &schemes).map_err(|e| JobError::Io(anyhow!(e)))?;
+    let agg = super::aggregate::aggregate(
+        &table,
+        &sw.spec.name,
+        &sw.config_sha256,
+        sw.spec.seed,
+        sw.spec.bootstrap(),
+        sw.spec.claims(),
+    );
+    let footer =
+        format!("ftauv {} (git {}), sweep config {}.", env!("CARGO_PKG_VERSION"), crate::io::provenance::GIT, sw.config_sha256);
+    crate::studies::sweep::report::write(dir, &agg, &table, sw.base.duration_s, sw.spec.plant.name(), &footer)
+        .map_err(JobError::Io)?;
+    Ok(agg)
+}
+
+/// The most parts a sweep may be split into (`--shard k/N`, `merge`'s shard directories).
+pub const MAX_SHARDS: usize = 100_000;
+
+/// The shard a shard's `sweep.json` names, checked to be of this sweep (same spec, model and
+/// ftauv build) and to split it into at most [`MAX_SHARDS`] parts.
+pub fn check_shard(sw: &Sweep, sweep_json: &str) -> Result<Shard, String> {
+    let shard: Option<Shard> = serde_json::from_str::<serde_json::Value>(sweep_json)
+        .ok()
+        .and_then(|v| serde_json::from_value(v.get("shard")?.clone()).ok());
+    let Some(shard) = shard else {
+        return Err("it is not a shard of a sweep (its sweep.json names no shard)".into());
+    };
+    if shard.n > MAX_SHARDS {
+        return Err(format!("it names shard {}/{}: a sweep is split into at most {MAX_SHARDS} parts", shard.k, shard.n));
+    }
+    if shard.n == 0 || shard.k == 0 || shard.k > shard.n || sweep_json != sw.sweep_json(Some(shard)) {
+        return Err(format!(
+            "shard {}/{} is not of this sweep: its sweep.json differs from the spec's (another spec, model or ftauv build)",
+            shard.k, shard.n
+        ));
+    }
+    Ok(shard)
+}
+
+/// A shard's rows to merge: its `runs.csv` and where they come from.
+#[derive(Clone, Debug)]
+pub struct Part {
+    /// Which part of the sweep (from its checked `sweep.json`: [`check_shard`]).
+    pub shard: Shard,
+    /// Its `runs.csv`.
+    pub runs: Vec<u8>,
+    /// `Some(runs.digest)` for a shard read from a directory (`Some(None)`: it has none, which
+    /// is refused); `None` for rows handed back in memory by a worker of this process.
+    pub digest: Option<Option<Vec<u8>>>,
+}
+
+/// The shards' rows merged into `out`: what the unsharded sweep writes, `manifest.json` aside
+/// (it records the command). Each shard is checked by [`super::merge_rows`] (every row verified,
+/// `recheck` of each shard's rows run again); returns the aggregates and the rows re-run.
+pub fn merge(sw: &Sweep, out: &Path, parts: &[Part], recheck: usize) -> Result<(Aggregate, usize), JobError> {
+    let (merged, rechecked) = super::merge_rows(sw, parts, recheck).map_err(JobError::Usage)?;
+    let dir = OutDir::open(out)?;
+    let json = sw.sweep_json(None);
+    dir.put_bytes("sweep.json", json.as_bytes()).map_err(JobError::Io)?;
+    dir.put_bytes("runs.csv", &merged).map_err(JobError::Io)?;
+    let mut chain = super::digest::Chain::new(json.as_bytes(), &sw.header());
+    let mut digest = chain.line();
+    for row in super::rows::complete_lines(&merged).skip(1) {
+        chain.push(row);
+        digest += &chain.line();
+    }
+    dir.put_bytes(super::digest::FILE, digest.as_bytes()).map_err(JobError::Io)?;
+    let agg = finalize(sw, &dir, &merged[..])?;
+    dir.finish().map_err(JobError::Io)?;
+    Ok((agg, rechecked))
+}
+
+/// How many worker threads a sweep may start per core (`--threads`): more than one per core
+/// gains nothing on runs that only compute; a few allow for cores shared with other work.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// The most worker threads a sweep may start here: [`MAX_THREADS_PER_CORE`] per core this
+/// process may use.
+pub fn max_threads() -> usize {
+    MAX_THREADS_PER_CORE * std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+}
+
+/// `n` worker threads are allowed: `1 ..= max_threads()`.
+pub fn check_threads(n: usize) -> Result<(), JobError> {
+    let max = max_threads();
+    if n == 0 || n > max {
+        return Err(JobError::Usage(format!(
+            "--threads {n} must lie in [1, {max}] ({MAX_THREADS_PER_CORE} per core; this machine gives {} cores)",
+            max / MAX_THREADS_PER_CORE
+        )));
+    }
+    Ok(())
+}
+
+/// The most rows `--recheck` may ask to run again.
+pub const MAX_RECHECK: usize = 1_000_000;
+
+/// `--recheck n` is allowed: at most [`MAX_RECHECK`].
+pub fn check_recheck(n: usize) -> Result<(), JobError> {
+    if n > MAX_RECHECK {
+        return Err(JobError::Usage(format!("--recheck {n}: at most {MAX_RECHECK} rows")));
+    }
+    Ok(())
+}
+
+/// A pool of `n` worker threads, `n` checked against [`max_threads`].
+fn pool(n: usize) -> Result<rayon::ThreadPool, JobError> {
+    check_threads(n)?;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| JobError::Io(anyhow!("cannot start {n} worker threads (--threads {n}): {e}")))
+}
+
+/// Shard `shard` run in memory on `threads` threads: its `sweep.json` and its complete
+/// `runs.csv` (header and rows), byte for byte what `ftauv sweep --shard` writes. `None` when
+/// `stop` was set before every row ran.
+pub fn shard_rows(
+    sw: &Sweep,
+    shard: Shard,
+    threads: Option<usize>,
+    stop: &AtomicBool,
+) -> Result<Option<(String, Vec<u8>)>, JobError> {
+    let ids = sw.ids(Some(shard));
+    let mut rows = sw.header();
+    let work = |rows: &mut Vec<u8>| super::run(sw, &ids, 0, rows, stop, None, |_| {});
+    let ended = match threads {
+        Some(n) => pool(n)?.install(|| work(&mut rows)),
+        None => work(&mut rows),
+    }
+    .map_err(io)?;
+    Ok((ended == Ended::Complete).then(|| (sw.sweep_json(Some(shard)), rows)))
+}
+
+/// A sweep's inputs as text: the spec file's text, the base scenario file's text (when the
+/// spec names a file, not a preset), and the directory the spec's relative paths (the model)
+/// are relative to, made absolute. What a worker needs to set up the same sweep in another
+/// process; on another machine the model file must be at the same path (its hash is in
+/// `sweep.json`, so a different file is refused at merge).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Source {
+    /// The spec file's text.
+    pub spec_toml: String,
+    /// The base scenario file's text, if the spec names a file.
+    pub scenario_toml: Option<String>,
+    /// The spec file's directory.
+    pub dir: PathBuf,
+}
+
+impl Source {
+    /// Read the spec file `path` and the scenario file it names (if any).
+    pub fn read(path: &Path) -> Result<Self, SweepError> {
+        let ferr = |p: &Path, message: String| super::SpecError::File { path: p.display().to_string(), message };
+        let spec_toml = crate::io::input::files::read_text(path, crate::io::input::MAX_TOML_BYTES, "sweep spec")
+            .map_err(|e| ferr(path, e.message))?;
+        let spec = super::SweepSpec::from_toml(&spec_toml).map_err(|m| ferr(path, m))?;
+        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let dir = std::path::absolute(dir).map_err(|e| ferr(path, format!("its directory: {e}")))?;
+        let scenario_toml = if crate::sim::scenario::PRESETS.contains(&spec.scenario.as_str()) {
+            None
+        } else {
+            let p = super::resolve(&dir, Path::new(&spec.scenario));
+            Some(crate::io::input::files::read_text(&p, crate::io::input::MAX_TOML_BYTES, "scenario file").map_err(|e| {
+                SweepError::Scenario(crate::sim::scenario::ScenarioError::Parse {
+                    path: p.display().to_string(),
+                    error: crate::io::input::TomlError(e.message),
+                })
+            })?)
+        };
+        Ok(Source { spec_toml, scenario_toml, dir })
+    }
+}

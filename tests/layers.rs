@@ -1,0 +1,540 @@
+//! The import graph of `src/`, read from the code: every file-to-file import (`use crate::...`,
+//! `crate::...` paths, `super::...`, `self::...`, and a `mod.rs` naming its own submodules), with
+//! comments, string literals and `#[cfg(test)]` items left out (a doc link in a `//!` comment is
+//! not an import). Two rules, both held here:
+//!
+//! 1. **No import circles** between files (Tarjan's strongly connected components over the file
+//!    graph: every component is a single file).
+//! 2. **No import runs up a layer**: each top-level folder of `src/` is a layer, ordered in
+//!    [`LAYERS`]; a file may import its own layer or a lower one, never a higher one.
+//!
+//! `FTAUV_LAYERS_REPORT=1 cargo test --test layers -- --nocapture` prints the graph's figures.
+//! The tests at the end show that each rule can fail: a deliberate upward import and a
+//! deliberate circle, added to a copy of the graph, are caught.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// The layers, lowest first. A file in layer i may import files of layers 0..=i only.
+/// `lib.rs` and `main.rs` (the crate root and the binary) sit above every layer.
+const LAYERS: &[(&str, &str)] = &[
+    // `base`, not `core`: a module named `core` would shadow the language's `core` crate in paths
+    ("base", "math, powers, SIMD lanes, random streams, wrench, state, frames, integrator"),
+    ("io", "input limits and strict parsing, atomic outputs, the console, provenance"),
+    ("model", "vehicle, hydrodynamics, current, disturbance, plants, the MuJoCo bindings"),
+    ("gnc", "sensors, reference, observers, controllers, actuation, schemes, feasibility"),
+    ("sim", "scenario, scheme registry, runner, log, metrics, one experiment, lanes"),
+    ("outputs", "report writers, tables, figures, HTML, video"),
+    ("studies", "paper, compare, replay, sampling, noise, sweep"),
+    ("cli", "the command line (binary-side face)"),
+];
+
+/// One source file: its module path (`["plant", "analytic"]`) and its code with comments,
+/// strings and `#[cfg(test)]` items removed.
+struct SourceFile {
+    rel: String,
+    module: Vec<String>,
+    is_mod_file: bool,
+    code: String,
+}
+
+fn src_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
+}
+
+fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<_> = fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            collect(&p, out);
+        } else if p.extension().is_some_and(|e| e == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// Removes comments, string and char literals (their contents could look like paths).
+fn strip(src: &str) -> String {
+    let b: Vec<char> = src.chars().collect();
+    let mut out = String::with_capacity(src.len());
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        let next = b.get(i + 1).copied();
+        if c == '/' && next == Some('/') {
+            while i < b.len() && b[i] != '\n' {
+                i += 1;
+            }
+        } else if c == '/' && next == Some('*') {
+            let mut depth = 0;
+            while i < b.len() {
+                if b[i] == '/' && b.get(i + 1) == Some(&'*') {
+                    depth += 1;
+                    i += 2;
+                } else if b[i] == '*' && b.get(i + 1) == Some(&'/') {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    i += 1;
+                }
+            }
+            out.push(' ');
+        } else if c == 'r' && (next == Some('"') || (next == Some('#') && is_raw_start(&b, i + 1)))
+            && !(i > 0 && (b[i - 1].is_alphanumeric() || b[i - 1] == '_'))
+        {
+            // raw string r"..." / r#"..."#
+            let mut j = i + 1;
+            let mut hashes = 0;
+            while b[j] == '#' {
+                hashes += 1;
+                j += 1;
+            }
+            j += 1; // the opening quote
+            loop {
+                if j >= b.len() {
+                    break;
+                }
+                if b[j] == '"' && (0..hashes).all(|k| b.get(j + 1 + k) == Some(&'#')) {
+                    j += 1 + hashes;
+                    break;
+                }
+                j += 1;
+            }
+            out.push_str("\"\"");
+            i = j;
+        } else if c == '"' {
+            i += 1;
+            while i < b.len() && b[i] != '"' {
+                if b[i] == '\\' {
+                    i += 1;
+                }
+                i += 1;
+            }
+            i += 1;
+            out.push_str("\"\"");
+        } else if c == '\'' {
+            // a char literal ('a', '\n', '\u{..}') or a lifetime ('a)
+            if next == Some('\\') {
+                let mut j = i + 2;
+                while j < b.len() && b[j] != '\'' {
+                    j += 1;
+                }
+                i = j + 1;
+                out.push_str("' '");
+            } else if b.get(i + 2) == Some(&'\'') {
+                i += 3;
+                out.push_str("' '");
+            } else {
+                out.push(c);
+                i += 1;
+            }
+        } else {
+            out.push(c);
+            i += 1;
+        }
+    }
+    out
+}
+
+fn is_raw_start(b: &[char], mut j: usize) -> bool {
+    while j < b.len() && b[j] == '#' {
+        j += 1;
+    }
+    j < b.len() && b[j] == '"'
+}
+
+/// Removes every item that follows `#[cfg(test)]` (a `mod tests { ... }`, a `use ...;`, a fn).
+fn drop_cfg_test(code: &str) -> String {
+    let mut out = String::new();
+    let mut rest = code;
+    while let Some(k) = rest.find("#[cfg(test)]") {
+        out.push_str(&rest[..k]);
+        let after = &rest[k + "#[cfg(test)]".len()..];
+        let brace = after.find('{');
+        let semi = after.find(';');
+        match (brace, semi) {
+            (Some(bp), Some(sp)) if sp < bp => rest = &after[sp + 1..],
+            (Some(bp), _) => {
+                let bytes = after.as_bytes();
+                let mut depth = 0usize;
+                let mut j = bp;
+                while j < bytes.len() {
+                    match bytes[j] {
+                        b'{' => depth += 1,
+                        b'}' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                break;
+                            }
+                        }
+                        _ => {}
+                    }
+                    j += 1;
+                }
+                rest = &after[(j + 1).min(after.len())..];
+            }
+            (None, Some(sp)) => rest = &after[sp + 1..],
+            (None, None) => rest = "",
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+fn load() -> Vec<SourceFile> {
+    let root = src_dir();
+    let mut paths = Vec::new();
+    collect(&root, &mut paths);
+    paths
+        .into_iter()
+        .map(|p| {
+            let rel = p.strip_prefix(&root).unwrap().to_string_lossy().replace('\\', "/");
+            let mut parts: Vec<String> = rel.trim_end_matches(".rs").split('/').map(String::from).collect();
+            let last = parts.last().unwrap().clone();
+            let is_mod_file = last == "mod" || rel == "lib.rs" || rel == "main.rs";
+            if last == "mod" {
+                parts.pop();
+            }
+            if rel == "lib.rs" || rel == "main.rs" {
+                parts.clear();
+            }
+            let text = fs::read_to_string(&p).unwrap();
+            SourceFile { rel, module: parts, is_mod_file, code: drop_cfg_test(&strip(&text)) }
+        })
+        .collect()
+}
+
+fn is_ident(c: char) -> bool {
+    c.is_alphanumeric() || c == '_'
+}
+
+/// Expands the path tree that starts at `s` (just after `crate::`): `a::b::{c, d::{e}}` gives
+/// `[a, b, c]`, `[a, b, d, e]`. Only the module prefixes matter, so a path stops at anything
+/// that is not an identifier, `::`, a group or a comma inside a group.
+fn expand(s: &str) -> Vec<Vec<String>> {
+    fn parse(s: &[char], i: &mut usize, prefix: Vec<String>, out: &mut Vec<Vec<String>>) {
+        let mut path = prefix;
+        loop {
+            while *i < s.len() && s[*i].is_whitespace() {
+                *i += 1;
+            }
+            if *i < s.len() && s[*i] == '{' {
+                *i += 1;
+                loop {
+                    parse(s, i, path.clone(), out);
+                    while *i < s.len() && s[*i].is_whitespace() {
+                        *i += 1;
+                    }
+                    if *i < s.len() && s[*i] == ',' {
+                        *i += 1;
+                        continue;
+                    }
+                    if *i < s.len() && s[*i] == '}' {
+                        *i += 1;
+                    }
+                    return;
+                }
+            }
+            let start = *i;
+            while *i < s.len() && is_ident(s[*i]) {
+                *i += 1;
+            }
+            if *i == start {
+                if !path.is_empty() {
+                    out.push(path);
+                }
+                return;
+            }
+            path.push(s[start..*i].iter().collect());
+            if s.get(*i) == Some(&':') && s.get(*i + 1) == Some(&':') {
+                *i += 2;
+            } else {
+                // `as x`, `}` and `,` end the path here
+                out.push(path);
+                while *i < s.len() && s[*i].is_whitespace() {
+                    *i += 1;
+                }
+                if s[*i..].starts_with(&['a', 's', ' ']) {
+                    *i += 3;
+                    while *i < s.len() && (is_ident(s[*i]) || s[*i].is_whitespace()) {
+                        *i += 1;
+                    }
+                }
+                return;
+            }
+        }
+    }
+    let chars: Vec<char> = s.chars().take(4000).collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    parse(&chars, &mut i, Vec::new(), &mut out);
+    out
+}
+
+/// The file graph: file index -> the set of file indices it imports.
+struct Graph {
+    files: Vec<String>,
+    edges: Vec<BTreeSet<usize>>,
+}
+
+fn graph() -> Graph {
+    let files = load();
+    let by_module: BTreeMap<Vec<String>, usize> =
+        files.iter().enumerate().filter(|(_, f)| f.rel != "main.rs").map(|(i, f)| (f.module.clone(), i)).collect();
+    // #[macro_export] macros live at the crate root by name; map each to its defining file
+    let mut macros: BTreeMap<String, usize> = BTreeMap::new();
+    for (i, f) in files.iter().enumerate() {
+        let mut rest = f.code.as_str();
+        while let Some(k) = rest.find("#[macro_export]") {
+            rest = &rest[k + 15..];
+            if let Some(m) = rest.find("macro_rules!") {
+                let name: String =
+                    rest[m + 12..].trim_start().chars().take_while(|c| is_ident(*c)).collect();
+                macros.insert(name, i);
+            }
+        }
+    }
+    let resolve = |path: &[String]| -> Option<usize> {
+        if path.len() == 1 {
+            if let Some(&m) = macros.get(&path[0]) {
+                return Some(m);
+            }
+        }
+        (1..=path.len()).rev().find_map(|n| by_module.get(&path[..n]).copied())
+    };
+    let mut edges = vec![BTreeSet::new(); files.len()];
+    for (i, f) in files.iter().enumerate() {
+        let code = &f.code;
+        let chars: Vec<(usize, char)> = code.char_indices().collect();
+        let _ = chars;
+        // the module that `self::` names and the one `super::` names
+        let here: Vec<String> = f.module.clone();
+        let parent: Vec<String> = if f.is_mod_file || f.module.is_empty() {
+            here.iter().take(here.len().saturating_sub(1)).cloned().collect()
+        } else {
+            here[..here.len() - 1].to_vec()
+        };
+        let self_mod: Vec<String> = if f.is_mod_file { here.clone() } else { here.clone() };
+        let mut targets: Vec<Vec<String>> = Vec::new();
+        for (kw, base) in [("crate::", Vec::<String>::new()), ("super::", parent.clone()), ("self::", self_mod.clone())] {
+            let mut from = 0;
+            while let Some(k) = code[from..].find(kw) {
+                let at = from + k;
+                from = at + kw.len();
+                let before = code[..at].chars().next_back();
+                if before.is_some_and(|c| is_ident(c) || c == ':') && !code[..at].ends_with('$') {
+                    continue;
+                }
+                for p in expand(&code[at + kw.len()..]) {
+                    let mut full = base.clone();
+                    full.extend(p);
+                    targets.push(full);
+                }
+            }
+        }
+        // a mod file naming its own submodules: `child::X` paths and `pub use child::...`
+        if f.is_mod_file {
+            for (j, g) in files.iter().enumerate() {
+                if g.module.len() == here.len() + 1 && g.module[..here.len()] == here[..] && g.rel != "main.rs" {
+                    let name = &g.module[here.len()];
+                    let mut from = 0;
+                    let pat = format!("{name}::");
+                    while let Some(k) = code[from..].find(&pat) {
+                        let at = from + k;
+                        from = at + pat.len();
+                        let before = code[..at].chars().next_back();
+                        if before.is_some_and(|c| is_ident(c) || c == ':') {
+                            continue;
+                        }
+                        edges[i].insert(j);
+                    }
+                }
+            }
+        }
+        for t in targets {
+            if let Some(j) = resolve(&t) {
+                if j != i {
+                    edges[i].insert(j);
+                }
+            }
+        }
+    }
+    Graph { files: files.into_iter().map(|f| f.rel).collect(), edges }
+}
+
+/// Tarjan's strongly connected components; returns those with more than one file.
+fn circles(g: &Graph) -> Vec<Vec<String>> {
+    struct T<'a> {
+        g: &'a Graph,
+        index: Vec<Option<usize>>,
+        low: Vec<usize>,
+        on: Vec<bool>,
+        stack: Vec<usize>,
+        next: usize,
+        out: Vec<Vec<usize>>,
+    }
+    fn visit(t: &mut T, v: usize) {
+        t.index[v] = Some(t.next);
+        t.low[v] = t.next;
+        t.next += 1;
+        t.stack.push(v);
+        t.on[v] = true;
+        for &w in t.g.edges[v].clone().iter() {
+            match t.index[w] {
+                None => {
+                    visit(t, w);
+                    t.low[v] = t.low[v].min(t.low[w]);
+                }
+                Some(iw) if t.on[w] => t.low[v] = t.low[v].min(iw),
+                _ => {}
+            }
+        }
+        if Some(t.low[v]) == t.index[v] {
+            let mut comp = Vec::new();
+            loop {
+                let w = t.stack.pop().unwrap();
+                t.on[w] = false;
+                comp.push(w);
+                if w == v {
+                    break;
+                }
+            }
+            t.out.push(comp);
+        }
+    }
+    let n = g.files.len();
+    let mut t = T { g, index: vec![None; n], low: vec![0; n], on: vec![false; n], stack: Vec::new(), next: 0, out: Vec::new() };
+    for v in 0..n {
+        if t.index[v].is_none() {
+            visit(&mut t, v);
+        }
+    }
+    let mut out: Vec<Vec<String>> = t
+        .out
+        .into_iter()
+        .filter(|c| c.len() > 1)
+        .map(|c| {
+            let mut names: Vec<String> = c.into_iter().map(|i| g.files[i].clone()).collect();
+            names.sort();
+            names
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// The layer of a file: the index of its top-level folder in [`LAYERS`]; the crate root and the
+/// binary are above every layer; `None` for a file outside every layer.
+fn layer(rel: &str) -> Option<usize> {
+    if rel == "lib.rs" || rel == "main.rs" {
+        return Some(LAYERS.len());
+    }
+    let top = rel.split('/').next().unwrap();
+    LAYERS.iter().position(|(name, _)| *name == top)
+}
+
+/// Every import that runs up a layer, and every file outside the layers.
+fn upward(g: &Graph) -> (Vec<String>, Vec<String>) {
+    let mut up = Vec::new();
+    let mut outside = Vec::new();
+    for (i, f) in g.files.iter().enumerate() {
+        let Some(li) = layer(f) else {
+            outside.push(f.clone());
+            continue;
+        };
+        for &j in &g.edges[i] {
+            if let Some(lj) = layer(&g.files[j]) {
+                if lj > li {
+                    up.push(format!("{f} ({}) imports {} ({})", layer_name(li), g.files[j], layer_name(lj)));
+                }
+            }
+        }
+    }
+    (up, outside)
+}
+
+fn layer_name(i: usize) -> &'static str {
+    LAYERS.get(i).map_or("crate root", |l| l.0)
+}
+
+fn report(g: &Graph) {
+    if std::env::var_os("FTAUV_LAYERS_REPORT").is_none() {
+        return;
+    }
+    let n_edges: usize = g.edges.iter().map(|e| e.len()).sum();
+    let c = circles(g);
+    let (up, outside) = upward(g);
+    println!("{} files, {} file-to-file imports, {} circles", g.files.len(), n_edges, c.len());
+    for comp in &c {
+        println!("circle of {}: {}", comp.len(), comp.join(" "));
+    }
+    println!("{} upward imports", up.len());
+    for u in &up {
+        println!("  {u}");
+    }
+    println!("{} files outside the layers: {}", outside.len(), outside.join(" "));
+    for (i, f) in g.files.iter().enumerate() {
+        let names: Vec<&str> = g.edges[i].iter().map(|&j| g.files[j].as_str()).collect();
+        println!("  {f} -> {}", names.join(" "));
+    }
+}
+
+#[test]
+fn no_file_is_outside_the_layers() {
+    let g = graph();
+    report(&g);
+    let (_, outside) = upward(&g);
+    assert!(outside.is_empty(), "files outside every layer of {LAYERS:?}: {outside:?}");
+}
+
+#[test]
+fn no_import_runs_up_a_layer() {
+    let g = graph();
+    let (up, _) = upward(&g);
+    assert!(up.is_empty(), "{} imports run up a layer:\n{}", up.len(), up.join("\n"));
+}
+
+#[test]
+fn no_import_circles() {
+    let g = graph();
+    let c = circles(&g);
+    assert!(c.is_empty(), "{} import circles: {c:#?}", c.len());
+}
+
+#[test]
+fn the_graph_is_read_from_the_code() {
+    // the reader finds the imports it must: a sanity check that a broken parser cannot pass the
+    // rules above by finding no edges at all
+    let g = graph();
+    let n_edges: usize = g.edges.iter().map(|e| e.len()).sum();
+    assert!(g.files.len() > 100 && n_edges > 300, "{} files, {n_edges} imports", g.files.len());
+    let idx = |name: &str| g.files.iter().position(|f| f == name).unwrap_or_else(|| panic!("no {name}"));
+    let main = idx("main.rs");
+    assert!(!g.edges[main].is_empty(), "main.rs imports nothing");
+}
+
+#[test]
+fn the_rules_can_fail() {
+    // a deliberate upward import: the lowest layer's first file importing the CLI
+    let mut g = graph();
+    let low = g.files.iter().position(|f| layer(f) == Some(0)).unwrap();
+    let high = g.files.iter().position(|f| layer(f) == Some(LAYERS.len() - 1)).unwrap();
+    g.edges[low].insert(high);
+    let (up, _) = upward(&g);
+    assert!(up.iter().any(|u| u.starts_with(&g.files[low])), "an upward import was not caught");
+    // and back down: a circle
+    g.edges[high].insert(low);
+    assert!(!circles(&g).is_empty(), "a circle was not caught");
+    // the comment and string stripping: an import in a doc comment or a string is not one
+    let code = drop_cfg_test(&strip(
+        "//! see [`crate::cli`]\nconst A: &str = \"crate::cli\";\n#[cfg(test)]\nmod tests { use crate::cli; }\nuse crate::core::{math::{skew, R}, rng};\n",
+    ));
+    assert!(!code.contains("cli"), "{code}");
+    let paths = expand(&code[code.find("crate::").unwrap() + 7..]);
+    assert_eq!(paths, vec![vec!["core", "math", "skew"], vec!["core", "math", "R"], vec!["core", "rng"]]);
+}
