@@ -276,6 +276,43 @@ fn expand(s: &str) -> Vec<Vec<String>> {
     out
 }
 
+/// The byte ranges of the inline `mod name { ... }` blocks of `code`.
+fn inline_mods(code: &str) -> Vec<(usize, usize)> {
+    let b = code.as_bytes();
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(k) = code[from..].find("mod ") {
+        let at = from + k;
+        from = at + 4;
+        if at > 0 && is_ident(code[..at].chars().next_back().unwrap()) {
+            continue;
+        }
+        let name_end = at + 4 + code[at + 4..].chars().take_while(|c| is_ident(*c)).count();
+        let after = code[name_end..].trim_start();
+        if !after.starts_with('{') {
+            continue;
+        }
+        let open = code.len() - after.len();
+        let mut depth = 0usize;
+        let mut j = open;
+        while j < b.len() {
+            match b[j] {
+                b'{' => depth += 1,
+                b'}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        break;
+                    }
+                }
+                _ => {}
+            }
+            j += 1;
+        }
+        out.push((open, j));
+    }
+    out
+}
+
 /// The file graph: file index -> the set of file indices it imports.
 struct Graph {
     files: Vec<String>,
@@ -310,8 +347,6 @@ fn graph() -> Graph {
     let mut edges = vec![BTreeSet::new(); files.len()];
     for (i, f) in files.iter().enumerate() {
         let code = &f.code;
-        let chars: Vec<(usize, char)> = code.char_indices().collect();
-        let _ = chars;
         // the module that `self::` names and the one `super::` names
         let here: Vec<String> = f.module.clone();
         let parent: Vec<String> = if f.is_mod_file || f.module.is_empty() {
@@ -320,8 +355,10 @@ fn graph() -> Graph {
             here[..here.len() - 1].to_vec()
         };
         let self_mod: Vec<String> = if f.is_mod_file { here.clone() } else { here.clone() };
+        let inline = inline_mods(code);
+        let depth_at = |at: usize| inline.iter().filter(|(a, b)| *a < at && at < *b).count();
         let mut targets: Vec<Vec<String>> = Vec::new();
-        for (kw, base) in [("crate::", Vec::<String>::new()), ("super::", parent.clone()), ("self::", self_mod.clone())] {
+        for kw in ["crate::", "super::", "self::"] {
             let mut from = 0;
             while let Some(k) = code[from..].find(kw) {
                 let at = from + k;
@@ -330,7 +367,32 @@ fn graph() -> Graph {
                 if before.is_some_and(|c| is_ident(c) || c == ':') && !code[..at].ends_with('$') {
                     continue;
                 }
-                for p in expand(&code[at + kw.len()..]) {
+                let mut rest = &code[at + kw.len()..];
+                // the module this path starts from: the crate root, this file's module, or an
+                // ancestor (`super::super::`), counting the inline `mod x { ... }` blocks the
+                // path sits in (their `super::` is this file)
+                let base: Vec<String> = match kw {
+                    "crate::" => Vec::new(),
+                    "self::" if depth_at(at) > 0 => continue,
+                    "self::" => self_mod.clone(),
+                    _ => {
+                        let mut ups = 1;
+                        while let Some(r) = rest.strip_prefix("super::") {
+                            ups += 1;
+                            rest = r;
+                        }
+                        let ups = ups - depth_at(at).min(ups);
+                        if ups == 0 {
+                            continue;
+                        }
+                        let mut m = parent.clone();
+                        for _ in 1..ups {
+                            m.pop();
+                        }
+                        m
+                    }
+                };
+                for p in expand(rest) {
                     let mut full = base.clone();
                     full.extend(p);
                     targets.push(full);
@@ -514,8 +576,14 @@ fn the_graph_is_read_from_the_code() {
     let n_edges: usize = g.edges.iter().map(|e| e.len()).sum();
     assert!(g.files.len() > 100 && n_edges > 300, "{} files, {n_edges} imports", g.files.len());
     let idx = |name: &str| g.files.iter().position(|f| f == name).unwrap_or_else(|| panic!("no {name}"));
-    let main = idx("main.rs");
-    assert!(!g.edges[main].is_empty(), "main.rs imports nothing");
+    // known imports are found: a `use` group, a `super::` path, a path in an expression
+    for (from, to) in [
+        ("sim/runner.rs", "sim/log.rs"),
+        ("gnc/control/finite_time.rs", "gnc/control/controller.rs"),
+        ("model/plant/analytic.rs", "model/vehicle/mod.rs"),
+    ] {
+        assert!(g.edges[idx(from)].contains(&idx(to)), "{from} -> {to} not found");
+    }
 }
 
 #[test]

@@ -257,8 +257,8 @@ fn shards_merge_into_the_unsharded_sweep_byte_for_byte() {
     }
     // the same shards in memory, from the spec's text carried to another place (what a Python
     // worker does): the bytes of the shards' files, and merged, the unsharded sweep's
-    let source = ftauv::studies::sweep::job::Source::read(&spec).unwrap();
-    let carried: ftauv::studies::sweep::job::Source = serde_json::from_str(&serde_json::to_string(&source).unwrap()).unwrap();
+    let source = ftauv::studies::sweep::Source::read(&spec).unwrap();
+    let carried: ftauv::studies::sweep::Source = serde_json::from_str(&serde_json::to_string(&source).unwrap()).unwrap();
     let sw = Sweep::from_source(&carried).unwrap();
     let never = std::sync::atomic::AtomicBool::new(false);
     let mut parts = vec![];

@@ -41,41 +41,10 @@
 //! ([`crate::base::math::sig_v`], the observer's `sig_pair`) or on one `f64` ([`pow_pos`]), and every
 //! lane of each gives the same bits.
 
-use std::ops::{Add, BitAnd, BitOr, Div, Mul, Shl, Shr, Sub};
 use std::sync::OnceLock;
 
-use crate::base::simd::F4;
+use crate::base::simd::{F4, Real};
 
-/// What the algorithm needs of a number type: `f64` (one value) or
-/// [`crate::base::simd::F4`] (four lanes), with its bits as unsigned integers of the same width. The
-/// one implementation below, instantiated for both, does the same operations in each lane as on
-/// one `f64`: the same bits.
-pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> {
-    /// The bits (`u64` lane by lane).
-    type Bits: Copy
-        + Add<Output = Self::Bits>
-        + Sub<Output = Self::Bits>
-        + BitAnd<Output = Self::Bits>
-        + BitOr<Output = Self::Bits>
-        + Shr<u32, Output = Self::Bits>
-        + Shl<u32, Output = Self::Bits>;
-    /// `x` in every lane.
-    fn splat(x: f64) -> Self;
-    /// `b` in every lane.
-    fn splat_bits(b: u64) -> Self::Bits;
-    /// The bits of each lane.
-    fn to_bits(self) -> Self::Bits;
-    /// The number of each lane's bits.
-    fn from_bits(b: Self::Bits) -> Self;
-    /// `self * b + c` of each lane with one rounding ([`f64::mul_add`]).
-    fn mul_add(self, b: Self, c: Self) -> Self;
-    /// Per lane: `yes` where `a < b`, else `no`.
-    fn select_lt(a: Self, b: Self, yes: Self, no: Self) -> Self;
-    /// Per lane: `yes` where `a < b`, else `no` (bits).
-    fn select_lt_bits(a: Self, b: Self, yes: Self::Bits, no: Self::Bits) -> Self::Bits;
-    /// Per lane: `table[i]` (an index past the end reads the last entry).
-    fn gather(table: &[f64], i: Self::Bits) -> Self;
-}
 
 impl Real for f64 {
     type Bits = u64;

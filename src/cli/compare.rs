@@ -7,7 +7,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{Failure, Overrides};
+use super::shared::Failure;
+use super::overrides::Overrides;
 use crate::studies::compare::verdict;
 use crate::sim::experiment::{PlantKind, PlantSetup};
 use crate::model::plant::Coupling;
@@ -39,8 +40,8 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
     if !(a.open_loop_duration > 0.0 && a.open_loop_duration <= 1000.0) {
         return Err(Failure::Usage(anyhow::anyhow!("--open-loop-duration {} must lie in (0, 1000] s", a.open_loop_duration)));
     }
-    let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(&a.model)).map_err(super::experiment_failure)?;
-    setup.nominal().map_err(super::experiment_failure)?;
+    let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(&a.model)).map_err(super::shared::experiment_failure)?;
+    setup.nominal().map_err(super::shared::experiment_failure)?;
     let scenario = crate::sim::scenario::Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
     for mut s in [scenario.clone(), crate::studies::compare::disturbed(&scenario)] {
         a.overrides.apply(&mut s);
@@ -48,7 +49,7 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
         a.overrides.check_against(&s).map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
     }
     a.overrides.check().map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
-    let dir = crate::io::output::OutDir::open(&a.out).map_err(super::output_failure)?;
+    let dir = crate::io::output::OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     crate::errln!(
         "comparing the analytic and the MuJoCo plant (open loop at 10, 1, 0.1 ms; closed loop on {0}, {0}-disturbed) ...",
         scenario.name
@@ -75,12 +76,12 @@ fn run(
     scenario: &crate::sim::scenario::Scenario,
     a: &CompareArgs,
 ) -> Result<crate::studies::compare::CompareReport, Failure> {
-    crate::studies::compare::run(setup, scenario, a.open_loop_duration, |s| a.overrides.apply(s)).map_err(super::experiment_failure)
+    crate::studies::compare::run(setup, scenario, a.open_loop_duration, |s| a.overrides.apply(s)).map_err(super::shared::experiment_failure)
 }
 
 #[cfg(not(feature = "mujoco"))]
 fn run(_: &PlantSetup, _: &crate::sim::scenario::Scenario, _: &CompareArgs) -> Result<crate::studies::compare::CompareReport, Failure> {
-    Err(super::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
+    Err(super::shared::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
 }
 
 fn summary(r: &crate::studies::compare::CompareReport) -> String {

@@ -3,7 +3,7 @@
 
 use clap::Args;
 
-use super::Failure;
+use super::shared::Failure;
 use crate::gnc::control::gains::{Bounds, ObserverErrorBound};
 use crate::outputs::report;
 use crate::sim::scenario::Scenario;
@@ -38,7 +38,7 @@ pub fn gains(a: &GainsArgs) -> Result<(), Failure> {
         (None, Some(m)) => {
             crate::sim::experiment::PlantSetup::new(crate::sim::experiment::PlantKind::Analytic, crate::model::plant::Coupling::Callback, Some(m))
                 .and_then(|s| s.nominal())
-                .map_err(super::experiment_failure)?
+                .map_err(super::shared::experiment_failure)?
         }
         (None, None) => VehicleParams::kambara(),
     };

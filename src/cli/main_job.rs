@@ -6,7 +6,8 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{Failure, Overrides};
+use super::shared::Failure;
+use super::overrides::Overrides;
 use crate::sim::experiment::{PlantKind, PlantSetup};
 use crate::io::output::OutDir;
 use crate::model::plant::Coupling;
@@ -46,10 +47,10 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     }
     let coupling = a.coupling.unwrap_or(Coupling::Callback);
     let xfrc = kind == PlantKind::Mujoco && coupling == Coupling::Xfrc;
-    let cases = super::paper_cases(a.feasible_force, &a.overrides, xfrc)?;
-    let plant = PlantSetup::new(kind, coupling, Some(&a.model)).map_err(super::experiment_failure)?;
+    let cases = super::shared::paper_cases(a.feasible_force, &a.overrides, xfrc)?;
+    let plant = PlantSetup::new(kind, coupling, Some(&a.model)).map_err(super::shared::experiment_failure)?;
     let schemes = SchemeName::PAPER;
-    let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
+    let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     crate::errln!(
         "running {} schemes x {} cases on the {} plant ({}), {} s each ...",
         schemes.len(),
@@ -59,7 +60,7 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
         cases[0].scenario.duration_s
     );
     let t0 = std::time::Instant::now();
-    let (dir, outcomes) = super::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
+    let (dir, outcomes) = super::shared::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
     let elapsed = t0.elapsed();
     study::write(&dir, &cases, &outcomes).map_err(Failure::Runtime)?;
     // the interactive page: summary.md's table and every run's plots

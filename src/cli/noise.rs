@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::plant_args::PlantArgs;
-use super::{Failure, Overrides};
+use super::shared::Failure;
+use super::overrides::Overrides;
 use crate::studies::noise;
 use crate::io::output::OutDir;
 use crate::studies::noise_report::{self, NoiseReport};
@@ -42,14 +43,14 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     // are ideal
     let mut overrides = a.overrides.clone();
     let seed = overrides.sensor_seed.take();
-    let mut base = super::study_base(&a.scenario, &overrides)?;
+    let mut base = super::run::study_base(&a.scenario, &overrides)?;
     if let Some(s) = seed {
         base.sensors.seed = s;
     }
-    let schemes = super::scheme_names(&a.schemes, &noise::SCHEMES)?;
+    let schemes = super::shared::scheme_names(&a.schemes, &noise::SCHEMES)?;
     a.plant.check()?;
     let plant = a.plant.setup()?;
-    let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
+    let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     crate::errln!(
         "running {} schemes x {} sensor sets ({} runs of {} s) on the {} plant ...",
         schemes.len(),
@@ -59,7 +60,7 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
         plant.name()
     );
     let t0 = std::time::Instant::now();
-    let rows = noise::run(&plant, &schemes, &base).map_err(super::experiment_failure)?;
+    let rows = noise::run(&plant, &schemes, &base).map_err(super::shared::experiment_failure)?;
     let provenance = crate::io::provenance::Provenance::new(&(&plant, &base, &schemes, "noise"), None);
     let sensors = crate::gnc::sensors::SensorsConfig {
         seed: base.sensors.seed,
@@ -96,5 +97,5 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
         a.out.display(),
         if failed == 0 { ", manifest.json" } else { ", failure.json" }
     );
-    super::finish_study(dir, failures, rows.len())
+    super::shared::finish_study(dir, failures, rows.len())
 }

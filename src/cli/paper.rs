@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::plant_args::PlantArgs;
-use super::{Failure, Overrides};
+use super::shared::Failure;
+use super::overrides::Overrides;
 use crate::io::output::OutDir;
 use crate::studies::{paper_figures, paper_report};
 use crate::sim::registry::SchemeName;
@@ -55,13 +56,13 @@ const KAMBARA_THRUSTERS: &str = "models/kambara-thrusters.xml";
 /// file is there; `Ok(Err(why))` when the section is left out.
 fn thruster_model(a: &PaperArgs, plant: &crate::sim::experiment::PlantSetup) -> Result<Result<PathBuf, String>, Failure> {
     use crate::sim::experiment::{PlantKind, PlantSetup};
-    let studied = plant.nominal().map_err(super::experiment_failure)?;
+    let studied = plant.nominal().map_err(super::shared::experiment_failure)?;
     let explicit = a.thruster_model.is_some();
     let path = a.thruster_model.clone().unwrap_or_else(|| PathBuf::from(KAMBARA_THRUSTERS));
     let theirs =
         match PlantSetup::new(PlantKind::Analytic, crate::model::plant::Coupling::Callback, Some(&path)).and_then(|s| s.nominal()) {
             Ok(p) => p,
-            Err(e) if explicit => return Err(super::experiment_failure(e)),
+            Err(e) if explicit => return Err(super::shared::experiment_failure(e)),
             Err(e) => return Ok(Err(format!("the default thruster model could not be read ({e}); give --thruster-model FILE"))),
         };
     if theirs != studied {
@@ -78,14 +79,14 @@ fn thruster_model(a: &PaperArgs, plant: &crate::sim::experiment::PlantSetup) -> 
 /// `thrusters/thrusters.json`, the figure, and the markdown.
 fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<crate::sim::experiment::Outcome>, String), Failure> {
     use crate::outputs::report::thruster_report;
-    let cases = super::thruster_cases(&a.overrides, a.plant.needs_sampled_control())?;
+    let cases = super::shared::thruster_cases(&a.overrides, a.plant.needs_sampled_control())?;
     let mut args = a.plant.clone();
     args.model = Some(model.to_path_buf());
     args.vehicle = None;
     let plant = args.setup()?;
     crate::errln!("running the thruster section ({} cases) on the {} plant ...", cases.len(), plant.name());
     let schemes = [SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING, SchemeName::PID];
-    let (dir, outcomes) = super::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
+    let (dir, outcomes) = super::shared::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
     let labels: Vec<&str> = thruster_report::CASES.iter().map(|(l, _)| *l).collect();
     let rows = thruster_report::rows(&labels, &outcomes);
     let json = serde_json::json!({
@@ -111,7 +112,7 @@ fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<cr
 
 /// Run the study and write the report.
 pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
-    let cases = super::paper_cases(a.feasible_force, &a.overrides, a.plant.needs_sampled_control())?;
+    let cases = super::shared::paper_cases(a.feasible_force, &a.overrides, a.plant.needs_sampled_control())?;
     let plant = a.plant.setup()?;
     // the thruster section's model, checked before anything runs
     let thruster_plan = if a.no_thrusters {
@@ -129,13 +130,13 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         SchemeName::PASSIVE_OBSERVER_FT,
         SchemeName::PID,
     ];
-    let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
+    let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     crate::errln!(
         "running finite-time vs backstepping (the two other observer/law pairings and the PID baseline) in {} cases on the {} plant ...",
         cases.len(),
         plant.name()
     );
-    let (dir, outcomes) = super::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
+    let (dir, outcomes) = super::shared::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
     study::write(&dir, &cases, &outcomes).map_err(Failure::Runtime)?;
     let labels: Vec<(String, bool)> = cases.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
     let pairs = paper_report::pair(&labels, &outcomes);
@@ -171,7 +172,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     }
     crate::errln!("running the {} feasible cases again over {LONGER} times the horizon ...", long.len());
     let (dir, long_outcomes) =
-        super::run_study(dir, &plant, &[SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING], &long, a.overrides.strict_gains)?;
+        super::shared::run_study(dir, &plant, &[SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING], &long, a.overrides.strict_gains)?;
     let long_labels: Vec<(String, bool)> = long.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
     let long_pairs = paper_report::pair(&long_labels, &long_outcomes);
     let short: Vec<&paper_report::CaseResult> = long

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::Failure;
+use super::shared::Failure;
 use crate::sim::experiment::{PlantKind, PlantSetup};
 use crate::model::plant::Coupling;
 
@@ -47,9 +47,9 @@ impl PlantArgs {
     /// The plant setup (checks that the MuJoCo plant has a model file that exists).
     pub fn setup(&self) -> Result<PlantSetup, Failure> {
         self.check()?;
-        let setup = PlantSetup::new(self.plant, self.coupling(), self.model.as_deref()).map_err(super::experiment_failure)?;
+        let setup = PlantSetup::new(self.plant, self.coupling(), self.model.as_deref()).map_err(super::shared::experiment_failure)?;
         match &self.vehicle {
-            Some(v) => setup.with_vehicle_file(v).map_err(super::experiment_failure),
+            Some(v) => setup.with_vehicle_file(v).map_err(super::shared::experiment_failure),
             None => Ok(setup),
         }
     }

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::Failure;
+use super::shared::Failure;
 use crate::outputs::video::CameraMode;
 
 /// Arguments of `render`.
@@ -158,7 +158,9 @@ pub(super) use imp::write_png;
 mod imp {
     use std::path::Path;
 
-    use super::{Failure, RenderArgs, VideoFormat};
+    use crate::cli::shared::Failure;
+use super::RenderArgs;
+use super::VideoFormat;
     use crate::model::mujoco::{GlContext, Model, Renderer};
     use crate::io::output::OutDir;
     use crate::outputs::video::encode::{Encoder, Format};
@@ -194,7 +196,7 @@ mod imp {
         let shot = Shot::new(track, a.camera, &text, (c.0, c.1, c.2));
         let frames = frame_indices(track, a.fps, a.speed);
         debug_assert_eq!(frames.len(), n);
-        let dir = OutDir::open(out).map_err(super::super::output_failure)?;
+        let dir = OutDir::open(out).map_err(crate::cli::shared::output_failure)?;
         // a signal stops the render between frames, on this thread: the renderer and ffmpeg
         // are torn down here before the signal handler records the interruption and exits
         let stop = grace.stop_flag();
@@ -311,9 +313,10 @@ mod imp {
 
 #[cfg(not(feature = "mujoco"))]
 mod imp {
-    use super::{Failure, RenderArgs};
+    use crate::cli::shared::Failure;
+use super::RenderArgs;
 
     pub(super) fn render(_: &RenderArgs, _: &crate::outputs::video::track::Track, _: usize, _: &std::path::Path) -> Result<(), Failure> {
-        Err(super::super::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
+        Err(crate::cli::shared::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
     }
 }

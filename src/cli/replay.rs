@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::Failure;
+use super::shared::Failure;
 use super::plant_args::PlantArgs;
 use crate::model::disturbance::Disturbance;
 use crate::sim::experiment::PlantKind;
@@ -105,13 +105,13 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     init.omega = a.omega.unwrap_or(init.omega);
     let x0 = init.state().map_err(|e| Failure::Usage(e.into()))?;
     let setup = a.plant.setup()?;
-    let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
+    let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     let u = Uncertainty { delta: a.uncertainty, ..Uncertainty::default() };
-    let params = u.apply(&setup.nominal().map_err(super::experiment_failure)?).map_err(|e| Failure::Usage(e.into()))?;
+    let params = u.apply(&setup.nominal().map_err(super::shared::experiment_failure)?).map_err(|e| Failure::Usage(e.into()))?;
     let disturbance = if a.disturbance { Disturbance::paper() } else { Disturbance::off() };
     let rows = setup
         .with(&params, a.dt, t0, &x0, |p| replay(p, &log, disturbance))
-        .map_err(super::experiment_failure)?
+        .map_err(super::shared::experiment_failure)?
         .map_err(|e| Failure::Runtime(anyhow::anyhow!("replay on the {} plant: {e}", setup.name())))?;
     dir.put("trajectory.csv", |p| write_trajectory(p, &rows)).map_err(Failure::Runtime)?;
     let input_sha = log.sha256.clone();

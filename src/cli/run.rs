@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::plant_args::PlantArgs;
-use super::{Failure, Overrides};
+use super::shared::Failure;
+use super::overrides::Overrides;
 use crate::sim::experiment::{self, RunSpec};
 use crate::io::output::OutDir;
 use crate::outputs::report;
@@ -52,10 +53,10 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("results/{}-{}-{}", sc.name, a.plant.plant.name(), a.scheme.name())));
     let setup = a.plant.setup()?;
-    let spec = RunSpec::new(setup, &a.scheme, sc).map_err(super::experiment_failure)?;
-    super::warn_gains(&spec, a.overrides.strict_gains)?;
+    let spec = RunSpec::new(setup, &a.scheme, sc).map_err(super::shared::experiment_failure)?;
+    super::shared::warn_gains(&spec, a.overrides.strict_gains)?;
     // locked, and cleared of an earlier run's files, before the run starts
-    let dir = OutDir::open(&out).map_err(super::output_failure)?;
+    let dir = OutDir::open(&out).map_err(super::shared::output_failure)?;
     match experiment::run(&spec) {
         Ok(outcome) => {
             report::write_run(&outcome, &dir, Path::new("")).map_err(Failure::Runtime)?;
@@ -71,6 +72,16 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             crate::outln!("wrote {}/{{timeseries.csv, summary.json, scenario.toml, manifest.json}}", out.display());
             Ok(())
         }
-        Err(e) => Err(super::record_failure(dir, &spec, e)),
+        Err(e) => Err(super::shared::record_failure(dir, &spec, e)),
     }
+}
+
+/// A study's base scenario: `spec` with the overrides, and a force limit of 1000 N (where the
+/// paper's reference is feasible: it needs 600 N) unless `--limit-force` gives one.
+pub(crate) fn study_base(spec: &str, overrides: &Overrides) -> Result<crate::sim::scenario::Scenario, Failure> {
+    let mut base = scenario(spec, overrides)?;
+    if overrides.limit_force.is_none() {
+        base.limits.force_n = Some(1000.0);
+    }
+    Ok(base)
 }

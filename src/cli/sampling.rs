@@ -8,7 +8,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::plant_args::PlantArgs;
-use super::{Failure, Overrides};
+use super::shared::Failure;
+use super::overrides::Overrides;
 use crate::io::output::OutDir;
 use crate::studies::sampling_report::{self, SamplingReport};
 use crate::studies::sampling;
@@ -47,12 +48,12 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
             "`sampling` also runs the control continuously, which the xfrc coupling cannot: use --coupling callback"
         )));
     }
-    let base = super::study_base(&a.scenario, &a.overrides)?;
+    let base = super::run::study_base(&a.scenario, &a.overrides)?;
     let all: Vec<&str> = SchemeName::ALL.iter().map(|k| k.name()).collect();
-    let schemes = super::scheme_names(&a.schemes, &all)?;
+    let schemes = super::shared::scheme_names(&a.schemes, &all)?;
     a.plant.check()?;
     let plant = a.plant.setup()?;
-    let dir = OutDir::open(&a.out).map_err(super::output_failure)?;
+    let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     let variants = sampling::variants();
     crate::errln!(
         "running {} schemes x {} timings ({} runs of {} s) on the {} plant ...",
@@ -63,7 +64,7 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
         plant.name()
     );
     let t0 = std::time::Instant::now();
-    let rows = sampling::run(&plant, &schemes, &base).map_err(super::experiment_failure)?;
+    let rows = sampling::run(&plant, &schemes, &base).map_err(super::shared::experiment_failure)?;
     let thresholds = sampling::thresholds(&rows, &schemes);
     let provenance = crate::io::provenance::Provenance::new(&(&plant, &base, &schemes, "sampling"), None);
     let limits = serde_json::json!({
@@ -104,5 +105,5 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
         a.out.display(),
         if failed == 0 { ", manifest.json" } else { ", failure.json" }
     );
-    super::finish_study(dir, failures, rows.len())
+    super::shared::finish_study(dir, failures, rows.len())
 }

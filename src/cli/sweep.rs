@@ -14,7 +14,7 @@ use std::time::Instant;
 use anyhow::anyhow;
 use clap::Args;
 
-use super::Failure;
+use super::shared::Failure;
 use crate::studies::sweep::job::{Job, JobError, MAX_SHARDS, Opened, Resumed};
 use crate::studies::sweep::{self, Ended, Shard, Sweep};
 
@@ -217,7 +217,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
 fn job_failure(e: JobError) -> Failure {
     match e {
         JobError::Usage(m) => usage(m),
-        JobError::Output(e) => super::output_failure(e),
+        JobError::Output(e) => super::shared::output_failure(e),
         JobError::Io(e) => Failure::Runtime(e),
     }
 }

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::Failure;
+use super::shared::Failure;
 use super::overrides::Overrides;
 use crate::model::plant::Coupling;
 use crate::sim::registry::SchemeName;
@@ -109,7 +109,8 @@ mod imp {
     use std::sync::{Arc, Mutex};
     use std::time::{Duration, Instant};
 
-    use super::{Failure, ViewArgs};
+    use crate::cli::shared::Failure;
+use super::ViewArgs;
     use crate::sim::experiment::{PlantKind, PlantSetup, RunSpec, run_into};
     use crate::sim::log::Record;
     use crate::base::math::Quat;
@@ -183,8 +184,8 @@ mod imp {
         // used and dropped on this thread, which stops between frames (a process exit while
         // GLFW or Mesa is in use on another thread can crash in their teardown)
         let grace = crate::io::output::signals::Grace::register();
-        let setup = PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(&a.model)).map_err(super::super::experiment_failure)?;
-        let spec = RunSpec::new(setup, &a.scheme, sc).map_err(super::super::experiment_failure)?;
+        let setup = PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(&a.model)).map_err(crate::cli::shared::experiment_failure)?;
+        let spec = RunSpec::new(setup, &a.scheme, sc).map_err(crate::cli::shared::experiment_failure)?;
         let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
         let (w, h) = a.size;
         let title = format!("ftauv view: {}, {}, MuJoCo plant", a.scheme.name(), spec.scenario.name);
@@ -348,9 +349,10 @@ mod imp {
 
 #[cfg(not(feature = "mujoco"))]
 mod imp {
-    use super::{Failure, ViewArgs};
+    use crate::cli::shared::Failure;
+use super::ViewArgs;
 
     pub(super) fn view(_: &ViewArgs, _: crate::sim::scenario::Scenario) -> Result<(), Failure> {
-        Err(super::super::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
+        Err(crate::cli::shared::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
     }
 }

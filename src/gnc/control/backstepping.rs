@@ -33,7 +33,7 @@
 use nalgebra::{Matrix3, Matrix4x3, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-use super::GainError;
+use super::gains::GainError;
 use super::gains::check_positive;
 use crate::base::math::{Quat, skew};
 use crate::gnc::reference::RefSample;
@@ -228,7 +228,7 @@ impl crate::base::integrate::OdeState for Integrals {
     }
 }
 
-impl super::Controller for Backstepping {
+impl super::controller::Controller for Backstepping {
     type State = Integrals;
 
     /// The integrals start at zero.

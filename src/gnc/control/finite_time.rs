@@ -23,7 +23,7 @@
 
 use nalgebra::Vector3;
 
-use super::FiniteTimeGains;
+use super::gains::FiniteTimeGains;
 use super::discrete::{Discretization, Feedback};
 use crate::base::math::sig_v;
 use crate::gnc::reference::{Desired, Target};
@@ -202,7 +202,7 @@ impl FtLaws {
     }
 }
 
-impl super::Controller for FtLaws {
+impl super::controller::Controller for FtLaws {
     type State = ();
 
     fn init(&mut self, target0: &crate::gnc::reference::Target) {

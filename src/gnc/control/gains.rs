@@ -24,7 +24,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::Exponent;
+use super::exponent::Exponent;
 
 /// Parameters of the finite-time output-feedback scheme: controllers (46), (47), observer (42).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

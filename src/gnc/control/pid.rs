@@ -35,7 +35,7 @@ use crate::gnc::sensing::OutputMeasurement;
 use crate::model::vehicle::{VehicleParams, damping, restoring};
 use crate::base::wrench::Wrench;
 
-use super::Controller;
+use super::controller::Controller;
 
 /// Gains of the PID baseline (SI: `kp` 1/s^2, `kd` 1/s, `ki` 1/s^3, `kq` 1/s^2, `kw` 1/s,
 /// `i_max` m s).
@@ -58,7 +58,7 @@ pub struct PidGains {
 
 impl PidGains {
     /// Positive and finite, except `ki >= 0` (0: a PD) and `i_max > 0` (may be `inf`: no clamp).
-    pub fn validate(&self) -> Result<(), super::GainError> {
+    pub fn validate(&self) -> Result<(), super::gains::GainError> {
         use super::gains::check_positive;
         for (n, x) in [("pid.kp", self.kp), ("pid.kd", self.kd), ("pid.kq", self.kq), ("pid.kw", self.kw)] {
             check_positive(n, x)?;

@@ -11,7 +11,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Estimate, Observer, ObserverInit};
+use super::estimator::Estimate;
+use super::estimator::Observer;
+use super::estimator::ObserverInit;
 use crate::base::integrate::OdeState;
 use crate::gnc::sensing::OutputMeasurement;
 

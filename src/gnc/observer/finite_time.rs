@@ -13,7 +13,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Estimate, Observer, ObserverInit, ObserverState, ZModel};
+use super::estimator::Estimate;
+use super::estimator::Observer;
+use super::estimator::ObserverInit;
+use super::estimator::ObserverState;
+use super::estimator::ZModel;
 use crate::base::math::{Quat, sum_abs_pow};
 use crate::gnc::sensing::OutputMeasurement;
 use crate::model::vehicle::VehicleParams;

@@ -3,7 +3,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Estimate, Observer, ObserverInit};
+use super::estimator::Estimate;
+use super::estimator::Observer;
+use super::estimator::ObserverInit;
 use crate::gnc::sensing::FullMeasurement;
 
 /// The measured position and velocity, in place of an observer.

@@ -14,7 +14,7 @@ use crate::gnc::reference::Target;
 use crate::gnc::sensing::Measurement;
 use crate::base::wrench::Wrench;
 
-use super::Scheme;
+use super::system::Scheme;
 
 /// An observer and a controller as one scheme.
 #[derive(Clone, Debug)]

@@ -9,7 +9,12 @@ use nalgebra::Vector3;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::{SensorError, Timing, check, normal3, rotation, stream};
+use super::common::SensorError;
+use super::common::Timing;
+use super::common::check;
+use crate::base::rng::normal3;
+use super::common::rotation;
+use crate::base::rng::stream;
 use crate::base::math::Quat;
 
 /// `[sensors.attitude]`.

@@ -8,7 +8,11 @@
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::{SensorError, Timing, check, normal, stream};
+use super::common::SensorError;
+use super::common::Timing;
+use super::common::check;
+use crate::base::rng::normal;
+use crate::base::rng::stream;
 
 /// `[sensors.depth]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -13,7 +13,11 @@ use nalgebra::Vector3;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::{SensorError, Timing, check, normal3, stream};
+use super::common::SensorError;
+use super::common::Timing;
+use super::common::check;
+use crate::base::rng::normal3;
+use crate::base::rng::stream;
 
 /// `[sensors.gyro]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -17,7 +17,12 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::{SensorError, Timing, check, normal, normal3, stream};
+use super::common::SensorError;
+use super::common::Timing;
+use super::common::check;
+use crate::base::rng::normal;
+use crate::base::rng::normal3;
+use crate::base::rng::stream;
 
 /// `[sensors.position]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -38,7 +38,7 @@ pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, TomlError> {
             let (l, c) = line_col(text, s.start);
             let line = text.lines().nth(l - 1).unwrap_or("").trim();
             if unnamed && !line.is_empty() {
-                format!(" (line {l}, column {c}: `{}`)", super::shown(line))
+                format!(" (line {l}, column {c}: `{}`)", super::echo::shown(line))
             } else {
                 format!(" (line {l}, column {c})")
             }

@@ -24,6 +24,9 @@
 
 pub mod console;
 pub mod signals;
+mod names;
+pub use names::{FAILURE, IN_PROGRESS, LOCK, MANIFEST};
+use names::{failure_json, is_plain_rel};
 
 use std::fs::File;
 use std::io::{BufRead, Write};
@@ -34,14 +37,6 @@ use serde::Serialize;
 
 use crate::io::provenance::{GIT, sha256_hex};
 
-/// The lock file (never deleted: a lock must stay on one inode).
-pub const LOCK: &str = ".ftauv.lock";
-/// The list of files an unfinished run has written or started.
-pub const IN_PROGRESS: &str = ".ftauv-files";
-/// The completion marker.
-pub const MANIFEST: &str = "manifest.json";
-/// The record of a failed or interrupted run.
-pub const FAILURE: &str = "failure.json";
 const TMP_TAG: &str = ".ftauv-tmp-";
 /// Result files of ftauv's commands: found without a manifest or an in-progress list, they
 /// belong to a result this module did not write, and the directory is refused.
@@ -84,7 +79,7 @@ fn io<'a>(what: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> 
 
 /// A relative path made only of normal components (no `..`, no root).
 fn checked_rel(rel: &Path) -> Result<&Path, OutputError> {
-    if rel.as_os_str().is_empty() || !rel.components().all(|c| matches!(c, Component::Normal(_))) {
+    if !is_plain_rel(rel) {
         return Err(OutputError::BadName(rel.display().to_string()));
     }
     Ok(rel)
@@ -311,19 +306,6 @@ impl OutDir {
     }
 }
 
-/// The content of `failure.json`.
-fn failure_json(status: &str, error: &str, details: serde_json::Value) -> String {
-    let v = serde_json::json!({
-        "complete": false,
-        "status": status,
-        "error": error,
-        "details": details,
-        "version": env!("CARGO_PKG_VERSION"),
-        "git": GIT,
-        "command": crate::io::provenance::command_line(),
-    });
-    serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
-}
 
 impl Drop for OutDir {
     /// A directory dropped without [`OutDir::finish`] or [`OutDir::fail`] (an error returned

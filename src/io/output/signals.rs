@@ -122,10 +122,13 @@ pub(super) fn kept(keep: &[impl AsRef<str>], name: &str) -> bool {
 /// in-progress list that `keep` does not keep (and the directories that leaves empty); returns
 /// the kept files that are there.
 pub(super) fn clear_interrupted(root: &Path, keep: &[String]) -> (Vec<String>, usize) {
-    let list = std::fs::read_to_string(root.join(super::IN_PROGRESS)).unwrap_or_default();
+    let list = std::fs::read_to_string(root.join(super::names::IN_PROGRESS)).unwrap_or_default();
     let (mut left, mut removed) = (vec![], 0);
     for name in list.lines() {
-        let Ok(rel) = super::checked_rel(Path::new(name)) else { continue };
+        let rel = Path::new(name);
+        if !super::names::is_plain_rel(rel) {
+            continue;
+        }
         let p = root.join(rel);
         if !p.symlink_metadata().is_ok_and(|m| m.is_file()) {
             continue;
@@ -192,7 +195,7 @@ pub fn install() -> std::io::Result<()> {
             };
             for (r, keep) in &s.roots {
                 let (left, removed) = clear_interrupted(r, keep);
-                let json = super::failure_json(
+                let json = super::names::failure_json(
                     "interrupted",
                     &format!("interrupted by {name} before the command finished"),
                     serde_json::json!({
@@ -206,8 +209,8 @@ pub fn install() -> std::io::Result<()> {
                         },
                     }),
                 );
-                let _ = std::fs::write(r.join(super::FAILURE), json);
-                crate::errln!("interrupted by {name}: {} is incomplete (no {})", r.display(), super::MANIFEST);
+                let _ = std::fs::write(r.join(super::names::FAILURE), json);
+                crate::errln!("interrupted by {name}: {} is incomplete (no {})", r.display(), super::names::MANIFEST);
             }
             std::process::exit(128 + sig);
         }

@@ -6,7 +6,10 @@ use std::ptr::NonNull;
 use std::sync::Arc;
 
 use super::passive::{self, PassiveHook};
-use super::{MjError, Model, ffi, handlers};
+use super::error::MjError;
+use super::model::Model;
+use super::ffi;
+use super::handlers;
 
 /// Simulation state of one model (`mjData*`), owned.
 pub struct Data {

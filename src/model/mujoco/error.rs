@@ -60,3 +60,7 @@ pub enum MjError {
     #[error("MuJoCo data unusable after an earlier fatal error")]
     Poisoned,
 }
+
+/// The payload of an unwinding `mju_error` (raised by the error handler, caught by
+/// [`super::handlers::catch`]).
+pub struct MjFatal(pub String);

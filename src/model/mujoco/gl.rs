@@ -14,7 +14,7 @@
 use std::ffi::{CString, c_void};
 use std::marker::PhantomData;
 
-use super::MjError;
+use super::error::MjError;
 
 /// A missing library or a context that cannot be made.
 fn gl_error(message: String) -> MjError {

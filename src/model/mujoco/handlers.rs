@@ -16,11 +16,9 @@ use std::os::raw::c_char;
 use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
 use std::sync::OnceLock;
 
-use super::MjError;
+use super::error::{MjError, MjFatal};
 use super::ffi;
 
-/// The payload of an unwinding `mju_error`.
-pub struct MjFatal(pub String);
 
 thread_local! {
     static WARNINGS: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };

@@ -5,11 +5,13 @@ use std::os::raw::c_char;
 use std::path::Path;
 use std::ptr::NonNull;
 
-use super::{MjError, ffi, handlers};
+use super::error::MjError;
+use super::ffi;
+use super::handlers;
 
 /// A compiled MuJoCo model (`mjModel*`), owned.
 ///
-/// Read-only while any [`super::Data`] borrows it; the setters need `&mut self`.
+/// Read-only while any [`super::data::Data`] borrows it; the setters need `&mut self`.
 pub struct Model {
     ptr: NonNull<ffi::mjModel>,
     path: String,

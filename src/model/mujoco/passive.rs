@@ -163,7 +163,7 @@ pub unsafe extern "C-unwind" fn trampoline(m: *const ffi::mjModel, d: *mut ffi::
     // fatal error goes on unwinding to the `catch` around the MuJoCo call, as it would have
     // without the hook
     if let Err(p) = catch_unwind(AssertUnwindSafe(|| hook.passive(&mut stage))) {
-        if p.is::<super::handlers::MjFatal>() {
+        if p.is::<super::error::MjFatal>() {
             resume_unwind(p);
         }
         HOOK_PANIC.with(|h| *h.borrow_mut() = Some(p));

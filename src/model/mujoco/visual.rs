@@ -13,7 +13,11 @@ use std::ffi::CString;
 use std::sync::Arc;
 
 use super::gl::GlContext;
-use super::{Data, MjError, Model, ffi, handlers};
+use super::data::Data;
+use super::error::MjError;
+use super::model::Model;
+use super::ffi;
+use super::handlers;
 
 /// Something drawn into the scene besides the model, in world coordinates (m); colours RGBA in
 /// `[0, 1]`.

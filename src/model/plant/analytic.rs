@@ -17,7 +17,13 @@ use crate::base::integrate::{self, RK4, Tableau};
 use crate::model::vehicle::{VehicleParams, accelerations};
 use crate::base::wrench::Wrench;
 
-use super::{Clock, Plant, PlantError, PlantState, StageInput, check_new_state, check_state};
+use super::clock::Clock;
+use super::interface::Plant;
+use super::interface::PlantError;
+use crate::base::state::PlantState;
+use super::interface::StageInput;
+use super::interface::check_new_state;
+use super::interface::check_state;
 
 /// `x_dot` with the current `c` at time `t` (the relative-velocity form of [`crate::model::current`]).
 #[inline]

@@ -50,9 +50,16 @@ use crate::model::vehicle::VehicleParams;
 use crate::base::wrench::Wrench;
 
 use super::mjcf::{self, Layout};
-use super::{
-    Clock, Coupling, Plant, PlantError, PlantState, StageForces, StageInput, TermWrenches, check_new_state, check_state,
-};
+use super::clock::Clock;
+use super::interface::Coupling;
+use super::interface::Plant;
+use super::interface::PlantError;
+use crate::base::state::PlantState;
+use super::interface::StageForces;
+use super::interface::StageInput;
+use super::terms::TermWrenches;
+use super::interface::check_new_state;
+use super::interface::check_state;
 
 /// MuJoCo rigid body + Rust hydrodynamics.
 pub struct MujocoPlant {

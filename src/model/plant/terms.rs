@@ -11,7 +11,8 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::{PlantState, StageForces};
+use crate::base::state::PlantState;
+use super::interface::StageForces;
 use crate::model::hydro::Hydro;
 use crate::model::vehicle::{VehicleParams, accelerations, coriolis_of, gravity_wrench};
 use crate::base::wrench::Wrench;

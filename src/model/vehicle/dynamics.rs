@@ -16,7 +16,7 @@
 
 use nalgebra::Vector3;
 
-use super::VehicleParams;
+use super::params::VehicleParams;
 use crate::base::math::Quat;
 use crate::base::wrench::Wrench;
 

@@ -10,7 +10,8 @@ use std::path::Path;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::{ParamError, VehicleParams};
+use super::params::ParamError;
+use super::params::VehicleParams;
 
 /// The file's content.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

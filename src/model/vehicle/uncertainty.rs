@@ -22,7 +22,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::VehicleParams;
+use super::params::VehicleParams;
 
 /// How the true plant differs from the nominal model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -6,9 +6,8 @@
 //! The 3-D plot shows the paper's NED position with height `-z` up.
 
 use std::path::Path;
-use std::sync::OnceLock;
 
-use anyhow::{Context, anyhow};
+use anyhow::Context;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -16,32 +15,10 @@ use nalgebra::Vector3;
 
 use super::fine;
 use super::style::{self, Dash, Line};
+pub use super::style::ensure_font;
+pub(crate) use super::style::plot_err;
 use crate::sim::log::{Log, Sample};
 use crate::gnc::reference::Reference;
-
-const FONT_PATHS: [&str; 2] = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/dejavu/DejaVuSans.ttf"];
-
-static FONT: OnceLock<Result<&'static [u8], String>> = OnceLock::new();
-
-/// Register the font once (for plotters' text layout, and for the rasteriser of the PNGs).
-pub fn ensure_font() -> anyhow::Result<()> {
-    font_bytes().map(|_| ())
-}
-
-/// The font file's bytes (read and registered once).
-pub(crate) fn font_bytes() -> anyhow::Result<&'static [u8]> {
-    FONT.get_or_init(|| {
-        let candidates: Vec<String> = std::env::var("FTAUV_FONT").ok().into_iter().chain(FONT_PATHS.iter().map(|s| s.to_string())).collect();
-        let bytes = candidates.iter().find_map(|p| std::fs::read(p).ok()).ok_or_else(|| {
-            format!("figures need the DejaVu Sans font: apt-get install -y fonts-dejavu-core (or set FTAUV_FONT to a .ttf file); looked in {}", candidates.join(", "))
-        })?;
-        let font: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-        plotters::style::register_font("sans-serif", FontStyle::Normal, font).map_err(|_| "the font file is not a usable TrueType font".to_string())?;
-        Ok(font)
-    })
-    .clone()
-    .map_err(|e| anyhow!(e))
-}
 
 /// At most `n` samples of a log, evenly spaced (the last included).
 pub fn thin(log: &Log, n: usize) -> Vec<Sample> {
@@ -96,9 +73,6 @@ pub(crate) fn at_size(svg: &str, size: (u32, u32), scale: u32) -> String {
     svg.replacen(&drawn, &format!("<svg width=\"{}\" height=\"{}\"", size.0, size.1), 1)
 }
 
-pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("drawing failed: {e:?}")
-}
 
 /// Draw a figure into `path`: always as SVG (plotters' SVG backend), written as it is for `.svg`
 /// and rasterised by resvg for anything else (PNG, anti-aliased, [`super::raster`]): the PNG is

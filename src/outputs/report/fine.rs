@@ -242,7 +242,7 @@ pub(crate) fn legend<DB: DrawingBackend>(
                     plotters::style::text_anchor::VPos::Center,
                 )),
             ))
-            .map_err(super::figures::plot_err)?;
+            .map_err(super::style::plot_err)?;
         }
     }
     Ok(())

@@ -3,7 +3,7 @@
 //! line seemed to exceed its limit in `fig07_control.png`) and leaves jagged spurs at sharp
 //! turns; the SVG has neither, and resvg renders it as a browser would.
 //!
-//! Text uses the figures' font (DejaVu Sans, as [`super::figures::ensure_font`] reads it) for the generic
+//! Text uses the figures' font (DejaVu Sans, as [`super::style::ensure_font`] reads it) for the generic
 //! `sans-serif` family plotters writes; no system font is read, so the bytes of a PNG depend only
 //! on its SVG and the font file.
 
@@ -15,7 +15,7 @@ use anyhow::{Context, anyhow};
 static FONTS: OnceLock<Arc<resvg::usvg::fontdb::Database>> = OnceLock::new();
 
 fn fonts() -> anyhow::Result<Arc<resvg::usvg::fontdb::Database>> {
-    let bytes = super::figures::font_bytes()?;
+    let bytes = super::style::font_bytes()?;
     Ok(FONTS
         .get_or_init(|| {
             let mut db = resvg::usvg::fontdb::Database::new();

@@ -6,7 +6,10 @@
 //! deficiencies). A scheme this table does not know (a user's own) gets a colour from its name,
 //! the same in every figure.
 
-use plotters::style::RGBColor;
+use std::sync::OnceLock;
+
+use anyhow::anyhow;
+use plotters::style::{FontStyle, RGBColor};
 
 /// The reference `r_d` (51), and the limits drawn in a panel.
 pub const REFERENCE: RGBColor = RGBColor(0, 0, 0);
@@ -178,4 +181,33 @@ mod tests {
         assert_eq!(Dash::Solid.dasharray(2.0), None);
         assert_eq!(Dash::Dashed.dasharray(2.0).as_deref(), Some("8 5"));
     }
+}
+
+const FONT_PATHS: [&str; 2] = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/dejavu/DejaVuSans.ttf"];
+
+static FONT: OnceLock<Result<&'static [u8], String>> = OnceLock::new();
+
+/// Register the font once (for plotters' text layout, and for the rasteriser of the PNGs).
+pub fn ensure_font() -> anyhow::Result<()> {
+    font_bytes().map(|_| ())
+}
+
+/// The font file's bytes (read and registered once).
+pub(crate) fn font_bytes() -> anyhow::Result<&'static [u8]> {
+    FONT.get_or_init(|| {
+        let candidates: Vec<String> = std::env::var("FTAUV_FONT").ok().into_iter().chain(FONT_PATHS.iter().map(|s| s.to_string())).collect();
+        let bytes = candidates.iter().find_map(|p| std::fs::read(p).ok()).ok_or_else(|| {
+            format!("figures need the DejaVu Sans font: apt-get install -y fonts-dejavu-core (or set FTAUV_FONT to a .ttf file); looked in {}", candidates.join(", "))
+        })?;
+        let font: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+        plotters::style::register_font("sans-serif", FontStyle::Normal, font).map_err(|_| "the font file is not a usable TrueType font".to_string())?;
+        Ok(font)
+    })
+    .clone()
+    .map_err(|e| anyhow!(e))
+}
+
+/// A drawing backend's error as ours.
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing failed: {e:?}")
 }

@@ -18,7 +18,10 @@ use crate::sim::log::{Log, Sample};
 
 pub mod online;
 pub mod roughness;
+pub mod tail;
 pub mod thruster_usage;
+pub use tail::TAIL_S;
+pub(crate) use tail::tail_from;
 use crate::sim::metrics::roughness::Roughness;
 
 /// Settle times (s) for the thresholds; `None` = not settled within the run (not below
@@ -103,8 +106,6 @@ pub struct Metrics {
     pub thrusters: Option<crate::sim::metrics::thruster_usage::ThrusterUsage>,
 }
 
-/// Length of the tail window (s).
-pub const TAIL_S: f64 = 20.0;
 
 /// The longest hold a settle time needs (s).
 pub const HOLD_S: f64 = 10.0;
@@ -166,10 +167,6 @@ impl Settle {
     }
 }
 
-/// The first time of the tail window of a run that ends at `end`.
-pub(crate) fn tail_from(end: f64) -> f64 {
-    end - TAIL_S - 1e-9
-}
 
 /// Sum, count and maximum of the six norms over the tail.
 #[derive(Clone, Copy, Debug)]

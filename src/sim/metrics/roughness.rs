@@ -107,7 +107,7 @@ impl RoughnessAcc {
     /// For a signal whose last sample is at `end` (s).
     pub fn new(end: f64) -> Self {
         RoughnessAcc {
-            tail_from: crate::sim::metrics::tail_from(end),
+            tail_from: crate::sim::metrics::tail::tail_from(end),
             first: None,
             prev: None,
             tail_t: None,

@@ -11,7 +11,7 @@
 
 use serde::Serialize;
 
-use super::TOLERANCES;
+use super::tolerances::TOLERANCES;
 use crate::sim::experiment::{self, ExperimentError, Outcome, PlantKind, PlantSetup, RunSpec};
 use crate::sim::metrics::Metrics;
 use crate::model::plant::Coupling;

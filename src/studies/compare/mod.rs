@@ -16,88 +16,16 @@
 pub mod closed_loop;
 pub mod open_loop;
 mod report;
+mod verdict;
+mod tolerances;
 
 pub use closed_loop::{ClosedLoopComparison, MetricDiff};
 pub use open_loop::{Breakdown, OpenLoopComparison, TermDiff};
 pub use report::write;
 
-/// How the tables print a tolerance check: `yes`, `NO`, or `-` where none applies.
-pub fn verdict(within: Option<bool>) -> &'static str {
-    within.map_or("-", |b| if b { "yes" } else { "NO" })
-}
-
-use serde::Serialize;
+pub use verdict::*;
 
 use crate::io::provenance::Provenance;
-
-/// The agreement the two plants must reach.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Tolerances {
-    /// Step of the open-loop check (s).
-    pub dt: f64,
-    /// Duration of the open-loop check (s).
-    pub duration_s: f64,
-    /// `callback`: maximum position difference (m).
-    pub callback_pos_m: f64,
-    /// `callback`: maximum attitude difference (rad).
-    pub callback_att_rad: f64,
-    /// `xfrc`: maximum position difference (m).
-    pub xfrc_pos_m: f64,
-    /// Closed loop: relative tolerance of settle times and tail errors.
-    pub closed_loop_rel: f64,
-    /// Closed loop: absolute tolerance (s or m), when larger.
-    pub closed_loop_abs: f64,
-}
-
-/// The issue's tolerances.
-pub const TOLERANCES: Tolerances = Tolerances {
-    dt: 1e-3,
-    duration_s: 20.0,
-    callback_pos_m: 1e-4,
-    callback_att_rad: 1e-4,
-    xfrc_pos_m: 1e-2,
-    closed_loop_rel: 0.05,
-    closed_loop_abs: 1e-3,
-};
-
-/// Everything `compare` measured (`compare.json`).
-#[derive(Clone, Debug, Serialize)]
-pub struct CompareReport {
-    /// The tolerances held against.
-    pub tolerances: Tolerances,
-    /// The scenario compared (and its `-disturbed` variant).
-    pub scenario: String,
-    /// Couplings left out, with the reason.
-    pub skipped: Vec<Skipped>,
-    /// Open-loop differences per coupling and dt.
-    pub open_loop: Vec<OpenLoopComparison>,
-    /// Closed-loop metrics per scheme, scenario and coupling.
-    pub closed_loop: Vec<ClosedLoopComparison>,
-    /// Per-term breakdown per coupling (at dt = 1 ms).
-    pub breakdown: Vec<Breakdown>,
-    /// Whether every tolerance holds.
-    pub all_within_tolerance: bool,
-    /// What produced it.
-    pub provenance: Provenance,
-}
-
-/// A coupling left out of the comparison, and why.
-#[derive(Clone, Debug, Serialize)]
-pub struct Skipped {
-    /// The coupling.
-    pub coupling: crate::model::plant::Coupling,
-    /// Why it cannot simulate this vehicle.
-    pub reason: String,
-}
-
-/// The scenario with the Sec. V-B disturbance switched on (at its own scale), named
-/// `NAME-disturbed`: for `paper`, exactly `paper-disturbed`.
-pub fn disturbed(s: &crate::sim::scenario::Scenario) -> crate::sim::scenario::Scenario {
-    let mut d = s.clone();
-    d.name = format!("{}-disturbed", s.name);
-    d.disturbance.enabled = true;
-    d
-}
 
 /// Run the whole comparison for the model of `setup` (a MuJoCo setup) and `scenario` (Sec. V's
 /// `paper` for Kambara): open loop over `duration_s` (20 s in the issue) from the scenario's

@@ -4,7 +4,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::TOLERANCES;
+use super::tolerances::TOLERANCES;
 use crate::model::disturbance::Disturbance;
 use crate::sim::experiment::{ExperimentError, PlantKind, PlantSetup};
 use crate::model::plant::{Coupling, PlantError, PlantState, StageForces, StageInput};

@@ -2,7 +2,8 @@
 
 use std::fmt::Write as _;
 
-use super::{CompareReport, verdict};
+use super::verdict::CompareReport;
+use super::tolerances::verdict;
 use crate::io::output::OutDir;
 use crate::outputs::report::figures::{Panel, panels, paths_3d};
 use crate::outputs::report::style::{Line, component, other_colour};

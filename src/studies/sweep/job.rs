@@ -17,10 +17,14 @@ use std::sync::atomic::AtomicBool;
 
 use anyhow::anyhow;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
+use super::rows;
 use super::aggregate::Aggregate;
-use super::{Ended, Logs, Shard, Sweep, SweepError};
+use super::verify;
+use super::engine::Ended;
+use super::engine::Logs;
+use super::engine::Shard;
+use super::engine::Sweep;
 use crate::sim::experiment::{ExperimentError, Outcome, RunSpec};
 use crate::io::output::{OutDir, OutputError};
 
@@ -92,14 +96,14 @@ pub enum Opened<'a> {
     Complete,
 }
 
-/// `runs.csv` and `runs.digest`, written together block by block ([`super::RowSink`]).
+/// `runs.csv` and `runs.digest`, written together block by block ([`super::engine::RowSink`]).
 struct Writer {
     runs: File,
     digest: File,
     chain: super::digest::Chain,
 }
 
-impl super::RowSink for Writer {
+impl super::engine::RowSink for Writer {
     fn rows(&mut self, block: &[u8]) -> std::io::Result<()> {
         self.runs.write_all(block)?;
         self.runs.flush()?;
@@ -349,7 +353,7 @@ impl<'a> Job<'a> {
                     )));
                 }
             }
-            super::run(sw, ids, from, writer, stop, logs, progress)
+            super::engine::run(sw, ids, from, writer, stop, logs, progress)
                 .map_err(|e| JobError::Io(anyhow!("writing {}: {e}", out.display())))
         };
         match threads {
@@ -435,10 +439,10 @@ pub struct Part {
 }
 
 /// The shards' rows merged into `out`: what the unsharded sweep writes, `manifest.json` aside
-/// (it records the command). Each shard is checked by [`super::merge_rows`] (every row verified,
+/// (it records the command). Each shard is checked by [`merge_rows`] (every row verified,
 /// `recheck` of each shard's rows run again); returns the aggregates and the rows re-run.
 pub fn merge(sw: &Sweep, out: &Path, parts: &[Part], recheck: usize) -> Result<(Aggregate, usize), JobError> {
-    let (merged, rechecked) = super::merge_rows(sw, parts, recheck).map_err(JobError::Usage)?;
+    let (merged, rechecked) = merge_rows(sw, parts, recheck).map_err(JobError::Usage)?;
     let dir = OutDir::open(out)?;
     let json = sw.sweep_json(None);
     dir.put_bytes("sweep.json", json.as_bytes()).map_err(JobError::Io)?;
@@ -508,7 +512,7 @@ pub fn shard_rows(
 ) -> Result<Option<(String, Vec<u8>)>, JobError> {
     let ids = sw.ids(Some(shard));
     let mut rows = sw.header();
-    let work = |rows: &mut Vec<u8>| super::run(sw, &ids, 0, rows, stop, None, |_| {});
+    let work = |rows: &mut Vec<u8>| super::engine::run(sw, &ids, 0, rows, stop, None, |_| {});
     let ended = match threads {
         Some(n) => pool(n)?.install(|| work(&mut rows)),
         None => work(&mut rows),
@@ -517,41 +521,47 @@ pub fn shard_rows(
     Ok((ended == Ended::Complete).then(|| (sw.sweep_json(Some(shard)), rows)))
 }
 
-/// A sweep's inputs as text: the spec file's text, the base scenario file's text (when the
-/// spec names a file, not a preset), and the directory the spec's relative paths (the model)
-/// are relative to, made absolute. What a worker needs to set up the same sweep in another
-/// process; on another machine the model file must be at the same path (its hash is in
-/// `sweep.json`, so a different file is refused at merge).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Source {
-    /// The spec file's text.
-    pub spec_toml: String,
-    /// The base scenario file's text, if the spec names a file.
-    pub scenario_toml: Option<String>,
-    /// The spec file's directory.
-    pub dir: PathBuf,
-}
-
-impl Source {
-    /// Read the spec file `path` and the scenario file it names (if any).
-    pub fn read(path: &Path) -> Result<Self, SweepError> {
-        let ferr = |p: &Path, message: String| super::SpecError::File { path: p.display().to_string(), message };
-        let spec_toml = crate::io::input::files::read_text(path, crate::io::input::MAX_TOML_BYTES, "sweep spec")
-            .map_err(|e| ferr(path, e.message))?;
-        let spec = super::SweepSpec::from_toml(&spec_toml).map_err(|m| ferr(path, m))?;
-        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let dir = std::path::absolute(dir).map_err(|e| ferr(path, format!("its directory: {e}")))?;
-        let scenario_toml = if crate::sim::scenario::PRESETS.contains(&spec.scenario.as_str()) {
-            None
-        } else {
-            let p = super::resolve(&dir, Path::new(&spec.scenario));
-            Some(crate::io::input::files::read_text(&p, crate::io::input::MAX_TOML_BYTES, "scenario file").map_err(|e| {
-                SweepError::Scenario(crate::sim::scenario::ScenarioError::Parse {
-                    path: p.display().to_string(),
-                    error: crate::io::input::TomlError(e.message),
-                })
-            })?)
+/// The rows of the shards' `runs.csv` files merged into unit order of the unsharded sweep, and
+/// how many rows were run again. Every shard must be one of `1..=N` of this sweep, present once,
+/// and complete, each row verified ([`verify::complete_rows`]) and `recheck` of its rows run
+/// again ([`verify::recheck`]).
+pub fn merge_rows(sweep: &Sweep, parts: &[Part], recheck: usize) -> Result<(Vec<u8>, usize), String> {
+    let Some(n) = parts.first().map(|p| p.shard.n) else { return Err("no shard given".into()) };
+    let mut have = vec![None; n];
+    let mut rechecked = 0;
+    for (i, p) in parts.iter().enumerate() {
+        let sh = p.shard;
+        if sh.n != n {
+            return Err(format!("shard {}/{} is of a {}-way split, the first of a {n}-way split", sh.k, sh.n, sh.n));
+        }
+        if have[sh.k - 1].is_some() {
+            return Err(format!("shard {}/{} is given twice", sh.k, sh.n));
+        }
+        have[sh.k - 1] = Some(i);
+        let ids = sweep.ids(Some(sh));
+        let carried = match &p.digest {
+            Some(d) => verify::Carried::Disk(d.as_deref()),
+            None => verify::Carried::Memory,
         };
-        Ok(Source { spec_toml, scenario_toml, dir })
+        let bad = |e: String| format!("shard {}/{n}: runs.csv: {e}", sh.k);
+        verify::complete_rows(sweep, Some(sh), &ids, &p.runs, carried).map_err(bad)?;
+        let want = ids.len() * sweep.templates.len();
+        rechecked += verify::recheck(sweep, &ids, &p.runs, want, recheck).map_err(bad)?.len();
     }
+    if let Some(k) = have.iter().position(Option::is_none) {
+        return Err(format!("shard {}/{n} is missing", k + 1));
+    }
+    let header = sweep.header();
+    let s = sweep.templates.len();
+    // each shard's rows, in its own order
+    let mut lines: Vec<std::iter::Skip<_>> =
+        have.iter().map(|i| rows::complete_lines(&parts[i.expect("checked")].runs).skip(1)).collect();
+    let mut out = header;
+    for i in 0..sweep.spec.draws {
+        let it = &mut lines[i % n];
+        for _ in 0..s {
+            out.extend_from_slice(it.next().ok_or("a shard ran out of rows")?);
+        }
+    }
+    Ok((out, rechecked))
 }

@@ -22,7 +22,9 @@ use rand::seq::index::sample;
 use rayon::prelude::*;
 
 use super::digest::{self, Chain};
-use super::{Shard, Sweep, rows};
+use super::engine::Shard;
+use super::engine::Sweep;
+use super::rows;
 
 /// How the rows being checked were carried.
 #[derive(Clone, Copy, Debug)]
