@@ -8,7 +8,10 @@
 use std::process::Command;
 
 fn git(args: &[&str]) -> Option<String> {
-    let out = Command::new("git").args(args).output().ok()?;
+    // GIT_OPTIONAL_LOCKS=0: `git status` must not refresh (rewrite) .git/index, which this script
+    // watches: a rewrite would make every later cargo call (the wheel's build, the next test run)
+    // run this script again and recompile the crate
+    let out = Command::new("git").args(args).env("GIT_OPTIONAL_LOCKS", "0").output().ok()?;
     out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 

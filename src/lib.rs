@@ -13,30 +13,33 @@
 //! - `r`: position of the B origin in I. `q = [eta, eps]` (scalar first): attitude, B -> I.
 //!   `v`, `omega`: body-frame velocities. `tau = [tau1; tau2]`: body-frame force and moment.
 //!
-//! ## One step of the closed loop ([`runner`])
-//! sense (`r, q, omega`; [`sensing`]) -> observe ([`observer`]) -> reference ([`reference`](mod@reference)) ->
-//! control ([`control`], [`scheme`]) -> saturate ([`control::saturation`]) -> disturb
-//! ([`disturbance`]) -> plant step ([`plant`]) -> log ([`log`]); then [`metrics`] and
-//! [`report`] read the log.
+//! ## One step of the closed loop ([`sim::runner`])
+//! sense (`r, q, omega`; [`gnc::sensing`], [`gnc::sensors`]) -> observe ([`gnc::observer`]) ->
+//! reference ([`gnc::reference`]) -> control ([`gnc::control`], [`gnc::scheme`]) -> saturate
+//! ([`gnc::control::saturation`]) or allocate to thrusters ([`gnc::actuation`]) -> disturb
+//! ([`model::disturbance`]) -> plant step ([`model::plant`]) -> record ([`sim::log`] or the
+//! online [`sim::metrics`]); then [`outputs`] write what was recorded.
 //!
-//! ## Map
-//! - the paper's algebra and model: [`math`], [`vehicle`], [`reference`](mod@reference), [`disturbance`];
-//! - past the paper: the ocean [`current`] (both plants), the thrusters and their allocation
-//!   ([`actuation`]), the [`sensors`];
-//! - laws and observers: [`control`] (finite-time (35)/(39)/(46)/(47), backstepping (48)/(49),
-//!   gains of Theorems 1, 2, 4, saturation, the explicit and implicit sampled laws), [`observer`] ((42)-(44), (50)), [`scheme`] (their
-//!   pairings as continuous-time systems);
-//! - the vehicle state: [`state`]; plants: [`plant`] (analytic RK4; MuJoCo with the plugin [`hydro`] and the frame mapping
-//!   [`frames`]), [`integrate`]; the MuJoCo C API behind safe wrappers: `mujoco` (feature
-//!   `mujoco`, the only `unsafe` code);
-//! - experiments: [`scenario`] (Sec. V as data), [`experiment`] (one run), [`study`] (several runs
-//!   in parallel), [`sweep`] (Monte Carlo sweeps: paired draws, streamed rows, resume, shards,
-//!   aggregates), [`sampling`] (every scheme across control rates and plant steps), [`input`] (capped, strictly parsed input files), [`compare`] (the two plants against each other), [`replay`] (a recorded wrench
-//!   through a plant), [`feasibility`], [`provenance`];
-//! - outputs: [`log`], [`metrics`] (from a log, or online as a run goes; with the control's [`roughness`]), [`report`] (CSV, JSON, tables, figures, the paper's report),
-//!   [`output`] (locked, atomically written output directories with a completion manifest),
-//!   [`video`] (a run drawn by MuJoCo's renderer: `render` into MP4/GIF, `view` live);
-//!   the command line: [`cli`].
+//! ## Layers
+//! The modules are layers; a module imports only its own layer and those below it, and no two
+//! files import each other, directly or around a circle (`tests/layers.rs` reads the imports
+//! from the code and holds both rules):
+//!
+//! 1. [`base`]: the algebra and numerics (quaternions, `sig^a`, the SIMD lane type, random
+//!    streams, the state of (24)-(25), the wrench, the frame mapping, the integrator);
+//! 2. [`io`]: strictly parsed, capped input files; locked, atomically written output
+//!    directories; the console; provenance;
+//! 3. [`model`]: the vehicle, hydrodynamics, the current, the disturbance, the two plants, and
+//!    the MuJoCo C API behind safe wrappers (feature `mujoco`, the only `unsafe` code);
+//! 4. [`gnc`]: measurements and sensors, the reference, observers, control laws, actuation,
+//!    schemes (observer and law pairings), feasibility;
+//! 5. [`sim`]: scenarios as data, the scheme registry (the one name type, [`sim::registry::SchemeName`]),
+//!    the closed-loop runner, its log and metrics, one experiment, the SIMD lanes' loop;
+//! 6. [`outputs`]: CSV and JSON, tables, figures, HTML, video;
+//! 7. [`studies`]: the paper's comparison, the plants compared, replay, sampling, noise, sweeps;
+//! 8. [`cli`]: the command line.
+//!
+//! What a script needs is in [`prelude`].
 #![warn(missing_docs)]
 // the FFI lives in `mujoco` alone; everywhere else unsafe code is an error
 #![deny(unsafe_code)]
@@ -51,3 +54,22 @@ pub mod sim;
 pub mod outputs;
 pub mod studies;
 pub mod cli;
+
+/// What a script or a new scheme needs, in one import: `use ftauv::prelude::*;`.
+///
+/// A scenario ([`Scenario`], a preset or a file), a vehicle ([`VehicleParams`]), a plant set-up
+/// ([`PlantSetup`]: analytic or MuJoCo, its model and vehicle files), one run ([`RunSpec`],
+/// [`run`], its [`Outcome`]), a scheme of your own ([`Scheme`], [`Composed`], [`Controller`],
+/// [`Observer`], registered by name with [`register`] or [`register_with_gains`] and named by
+/// [`SchemeName`]), and a Monte Carlo sweep ([`SweepSpec`], [`Sweep`]).
+pub mod prelude {
+    pub use crate::gnc::control::Controller;
+    pub use crate::gnc::observer::{Estimate, Observer, ObserverInit};
+    pub use crate::gnc::scheme::{Composed, Scheme};
+    pub use crate::model::plant::Coupling;
+    pub use crate::model::vehicle::VehicleParams;
+    pub use crate::sim::experiment::{ExperimentError, Outcome, PlantKind, PlantSetup, RunSpec, run};
+    pub use crate::sim::registry::{SchemeName, register, register_with_gains};
+    pub use crate::sim::scenario::Scenario;
+    pub use crate::studies::sweep::{Sweep, SweepSpec};
+}

@@ -63,9 +63,9 @@ fn the_explicit_discretisation_chatters_as_measured() {
     assert!(h.metrics.saturated_fraction.force > 0.98 && h.metrics.roughness.chatters());
     // the other laws do not chatter at 1 kHz either way (one discretisation)
     for s in [SchemeName::FT_STATE, SchemeName::BACKSTEPPING] {
-        let o = outcome(s, sampled(1000.0, Discretization::Explicit));
+        let o = outcome(s.clone(), sampled(1000.0, Discretization::Explicit));
         assert!(o.metrics.roughness.force.tv_per_s_tail < 90.0, "{s:?}: {}", o.metrics.roughness.force.tv_per_s_tail);
-        let i = outcome(s, sampled(1000.0, Discretization::Implicit));
+        let i = outcome(s.clone(), sampled(1000.0, Discretization::Implicit));
         if s == SchemeName::BACKSTEPPING {
             assert_eq!(o.log.records, i.log.records, "backstepping has one discretisation");
         }

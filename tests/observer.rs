@@ -75,8 +75,8 @@ fn output_feedback_is_blind_to_velocity_end_to_end() {
     for scheme in
         [SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING, SchemeName::FT_OBSERVER_BACKSTEPPING, SchemeName::PASSIVE_OBSERVER_FT]
     {
-        let normal = run_on(&mut mk(), &spec(scheme)).unwrap();
-        let blinded = run_on(&mut common::VelocityBlind(&mut mk()), &spec(scheme)).unwrap();
+        let normal = run_on(&mut mk(), &spec(scheme.clone())).unwrap();
+        let blinded = run_on(&mut common::VelocityBlind(&mut mk()), &spec(scheme.clone())).unwrap();
         assert_eq!(normal.len(), blinded.len());
         for (a, b) in normal.records.iter().zip(&blinded.records) {
             assert_eq!(a.tau_cmd, b.tau_cmd, "{scheme:?}, t = {}", a.t);

@@ -16,7 +16,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
-use ftauv::studies::sweep::job::{self, Job, JobError, Options, Source};
+use ftauv::studies::sweep::Source;
+use ftauv::studies::sweep::job::{self, Job, JobError, Options};
 use ftauv::studies::sweep::{Shard, Sweep};
 use pyo3::exceptions::{PyOSError, PyRuntimeError};
 use pyo3::prelude::*;

@@ -17,8 +17,9 @@ use crate::model::plant::Coupling;
 #[derive(Args, Debug)]
 pub struct CompareArgs {
     /// The MJCF model.
-    #[arg(long, default_value = "models/kambara.xml")]
-    pub model: PathBuf,
+    /// Default: the model the scenario names, else `models/kambara.xml`.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// The scenario (a preset or a .toml file) whose initial state, limits (which size the
     /// open-loop input) and closed loop are compared; the closed loop also runs it with its
     /// disturbance on.
@@ -40,9 +41,12 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
     if !(a.open_loop_duration > 0.0 && a.open_loop_duration <= 1000.0) {
         return Err(Failure::Usage(anyhow::anyhow!("--open-loop-duration {} must lie in (0, 1000] s", a.open_loop_duration)));
     }
-    let setup = PlantSetup::new(PlantKind::Mujoco, Coupling::Callback, Some(&a.model)).map_err(super::shared::experiment_failure)?;
-    setup.nominal().map_err(super::shared::experiment_failure)?;
     let scenario = crate::sim::scenario::Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
+    let default = std::path::Path::new(crate::cli::shared::DEFAULT_MODEL);
+    let model = a.model.as_deref().or(scenario.model.as_deref()).unwrap_or(default);
+    let setup = PlantSetup::for_scenario(PlantKind::Mujoco, Coupling::Callback, Some(model), None, &scenario)
+        .map_err(super::shared::experiment_failure)?;
+    setup.nominal().map_err(super::shared::experiment_failure)?;
     for mut s in [scenario.clone(), crate::studies::compare::disturbed(&scenario)] {
         a.overrides.apply(&mut s);
         s.validate().map_err(|e| Failure::Usage(e.into()))?;

@@ -49,7 +49,7 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     }
     let schemes = super::shared::scheme_names(&a.schemes, &noise::SCHEMES)?;
     a.plant.check()?;
-    let plant = a.plant.setup()?;
+    let plant = a.plant.setup_for(&base)?;
     let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     crate::errln!(
         "running {} schemes x {} sensor sets ({} runs of {} s) on the {} plant ...",

@@ -54,6 +54,14 @@ impl PlantArgs {
         }
     }
 
+    /// The plant setup for a run of `scenario`: `--model` and `--vehicle`, or the files the
+    /// scenario names where they are not given (a file given both ways must be the same).
+    pub fn setup_for(&self, scenario: &crate::sim::scenario::Scenario) -> Result<PlantSetup, Failure> {
+        self.check()?;
+        PlantSetup::for_scenario(self.plant, self.coupling(), self.model.as_deref(), self.vehicle.as_deref(), scenario)
+            .map_err(super::shared::experiment_failure)
+    }
+
     /// Whether the control must be sampled (MuJoCo with the xfrc coupling).
     pub fn needs_sampled_control(&self) -> bool {
         self.plant == PlantKind::Mujoco && self.coupling() == Coupling::Xfrc

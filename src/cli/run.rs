@@ -52,7 +52,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("results/{}-{}-{}", sc.name, a.plant.plant.name(), a.scheme.name())));
-    let setup = a.plant.setup()?;
+    let setup = a.plant.setup_for(&sc)?;
     let spec = RunSpec::new(setup, &a.scheme, sc).map_err(super::shared::experiment_failure)?;
     super::shared::warn_gains(&spec, a.overrides.strict_gains)?;
     // locked, and cleared of an earlier run's files, before the run starts

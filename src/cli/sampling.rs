@@ -52,7 +52,7 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
     let all: Vec<&str> = SchemeName::ALL.iter().map(|k| k.name()).collect();
     let schemes = super::shared::scheme_names(&a.schemes, &all)?;
     a.plant.check()?;
-    let plant = a.plant.setup()?;
+    let plant = a.plant.setup_for(&base)?;
     let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     let variants = sampling::variants();
     crate::errln!(

@@ -239,3 +239,6 @@ fn gains_warning(spec: &RunSpec) -> Option<String> {
         list.join(", ")
     ))
 }
+
+/// The model `view` and `compare` fly when neither the command line nor the scenario names one.
+pub const DEFAULT_MODEL: &str = "models/kambara.xml";

@@ -23,8 +23,9 @@ use crate::outputs::video::CameraMode;
 #[derive(Args, Debug)]
 pub struct ViewArgs {
     /// The vehicle's MJCF model (the MuJoCo plant).
-    #[arg(long, default_value = "models/kambara.xml")]
-    pub model: PathBuf,
+    /// Default: the model the scenario names, else `models/kambara.xml`.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// How the MuJoCo plant applies the hydrodynamics (callback: every RK4 stage).
     #[arg(long, value_enum, default_value = "callback")]
     pub coupling: Coupling,
@@ -184,9 +185,19 @@ use super::ViewArgs;
         // used and dropped on this thread, which stops between frames (a process exit while
         // GLFW or Mesa is in use on another thread can crash in their teardown)
         let grace = crate::io::output::signals::Grace::register();
-        let setup = PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(&a.model)).map_err(crate::cli::shared::experiment_failure)?;
+        let setup = PlantSetup::for_scenario(PlantKind::Mujoco, a.coupling, a.model.as_deref(), None, &sc)
+            .or_else(|e| match e {
+                crate::sim::experiment::ExperimentError::NeedsModel => {
+                    PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(std::path::Path::new(crate::cli::shared::DEFAULT_MODEL)))
+                }
+                e => Err(e),
+            })
+            .map_err(crate::cli::shared::experiment_failure)?;
+        let model_path = setup.model.as_ref().map(|m| m.path.clone()).ok_or_else(|| {
+            crate::cli::shared::experiment_failure(crate::sim::experiment::ExperimentError::NeedsModel)
+        })?;
         let spec = RunSpec::new(setup, &a.scheme, sc).map_err(crate::cli::shared::experiment_failure)?;
-        let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
+        let model = Model::load(&model_path).map_err(|e| Failure::Usage(e.into()))?;
         let (w, h) = a.size;
         let title = format!("ftauv view: {}, {}, MuJoCo plant", a.scheme.name(), spec.scenario.name);
         let gl = GlContext::window(w, h, &title).map_err(|e| Failure::Usage(e.into()))?;

@@ -105,6 +105,45 @@ impl PlantSetup {
         Ok(self)
     }
 
+    /// The setup of a run of `scenario`: the model and vehicle files from the command line
+    /// (`model`, `vehicle`) or, where it gives none, the ones the scenario names
+    /// ([`Scenario::vehicle`], [`Scenario::model`]). A file given both ways must be the same file
+    /// (else [`ExperimentError::Disagrees`], naming both). Of what the scenario names, the MuJoCo
+    /// plant takes the model; the analytic plant takes the model when the scenario flies on
+    /// thrusters (their layout is in the MJCF), else the vehicle file, else the model.
+    pub fn for_scenario(
+        kind: PlantKind,
+        coupling: Coupling,
+        model: Option<&Path>,
+        vehicle: Option<&Path>,
+        scenario: &Scenario,
+    ) -> Result<Self, ExperimentError> {
+        for (what, given, named) in [("--model", model, scenario.model.as_deref()), ("--vehicle", vehicle, scenario.vehicle.as_deref())] {
+            if let (Some(g), Some(n)) = (given, named) {
+                if !same_file(g, n) {
+                    return Err(ExperimentError::Disagrees { what, given: g.display().to_string(), named: n.display().to_string() });
+                }
+            }
+        }
+        let thrusters = !scenario.actuation.is_paper();
+        let (model, vehicle) = match (model, vehicle) {
+            // the command line chose: as before, the scenario's files only where it gave none
+            (Some(m), v) => (Some(m), v),
+            (None, Some(v)) => (None, Some(v)),
+            (None, None) => match (kind, scenario.model.as_deref(), scenario.vehicle.as_deref()) {
+                (PlantKind::Mujoco, m, _) => (m, None),
+                (PlantKind::Analytic, Some(m), _) if thrusters => (Some(m), None),
+                (PlantKind::Analytic, m, Some(v)) => (if thrusters { m } else { None }, Some(v)),
+                (PlantKind::Analytic, m, None) => (m, None),
+            },
+        };
+        let setup = PlantSetup::new(kind, coupling, model)?;
+        match vehicle {
+            Some(v) => setup.with_vehicle_file(v),
+            None => Ok(setup),
+        }
+    }
+
     /// A setup, checking that the MuJoCo plant has a model file.
     pub fn new(kind: PlantKind, coupling: Coupling, model: Option<&Path>) -> Result<Self, ExperimentError> {
         let model = model.map(ModelFile::open).transpose()?;
@@ -291,6 +330,16 @@ pub enum ExperimentError {
         "--vehicle gives the analytic plant's vehicle; the MuJoCo plant (and --model) take it from the MJCF file: give one of them"
     )]
     VehicleTwice,
+    /// A file on the command line that is not the one the scenario names.
+    #[error("{what} {given} is not the file the scenario names ({named}): give the scenario's, or drop {what} to use it")]
+    Disagrees {
+        /// The option.
+        what: &'static str,
+        /// What the command line gave.
+        given: String,
+        /// What the scenario names.
+        named: String,
+    },
     /// Thrusters asked for without a model file to read them from.
     #[error(
         "the scenario's [actuation] uses thrusters, which are read from the vehicle's MJCF file: give --model (e.g. --model models/kambara-thrusters.xml)"
@@ -432,4 +481,12 @@ pub fn run(spec: &RunSpec) -> Result<Outcome, ExperimentError> {
     let feasibility = feasibility::assess(&spec.nominal, &reference, sc.duration_s, 0.01, &sc.limits);
     let provenance = Provenance::new(spec, sc.uncertainty.seed());
     Ok(Outcome { spec: spec.clone(), true_params, log, metrics, feasibility, provenance })
+}
+
+/// Whether two paths name the same file (compared as canonical paths where both exist).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
 }

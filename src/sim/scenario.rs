@@ -109,6 +109,16 @@ impl SchemeGains {
 pub struct Scenario {
     /// Name used in outputs.
     pub name: String,
+    /// The vehicle file (`vehicles/*.toml`) this scenario is written for: the analytic plant's
+    /// nominal vehicle when the command line gives none. In a file, relative to the file's
+    /// directory; made absolute when the file is read. None: Kambara (or what `--vehicle` gives).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<std::path::PathBuf>,
+    /// The MJCF model of the vehicle this scenario is written for: the MuJoCo plant's model (and
+    /// the thrusters' layout) when the command line gives none; relative to the file, as
+    /// `vehicle`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<std::path::PathBuf>,
     /// Simulated time (s).
     pub duration_s: f64,
     /// Plant step (s).
@@ -210,6 +220,8 @@ impl Scenario {
     pub fn paper() -> Self {
         Scenario {
             name: "paper".into(),
+            vehicle: None,
+            model: None,
             duration_s: 100.0,
             dt_s: 0.001,
             control: ControlTiming::Continuous,
@@ -297,7 +309,20 @@ impl Scenario {
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
         let p = path.display().to_string();
         let text = crate::io::input::files::read_text(path, crate::io::input::MAX_TOML_BYTES, "scenario file")?;
-        Scenario::from_toml(&text).map_err(|error| ScenarioError::Parse { path: p, error })
+        let mut s = Scenario::from_toml(&text).map_err(|error| ScenarioError::Parse { path: p.clone(), error })?;
+        // the vehicle and model it names are relative to the file: made absolute here, so that a
+        // scenario written back (a run's scenario.toml) names the same files from anywhere
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        for f in [&mut s.vehicle, &mut s.model].into_iter().flatten() {
+            if f.is_relative() {
+                let joined = dir.join(&*f);
+                *f = std::fs::canonicalize(&joined).or_else(|_| std::path::absolute(&joined)).map_err(|e| ScenarioError::Parse {
+                    path: p.clone(),
+                    error: crate::io::input::TomlError(format!("cannot resolve {}: {e}", f.display())),
+                })?;
+            }
+        }
+        Ok(s)
     }
 
     /// Parse TOML text (not yet validated). The error names the field (`initial.r: ...`).
