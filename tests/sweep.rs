@@ -988,3 +988,32 @@ fn a_resume_writes_the_logs_of_kept_draws_again_and_checks_their_rows() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("row 3 (draw 1, ft-output) kept from the interrupted sweep differs from its re-run"), "{}", stderr(&o));
 }
+
+/// A sweep of a scenario that names its vehicle flies that vehicle (the BlueROV2's 50 N limit
+/// binds), and its identity holds the vehicle file's hash, not its path.
+#[test]
+fn a_sweep_flies_the_vehicle_its_scenario_names() {
+    let d = tempfile::tempdir().unwrap();
+    let scenario = std::fs::canonicalize("scenarios/bluerov2-heavy.toml").unwrap();
+    let spec = d.path().join("s.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"b2\"\nscenario = \"{}\"\nschemes = [\"ft-output\"]\ndraws = 2\nseed = 1\n[base]\nduration_s = 3.0\n",
+            scenario.display()
+        ),
+    )
+    .unwrap();
+    let out = d.path().join("out");
+    let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut rows = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let col = rows.headers().unwrap().iter().position(|h| h == "peak_applied.force_N").unwrap();
+    for r in rows.records() {
+        let f: f64 = r.unwrap()[col].parse().unwrap();
+        assert!(f <= 50.0 + 1e-9, "peak applied force {f} N: not the BlueROV2's 50 N limit");
+    }
+    let json = std::fs::read_to_string(out.join("sweep.json")).unwrap();
+    assert!(json.contains("vehicle_sha256"), "{json}");
+    assert!(!json.contains("vehicles/bluerov2-heavy.toml"), "the identity names a path");
+}

@@ -305,23 +305,29 @@ impl Scenario {
         Ok(s)
     }
 
+    /// Make the vehicle and model files the scenario names absolute, relative ones taken relative
+    /// to `dir` (the scenario file's directory), so that the scenario written back (a run's
+    /// `scenario.toml`) names the same files from anywhere.
+    pub fn resolve_files(&mut self, dir: &Path) -> Result<(), crate::io::input::TomlError> {
+        for f in [&mut self.vehicle, &mut self.model].into_iter().flatten() {
+            if f.is_relative() {
+                let joined = dir.join(&*f);
+                *f = std::fs::canonicalize(&joined)
+                    .or_else(|_| std::path::absolute(&joined))
+                    .map_err(|e| crate::io::input::TomlError(format!("cannot resolve {}: {e}", f.display())))?;
+            }
+        }
+        Ok(())
+    }
+
     /// Parse a TOML file (not yet validated).
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
         let p = path.display().to_string();
         let text = crate::io::input::files::read_text(path, crate::io::input::MAX_TOML_BYTES, "scenario file")?;
         let mut s = Scenario::from_toml(&text).map_err(|error| ScenarioError::Parse { path: p.clone(), error })?;
-        // the vehicle and model it names are relative to the file: made absolute here, so that a
-        // scenario written back (a run's scenario.toml) names the same files from anywhere
+        // the vehicle and model it names are relative to the file
         let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        for f in [&mut s.vehicle, &mut s.model].into_iter().flatten() {
-            if f.is_relative() {
-                let joined = dir.join(&*f);
-                *f = std::fs::canonicalize(&joined).or_else(|_| std::path::absolute(&joined)).map_err(|e| ScenarioError::Parse {
-                    path: p.clone(),
-                    error: crate::io::input::TomlError(format!("cannot resolve {}: {e}", f.display())),
-                })?;
-            }
-        }
+        s.resolve_files(dir).map_err(|error| ScenarioError::Parse { path: p.clone(), error })?;
         Ok(s)
     }
 

@@ -61,6 +61,10 @@ pub struct Identity {
     pub coupling: Option<crate::model::plant::Coupling>,
     /// SHA-256 of the model file, if any.
     pub model_sha256: Option<String>,
+    /// SHA-256 of the vehicle file the base scenario names, if any (its path is left out of
+    /// `base`, like the model's: the identity is the files' contents, wherever they are).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vehicle_sha256: Option<String>,
     /// The toolkit that runs it.
     pub version: &'static str,
     /// Its git commit.
@@ -105,8 +109,11 @@ impl Sweep {
         let base = match &source.scenario_toml {
             None => Scenario::load(&spec.scenario)?,
             Some(text) => {
-                let path = resolve(&source.dir, Path::new(&spec.scenario)).display().to_string();
-                let s = Scenario::from_toml(text).map_err(|error| crate::sim::scenario::ScenarioError::Parse { path, error })?;
+                let file = resolve(&source.dir, Path::new(&spec.scenario));
+                let path = file.display().to_string();
+                let parse = |error| crate::sim::scenario::ScenarioError::Parse { path: path.clone(), error };
+                let mut s = Scenario::from_toml(text).map_err(parse)?;
+                s.resolve_files(file.parent().unwrap_or(Path::new("."))).map_err(parse)?;
                 s.validate()?;
                 s
             }
@@ -180,7 +187,8 @@ impl Sweep {
         }
         let model = spec.model.as_ref().map(|m| resolve(dir, m));
         let coupling = spec.coupling.unwrap_or(crate::model::plant::Coupling::Callback);
-        let plant = PlantSetup::new(spec.plant, coupling, model.as_deref())?;
+        // the spec's model (relative to the spec), else the files the base scenario names
+        let plant = PlantSetup::for_scenario(spec.plant, coupling, model.as_deref(), None, &base)?;
         let mut templates = vec![];
         for s in &spec.schemes {
             let name = SchemeName::new(s).map_err(|e| SweepError::Run(ExperimentError::UnknownScheme(e)))?;
@@ -219,9 +227,13 @@ impl Sweep {
         if Path::new(&anonymous.scenario).extension().is_some() {
             anonymous.scenario = "(file)".into();
         }
+        let mut anonymous_base = base.clone();
+        anonymous_base.vehicle = None;
+        anonymous_base.model = None;
         let identity = Identity {
             spec: anonymous,
-            base: base.clone(),
+            base: anonymous_base,
+            vehicle_sha256: plant.vehicle.as_ref().map(|v| v.sha256.clone()),
             plant: plant.kind,
             coupling: spec.coupling,
             model_sha256: plant.model.as_ref().map(|m| m.sha256.clone()),
