@@ -5,7 +5,7 @@
 #
 #   scripts/slurm-sweep.sh submit SPEC N OUT   submit N array tasks and the dependent merge job
 #   scripts/slurm-sweep.sh local  SPEC N OUT   run the N tasks one after another here, then merge
-#                                              (no Slurm needed: what tests/sweep.rs runs)
+#                                              (no Slurm needed: what tests/studies/sweep.rs runs)
 #   scripts/slurm-sweep.sh task   SPEC N OUT   one array task (shard $SLURM_ARRAY_TASK_ID of N)
 #   scripts/slurm-sweep.sh merge  SPEC N OUT   the merge job
 #

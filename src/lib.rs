@@ -22,7 +22,7 @@
 //!
 //! ## Layers
 //! The modules are layers; a module imports only its own layer and those below it, and no two
-//! files import each other, directly or around a circle (`tests/layers.rs` reads the imports
+//! files import each other, directly or around a circle (`tests/faces/layers.rs` reads the imports
 //! from the code and holds both rules):
 //!
 //! 1. [`base`]: the algebra and numerics (quaternions, `sig^a`, the SIMD lane type, random

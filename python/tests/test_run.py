@@ -107,7 +107,7 @@ def test_the_mujoco_plant_equals_the_command_line_and_the_analytic_plant(tmp_pat
     assert np.array_equal(r.data, data, equal_nan=True)
     assert without_command(r.summary) == without_command(summary)
     a = ftauv.run(s)
-    # the two plants agree on the tracking error (tests/compare.rs states the tolerances)
+    # the two plants agree on the tracking error (tests/studies/compare.rs states the tolerances)
     assert np.max(np.abs(r["e_r_norm"] - a["e_r_norm"])) < 1e-3
 
 

@@ -22,7 +22,7 @@
 //! **Accuracy**, measured (`examples/power_dump.rs | scripts/power_accuracy.py`, 187,270 draws
 //! with a normal result, against `exp(a ln x)` in 50-digit decimal): at most 0.506 ulp
 //! (the C library's `powf`: 0.505), correctly rounded in 99.89 % of draws (`powf`: 99.93 %),
-//! the same bits as `powf` in 99.89 %; `tests/math.rs` checks at most one ulp from `powf` over
+//! the same bits as `powf` in 99.89 %; `tests/model/math.rs` checks at most one ulp from `powf` over
 //! `x` in `[1e-320, 1e300]`, `a` in `[0.3, 2]`. Overflow gives `+inf`, underflow 0 through the
 //! subnormals (there rounded twice), `+inf` gives `+inf`, NaN gives NaN; `x <= 0` is not in the
 //! domain ([`crate::base::math::sig`] handles 0 and the sign).

@@ -9,7 +9,7 @@
 //!
 //! The MuJoCo plant does not run these actuators (its own copy of the model drops them): the
 //! thrust reaches both plants as the same body wrench `B u` ([`super`]). MuJoCo's own transmission is used to check `B`
-//! (`tests/thrusters.rs`: the generalized force MuJoCo computes for a control equals `B u`).
+//! (`tests/gnc/thrusters.rs`: the generalized force MuJoCo computes for a control equals `B u`).
 
 use nalgebra::{UnitQuaternion, Vector3};
 

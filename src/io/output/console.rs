@@ -7,7 +7,7 @@
 //! [`crate::errln`]): a write that fails (a closed pipe, a full disk, a closed descriptor) is
 //! dropped, and once a stream has failed nothing more is written to it. The command goes on and
 //! ends with the exit code of what it did; its files are written as they would be otherwise. A
-//! test (`tests/hostile.rs`) checks that no other module of the crate prints directly.
+//! test (`tests/faces/hostile.rs`) checks that no other module of the crate prints directly.
 
 use std::fmt;
 use std::io::Write;

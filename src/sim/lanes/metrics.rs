@@ -17,7 +17,7 @@
 //! Each is the same IEEE operation in the same order as the single run's accumulator, so lane
 //! `i` holds what [`crate::sim::metrics::MetricsAcc`] would hold for run `i`; [`Metrics4::finish`]
 //! hands each lane's values to that accumulator and finishes them there (one definition of
-//! the settle times, means and shares). `tests/lanes.rs` checks the metrics to the bit.
+//! the settle times, means and shares). `tests/sim/lanes.rs` checks the metrics to the bit.
 //!
 //! Why: pushed lane by lane, each record had to be taken out of the lanes into a
 //! [`crate::sim::log::Record`] and a [`crate::sim::log::Sample`] for the scalar accumulator: 800

@@ -1,7 +1,7 @@
 //! Several runs of a sweep in the lanes of one computation: four draws of `ft-output` on the
 //! analytic plant stepped together, each lane a whole run (its own parameters, initial state,
 //! disturbance and observer), through the same formulas as the single-run loop in the same
-//! order, so that every lane's metrics equal the single run's to the bit (`tests/lanes.rs`).
+//! order, so that every lane's metrics equal the single run's to the bit (`tests/sim/lanes.rs`).
 //!
 //! - [`f64x4`]: the lane type [`F4`] (four `f64`, lane-wise IEEE arithmetic; a scalar to
 //!   nalgebra);

@@ -6,7 +6,7 @@
 //! Each function is the lanes' form of the one named in its comment (`crate::model::vehicle`,
 //! `crate::base::math`, `crate::model::plant::analytic`, `crate::base::integrate`), written with the same nalgebra
 //! operations in the same order, so each lane gives that function's bits
-//! (`tests/lanes.rs` holds the whole closed loop to it).
+//! (`tests/sim/lanes.rs` holds the whole closed loop to it).
 
 use nalgebra::{Matrix3, Vector3};
 

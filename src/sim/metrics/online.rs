@@ -3,7 +3,7 @@
 //! memory of a run does not grow with its length (the full [`crate::sim::log::Log`] holds 256 bytes a
 //! step, 25.6 MB for the paper's 100 s at 1 ms), and the numbers equal [`Metrics::from_log`] of
 //! the same run to the bit (the same accumulator reads the same samples; tested in
-//! `tests/sweep.rs`).
+//! `tests/studies/sweep.rs`).
 //!
 //! The tail window is placed from the run's planned end (`t0 + steps dt`), known before it
 //! starts; the log's version takes the last record's time, which equals it up to the rounding of

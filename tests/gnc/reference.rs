@@ -1,6 +1,6 @@
 //! The desired quantities of (26), (31), (32) along a simulated trajectory.
 
-mod common;
+use crate::common;
 
 use ftauv::gnc::reference::{Desired, Reference, Spiral};
 use ftauv::sim::scenario::Scenario;

@@ -1,6 +1,6 @@
 //! The backstepping baseline (48)-(50) and the paper's two claims against it.
 
-mod common;
+use crate::common;
 
 use ftauv::gnc::control::Saturation;
 use ftauv::sim::scenario::Scenario;

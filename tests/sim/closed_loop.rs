@@ -1,6 +1,6 @@
 //! The closed-loop identities and finite-time claims of Theorems 1, 2 and 4 on the analytic plant.
 
-mod common;
+use crate::common;
 
 use ftauv::gnc::control::FiniteTimeGains;
 use ftauv::base::math::{sgn_nonzero, sig_v};

@@ -1,6 +1,6 @@
 //! The book's command reference (`docs/src/reference/cli.md`) is generated from the command-line
 //! definitions: every command's `--help` as the binary prints it. This test regenerates it and
-//! fails when the checked-in page differs; `FTAUV_BLESS=1 cargo test --release --test docs`
+//! fails when the checked-in page differs; `FTAUV_BLESS=1 cargo test --release --test faces docs::`
 //! writes it. It also checks that the README stays a front door (at most 200 lines, no dates).
 
 use std::process::Command;
@@ -37,7 +37,7 @@ fn generated() -> String {
     let top = help(&["--help"]);
     let mut md = String::from(
         "# Commands\n\nGenerated from the command-line definitions: each section is what `ftauv <command> --help` \
-         prints. `tests/docs.rs` checks that this page is current; `FTAUV_BLESS=1 cargo test --release --test docs` \
+         prints. `tests/faces/docs.rs` checks that this page is current; `FTAUV_BLESS=1 cargo test --release --test faces docs::` \
          rewrites it.\n\n## `ftauv`\n\n```text\n",
     );
     md.push_str(top.trim_end());
@@ -64,7 +64,7 @@ fn the_command_reference_is_current() {
     if have != want {
         let first = have.lines().zip(want.lines()).position(|(a, b)| a != b).unwrap_or(have.lines().count().min(want.lines().count()));
         panic!(
-            "{} is not what the binary prints (first difference at line {}: {:?} against {:?}); run FTAUV_BLESS=1 cargo test --release --test docs",
+            "{} is not what the binary prints (first difference at line {}: {:?} against {:?}); run FTAUV_BLESS=1 cargo test --release --test faces docs::",
             path.display(),
             first + 1,
             have.lines().nth(first),

@@ -380,7 +380,7 @@ fn a_killed_or_interrupted_sweep_resumes_into_the_uninterrupted_one() {
 #[test]
 fn a_diverging_run_is_a_row_not_the_end_of_the_sweep() {
     let dir = tempfile::tempdir().unwrap();
-    // 50 ms steps without effective limits diverge (tests/cli.rs)
+    // 50 ms steps without effective limits diverge (tests/faces/cli.rs)
     let text = "name = \"div\"\nscenario = \"paper\"\nschemes = [\"ft-output\", \"backstepping\"]\ndraws = 3\nseed = 3\n[base]\nduration_s = 20.0\ndt_s = 0.05\nlimit_force_n = 1e9\nlimit_moment_nm = 1e9\n";
     let spec = write_spec(dir.path(), text);
     let out = dir.path().join("out");

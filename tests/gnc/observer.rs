@@ -1,7 +1,7 @@
 //! Theorem 3: the finite-time observer (42)-(44) with the exact model and tau_d = 0, and the
 //! output-feedback scheme's blindness to the translational velocity.
 
-mod common;
+use crate::common;
 
 use ftauv::gnc::control::{FiniteTimeGains, Saturation};
 use ftauv::sim::experiment::{RunSpec, run_on};

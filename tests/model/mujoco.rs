@@ -2,7 +2,7 @@
 //! error paths, thread safety of the process-global callback, and the main command.
 #![cfg(feature = "mujoco")]
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

@@ -4,7 +4,7 @@
 //! what the clamp is worth), and a controller written from scratch (a plain PD on the measured
 //! state, no feed-forward).
 
-mod common;
+use crate::common;
 
 use ftauv::gnc::control::Controller;
 use ftauv::gnc::control::pid::{Pid, PidGains};
