@@ -466,6 +466,7 @@ fn studies_whose_runs_fail_say_so_and_exit_1() {
 #[test]
 fn messages_name_their_cause() {
     let d = tempfile::tempdir().unwrap();
+    let _ = &d; // used by the MuJoCo cases only
     // a thruster whose user values MuJoCo padded with zeros
     #[cfg(feature = "mujoco")]
     {

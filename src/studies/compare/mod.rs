@@ -25,6 +25,7 @@ pub use report::write;
 
 pub use verdict::*;
 
+#[cfg(feature = "mujoco")]
 use crate::io::provenance::Provenance;
 
 /// Run the whole comparison for the model of `setup` (a MuJoCo setup) and `scenario` (Sec. V's
