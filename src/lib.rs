@@ -37,7 +37,8 @@
 //!    the closed-loop runner, its log and metrics, one experiment, the SIMD lanes' loop;
 //! 6. [`outputs`]: CSV and JSON, tables, figures, HTML, video;
 //! 7. [`studies`]: the paper's comparison, the plants compared, replay, sampling, noise, sweeps;
-//! 8. [`cli`]: the command line.
+//! 8. the command line: not part of the library; the binary (`src/main.rs`, `src/cli/`) is
+//!    built on the public API above.
 //!
 //! What a script needs is in [`prelude`].
 #![warn(missing_docs)]
@@ -53,7 +54,6 @@ pub mod gnc;
 pub mod sim;
 pub mod outputs;
 pub mod studies;
-pub mod cli;
 
 /// What a script or a new scheme needs, in one import: `use ftauv::prelude::*;`.
 ///

@@ -9,9 +9,9 @@ use clap::Args;
 
 use super::shared::Failure;
 use super::overrides::Overrides;
-use crate::studies::compare::verdict;
-use crate::sim::experiment::{PlantKind, PlantSetup};
-use crate::model::plant::Coupling;
+use ftauv::studies::compare::verdict;
+use ftauv::sim::experiment::{PlantKind, PlantSetup};
+use ftauv::model::plant::Coupling;
 
 /// Arguments of `compare`.
 #[derive(Args, Debug)]
@@ -41,29 +41,29 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
     if !(a.open_loop_duration > 0.0 && a.open_loop_duration <= 1000.0) {
         return Err(Failure::Usage(anyhow::anyhow!("--open-loop-duration {} must lie in (0, 1000] s", a.open_loop_duration)));
     }
-    let scenario = crate::sim::scenario::Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
+    let scenario = ftauv::sim::scenario::Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
     let default = std::path::Path::new(crate::cli::shared::DEFAULT_MODEL);
     let model = a.model.as_deref().or(scenario.model.as_deref()).unwrap_or(default);
     let setup = PlantSetup::for_scenario(PlantKind::Mujoco, Coupling::Callback, Some(model), None, &scenario)
         .map_err(super::shared::experiment_failure)?;
     setup.nominal().map_err(super::shared::experiment_failure)?;
-    for mut s in [scenario.clone(), crate::studies::compare::disturbed(&scenario)] {
+    for mut s in [scenario.clone(), ftauv::studies::compare::disturbed(&scenario)] {
         a.overrides.apply(&mut s);
         s.validate().map_err(|e| Failure::Usage(e.into()))?;
         a.overrides.check_against(&s).map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
     }
     a.overrides.check().map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
-    let dir = crate::io::output::OutDir::open(&a.out).map_err(super::shared::output_failure)?;
-    crate::errln!(
+    let dir = ftauv::io::output::OutDir::open(&a.out).map_err(super::shared::output_failure)?;
+    ftauv::errln!(
         "comparing the analytic and the MuJoCo plant (open loop at 10, 1, 0.1 ms; closed loop on {0}, {0}-disturbed) ...",
         scenario.name
     );
     let report = run(&setup, &scenario, a)?;
-    crate::studies::compare::write(&report, &dir).map_err(Failure::Runtime)?;
+    ftauv::studies::compare::write(&report, &dir).map_err(Failure::Runtime)?;
     // a complete report, whatever its verdict
     dir.finish().map_err(Failure::Runtime)?;
-    crate::out!("{}", summary(&report));
-    crate::outln!(
+    ftauv::out!("{}", summary(&report));
+    ftauv::outln!(
         "wrote {}/compare.json, compare.md, open_loop_trajectories.png, open_loop_differences.png, manifest.json",
         a.out.display()
     );
@@ -77,18 +77,18 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
 #[cfg(feature = "mujoco")]
 fn run(
     setup: &PlantSetup,
-    scenario: &crate::sim::scenario::Scenario,
+    scenario: &ftauv::sim::scenario::Scenario,
     a: &CompareArgs,
-) -> Result<crate::studies::compare::CompareReport, Failure> {
-    crate::studies::compare::run(setup, scenario, a.open_loop_duration, |s| a.overrides.apply(s)).map_err(super::shared::experiment_failure)
+) -> Result<ftauv::studies::compare::CompareReport, Failure> {
+    ftauv::studies::compare::run(setup, scenario, a.open_loop_duration, |s| a.overrides.apply(s)).map_err(super::shared::experiment_failure)
 }
 
 #[cfg(not(feature = "mujoco"))]
-fn run(_: &PlantSetup, _: &crate::sim::scenario::Scenario, _: &CompareArgs) -> Result<crate::studies::compare::CompareReport, Failure> {
-    Err(super::shared::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
+fn run(_: &PlantSetup, _: &ftauv::sim::scenario::Scenario, _: &CompareArgs) -> Result<ftauv::studies::compare::CompareReport, Failure> {
+    Err(super::shared::experiment_failure(ftauv::sim::experiment::ExperimentError::NoMujoco))
 }
 
-fn summary(r: &crate::studies::compare::CompareReport) -> String {
+fn summary(r: &ftauv::studies::compare::CompareReport) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let _ = writeln!(
@@ -116,7 +116,7 @@ fn summary(r: &crate::studies::compare::CompareReport) -> String {
     for b in &r.breakdown {
         let _ = writeln!(s, "{}: largest per-term difference in `{}` (see compare.md)", b.coupling.name(), b.largest);
     }
-    let name = |c: &crate::studies::compare::closed_loop::ClosedLoopComparison| {
+    let name = |c: &ftauv::studies::compare::closed_loop::ClosedLoopComparison| {
         format!("{} {} {}", c.scheme.name(), c.scenario, c.coupling.name())
     };
     let bad: Vec<String> = r.closed_loop.iter().filter(|c| !c.passes()).map(name).collect();

@@ -4,10 +4,10 @@
 use clap::Args;
 
 use super::shared::Failure;
-use crate::gnc::control::gains::{Bounds, ObserverErrorBound};
-use crate::outputs::report;
-use crate::sim::scenario::Scenario;
-use crate::model::vehicle::VehicleParams;
+use ftauv::gnc::control::gains::{Bounds, ObserverErrorBound};
+use ftauv::outputs::report;
+use ftauv::sim::scenario::Scenario;
+use ftauv::model::vehicle::VehicleParams;
 
 /// Arguments of `gains`.
 #[derive(Args, Debug)]
@@ -36,7 +36,7 @@ pub fn gains(a: &GainsArgs) -> Result<(), Failure> {
     let nominal = match (&a.vehicle, &a.model) {
         (Some(v), _) => VehicleParams::from_file(v).map_err(|e| Failure::Usage(e.into()))?,
         (None, Some(m)) => {
-            crate::sim::experiment::PlantSetup::new(crate::sim::experiment::PlantKind::Analytic, crate::model::plant::Coupling::Callback, Some(m))
+            ftauv::sim::experiment::PlantSetup::new(ftauv::sim::experiment::PlantKind::Analytic, ftauv::model::plant::Coupling::Callback, Some(m))
                 .and_then(|s| s.nominal())
                 .map_err(super::shared::experiment_failure)?
         }
@@ -48,9 +48,9 @@ pub fn gains(a: &GainsArgs) -> Result<(), Failure> {
     };
     let b = Bounds::compute(&sc.scheme.finite_time, &nominal.m1, &err).map_err(|e| Failure::Usage(e.into()))?;
     if a.json {
-        crate::outln!("{}", serde_json::to_string_pretty(&b).map_err(|e| Failure::Runtime(e.into()))?);
+        ftauv::outln!("{}", serde_json::to_string_pretty(&b).map_err(|e| Failure::Runtime(e.into()))?);
     } else {
-        crate::out!("{}", report::print_gains(&sc.scheme.finite_time, &b));
+        ftauv::out!("{}", report::print_gains(&sc.scheme.finite_time, &b));
     }
     Ok(())
 }

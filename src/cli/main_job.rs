@@ -8,12 +8,12 @@ use clap::Args;
 
 use super::shared::Failure;
 use super::overrides::Overrides;
-use crate::sim::experiment::{PlantKind, PlantSetup};
-use crate::io::output::OutDir;
-use crate::model::plant::Coupling;
-use crate::outputs::report;
-use crate::sim::registry::SchemeName;
-use crate::studies::study;
+use ftauv::sim::experiment::{PlantKind, PlantSetup};
+use ftauv::io::output::OutDir;
+use ftauv::model::plant::Coupling;
+use ftauv::outputs::report;
+use ftauv::sim::registry::SchemeName;
+use ftauv::studies::study;
 
 /// Options of the main command.
 #[derive(Args, Debug)]
@@ -51,7 +51,7 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     let plant = PlantSetup::new(kind, coupling, Some(&a.model)).map_err(super::shared::experiment_failure)?;
     let schemes = SchemeName::PAPER;
     let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
-    crate::errln!(
+    ftauv::errln!(
         "running {} schemes x {} cases on the {} plant ({}), {} s each ...",
         schemes.len(),
         cases.len(),
@@ -64,11 +64,11 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     let elapsed = t0.elapsed();
     study::write(&dir, &cases, &outcomes).map_err(Failure::Runtime)?;
     // the interactive page: summary.md's table and every run's plots
-    let refs: Vec<&crate::sim::experiment::Outcome> = outcomes.iter().collect();
+    let refs: Vec<&ftauv::sim::experiment::Outcome> = outcomes.iter().collect();
     let footer = outcomes.first().map_or(String::new(), |o| o.provenance.footer());
-    let page = crate::outputs::report::html::page(
+    let page = ftauv::outputs::report::html::page(
         "ftauv: the paper's Sec. V study on the MuJoCo plant",
-        &crate::outputs::report::markdown_summary(&refs),
+        &ftauv::outputs::report::markdown_summary(&refs),
         &study::case_plots(&cases, &outcomes),
         &footer,
     )
@@ -76,19 +76,19 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
-    crate::out!("{}", report::summary_table(&refs));
+    ftauv::out!("{}", report::summary_table(&refs));
     let mut seen = vec![];
     for o in &outcomes {
         let l = o.spec.scenario.limits.force_n;
         if !seen.contains(&l) {
             seen.push(l);
-            crate::outln!("{}", report::feasibility_line(o));
+            ftauv::outln!("{}", report::feasibility_line(o));
         }
     }
     for w in outcomes.iter().filter_map(report::chatter_warning) {
-        crate::errln!("{w}");
+        ftauv::errln!("{w}");
     }
-    crate::outln!(
+    ftauv::outln!(
         "{} runs in {:.1} s; wrote {}/summary.md, report.html, summaries.json, manifest.json and <case>/<scheme>/{{timeseries.csv, summary.json, scenario.toml}}, <case>/{{trajectory_3d, error_norms}}.{{svg, png}}",
         outcomes.len(),
         elapsed.as_secs_f64(),

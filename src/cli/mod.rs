@@ -25,10 +25,10 @@ use std::process::ExitCode;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
-use crate::sim::scenario::ControlTiming;
+use ftauv::sim::scenario::ControlTiming;
 
-pub use overrides::Overrides;
-pub use shared::{Failure, MAX_FEASIBLE_FORCE};
+
+use shared::Failure;
 
 /// Finite-time output-feedback tracking of AUVs (Kambara, the BlueROV2 Heavy, or yours), on an
 /// analytic and a MuJoCo plant.
@@ -102,7 +102,7 @@ fn numeric(a: &clap::Arg) -> bool {
         TypeId::of::<(u32, u32)>(),
         TypeId::of::<ControlTiming>(),
         TypeId::of::<overrides::LimitArg>(),
-        TypeId::of::<crate::studies::sweep::Shard>(),
+        TypeId::of::<ftauv::studies::sweep::Shard>(),
     ]
     .iter()
     .any(|id| t == *id)
@@ -129,21 +129,21 @@ pub fn main() -> ExitCode {
             let code = e.exit_code();
             let text = e.render().to_string();
             if code == 0 {
-                crate::out!("{text}");
+                ftauv::out!("{text}");
             } else {
-                crate::errout!("{}", crate::io::input::echo::shorten_message(&text) + "\n");
+                ftauv::errout!("{}", ftauv::io::input::echo::shorten_message(&text) + "\n");
             }
             return ExitCode::from(code as u8);
         }
     };
-    if let Err(e) = crate::io::output::signals::install() {
-        crate::errln!("warning: cannot handle interrupts ({e}): an interrupted run leaves temporary files");
+    if let Err(e) = ftauv::io::output::signals::install() {
+        ftauv::errln!("warning: cannot handle interrupts ({e}): an interrupted run leaves temporary files");
     }
     // at start-up: the MuJoCo library must be the 2.2.2 the bindings were generated for, and its
     // error and warning handlers are installed before anything else can call into it
     #[cfg(feature = "mujoco")]
-    if let Err(e) = crate::model::mujoco::init() {
-        crate::errln!("error: {e}");
+    if let Err(e) = ftauv::model::mujoco::init() {
+        ftauv::errln!("error: {e}");
         return ExitCode::from(2);
     }
     let result = match cli.command {
@@ -159,16 +159,16 @@ pub fn main() -> ExitCode {
         Some(Command::Render(a)) => render::render(&a),
         Some(Command::View(a)) => view::view(&a),
         Some(Command::Schemes) => {
-            for name in crate::sim::registry::names() {
-                if let Ok(d) = crate::sim::registry::find(&name) {
-                    crate::outln!("{name:<26} {}", d.about());
+            for name in ftauv::sim::registry::names() {
+                if let Ok(d) = ftauv::sim::registry::find(&name) {
+                    ftauv::outln!("{name:<26} {}", d.about());
                 }
             }
             Ok(())
         }
-        Some(Command::Scenario { scenario }) => match crate::sim::scenario::Scenario::load(&scenario) {
+        Some(Command::Scenario { scenario }) => match ftauv::sim::scenario::Scenario::load(&scenario) {
             Ok(s) => {
-                crate::out!("{}", s.to_toml());
+                ftauv::out!("{}", s.to_toml());
                 Ok(())
             }
             Err(e) => Err(Failure::Usage(e.into())),
@@ -181,7 +181,7 @@ pub fn main() -> ExitCode {
             let code = f.code();
             let (Failure::Usage(e) | Failure::Runtime(e)) = f;
             // whatever a message quotes of the user's input, it stays readable
-            crate::errln!("error: {}", crate::io::input::echo::shorten_message(&format!("{e:#}")));
+            ftauv::errln!("error: {}", ftauv::io::input::echo::shorten_message(&format!("{e:#}")));
             ExitCode::from(code)
         }
     }

@@ -1,5 +1,5 @@
 //! `ftauv noise [--plant ..] [--scenario paper] [--out results/noise]`: what the realistic
-//! sensors do to each scheme at noise scales 0-3 ([`crate::studies::noise`]); `report.md`, `noise.csv`,
+//! sensors do to each scheme at noise scales 0-3 ([`ftauv::studies::noise`]); `report.md`, `noise.csv`,
 //! `noise.json`, `noise.png`/`.svg`.
 
 use std::path::PathBuf;
@@ -9,9 +9,9 @@ use clap::Args;
 use super::plant_args::PlantArgs;
 use super::shared::Failure;
 use super::overrides::Overrides;
-use crate::studies::noise;
-use crate::io::output::OutDir;
-use crate::studies::noise_report::{self, NoiseReport};
+use ftauv::studies::noise;
+use ftauv::io::output::OutDir;
+use ftauv::studies::noise_report::{self, NoiseReport};
 
 /// Arguments of `noise`.
 #[derive(Args, Debug)]
@@ -51,7 +51,7 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     a.plant.check()?;
     let plant = a.plant.setup_for(&base)?;
     let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
-    crate::errln!(
+    ftauv::errln!(
         "running {} schemes x {} sensor sets ({} runs of {} s) on the {} plant ...",
         schemes.len(),
         noise::SCALES.len() + 1,
@@ -61,28 +61,28 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
     );
     let t0 = std::time::Instant::now();
     let rows = noise::run(&plant, &schemes, &base).map_err(super::shared::experiment_failure)?;
-    let provenance = crate::io::provenance::Provenance::new(&(&plant, &base, &schemes, "noise"), None);
-    let sensors = crate::gnc::sensors::SensorsConfig {
+    let provenance = ftauv::io::provenance::Provenance::new(&(&plant, &base, &schemes, "noise"), None);
+    let sensors = ftauv::gnc::sensors::SensorsConfig {
         seed: base.sensors.seed,
         filter_s: base.sensors.filter_s,
-        ..crate::gnc::sensors::SensorsConfig::realistic()
+        ..ftauv::gnc::sensors::SensorsConfig::realistic()
     };
     let report = NoiseReport { plant: plant.name(), scenario: &base.name, sensors, rows: &rows, provenance: &provenance };
     noise_report::write(&dir, &report, &schemes).map_err(Failure::Runtime)?;
     let failures: Vec<(String, String)> = rows
         .iter()
         .filter_map(|r| {
-            let sensors = r.scale.map_or("ideal sensors".into(), |v| format!("sensor noise x{}", crate::io::input::num(v)));
+            let sensors = r.scale.map_or("ideal sensors".into(), |v| format!("sensor noise x{}", ftauv::io::input::num(v)));
             r.run.failure.as_ref().map(|f| (format!("{} with {sensors}", r.scheme.name()), f.clone()))
         })
         .collect();
-    crate::outln!("{:<26} {:>10} {:>12} {:>12} {:>12} {:>8}", "scheme", "sensors", "tail e_r m", "tail r~ m", "TV F N/s", "sat F");
+    ftauv::outln!("{:<26} {:>10} {:>12} {:>12} {:>12} {:>8}", "scheme", "sensors", "tail e_r m", "tail r~ m", "TV F N/s", "sat F");
     let e = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.2e}"));
     for r in &rows {
-        crate::outln!(
+        ftauv::outln!(
             "{:<26} {:>10} {:>12} {:>12} {:>12} {:>8}",
             r.scheme.name(),
-            r.scale.map_or("ideal".into(), |v| format!("x{}", crate::io::input::num(v))),
+            r.scale.map_or("ideal".into(), |v| format!("x{}", ftauv::io::input::num(v))),
             e(r.run.tail_e_r_m),
             e(r.run.tail_r_tilde_m),
             e(r.run.roughness.map(|g| g.force.tv_per_s_tail)),
@@ -90,7 +90,7 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
         );
     }
     let failed = failures.len();
-    crate::outln!(
+    ftauv::outln!(
         "{} runs in {:.1} s ({failed} failed); wrote {}/report.md, noise.csv, noise.json, noise.png (and SVG){}",
         rows.len(),
         t0.elapsed().as_secs_f64(),

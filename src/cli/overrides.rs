@@ -2,9 +2,9 @@
 
 use clap::Args;
 
-use crate::gnc::control::{Discretization, SaturationMode};
-use crate::sim::scenario::{ControlTiming, Scenario};
-use crate::model::vehicle::UncertaintyMode;
+use ftauv::gnc::control::{Discretization, SaturationMode};
+use ftauv::sim::scenario::{ControlTiming, Scenario};
+use ftauv::model::vehicle::UncertaintyMode;
 
 /// A limit from the command line: a positive number, or `none` for unlimited.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -15,11 +15,11 @@ fn parse_limit(s: &str) -> Result<LimitArg, String> {
     if s == "none" {
         return Ok(LimitArg(None));
     }
-    let v: f64 = s.parse().map_err(|_| format!("`{}` is not a number (or `none`)", crate::io::input::shown(s)))?;
+    let v: f64 = s.parse().map_err(|_| format!("`{}` is not a number (or `none`)", ftauv::io::input::shown(s)))?;
     if v.is_finite() && v > 0.0 {
         Ok(LimitArg(Some(v)))
     } else {
-        Err(format!("limit {} must be positive and finite (or `none`)", crate::io::input::num(v)))
+        Err(format!("limit {} must be positive and finite (or `none`)", ftauv::io::input::num(v)))
     }
 }
 
@@ -28,22 +28,22 @@ fn parse_rate(s: &str) -> Result<ControlTiming, String> {
     if s == "continuous" {
         return Ok(ControlTiming::Continuous);
     }
-    let v: f64 = s.parse().map_err(|_| format!("`{}` is neither `continuous` nor a rate in Hz", crate::io::input::shown(s)))?;
+    let v: f64 = s.parse().map_err(|_| format!("`{}` is neither `continuous` nor a rate in Hz", ftauv::io::input::shown(s)))?;
     if v.is_finite() && v > 0.0 {
         Ok(ControlTiming::Sampled { rate_hz: v, discretization: Discretization::default() })
     } else {
-        Err(format!("rate {} must be positive and finite", crate::io::input::num(v)))
+        Err(format!("rate {} must be positive and finite", ftauv::io::input::num(v)))
     }
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {
-    let v: f64 = s.parse().map_err(|_| format!("`{}` is not a number", crate::io::input::shown(s)))?;
-    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("{} must be positive and finite", crate::io::input::num(v))) }
+    let v: f64 = s.parse().map_err(|_| format!("`{}` is not a number", ftauv::io::input::shown(s)))?;
+    if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("{} must be positive and finite", ftauv::io::input::num(v))) }
 }
 
 fn parse_fraction(s: &str) -> Result<f64, String> {
-    let v: f64 = s.parse().map_err(|_| format!("`{}` is not a number", crate::io::input::shown(s)))?;
-    if (0.0..=0.5).contains(&v) { Ok(v) } else { Err(format!("{} must lie in [0, 0.5] (0.03 = 3 %)", crate::io::input::num(v))) }
+    let v: f64 = s.parse().map_err(|_| format!("`{}` is not a number", ftauv::io::input::shown(s)))?;
+    if (0.0..=0.5).contains(&v) { Ok(v) } else { Err(format!("{} must lie in [0, 0.5] (0.03 = 3 %)", ftauv::io::input::num(v))) }
 }
 
 /// On or off.
@@ -154,13 +154,13 @@ impl Overrides {
         let noisy = c.position.is_some() || c.depth.is_some() || c.attitude.is_some() || c.gyro.is_some() || c.dvl.is_some();
         if !noisy {
             for (given, flag) in [
-                (self.sensor_scale.map(crate::io::input::num), "--sensor-scale"),
+                (self.sensor_scale.map(ftauv::io::input::num), "--sensor-scale"),
                 (self.sensor_seed.map(|n| n.to_string()), "--sensor-seed"),
             ] {
                 if let Some(v) = given {
                     return Err(format!(
                         "{flag} {v} has no effect: scenario `{}` has ideal sensors (no noise to scale or seed); add --sensors realistic, or drop it",
-                        crate::io::input::shown(&s.name)
+                        ftauv::io::input::shown(&s.name)
                     ));
                 }
             }
@@ -169,7 +169,7 @@ impl Overrides {
             return Err(format!(
                 "--discretization {} has no effect: scenario `{}` runs its control continuously (give --control-rate HZ for a sampled controller)",
                 d.name(),
-                crate::io::input::shown(&s.name)
+                ftauv::io::input::shown(&s.name)
             ));
         }
         Ok(())
@@ -217,8 +217,8 @@ impl Overrides {
         if let Some(set) = self.sensors {
             let (seed, scale, filter) = (s.sensors.seed, s.sensors.scale, s.sensors.filter_s);
             s.sensors = match set {
-                SensorSet::Ideal => crate::gnc::sensors::SensorsConfig::ideal(),
-                SensorSet::Realistic => crate::gnc::sensors::SensorsConfig::realistic(),
+                SensorSet::Ideal => ftauv::gnc::sensors::SensorsConfig::ideal(),
+                SensorSet::Realistic => ftauv::gnc::sensors::SensorsConfig::realistic(),
             };
             (s.sensors.seed, s.sensors.scale, s.sensors.filter_s) = (seed, scale, filter);
         }

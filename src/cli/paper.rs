@@ -10,10 +10,10 @@ use clap::Args;
 use super::plant_args::PlantArgs;
 use super::shared::Failure;
 use super::overrides::Overrides;
-use crate::io::output::OutDir;
-use crate::studies::{paper_figures, paper_report};
-use crate::sim::registry::SchemeName;
-use crate::studies::study;
+use ftauv::io::output::OutDir;
+use ftauv::studies::{paper_figures, paper_report};
+use ftauv::sim::registry::SchemeName;
+use ftauv::studies::study;
 
 /// Arguments of `paper`.
 #[derive(Args, Debug)]
@@ -54,13 +54,13 @@ const KAMBARA_THRUSTERS: &str = "models/kambara-thrusters.xml";
 /// The model the thruster section flies: `--thruster-model` (whose vehicle must be the studied
 /// one: a usage error otherwise), or Kambara's variant when the studied vehicle is Kambara and the
 /// file is there; `Ok(Err(why))` when the section is left out.
-fn thruster_model(a: &PaperArgs, plant: &crate::sim::experiment::PlantSetup) -> Result<Result<PathBuf, String>, Failure> {
-    use crate::sim::experiment::{PlantKind, PlantSetup};
+fn thruster_model(a: &PaperArgs, plant: &ftauv::sim::experiment::PlantSetup) -> Result<Result<PathBuf, String>, Failure> {
+    use ftauv::sim::experiment::{PlantKind, PlantSetup};
     let studied = plant.nominal().map_err(super::shared::experiment_failure)?;
     let explicit = a.thruster_model.is_some();
     let path = a.thruster_model.clone().unwrap_or_else(|| PathBuf::from(KAMBARA_THRUSTERS));
     let theirs =
-        match PlantSetup::new(PlantKind::Analytic, crate::model::plant::Coupling::Callback, Some(&path)).and_then(|s| s.nominal()) {
+        match PlantSetup::new(PlantKind::Analytic, ftauv::model::plant::Coupling::Callback, Some(&path)).and_then(|s| s.nominal()) {
             Ok(p) => p,
             Err(e) if explicit => return Err(super::shared::experiment_failure(e)),
             Err(e) => return Ok(Err(format!("the default thruster model could not be read ({e}); give --thruster-model FILE"))),
@@ -77,14 +77,14 @@ fn thruster_model(a: &PaperArgs, plant: &crate::sim::experiment::PlantSetup) -> 
 
 /// The thruster section: its runs (on the plant of `a` with the thruster model), their files,
 /// `thrusters/thrusters.json`, the figure, and the markdown.
-fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<crate::sim::experiment::Outcome>, String), Failure> {
-    use crate::outputs::report::thruster_report;
+fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<ftauv::sim::experiment::Outcome>, String), Failure> {
+    use ftauv::outputs::report::thruster_report;
     let cases = super::shared::thruster_cases(&a.overrides, a.plant.needs_sampled_control())?;
     let mut args = a.plant.clone();
     args.model = Some(model.to_path_buf());
     args.vehicle = None;
     let plant = args.setup()?;
-    crate::errln!("running the thruster section ({} cases) on the {} plant ...", cases.len(), plant.name());
+    ftauv::errln!("running the thruster section ({} cases) on the {} plant ...", cases.len(), plant.name());
     let schemes = [SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING, SchemeName::PID];
     let (dir, outcomes) = super::shared::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
     let labels: Vec<&str> = thruster_report::CASES.iter().map(|(l, _)| *l).collect();
@@ -131,7 +131,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         SchemeName::PID,
     ];
     let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
-    crate::errln!(
+    ftauv::errln!(
         "running finite-time vs backstepping (the two other observer/law pairings and the PID baseline) in {} cases on the {} plant ...",
         cases.len(),
         plant.name()
@@ -170,7 +170,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     for c in &long {
         c.scenario.validate().map_err(|e| Failure::Usage(e.into()))?;
     }
-    crate::errln!("running the {} feasible cases again over {LONGER} times the horizon ...", long.len());
+    ftauv::errln!("running the {} feasible cases again over {LONGER} times the horizon ...", long.len());
     let (dir, long_outcomes) =
         super::shared::run_study(dir, &plant, &[SchemeName::FT_OUTPUT, SchemeName::BACKSTEPPING], &long, a.overrides.strict_gains)?;
     let long_labels: Vec<(String, bool)> = long.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
@@ -191,7 +191,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         }
         Some(Err(why)) => {
             md.push_str(&format!("## On thrusters, and in a current\n\nLeft out: {why}.\n"));
-            crate::errln!("note: the thruster section is left out: {why}");
+            ftauv::errln!("note: the thruster section is left out: {why}");
             dir
         }
     };
@@ -200,7 +200,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     let mut plots = study::case_plots(&cases, &outcomes);
     plots.extend(study::case_plots(&long, &long_outcomes));
     let footer = outcomes.first().map_or(String::new(), |o| o.provenance.footer());
-    let page = crate::outputs::report::html::page(
+    let page = ftauv::outputs::report::html::page(
         &format!("ftauv paper: finite-time vs backstepping, {} plant", plant.name()),
         &md,
         &plots,
@@ -210,21 +210,21 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
     dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
-    crate::out!("{}", crate::outputs::report::summary_table(&refs));
+    ftauv::out!("{}", ftauv::outputs::report::summary_table(&refs));
     for c in &pairs {
-        crate::outln!("{}", paper_report::claims(c));
+        ftauv::outln!("{}", paper_report::claims(c));
     }
     for c in &long_pairs {
-        crate::outln!("{}", paper_report::claims(c));
+        ftauv::outln!("{}", paper_report::claims(c));
     }
     if !thruster_outcomes.is_empty() {
         let refs: Vec<_> = thruster_outcomes.iter().collect();
-        crate::out!("{}", crate::outputs::report::summary_table(&refs));
+        ftauv::out!("{}", ftauv::outputs::report::summary_table(&refs));
     }
-    for w in outcomes.iter().chain(&thruster_outcomes).filter_map(crate::outputs::report::chatter_warning) {
-        crate::errln!("{w}");
+    for w in outcomes.iter().chain(&thruster_outcomes).filter_map(ftauv::outputs::report::chatter_warning) {
+        ftauv::errln!("{w}");
     }
-    crate::outln!(
+    ftauv::outln!(
         "wrote {}/report.md, report.html, manifest.json and the figures under {}/<case>/figures/",
         a.out.display(),
         a.out.display()

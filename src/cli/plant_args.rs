@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::shared::Failure;
-use crate::sim::experiment::{PlantKind, PlantSetup};
-use crate::model::plant::Coupling;
+use ftauv::sim::experiment::{PlantKind, PlantSetup};
+use ftauv::model::plant::Coupling;
 
 /// `--plant`, `--model`, `--coupling`.
 #[derive(Args, Debug, Clone)]
@@ -56,7 +56,7 @@ impl PlantArgs {
 
     /// The plant setup for a run of `scenario`: `--model` and `--vehicle`, or the files the
     /// scenario names where they are not given (a file given both ways must be the same).
-    pub fn setup_for(&self, scenario: &crate::sim::scenario::Scenario) -> Result<PlantSetup, Failure> {
+    pub fn setup_for(&self, scenario: &ftauv::sim::scenario::Scenario) -> Result<PlantSetup, Failure> {
         self.check()?;
         PlantSetup::for_scenario(self.plant, self.coupling(), self.model.as_deref(), self.vehicle.as_deref(), scenario)
             .map_err(super::shared::experiment_failure)

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::shared::Failure;
-use crate::outputs::video::CameraMode;
+use ftauv::outputs::video::CameraMode;
 
 /// Arguments of `render`.
 #[derive(Args, Debug)]
@@ -60,11 +60,11 @@ pub enum VideoFormat {
 
 pub(super) fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) =
-        s.split_once('x').ok_or_else(|| format!("`{}`: a size is WIDTHxHEIGHT, e.g. 960x540", crate::io::input::shown(s)))?;
+        s.split_once('x').ok_or_else(|| format!("`{}`: a size is WIDTHxHEIGHT, e.g. 960x540", ftauv::io::input::shown(s)))?;
     let p = |v: &str| v.trim().parse::<u32>().ok().filter(|v| (16..=4096).contains(v));
     match (p(w), p(h)) {
         (Some(w), Some(h)) => Ok((w, h)),
-        _ => Err(format!("`{}`: each side must be a whole number of pixels from 16 to 4096", crate::io::input::shown(s))),
+        _ => Err(format!("`{}`: each side must be a whole number of pixels from 16 to 4096", ftauv::io::input::shown(s))),
     }
 }
 
@@ -75,7 +75,7 @@ pub(super) fn check_speed(speed: f64) -> Result<(), Failure> {
     } else {
         Err(Failure::Usage(anyhow::anyhow!(
             "--speed {} must lie in (0, 1000] simulated seconds per second",
-            crate::io::input::num(speed)
+            ftauv::io::input::num(speed)
         )))
     }
 }
@@ -101,14 +101,14 @@ fn frame_count(a: &RenderArgs, span_s: f64) -> Result<usize, Failure> {
     if n > max_n as f64 || pixels > max_px {
         return Err(Failure::Usage(anyhow::anyhow!(
             "the render would have {} {what} ({} s of the run x --fps {} / --speed {}) of {}x{} px, {} pixels in all; the most is {max_n} {what} and {} pixels: raise --speed, lower --fps or --size",
-            crate::io::input::num(n),
-            crate::io::input::num(span_s),
-            crate::io::input::num(a.fps),
-            crate::io::input::num(a.speed),
+            ftauv::io::input::num(n),
+            ftauv::io::input::num(span_s),
+            ftauv::io::input::num(a.fps),
+            ftauv::io::input::num(a.speed),
             a.size.0,
             a.size.1,
-            crate::io::input::num(pixels),
-            crate::io::input::num(max_px)
+            ftauv::io::input::num(pixels),
+            ftauv::io::input::num(max_px)
         )));
     }
     Ok(n as usize)
@@ -118,12 +118,12 @@ fn frame_count(a: &RenderArgs, span_s: f64) -> Result<usize, Failure> {
 pub fn render(a: &RenderArgs) -> Result<(), Failure> {
     let usage = |m: String| Failure::Usage(anyhow::anyhow!(m));
     if !(a.fps.is_finite() && (1.0..=240.0).contains(&a.fps)) {
-        return Err(usage(format!("--fps {} must lie in [1, 240]", crate::io::input::num(a.fps))));
+        return Err(usage(format!("--fps {} must lie in [1, 240]", ftauv::io::input::num(a.fps))));
     }
     if !(a.speed.is_finite() && (1e-3..=1000.0).contains(&a.speed)) {
         return Err(usage(format!(
             "--speed {} must lie in [0.001, 1000] simulated seconds per second of video",
-            crate::io::input::num(a.speed)
+            ftauv::io::input::num(a.speed)
         )));
     }
     if a.format == VideoFormat::Mp4 && !a.frames_only && (!a.size.0.is_multiple_of(2) || !a.size.1.is_multiple_of(2)) {
@@ -138,14 +138,14 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("results/render-{name}")));
     // the output directory is cleared and written: it must not be the run's, nor inside it,
     // nor around it
-    if crate::io::output::nested(&out, &a.run) {
+    if ftauv::io::output::nested(&out, &a.run) {
         return Err(usage(format!(
             "--out {} and --run {} are the same directory or one holds the other: the render would clear or write into its own input; choose another --out",
             out.display(),
             a.run.display()
         )));
     }
-    let track = crate::outputs::video::track::Track::from_csv(&ts).map_err(Failure::Usage)?;
+    let track = ftauv::outputs::video::track::Track::from_csv(&ts).map_err(Failure::Usage)?;
     let (t0, t1) = track.span();
     let n = frame_count(a, t1 - t0)?;
     imp::render(a, &track, n, &out)
@@ -161,11 +161,11 @@ mod imp {
     use crate::cli::shared::Failure;
 use super::RenderArgs;
 use super::VideoFormat;
-    use crate::model::mujoco::{GlContext, Model, Renderer};
-    use crate::io::output::OutDir;
-    use crate::outputs::video::encode::{Encoder, Format};
-    use crate::outputs::video::shot::{Shot, frame_indices};
-    use crate::outputs::video::track::Track;
+    use ftauv::model::mujoco::{GlContext, Model, Renderer};
+    use ftauv::io::output::OutDir;
+    use ftauv::outputs::video::encode::{Encoder, Format};
+    use ftauv::outputs::video::shot::{Shot, frame_indices};
+    use ftauv::outputs::video::track::Track;
 
     /// `scheme, scenario, plant` from the run's summary.json, if it has one.
     fn label(run: &Path) -> (String, String) {
@@ -187,12 +187,12 @@ use super::VideoFormat;
         // from here a signal only asks to stop: the renderer is made, used and dropped on this
         // thread, which stops between frames (a process exit while OSMesa renders on another
         // thread crashes or deadlocks in its teardown)
-        let grace = crate::io::output::signals::Grace::register();
+        let grace = ftauv::io::output::signals::Grace::register();
         let runtime = |e: anyhow::Error| Failure::Runtime(e);
         let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
         let (w, h) = a.size;
         let (scheme, text) = label(&a.run);
-        let c = crate::outputs::report::style::scheme_colour(&scheme);
+        let c = ftauv::outputs::report::style::scheme_colour(&scheme);
         let shot = Shot::new(track, a.camera, &text, (c.0, c.1, c.2));
         let frames = frame_indices(track, a.fps, a.speed);
         debug_assert_eq!(frames.len(), n);
@@ -208,7 +208,7 @@ use super::VideoFormat;
             VideoFormat::Gif => "gif",
         };
         let video = format!("render.{ext}");
-        let note = format!("   x{}", crate::io::input::num(a.speed));
+        let note = format!("   x{}", ftauv::io::input::num(a.speed));
         let mut rgb = vec![];
         let mut draw = |k: usize, rgb: &mut Vec<u8>| -> anyhow::Result<()> {
             if stopped() {
@@ -256,8 +256,8 @@ use super::VideoFormat;
                 "renderer": "MuJoCo 2.2.2 mjr_render, OSMesa (software) off-screen",
                 "provenance": {
                     "version": env!("CARGO_PKG_VERSION"),
-                    "git": crate::io::provenance::GIT,
-                    "command": crate::io::provenance::command_line(),
+                    "git": ftauv::io::provenance::GIT,
+                    "command": ftauv::io::provenance::command_line(),
                 },
             });
             dir.put_bytes("render.json", (serde_json::to_string_pretty(&info)? + "\n").as_bytes())?;
@@ -278,11 +278,11 @@ use super::VideoFormat;
         match result {
             Ok(()) => {
                 dir.finish().map_err(runtime)?;
-                crate::outln!(
+                ftauv::outln!(
                     "{} frames ({w} x {h}, {} fps, x{}) of {}; wrote {}/{}render.json, manifest.json",
                     frames.len(),
                     a.fps,
-                    crate::io::input::num(a.speed),
+                    ftauv::io::input::num(a.speed),
                     a.run.display(),
                     out.display(),
                     if a.frames_only { "frames/, ".to_string() } else { format!("{video}, ") }
@@ -316,7 +316,7 @@ mod imp {
     use crate::cli::shared::Failure;
 use super::RenderArgs;
 
-    pub(super) fn render(_: &RenderArgs, _: &crate::outputs::video::track::Track, _: usize, _: &std::path::Path) -> Result<(), Failure> {
-        Err(crate::cli::shared::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
+    pub(super) fn render(_: &RenderArgs, _: &ftauv::outputs::video::track::Track, _: usize, _: &std::path::Path) -> Result<(), Failure> {
+        Err(crate::cli::shared::experiment_failure(ftauv::sim::experiment::ExperimentError::NoMujoco))
     }
 }

@@ -7,17 +7,17 @@ use clap::Args;
 
 use super::shared::Failure;
 use super::plant_args::PlantArgs;
-use crate::model::disturbance::Disturbance;
-use crate::sim::experiment::PlantKind;
-use crate::io::output::OutDir;
-use crate::io::provenance::Provenance;
-use crate::studies::replay::{InitialState, WrenchLog, replay, write_trajectory};
-use crate::model::vehicle::Uncertainty;
+use ftauv::model::disturbance::Disturbance;
+use ftauv::sim::experiment::PlantKind;
+use ftauv::io::output::OutDir;
+use ftauv::io::provenance::Provenance;
+use ftauv::studies::replay::{InitialState, WrenchLog, replay, write_trajectory};
+use ftauv::model::vehicle::Uncertainty;
 
 fn parse_vec<const N: usize>(s: &str) -> Result<[f64; N], String> {
     let v: Vec<f64> = s
         .split(',')
-        .map(|c| c.trim().parse::<f64>().map_err(|_| format!("`{}` is not a number", crate::io::input::shown(c))))
+        .map(|c| c.trim().parse::<f64>().map_err(|_| format!("`{}` is not a number", ftauv::io::input::shown(c))))
         .collect::<Result<_, _>>()?;
     v.try_into().map_err(|v: Vec<f64>| format!("expected {N} comma-separated numbers, got {}", v.len()))
 }
@@ -64,21 +64,21 @@ pub struct ReplayArgs {
 pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
     let usage = |e: String| Failure::Usage(anyhow::anyhow!(e));
     if !(a.dt > 0.0 && a.dt <= 0.1) {
-        return Err(usage(format!("--dt {} must lie in (0, 0.1] s", crate::io::input::num(a.dt))));
+        return Err(usage(format!("--dt {} must lie in (0, 0.1] s", ftauv::io::input::num(a.dt))));
     }
     let log = WrenchLog::from_csv(&a.input).map_err(|e| Failure::Usage(e.into()))?;
     let (t0, t1) = log.span();
     let steps = (t1 - t0) / a.dt;
-    if steps > crate::sim::scenario::MAX_STEPS as f64 {
+    if steps > ftauv::sim::scenario::MAX_STEPS as f64 {
         return Err(usage(format!(
             "the input spans {} s, {steps:.0} steps of {} s: at most {} steps",
             t1 - t0,
             a.dt,
-            crate::sim::scenario::MAX_STEPS
+            ftauv::sim::scenario::MAX_STEPS
         )));
     }
     if (steps - steps.round()).abs() > 1e-6 {
-        crate::errln!(
+        ftauv::errln!(
             "warning: the input spans {} s, not a whole number of steps of --dt {} s: the replay ends at {} s",
             t1 - t0,
             a.dt,
@@ -94,7 +94,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
             log.rows.len() - 1
         )));
     }
-    let sc = crate::sim::scenario::Scenario::paper();
+    let sc = ftauv::sim::scenario::Scenario::paper();
     let mut init = match &a.initial {
         Some(p) => InitialState::from_file(p).map_err(|e| Failure::Usage(e.into()))?,
         None => sc.initial.clone(),
@@ -132,7 +132,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         .map_err(Failure::Runtime)?;
     dir.finish().map_err(Failure::Runtime)?;
     let last = rows.last().expect("at least one row");
-    crate::outln!(
+    ftauv::outln!(
         "replayed {} rows over [{t0}, {t1}] s on the {} plant in {} steps of {} s; final r = [{:.6}, {:.6}, {:.6}] m; wrote {}/trajectory.csv, replay.json",
         log.rows.len(),
         setup.name(),

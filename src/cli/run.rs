@@ -7,11 +7,11 @@ use clap::Args;
 use super::plant_args::PlantArgs;
 use super::shared::Failure;
 use super::overrides::Overrides;
-use crate::sim::experiment::{self, RunSpec};
-use crate::io::output::OutDir;
-use crate::outputs::report;
-use crate::sim::scenario::Scenario;
-use crate::sim::registry::SchemeName;
+use ftauv::sim::experiment::{self, RunSpec};
+use ftauv::io::output::OutDir;
+use ftauv::outputs::report;
+use ftauv::sim::scenario::Scenario;
+use ftauv::sim::registry::SchemeName;
 
 /// Arguments of `run`.
 #[derive(Args, Debug)]
@@ -61,15 +61,15 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         Ok(outcome) => {
             report::write_run(&outcome, &dir, Path::new("")).map_err(Failure::Runtime)?;
             dir.finish().map_err(Failure::Runtime)?;
-            crate::out!("{}", report::summary_table(&[&outcome]));
-            crate::outln!("{}", report::feasibility_line(&outcome));
+            ftauv::out!("{}", report::summary_table(&[&outcome]));
+            ftauv::outln!("{}", report::feasibility_line(&outcome));
             if let Some(t) = report::thruster_line(&outcome) {
-                crate::outln!("{t}");
+                ftauv::outln!("{t}");
             }
             if let Some(w) = report::chatter_warning(&outcome) {
-                crate::errln!("{w}");
+                ftauv::errln!("{w}");
             }
-            crate::outln!("wrote {}/{{timeseries.csv, summary.json, scenario.toml, manifest.json}}", out.display());
+            ftauv::outln!("wrote {}/{{timeseries.csv, summary.json, scenario.toml, manifest.json}}", out.display());
             Ok(())
         }
         Err(e) => Err(super::shared::record_failure(dir, &spec, e)),
@@ -78,7 +78,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
 
 /// A study's base scenario: `spec` with the overrides, and a force limit of 1000 N (where the
 /// paper's reference is feasible: it needs 600 N) unless `--limit-force` gives one.
-pub(crate) fn study_base(spec: &str, overrides: &Overrides) -> Result<crate::sim::scenario::Scenario, Failure> {
+pub(crate) fn study_base(spec: &str, overrides: &Overrides) -> Result<ftauv::sim::scenario::Scenario, Failure> {
     let mut base = scenario(spec, overrides)?;
     if overrides.limit_force.is_none() {
         base.limits.force_n = Some(1000.0);

@@ -1,6 +1,6 @@
 //! `ftauv sampling [--plant ..] [--scenario paper] [--out results/sampling]`: every scheme in a
 //! digital controller at 50 Hz - 10 kHz, explicit and implicit, and in continuous time at plant
-//! steps of 0.5 - 20 ms ([`crate::studies::sampling`]); `report.md`, `sampling.csv`, `sampling.json`,
+//! steps of 0.5 - 20 ms ([`ftauv::studies::sampling`]); `report.md`, `sampling.csv`, `sampling.json`,
 //! `rates.png`, `steps.png` (and SVG).
 
 use std::path::PathBuf;
@@ -10,10 +10,10 @@ use clap::Args;
 use super::plant_args::PlantArgs;
 use super::shared::Failure;
 use super::overrides::Overrides;
-use crate::io::output::OutDir;
-use crate::studies::sampling_report::{self, SamplingReport};
-use crate::studies::sampling;
-use crate::sim::registry::SchemeName;
+use ftauv::io::output::OutDir;
+use ftauv::studies::sampling_report::{self, SamplingReport};
+use ftauv::studies::sampling;
+use ftauv::sim::registry::SchemeName;
 
 /// Arguments of `sampling`.
 #[derive(Args, Debug)]
@@ -43,19 +43,18 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
             "--control-rate, --dt and --discretization are what `sampling` varies: drop them"
         )));
     }
-    if a.plant.coupling() == crate::model::plant::Coupling::Xfrc {
+    if a.plant.coupling() == ftauv::model::plant::Coupling::Xfrc {
         return Err(Failure::Usage(anyhow::anyhow!(
             "`sampling` also runs the control continuously, which the xfrc coupling cannot: use --coupling callback"
         )));
     }
     let base = super::run::study_base(&a.scenario, &a.overrides)?;
-    let all: Vec<&str> = SchemeName::ALL.iter().map(|k| k.name()).collect();
-    let schemes = super::shared::scheme_names(&a.schemes, &all)?;
+    let schemes = super::shared::scheme_names(&a.schemes, &SchemeName::ALL)?;
     a.plant.check()?;
     let plant = a.plant.setup_for(&base)?;
     let dir = OutDir::open(&a.out).map_err(super::shared::output_failure)?;
     let variants = sampling::variants();
-    crate::errln!(
+    ftauv::errln!(
         "running {} schemes x {} timings ({} runs of {} s) on the {} plant ...",
         schemes.len(),
         variants.len(),
@@ -66,7 +65,7 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
     let t0 = std::time::Instant::now();
     let rows = sampling::run(&plant, &schemes, &base).map_err(super::shared::experiment_failure)?;
     let thresholds = sampling::thresholds(&rows, &schemes);
-    let provenance = crate::io::provenance::Provenance::new(&(&plant, &base, &schemes, "sampling"), None);
+    let provenance = ftauv::io::provenance::Provenance::new(&(&plant, &base, &schemes, "sampling"), None);
     let limits = serde_json::json!({
         "tail_error_ratio": sampling::ERROR_RATIO,
         "tail_error_slack_m": sampling::ERROR_SLACK_M,
@@ -86,19 +85,19 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
         .iter()
         .filter_map(|r| r.run.failure.as_ref().map(|f| (format!("{} at {}", r.scheme.name(), r.variant.label()), f.clone())))
         .collect();
-    crate::outln!("{:<26} {:>24} {:>24} {:>18}", "scheme", "explicit: sound down to", "implicit: sound down to", "continuous: dt <=");
-    let hz = |x: Option<f64>| x.map_or("none".into(), |v| format!("{} Hz", crate::io::input::num(v)));
+    ftauv::outln!("{:<26} {:>24} {:>24} {:>18}", "scheme", "explicit: sound down to", "implicit: sound down to", "continuous: dt <=");
+    let hz = |x: Option<f64>| x.map_or("none".into(), |v| format!("{} Hz", ftauv::io::input::num(v)));
     for t in &thresholds {
-        crate::outln!(
+        ftauv::outln!(
             "{:<26} {:>24} {:>24} {:>18}",
             t.scheme.name(),
             hz(t.explicit_min_rate_hz),
             hz(t.implicit_min_rate_hz),
-            t.continuous_max_dt_s.map_or("none".into(), |d| format!("{} ms", crate::io::input::num(d * 1e3)))
+            t.continuous_max_dt_s.map_or("none".into(), |d| format!("{} ms", ftauv::io::input::num(d * 1e3)))
         );
     }
     let failed = failures.len();
-    crate::outln!(
+    ftauv::outln!(
         "{} runs in {:.1} s ({failed} failed, reported as degraded); wrote {}/report.md, sampling.csv, sampling.json, rates.png, steps.png (and SVG){}",
         rows.len(),
         t0.elapsed().as_secs_f64(),

@@ -2,13 +2,13 @@
 //! paper's study cases, their gains warnings and how a study's end is reported.
 
 use std::path::Path;
-use crate::gnc::control::gains::Bounds;
-use crate::sim::experiment::{ExperimentError, Outcome, PlantSetup, RunSpec};
-use crate::io::output::{OutDir, OutputError};
-use crate::outputs::report;
-use crate::sim::scenario::ControlTiming;
-use crate::sim::registry::SchemeName;
-use crate::studies::study;
+use ftauv::gnc::control::gains::Bounds;
+use ftauv::sim::experiment::{ExperimentError, Outcome, PlantSetup, RunSpec};
+use ftauv::io::output::{OutDir, OutputError};
+use ftauv::outputs::report;
+use ftauv::sim::scenario::ControlTiming;
+use ftauv::sim::registry::SchemeName;
+use ftauv::studies::study;
 use super::overrides::Overrides;
 
 /// A failure with the exit code it maps to.
@@ -47,7 +47,7 @@ pub(crate) fn paper_cases(feasible_force: f64, overrides: &Overrides, xfrc: bool
     if !(feasible_force.is_finite() && feasible_force > 0.0 && feasible_force <= MAX_FEASIBLE_FORCE) {
         return Err(Failure::Usage(anyhow::anyhow!(
             "--feasible-force {} must lie in (0, {MAX_FEASIBLE_FORCE:e}] N",
-            crate::io::input::num(feasible_force)
+            ftauv::io::input::num(feasible_force)
         )));
     }
     overrides.check().map_err(|e| Failure::Usage(anyhow::anyhow!(e)))?;
@@ -63,7 +63,7 @@ pub(crate) fn paper_cases(feasible_force: f64, overrides: &Overrides, xfrc: bool
 
 /// The command line's overrides on a study case (with the xfrc coupling, continuous control
 /// becomes sampled at the plant rate).
-fn adjust_case(overrides: &Overrides, xfrc: bool, s: &mut crate::sim::scenario::Scenario) {
+fn adjust_case(overrides: &Overrides, xfrc: bool, s: &mut ftauv::sim::scenario::Scenario) {
     overrides.apply(s);
     if xfrc && s.control == ControlTiming::Continuous {
         s.control =
@@ -79,14 +79,14 @@ fn check_cases(cases: &[study::Case], overrides: &Overrides) -> Result<(), Failu
     Ok(())
 }
 
-/// The cases of `paper`'s thruster section ([`crate::outputs::report::thruster_report::CASES`]): the
+/// The cases of `paper`'s thruster section ([`ftauv::outputs::report::thruster_report::CASES`]): the
 /// feasible case (1000 N / 200 N m) with the paper's wrench, on thrusters, and on thrusters in a
 /// current, with the command line's overrides; directories `thrusters/<label>`.
 pub(crate) fn thruster_cases(overrides: &Overrides, xfrc: bool) -> Result<Vec<study::Case>, Failure> {
-    use crate::outputs::report::thruster_report::{CASES, scenario_name};
-    use crate::sim::scenario::Scenario;
+    use ftauv::outputs::report::thruster_report::{CASES, scenario_name};
+    use ftauv::sim::scenario::Scenario;
     let mut wrench = Scenario::paper_thrusters();
-    wrench.actuation = crate::gnc::actuation::ActuationConfig::Paper;
+    wrench.actuation = ftauv::gnc::actuation::ActuationConfig::Paper;
     let bases = [wrench, Scenario::paper_thrusters(), Scenario::paper_thrusters_current()];
     let cases: Vec<study::Case> = CASES
         .iter()
@@ -103,9 +103,14 @@ pub(crate) fn thruster_cases(overrides: &Overrides, xfrc: bool) -> Result<Vec<st
 
 
 /// The schemes named by `--schemes` (registered names), or `default` when none is given.
-pub(crate) fn scheme_names(given: &[String], default: &[&str]) -> Result<Vec<crate::sim::registry::SchemeName>, Failure> {
-    let names: Vec<&str> = if given.is_empty() { default.to_vec() } else { given.iter().map(String::as_str).collect() };
-    names.iter().map(|s| crate::sim::registry::SchemeName::new(s).map_err(|e| Failure::Usage(e.into()))).collect()
+pub(crate) fn scheme_names(
+    given: &[String],
+    default: &[ftauv::sim::registry::SchemeName],
+) -> Result<Vec<ftauv::sim::registry::SchemeName>, Failure> {
+    if given.is_empty() {
+        return Ok(default.to_vec());
+    }
+    given.iter().map(|s| ftauv::sim::registry::SchemeName::new(s).map_err(|e| Failure::Usage(e.into()))).collect()
 }
 
 /// The most a `--feasible-force` may be (N): far beyond any thruster, and short enough to name a
@@ -134,9 +139,9 @@ pub(crate) fn record_failure(dir: OutDir, spec: &RunSpec, e: ExperimentError) ->
     let (Failure::Usage(err) | Failure::Runtime(err)) = &failure;
     let recorded = written.and_then(|details| dir.fail(&format!("{err:#}"), details));
     if let Err(w) = recorded {
-        crate::errln!("warning: could not record the failure: {w:#}");
+        ftauv::errln!("warning: could not record the failure: {w:#}");
     } else if kept {
-        crate::errln!("the trajectory up to the failure is in the output directory (timeseries.csv, failure.json)");
+        ftauv::errln!("the trajectory up to the failure is in the output directory (timeseries.csv, failure.json)");
     }
     failure
 }
@@ -167,7 +172,7 @@ pub(crate) fn run_study(
         Err(failed) => {
             let msg = format!("{} run(s) failed: {}", failed.len(), failed.join("; "));
             if let Err(w) = dir.fail(&msg, serde_json::json!({ "failed": failed })) {
-                crate::errln!("warning: could not record the failure: {w:#}");
+                ftauv::errln!("warning: could not record the failure: {w:#}");
             }
             Err(Failure::Runtime(anyhow::anyhow!("{msg}")))
         }
@@ -195,7 +200,7 @@ pub(crate) fn finish_study(dir: OutDir, failed: Vec<(String, String)>, total: us
         "runs": total,
     });
     if let Err(w) = dir.fail(&msg, details) {
-        crate::errln!("warning: could not record the failure: {w:#}");
+        ftauv::errln!("warning: could not record the failure: {w:#}");
     }
     Err(Failure::Runtime(anyhow::anyhow!("{msg}")))
 }
@@ -210,7 +215,7 @@ fn report_gains(msg: &str, strict: bool) -> Result<(), Failure> {
     if strict {
         return Err(Failure::Usage(anyhow::anyhow!("{msg} (--strict-gains)")));
     }
-    crate::errln!(
+    ftauv::errln!(
         "warning: {msg}; the bounds are sufficient, not necessary, so the run goes on (--strict-gains makes this an error)"
     );
     Ok(())

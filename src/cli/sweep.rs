@@ -1,5 +1,5 @@
 //! `ftauv sweep --spec FILE.toml --out DIR [--shard k/N] [--resume] [--threads N]`: a Monte
-//! Carlo sweep ([`crate::studies::sweep`]); `ftauv sweep --spec FILE.toml --draw I`: print draw `I`'s
+//! Carlo sweep ([`ftauv::studies::sweep`]); `ftauv sweep --spec FILE.toml --draw I`: print draw `I`'s
 //! complete scenario (to re-run it with `ftauv run --scenario`); `ftauv merge --spec FILE.toml
 //! --out DIR SHARD_DIR...`: the shards' outputs merged into what the unsharded sweep writes.
 //!
@@ -15,8 +15,8 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::shared::Failure;
-use crate::studies::sweep::job::{Job, JobError, MAX_SHARDS, Opened, Resumed};
-use crate::studies::sweep::{self, Ended, Shard, Sweep};
+use ftauv::studies::sweep::job::{Job, JobError, MAX_SHARDS, Opened, Resumed};
+use ftauv::studies::sweep::{self, Ended, Shard, Sweep};
 
 /// Arguments of `sweep`.
 #[derive(Args, Debug)]
@@ -105,7 +105,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         if i >= sw.spec.draws {
             return Err(usage(format!("--draw {i}: the sweep has draws 0 to {}", sw.spec.draws - 1)));
         }
-        crate::out!("{}", sw.scenario(i).to_toml());
+        ftauv::out!("{}", sw.scenario(i).to_toml());
         return Ok(());
     }
     if a.recheck.is_some() && !a.resume {
@@ -140,7 +140,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     let mut job = match Job::open(&sw, &out, opts).map_err(job_failure)? {
         Opened::Ready(job) => job,
         Opened::Complete => {
-            crate::errln!(
+            ftauv::errln!(
                 "--resume: {} holds this sweep, complete (its manifest.json verified): nothing to run, nothing written",
                 out.display()
             );
@@ -148,8 +148,8 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         }
     };
     match job.resumed() {
-        Resumed::Nothing(why) => crate::errln!("--resume: {why}"),
-        Resumed::Kept { rows, rechecked } => crate::errln!(
+        Resumed::Nothing(why) => ftauv::errln!("--resume: {why}"),
+        Resumed::Kept { rows, rechecked } => ftauv::errln!(
             "--resume: {rows} rows verified (this spec's draws, complete, runs.digest's chain){}",
             if rechecked.is_empty() {
                 String::new()
@@ -164,7 +164,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         Resumed::No => {}
     }
     let (total, from) = (job.total(), job.kept());
-    crate::errln!(
+    ftauv::errln!(
         "sweep `{}`: {} draws x {} schemes{} on the {} plant ({} rows{})",
         sw.spec.name,
         job.draws(),
@@ -174,7 +174,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         total,
         if from > 0 { format!(", {from} kept from the interrupted sweep") } else { String::new() }
     );
-    let grace = crate::io::output::signals::Grace::register();
+    let grace = ftauv::io::output::signals::Grace::register();
     let t0 = Instant::now();
     let ended = {
         let mut bar = Progress::new(total as u64, from as u64);
@@ -186,7 +186,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     // a signal during the last block stops here too; after this point one is handled at once
     let ended = if grace.leave() && ended == Ended::Complete { Ended::Stopped(total) } else { ended };
     if let Ended::Stopped(n) = ended {
-        crate::errln!(
+        ftauv::errln!(
             "stopped: {n} of {total} rows are in {}; run the same command with --resume to complete it",
             runs_path.display()
         );
@@ -199,14 +199,14 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     }
     let ran = total - from;
     if ran > 0 {
-        crate::errln!("{ran} runs in {elapsed:.1} s ({:.0} runs/min)", ran as f64 / elapsed.max(1e-9) * 60.0);
+        ftauv::errln!("{ran} runs in {elapsed:.1} s ({:.0} runs/min)", ran as f64 / elapsed.max(1e-9) * 60.0);
     } else {
-        crate::errln!("every row was already there: nothing to run");
+        ftauv::errln!("every row was already there: nothing to run");
     }
     if let Some(agg) = job.finish().map_err(job_failure)? {
         print_summary(&agg);
     }
-    crate::outln!(
+    ftauv::outln!(
         "wrote {}/runs.csv{}, sweep.json, manifest.json",
         out.display(),
         if a.shard.is_none() { ", aggregate.json, report.md, settle_ecdf/tail_error_box/failure_driver .svg/.png" } else { "" }
@@ -226,7 +226,7 @@ fn job_failure(e: JobError) -> Failure {
 fn print_summary(agg: &sweep::aggregate::Aggregate) {
     for s in &agg.schemes {
         let p50 = s.metrics.iter().find(|(k, _)| k == "tail20_mean.e_r").and_then(|(_, p)| p.p50);
-        crate::outln!(
+        ftauv::outln!(
             "{:<26} settles in {:5.1} % of {} draws, {} failed, median tail e_r {}",
             s.scheme,
             100.0 * s.settled.share,
@@ -237,7 +237,7 @@ fn print_summary(agg: &sweep::aggregate::Aggregate) {
     }
     for c in &agg.claims {
         let (lo, hi) = c.holds.interval.unwrap_or((f64::NAN, f64::NAN));
-        crate::outln!("{}: holds in {:.1} % of draws [{:.1}, {:.1}]", c.claim, 100.0 * c.holds.share, 100.0 * lo, 100.0 * hi);
+        ftauv::outln!("{}: holds in {:.1} % of draws [{:.1}, {:.1}]", c.claim, 100.0 * c.holds.share, 100.0 * lo, 100.0 * hi);
     }
 }
 
@@ -248,7 +248,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
     }
     sweep::job::check_recheck(a.recheck).map_err(job_failure)?;
     for d in &a.shards {
-        if crate::io::output::nested(&a.out, d) {
+        if ftauv::io::output::nested(&a.out, d) {
             return Err(usage(format!(
                 "--out {} and the shard {} are the same directory or one holds the other: the merge would clear its own input; choose another --out",
                 a.out.display(),
@@ -260,7 +260,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
     let mut parts = vec![];
     for d in &a.shards {
         let bad = |e: String| usage(format!("shard {}: {e}", d.display()));
-        crate::io::output::verify(d).map_err(|e| bad(format!("{e:#}")))?;
+        ftauv::io::output::verify(d).map_err(|e| bad(format!("{e:#}")))?;
         // every file read was checked by the manifest's verification: regular files of its size
         let read = |name: &str| std::fs::read(d.join(name)).map_err(|e| bad(format!("{name}: {e}")));
         let json = String::from_utf8(read("sweep.json")?).map_err(|_| bad("sweep.json is not UTF-8".into()))?;
@@ -276,7 +276,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), Failure> {
     }
     let (agg, rechecked) = sweep::job::merge(&sw, &a.out, &parts, a.recheck).map_err(job_failure)?;
     print_summary(&agg);
-    crate::outln!(
+    ftauv::outln!(
         "merged {} shards into {} (every row verified; {rechecked} rows run again and equal)",
         parts.len(),
         a.out.display()
@@ -317,7 +317,7 @@ impl Progress {
             let dt = self.t0.elapsed().as_secs_f64();
             let rate = (n - self.start) as f64 / dt.max(1e-9);
             let eta = (self.total - n) as f64 / rate.max(1e-9);
-            crate::errln!(
+            ftauv::errln!(
                 "sweep: {n}/{} runs ({:.0} %), {:.1} runs/s, ETA {:.0} s",
                 self.total,
                 100.0 * n as f64 / self.total.max(1) as f64,

@@ -15,9 +15,9 @@ use clap::Args;
 
 use super::shared::Failure;
 use super::overrides::Overrides;
-use crate::model::plant::Coupling;
-use crate::sim::registry::SchemeName;
-use crate::outputs::video::CameraMode;
+use ftauv::model::plant::Coupling;
+use ftauv::sim::registry::SchemeName;
+use ftauv::outputs::video::CameraMode;
 
 /// Arguments of `view`.
 #[derive(Args, Debug)]
@@ -78,7 +78,7 @@ pub fn view(a: &ViewArgs) -> Result<(), Failure> {
         writable(p).map_err(|e| usage(format!("--screenshot {}: cannot write there: {e}", p.display())))?;
     }
     let sc = super::run::scenario(&a.scenario, &a.overrides)?;
-    if a.coupling == Coupling::Xfrc && sc.control == crate::sim::scenario::ControlTiming::Continuous {
+    if a.coupling == Coupling::Xfrc && sc.control == ftauv::sim::scenario::ControlTiming::Continuous {
         return Err(Failure::Usage(anyhow::anyhow!(
             "the xfrc coupling needs sampled control: add --control-rate HZ, or use --coupling callback"
         )));
@@ -112,16 +112,16 @@ mod imp {
 
     use crate::cli::shared::Failure;
 use super::ViewArgs;
-    use crate::sim::experiment::{PlantKind, PlantSetup, RunSpec, run_into};
-    use crate::sim::log::Record;
-    use crate::base::math::Quat;
-    use crate::model::mujoco::{GlContext, Key, Model, Renderer};
-    use crate::model::plant::PlantState;
-    use crate::gnc::reference::{Reference, Target};
-    use crate::sim::log::Recorder;
-    use crate::sim::scenario::Scenario;
-    use crate::outputs::video::shot::Shot;
-    use crate::outputs::video::track::{Pose, Track};
+    use ftauv::sim::experiment::{PlantKind, PlantSetup, RunSpec, run_into};
+    use ftauv::sim::log::Record;
+    use ftauv::base::math::Quat;
+    use ftauv::model::mujoco::{GlContext, Key, Model, Renderer};
+    use ftauv::model::plant::PlantState;
+    use ftauv::gnc::reference::{Reference, Target};
+    use ftauv::sim::log::Recorder;
+    use ftauv::sim::scenario::Scenario;
+    use ftauv::outputs::video::shot::Shot;
+    use ftauv::outputs::video::track::{Pose, Track};
 
     /// Hands every record of the loop to the window; the channel's bound throttles the loop.
     struct ToWindow {
@@ -134,8 +134,8 @@ use super::ViewArgs;
     }
 
     impl Recorder for ToWindow {
-        fn thrusters(&mut self, _: &crate::gnc::actuation::ThrusterLayout, _: usize) {}
-        fn thrust(&mut self, _: &crate::gnc::actuation::Thrusts, _: &crate::gnc::actuation::Thrusts) {}
+        fn thrusters(&mut self, _: &ftauv::gnc::actuation::ThrusterLayout, _: usize) {}
+        fn thrust(&mut self, _: &ftauv::gnc::actuation::Thrusts, _: &ftauv::gnc::actuation::Thrusts) {}
         fn record(&mut self, rec: Record, _: &PlantState, _: bool, _: Option<&Target>) {
             if self.halt.load(Ordering::SeqCst) {
                 self.halted.store(true, Ordering::SeqCst);
@@ -184,17 +184,17 @@ use super::ViewArgs;
         // from here a signal only asks to stop: the window and its OpenGL context are made,
         // used and dropped on this thread, which stops between frames (a process exit while
         // GLFW or Mesa is in use on another thread can crash in their teardown)
-        let grace = crate::io::output::signals::Grace::register();
+        let grace = ftauv::io::output::signals::Grace::register();
         let setup = PlantSetup::for_scenario(PlantKind::Mujoco, a.coupling, a.model.as_deref(), None, &sc)
             .or_else(|e| match e {
-                crate::sim::experiment::ExperimentError::NeedsModel => {
+                ftauv::sim::experiment::ExperimentError::NeedsModel => {
                     PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(std::path::Path::new(crate::cli::shared::DEFAULT_MODEL)))
                 }
                 e => Err(e),
             })
             .map_err(crate::cli::shared::experiment_failure)?;
         let model_path = setup.model.as_ref().map(|m| m.path.clone()).ok_or_else(|| {
-            crate::cli::shared::experiment_failure(crate::sim::experiment::ExperimentError::NeedsModel)
+            crate::cli::shared::experiment_failure(ftauv::sim::experiment::ExperimentError::NeedsModel)
         })?;
         let spec = RunSpec::new(setup, &a.scheme, sc).map_err(crate::cli::shared::experiment_failure)?;
         let model = Model::load(&model_path).map_err(|e| Failure::Usage(e.into()))?;
@@ -203,7 +203,7 @@ use super::ViewArgs;
         let gl = GlContext::window(w, h, &title).map_err(|e| Failure::Usage(e.into()))?;
         let mut renderer = Renderer::new(&model, gl, w, h).map_err(|e| Failure::Runtime(e.into()))?;
         let reference: Arc<dyn Reference> = Arc::new(spec.scenario.reference.clone());
-        let c = crate::outputs::report::style::scheme_colour(a.scheme.name());
+        let c = ftauv::outputs::report::style::scheme_colour(a.scheme.name());
         let mut shot = Shot::new(
             &reference_track(&spec.scenario),
             a.camera,
@@ -278,7 +278,7 @@ use super::ViewArgs;
         failure: &Mutex<Option<String>>,
         stop: &std::sync::atomic::AtomicBool,
     ) -> Result<(), Failure> {
-        let rt = |e: crate::model::mujoco::MjError| Failure::Runtime(e.into());
+        let rt = |e: ftauv::model::mujoco::MjError| Failure::Runtime(e.into());
         let mut track = Track { poses: vec![], sha256: String::new() };
         let (mut speed, mut paused, mut ended) = (a.speed, false, false);
         let (mut sim_t, mut last) = (0.0_f64, Instant::now());
@@ -315,7 +315,7 @@ use super::ViewArgs;
                         None => "   run ended".to_string(),
                     }
                 } else {
-                    format!("   x{}", crate::io::input::num(speed))
+                    format!("   x{}", ftauv::io::input::num(speed))
                 };
                 shot.draw(r, &track, k, &format!("{state}   [space: pause, arrows: speed, esc: quit]")).map_err(rt)?;
             }
@@ -330,7 +330,7 @@ use super::ViewArgs;
             if last_frame || r.gl().should_close() || r.gl().key_down(Key::Escape) {
                 let t = track.poses.last().map_or(0.0, |p| p.t);
                 let fps = frame as f64 / started.elapsed().as_secs_f64().max(1e-9);
-                crate::outln!(
+                ftauv::outln!(
                     "{frame} frames at {fps:.1} frames/s; shown up to t = {t:.3} s of the run{}",
                     if ended { " (the run ended)" } else { "" }
                 );
@@ -363,7 +363,7 @@ mod imp {
     use crate::cli::shared::Failure;
 use super::ViewArgs;
 
-    pub(super) fn view(_: &ViewArgs, _: crate::sim::scenario::Scenario) -> Result<(), Failure> {
-        Err(crate::cli::shared::experiment_failure(crate::sim::experiment::ExperimentError::NoMujoco))
+    pub(super) fn view(_: &ViewArgs, _: ftauv::sim::scenario::Scenario) -> Result<(), Failure> {
+        Err(crate::cli::shared::experiment_failure(ftauv::sim::experiment::ExperimentError::NoMujoco))
     }
 }

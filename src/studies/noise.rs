@@ -17,7 +17,13 @@ use crate::studies::study::Reduced;
 pub const SCALES: [f64; 5] = [0.0, 0.1, 0.3, 1.0, 3.0];
 
 /// The schemes of the study, by name.
-pub const SCHEMES: [&str; 5] = ["ft-output", "backstepping", "pid", "ft-state", "ft-state-differentiated"];
+pub const SCHEMES: [SchemeName; 5] = [
+    SchemeName::FT_OUTPUT,
+    SchemeName::BACKSTEPPING,
+    SchemeName::PID,
+    SchemeName::FT_STATE,
+    SchemeName::FT_STATE_DIFFERENTIATED,
+];
 
 /// One run, reduced.
 #[derive(Clone, Debug, Serialize)]

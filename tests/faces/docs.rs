@@ -120,3 +120,30 @@ fn every_page_of_the_book_is_in_its_summary() {
         assert!(root.join(target).exists(), "SUMMARY.md names {target}, which does not exist");
     }
 }
+
+#[test]
+fn every_link_in_the_book_resolves() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/src");
+    let mut dirs = vec![root.clone()];
+    let mut bad = vec![];
+    while let Some(dir) = dirs.pop() {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "md") {
+                let text = std::fs::read_to_string(&p).unwrap();
+                for part in text.split("](").skip(1) {
+                    let target = part.split([')', '#', ' ']).next().unwrap();
+                    if target.is_empty() || target.starts_with("http") {
+                        continue;
+                    }
+                    if !p.parent().unwrap().join(target).exists() {
+                        bad.push(format!("{}: {target}", p.strip_prefix(&root).unwrap().display()));
+                    }
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "links that resolve to nothing:\n{}", bad.join("\n"));
+}

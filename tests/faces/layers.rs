@@ -358,7 +358,10 @@ fn graph() -> Graph {
         let inline = inline_mods(code);
         let depth_at = |at: usize| inline.iter().filter(|(a, b)| *a < at && at < *b).count();
         let mut targets: Vec<Vec<String>> = Vec::new();
-        for kw in ["crate::", "super::", "self::"] {
+        // the binary (main.rs and the command line in cli/) reaches the library as `ftauv::`
+        let binary = f.rel == "main.rs" || f.rel.starts_with("cli/");
+        let kws: &[&str] = if binary { &["crate::", "super::", "self::", "ftauv::"] } else { &["crate::", "super::", "self::"] };
+        for &kw in kws {
             let mut from = 0;
             while let Some(k) = code[from..].find(kw) {
                 let at = from + k;
@@ -372,7 +375,7 @@ fn graph() -> Graph {
                 // ancestor (`super::super::`), counting the inline `mod x { ... }` blocks the
                 // path sits in (their `super::` is this file)
                 let base: Vec<String> = match kw {
-                    "crate::" => Vec::new(),
+                    "crate::" | "ftauv::" => Vec::new(),
                     "self::" if depth_at(at) > 0 => continue,
                     "self::" => self_mod.clone(),
                     _ => {
