@@ -15,10 +15,15 @@ runs() {
   rm -rf "$out"; mkdir -p "$out"
   sed -e 's/^draws = 2000/draws = 16/' -e 's/^schemes = .*/schemes = ["ft-output", "backstepping", "pid", "ft-state"]/' \
     sweeps/paper-robustness.toml > "$out/small-sweep.toml"
+  # the scenarios without the vehicle and model they name (a build from before scenarios could
+  # name them refuses those fields; the runs below give --model, which is the same file)
+  for s in bluerov2-heavy bluerov2-heavy-thrusters; do
+    grep -v -e '^vehicle = ' -e '^model = ' "scenarios/$s.toml" > "$out/$s.toml"
+  done
   "$bin" --model models/kambara.xml --out "$out/main" > "$out/main.log" 2>&1
   "$bin" paper --plant analytic --out "$out/paper" > "$out/paper.log" 2>&1
-  "$bin" run --plant mujoco --model models/bluerov2-heavy.xml --scenario scenarios/bluerov2-heavy.toml --scheme ft-output --out "$out/bluerov2" > "$out/b.log" 2>&1
-  "$bin" run --plant analytic --model models/bluerov2-heavy.xml --scenario scenarios/bluerov2-heavy-thrusters.toml --scheme ft-output --out "$out/bluerov2-thr" > "$out/bt.log" 2>&1
+  "$bin" run --plant mujoco --model models/bluerov2-heavy.xml --scenario "$out/bluerov2-heavy.toml" --scheme ft-output --out "$out/bluerov2" > "$out/b.log" 2>&1
+  "$bin" run --plant analytic --model models/bluerov2-heavy.xml --scenario "$out/bluerov2-heavy-thrusters.toml" --scheme ft-output --out "$out/bluerov2-thr" > "$out/bt.log" 2>&1
   "$bin" run --plant analytic --model models/kambara-thrusters.xml --scenario paper-thrusters-current --scheme ft-output --out "$out/thr-current" > "$out/tc.log" 2>&1
   "$bin" run --plant mujoco --model models/kambara-thrusters.xml --scenario paper-thrusters-current --scheme backstepping --out "$out/thr-current-mj" > "$out/tcm.log" 2>&1
   "$bin" sweep --spec "$out/small-sweep.toml" --out "$out/sweep" > "$out/sw.log" 2>&1
