@@ -55,14 +55,15 @@ pub mod sim;
 pub mod outputs;
 pub mod studies;
 
-/// What a script or a new scheme needs, in one import: `use ftauv::prelude::*;`.
-///
-/// A scenario ([`Scenario`], a preset or a file), a vehicle ([`VehicleParams`]), a plant set-up
-/// ([`PlantSetup`]: analytic or MuJoCo, its model and vehicle files), one run ([`RunSpec`],
-/// [`run`], its [`Outcome`]), a scheme of your own ([`Scheme`], [`Composed`], [`Controller`],
-/// [`Observer`], registered by name with [`register`] or [`register_with_gains`] and named by
-/// [`SchemeName`]), and a Monte Carlo sweep ([`SweepSpec`], [`Sweep`]).
 pub mod prelude {
+    //! What a script or a new scheme needs, in one import: `use ftauv::prelude::*;`.
+    //!
+    //! A scenario ([`Scenario`], a preset or a file), a vehicle ([`VehicleParams`]), a plant set-up
+    //! ([`PlantSetup`]: analytic or MuJoCo, its model and vehicle files), one run ([`RunSpec`],
+    //! [`run`], its [`Outcome`]), a scheme of your own ([`Scheme`], [`Composed`], [`Controller`],
+    //! [`Observer`], registered by name with [`register`] or [`register_with_gains`] and named by
+    //! [`SchemeName`]), and a Monte Carlo sweep ([`SweepSpec`], [`Sweep`]).
+
     pub use crate::gnc::control::Controller;
     pub use crate::gnc::observer::{Estimate, Observer, ObserverInit};
     pub use crate::gnc::scheme::{Composed, Scheme};

@@ -22,7 +22,7 @@ pub trait Controller: Send + Sync {
 
     /// The command of a digital implementation sampled every `h` seconds, held until the next
     /// sample, discretised as `d`. By default the continuous law evaluated at the sample (the
-    /// same for either `d`); the finite-time laws implement `Implicit` ([`discrete`]).
+    /// same for either `d`); the finite-time laws implement `Implicit` ([`discrete`](super::discrete)).
     fn command_sampled<O: Observer>(
         &self,
         y: &OutputMeasurement,

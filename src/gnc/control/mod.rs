@@ -10,7 +10,7 @@
 //!
 //! All laws use the *nominal* vehicle parameters and return body-frame force (N) and moment (N m).
 //! Each is a [`Controller`]: it takes the measured attitude and rate, what an observer estimates
-//! ([`Seen`]), and the desired motion, so that any observer can feed it.
+//! ([`Seen`](crate::gnc::observer::Seen)), and the desired motion, so that any observer can feed it.
 
 pub mod backstepping;
 pub mod discrete;

@@ -26,7 +26,7 @@ pub struct ObserverInit {
     pub v_hat: Vector3<f64>,
 }
 
-/// A velocity observer for the translational subsystem (or none, [`Measured`]).
+/// A velocity observer for the translational subsystem (or none, [`Measured`](super::measured::Measured)).
 pub trait Observer: Send + Sync {
     /// What it measures.
     type Meas: Measurement;

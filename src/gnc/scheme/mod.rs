@@ -4,7 +4,7 @@
 //!   x_c_dot = f_c(t, y, x_c, tau_applied),     tau_commanded = h(t, y, x_c)
 //! ```
 //! driven by the measurement `y` (of type [`Scheme::Meas`]: output-feedback schemes cannot see `v`)
-//! and the desired motion ([`Target`], computed by the loop from the reference and the measured
+//! and the desired motion ([`Target`](crate::gnc::reference::Target), computed by the loop from the reference and the measured
 //! attitude and rate).
 //! The closed loop ([`crate::sim::runner`]) saturates `tau_commanded`, feeds the applied value back to
 //! the observer, and integrates `x_c` together with the plant.

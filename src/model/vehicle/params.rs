@@ -136,7 +136,7 @@ impl VehicleParams {
     }
 
     /// Check every parameter as physics: finite, inertias positive, damping non-negative,
-    /// weight and buoyancy positive, each within [`RANGES`]. (The added mass is checked where the
+    /// weight and buoyancy positive, each within `RANGES`. (The added mass is checked where the
     /// rigid mass is known: [`VehicleParams::validate_added_mass`].)
     pub fn validate(&self) -> Result<(), ParamError> {
         let mut err = None;
@@ -166,7 +166,7 @@ impl VehicleParams {
     }
 
     /// Check that the added mass `M_A = M1 - (W / G) I` of a vehicle whose rigid-body mass is
-    /// `W / G` ([`G`]) is positive semi-definite: each `m11, m22, m33 >= W / G` (to 1e-9
+    /// `W / G` (`G`, 9.81 m/s^2) is positive semi-definite: each `m11, m22, m33 >= W / G` (to 1e-9
     /// relative). `M2` is all rigid in the models (its added inertia is taken as zero), so it
     /// needs no such check.
     pub fn validate_added_mass(&self) -> Result<(), ParamError> {

@@ -3,7 +3,7 @@
 //! disturbance and observer), through the same formulas as the single-run loop in the same
 //! order, so that every lane's metrics equal the single run's to the bit (`tests/sim/lanes.rs`).
 //!
-//! - [`f64x4`]: the lane type [`F4`] (four `f64`, lane-wise IEEE arithmetic; a scalar to
+//! - [`crate::base::simd`]: the lane type [`F4`] (four `f64`, lane-wise IEEE arithmetic; a scalar to
 //!   nalgebra);
 //! - [`plant`]: (9), (10), (24), (25), (19) and the RK4 step;
 //! - [`ft_output`]: (26)-(32), (46), (47), the saturation and the observer (42)-(44);

@@ -5,7 +5,7 @@
 //!
 //! - [`Job`]: open (and check a resume), run (in parallel, stoppable), finish (aggregates,
 //!   report, figures, manifest);
-//! - [`Source`]: a sweep's inputs as text, for a worker in another process or on another machine;
+//! - [`Source`](super::Source): a sweep's inputs as text, for a worker in another process or on another machine;
 //! - [`shard_rows`]: one shard's `sweep.json` and `runs.csv` in memory (what a worker returns);
 //! - [`check_shard`] and [`merge`]: shards back into what the unsharded sweep writes.
 

@@ -304,7 +304,7 @@ fn box3(name: &str, b: &[f64; 3], hi: f64) -> Result<(), SpecError> {
 
 impl SweepSpec {
     /// Parse a spec's TOML text (not yet validated); the error names the field. A file is read
-    /// with its scenario by [`super::job::Source::read`] and set up by [`super::Sweep::open`].
+    /// with its scenario by [`super::Source::read`] and set up by [`super::Sweep::open`].
     pub fn from_toml(text: &str) -> Result<Self, String> {
         crate::io::input::parse_toml(text).map_err(|e: crate::io::input::TomlError| e.0)
     }
