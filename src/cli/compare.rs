@@ -42,8 +42,7 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
         return Err(Failure::Usage(anyhow::anyhow!("--open-loop-duration {} must lie in (0, 1000] s", a.open_loop_duration)));
     }
     let scenario = ftauv::sim::scenario::Scenario::load(&a.scenario).map_err(|e| Failure::Usage(e.into()))?;
-    let default = std::path::Path::new(crate::cli::shared::DEFAULT_MODEL);
-    let model = a.model.as_deref().or(scenario.model.as_deref()).unwrap_or(default);
+    let model = super::shared::mujoco_model(a.model.as_deref(), &scenario);
     let setup = PlantSetup::for_scenario(PlantKind::Mujoco, Coupling::Callback, Some(model), None, &scenario)
         .map_err(super::shared::experiment_failure)?;
     setup.nominal().map_err(super::shared::experiment_failure)?;

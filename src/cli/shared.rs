@@ -247,3 +247,9 @@ fn gains_warning(spec: &RunSpec) -> Option<String> {
 
 /// The model `view` and `compare` fly when neither the command line nor the scenario names one.
 pub const DEFAULT_MODEL: &str = "models/kambara.xml";
+
+/// The MuJoCo plant's model for `view` and `compare`: `--model`, else the scenario's, else
+/// [`DEFAULT_MODEL`].
+pub(crate) fn mujoco_model<'a>(given: Option<&'a std::path::Path>, scenario: &'a ftauv::sim::scenario::Scenario) -> &'a std::path::Path {
+    given.or(scenario.model.as_deref()).unwrap_or(std::path::Path::new(DEFAULT_MODEL))
+}

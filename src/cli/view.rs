@@ -185,17 +185,9 @@ use super::ViewArgs;
         // used and dropped on this thread, which stops between frames (a process exit while
         // GLFW or Mesa is in use on another thread can crash in their teardown)
         let grace = ftauv::io::output::signals::Grace::register();
-        let setup = PlantSetup::for_scenario(PlantKind::Mujoco, a.coupling, a.model.as_deref(), None, &sc)
-            .or_else(|e| match e {
-                ftauv::sim::experiment::ExperimentError::NeedsModel => {
-                    PlantSetup::new(PlantKind::Mujoco, a.coupling, Some(std::path::Path::new(crate::cli::shared::DEFAULT_MODEL)))
-                }
-                e => Err(e),
-            })
+        let model_path = crate::cli::shared::mujoco_model(a.model.as_deref(), &sc).to_path_buf();
+        let setup = PlantSetup::for_scenario(PlantKind::Mujoco, a.coupling, Some(&model_path), None, &sc)
             .map_err(crate::cli::shared::experiment_failure)?;
-        let model_path = setup.model.as_ref().map(|m| m.path.clone()).ok_or_else(|| {
-            crate::cli::shared::experiment_failure(ftauv::sim::experiment::ExperimentError::NeedsModel)
-        })?;
         let spec = RunSpec::new(setup, &a.scheme, sc).map_err(crate::cli::shared::experiment_failure)?;
         let model = Model::load(&model_path).map_err(|e| Failure::Usage(e.into()))?;
         let (w, h) = a.size;

@@ -99,19 +99,32 @@ fn the_readme_is_a_front_door() {
     }
 }
 
+/// Every markdown page under `docs/src`, at any depth.
+fn book_pages() -> Vec<std::path::PathBuf> {
+    let mut dirs = vec![std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/src")];
+    let mut pages = vec![];
+    while let Some(dir) = dirs.pop() {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "md") {
+                pages.push(p);
+            }
+        }
+    }
+    pages
+}
+
 #[test]
 fn every_page_of_the_book_is_in_its_summary() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/src");
     let summary = std::fs::read_to_string(root.join("SUMMARY.md")).unwrap();
-    let mut pages = vec![];
-    for dir in [root.clone()].into_iter().chain(std::fs::read_dir(&root).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir())) {
-        for e in std::fs::read_dir(&dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.extension().is_some_and(|x| x == "md") && p.file_name().unwrap() != "SUMMARY.md" {
-                pages.push(p.strip_prefix(&root).unwrap().to_string_lossy().to_string());
-            }
-        }
-    }
+    let pages: Vec<String> = book_pages()
+        .iter()
+        .map(|p| p.strip_prefix(&root).unwrap().to_string_lossy().to_string())
+        .filter(|p| p != "SUMMARY.md")
+        .collect();
     for p in &pages {
         assert!(summary.contains(&format!("]({p})")), "docs/src/{p} is not in SUMMARY.md");
     }
@@ -124,24 +137,16 @@ fn every_page_of_the_book_is_in_its_summary() {
 #[test]
 fn every_link_in_the_book_resolves() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/src");
-    let mut dirs = vec![root.clone()];
     let mut bad = vec![];
-    while let Some(dir) = dirs.pop() {
-        for e in std::fs::read_dir(&dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                dirs.push(p);
-            } else if p.extension().is_some_and(|x| x == "md") {
-                let text = std::fs::read_to_string(&p).unwrap();
-                for part in text.split("](").skip(1) {
-                    let target = part.split([')', '#', ' ']).next().unwrap();
-                    if target.is_empty() || target.starts_with("http") {
-                        continue;
-                    }
-                    if !p.parent().unwrap().join(target).exists() {
-                        bad.push(format!("{}: {target}", p.strip_prefix(&root).unwrap().display()));
-                    }
-                }
+    for p in book_pages() {
+        let text = std::fs::read_to_string(&p).unwrap();
+        for part in text.split("](").skip(1) {
+            let target = part.split([')', '#', ' ']).next().unwrap();
+            if target.is_empty() || target.starts_with("http") {
+                continue;
+            }
+            if !p.parent().unwrap().join(target).exists() {
+                bad.push(format!("{}: {target}", p.strip_prefix(&root).unwrap().display()));
             }
         }
     }

@@ -159,25 +159,7 @@ fn drop_cfg_test(code: &str) -> String {
         let semi = after.find(';');
         match (brace, semi) {
             (Some(bp), Some(sp)) if sp < bp => rest = &after[sp + 1..],
-            (Some(bp), _) => {
-                let bytes = after.as_bytes();
-                let mut depth = 0usize;
-                let mut j = bp;
-                while j < bytes.len() {
-                    match bytes[j] {
-                        b'{' => depth += 1,
-                        b'}' => {
-                            depth -= 1;
-                            if depth == 0 {
-                                break;
-                            }
-                        }
-                        _ => {}
-                    }
-                    j += 1;
-                }
-                rest = &after[(j + 1).min(after.len())..];
-            }
+            (Some(bp), _) => rest = &after[(closing_brace(after, bp) + 1).min(after.len())..],
             (None, Some(sp)) => rest = &after[sp + 1..],
             (None, None) => rest = "",
         }
@@ -276,9 +258,26 @@ fn expand(s: &str) -> Vec<Vec<String>> {
     out
 }
 
+/// The index of the `}` that closes the `{` at `open` (the end of `code` if none does).
+fn closing_brace(code: &str, open: usize) -> usize {
+    let mut depth = 0usize;
+    for (j, c) in code.bytes().enumerate().skip(open) {
+        match c {
+            b'{' => depth += 1,
+            b'}' => {
+                depth -= 1;
+                if depth == 0 {
+                    return j;
+                }
+            }
+            _ => {}
+        }
+    }
+    code.len()
+}
+
 /// The byte ranges of the inline `mod name { ... }` blocks of `code`.
 fn inline_mods(code: &str) -> Vec<(usize, usize)> {
-    let b = code.as_bytes();
     let mut out = Vec::new();
     let mut from = 0;
     while let Some(k) = code[from..].find("mod ") {
@@ -293,22 +292,7 @@ fn inline_mods(code: &str) -> Vec<(usize, usize)> {
             continue;
         }
         let open = code.len() - after.len();
-        let mut depth = 0usize;
-        let mut j = open;
-        while j < b.len() {
-            match b[j] {
-                b'{' => depth += 1,
-                b'}' => {
-                    depth -= 1;
-                    if depth == 0 {
-                        break;
-                    }
-                }
-                _ => {}
-            }
-            j += 1;
-        }
-        out.push((open, j));
+        out.push((open, closing_brace(code, open)));
     }
     out
 }
