@@ -29,7 +29,8 @@ fn job_err(e: JobError) -> PyErr {
     match e {
         JobError::Usage(m) => value_error(m),
         JobError::Output(e) => PyOSError::new_err(e.to_string()),
-        JobError::Io(e) => PyOSError::new_err(format!("{e:#}")),
+        JobError::Write(e) => PyOSError::new_err(e.to_string()),
+        JobError::Io(e) => PyOSError::new_err(e),
     }
 }
 

@@ -1,5 +1,6 @@
 //! The lowest layer: the algebra and numerics everything else is written in.
 
+pub mod choice;
 pub mod math;
 pub mod power;
 pub mod simd;

@@ -58,9 +58,9 @@ pub fn compare(a: &CompareArgs) -> Result<(), Failure> {
         scenario.name
     );
     let report = run(&setup, &scenario, a)?;
-    ftauv::studies::compare::write(&report, &dir).map_err(Failure::Runtime)?;
+    ftauv::studies::compare::write(&report, &dir).map_err(Failure::runtime)?;
     // a complete report, whatever its verdict
-    dir.finish().map_err(Failure::Runtime)?;
+    dir.finish().map_err(Failure::runtime)?;
     ftauv::out!("{}", summary(&report));
     ftauv::outln!(
         "wrote {}/compare.json, compare.md, open_loop_trajectories.png, open_loop_differences.png, manifest.json",

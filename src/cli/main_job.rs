@@ -2,6 +2,7 @@
 //! — every scheme, without and with disturbances, at the paper's limits and at a feasible limit —
 //! printed as one table, with each run's files and per-case figures under `--out`.
 
+use super::choice::choice;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -26,7 +27,7 @@ pub struct MainArgs {
     pub out: PathBuf,
     /// MuJoCo coupling (default callback); with `xfrc` the control is sampled at the plant rate
     /// unless `--control-rate` gives another (it cannot be evaluated at every stage).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = choice::<Coupling>())]
     pub coupling: Option<Coupling>,
     /// The feasible force limit compared with the paper's 500 N (N), in (0, 1e6].
     #[arg(long, default_value_t = 1000.0)]
@@ -62,7 +63,7 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
     let t0 = std::time::Instant::now();
     let (dir, outcomes) = super::shared::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
     let elapsed = t0.elapsed();
-    study::write(&dir, &cases, &outcomes).map_err(Failure::Runtime)?;
+    study::write(&dir, &cases, &outcomes).map_err(Failure::runtime)?;
     // the interactive page: summary.md's table and every run's plots
     let refs: Vec<&ftauv::sim::experiment::Outcome> = outcomes.iter().collect();
     let footer = outcomes.first().map_or(String::new(), |o| o.provenance.footer());
@@ -72,9 +73,9 @@ pub fn main_job(a: &MainArgs) -> Result<(), Failure> {
         &study::case_plots(&cases, &outcomes),
         &footer,
     )
-    .map_err(Failure::Runtime)?;
-    dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
-    dir.finish().map_err(Failure::Runtime)?;
+    .map_err(Failure::runtime)?;
+    dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::runtime)?;
+    dir.finish().map_err(Failure::runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
     ftauv::out!("{}", report::summary_table(&refs));
     let mut seen = vec![];

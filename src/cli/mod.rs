@@ -5,6 +5,7 @@
 //! failed (divergence, MuJoCo error, I/O); 128 + N when stopped by signal N (130 for Ctrl-C,
 //! 143 for SIGTERM), leaving `failure.json` and no `manifest.json`.
 
+mod choice;
 mod compare;
 mod gains;
 mod main_job;

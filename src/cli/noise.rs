@@ -68,7 +68,7 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
         ..ftauv::gnc::sensors::SensorsConfig::realistic()
     };
     let report = NoiseReport { plant: plant.name(), scenario: &base.name, sensors, rows: &rows, provenance: &provenance };
-    noise_report::write(&dir, &report, &schemes).map_err(Failure::Runtime)?;
+    noise_report::write(&dir, &report, &schemes).map_err(Failure::runtime)?;
     let failures: Vec<(String, String)> = rows
         .iter()
         .filter_map(|r| {

@@ -1,5 +1,6 @@
 //! Command-line overrides of a scenario's fields.
 
+use super::choice::choice;
 use clap::Args;
 
 use ftauv::gnc::control::{Discretization, SaturationMode};
@@ -87,7 +88,7 @@ pub struct Overrides {
     pub control_rate: Option<ControlTiming>,
     /// How a sampled controller discretises the finite-time feedback: `implicit` (backward
     /// Euler, chattering-free; the default) or `explicit` (the continuous law at each sample).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = choice::<Discretization>())]
     pub discretization: Option<Discretization>,
     /// Force limit (N), or `none`.
     #[arg(long, value_parser = parse_limit, allow_hyphen_values = true)]
@@ -96,7 +97,7 @@ pub struct Overrides {
     #[arg(long, value_parser = parse_limit, allow_hyphen_values = true)]
     pub limit_moment: Option<LimitArg>,
     /// Limit per body axis or on the vector norm.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = choice::<SaturationMode>())]
     pub limit_mode: Option<SaturationMode>,
     /// Relative parameter uncertainty of the true plant (0.03 = 3 %; 0 = exact model).
     #[arg(long, value_parser = parse_fraction)]

@@ -96,14 +96,14 @@ fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<ft
         "provenance": outcomes.first().map(|o| &o.provenance),
     });
     let text = serde_json::to_string_pretty(&json).map_err(|e| Failure::Runtime(e.into()))? + "\n";
-    dir.put_bytes("thrusters/thrusters.json", text.as_bytes()).map_err(Failure::Runtime)?;
+    dir.put_bytes("thrusters/thrusters.json", text.as_bytes()).map_err(Failure::runtime)?;
     if let Some(o) = outcomes.iter().find(|o| {
         o.spec.scheme.name() == "ft-output" && o.spec.scenario.name == thruster_report::scenario_name("thrusters-current")
     }) {
         let title = format!("thrust of every thruster, ft-output, thrusters-current, {} plant", plant.name());
         for ext in ["png", "svg"] {
             dir.put(format!("thrusters/thruster_forces.{ext}"), |p| thruster_report::figure(p, &title, o))
-                .map_err(Failure::Runtime)?;
+                .map_err(Failure::runtime)?;
         }
     }
     let md = thruster_report::markdown(plant.name(), &model.display().to_string(), &rows);
@@ -137,7 +137,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         plant.name()
     );
     let (dir, outcomes) = super::shared::run_study(dir, &plant, &schemes, &cases, a.overrides.strict_gains)?;
-    study::write(&dir, &cases, &outcomes).map_err(Failure::Runtime)?;
+    study::write(&dir, &cases, &outcomes).map_err(Failure::runtime)?;
     let labels: Vec<(String, bool)> = cases.iter().map(|c| (c.label.clone(), c.scenario.disturbance.enabled)).collect();
     let pairs = paper_report::pair(&labels, &outcomes);
     // the cases' figures in parallel (each drawn once as SVG, and rasterised to PNG)
@@ -149,7 +149,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
                 let sub = Path::new(c.label).join("figures");
                 paper_figures::write(&dir, &sub, c.label, plant.name(), c.ft, c.bs, c.disturbed)
             })
-            .map_err(Failure::Runtime)?;
+            .map_err(Failure::runtime)?;
     }
     let figures: Vec<String> = pairs
         .iter()
@@ -195,7 +195,7 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
             dir
         }
     };
-    dir.put_bytes("report.md", md.as_bytes()).map_err(Failure::Runtime)?;
+    dir.put_bytes("report.md", md.as_bytes()).map_err(Failure::runtime)?;
     // the same report as one interactive page, with every run's plots (the long horizon too)
     let mut plots = study::case_plots(&cases, &outcomes);
     plots.extend(study::case_plots(&long, &long_outcomes));
@@ -206,9 +206,9 @@ pub fn paper(a: &PaperArgs) -> Result<(), Failure> {
         &plots,
         &footer,
     )
-    .map_err(Failure::Runtime)?;
-    dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::Runtime)?;
-    dir.finish().map_err(Failure::Runtime)?;
+    .map_err(Failure::runtime)?;
+    dir.put_bytes("report.html", page.as_bytes()).map_err(Failure::runtime)?;
+    dir.finish().map_err(Failure::runtime)?;
     let refs: Vec<_> = outcomes.iter().collect();
     ftauv::out!("{}", ftauv::outputs::report::summary_table(&refs));
     for c in &pairs {

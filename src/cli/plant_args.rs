@@ -1,5 +1,6 @@
 //! The plant options shared by `run`, `replay` and `paper`.
 
+use super::choice::choice;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -12,7 +13,7 @@ use ftauv::model::plant::Coupling;
 #[derive(Args, Debug, Clone)]
 pub struct PlantArgs {
     /// Plant to simulate.
-    #[arg(long, value_enum, default_value = "analytic")]
+    #[arg(long, value_parser = choice::<PlantKind>(), default_value = "analytic")]
     pub plant: PlantKind,
     /// MJCF model file: required for the MuJoCo plant; for the analytic plant it supplies the
     /// nominal parameters (default: Kambara's built-in Sec. V values).
@@ -20,7 +21,7 @@ pub struct PlantArgs {
     pub model: Option<PathBuf>,
     /// How the MuJoCo plant applies the hydrodynamics: every RK4 stage (callback, the default)
     /// or once per step (xfrc; the control must then be sampled). MuJoCo plant only.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = choice::<Coupling>())]
     pub coupling: Option<Coupling>,
     /// A vehicle file (`vehicles/*.toml`) for the analytic plant's nominal vehicle (default:
     /// Kambara's Sec. V values); the MuJoCo plant takes its vehicle from `--model`.

@@ -4,6 +4,7 @@
 //! (or a fixed one). Writes into `--out`: the video, `render.json` (what produced it and the time
 //! of every frame), optionally `frames/NNNNNN.png`, and `manifest.json` last.
 
+use super::choice::choice;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -39,7 +40,7 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 4.0)]
     pub speed: f64,
     /// Camera.
-    #[arg(long, value_enum, default_value_t = CameraMode::Follow)]
+    #[arg(long, value_parser = choice::<CameraMode>(), default_value = "follow")]
     pub camera: CameraMode,
     /// Also write every frame as `frames/NNNNNN.png`.
     #[arg(long)]
@@ -145,7 +146,7 @@ pub fn render(a: &RenderArgs) -> Result<(), Failure> {
             a.run.display()
         )));
     }
-    let track = ftauv::outputs::video::track::Track::from_csv(&ts).map_err(Failure::Usage)?;
+    let track = ftauv::outputs::video::track::Track::from_csv(&ts).map_err(|e| Failure::Usage(e.into()))?;
     let (t0, t1) = track.span();
     let n = frame_count(a, t1 - t0)?;
     imp::render(a, &track, n, &out)
@@ -188,7 +189,6 @@ use super::VideoFormat;
         // thread, which stops between frames (a process exit while OSMesa renders on another
         // thread crashes or deadlocks in its teardown)
         let grace = ftauv::io::output::signals::Grace::register();
-        let runtime = |e: anyhow::Error| Failure::Runtime(e);
         let model = Model::load(&a.model).map_err(|e| Failure::Usage(e.into()))?;
         let (w, h) = a.size;
         let (scheme, text) = label(&a.run);
@@ -226,7 +226,7 @@ use super::VideoFormat;
                 }
             } else {
                 let format = Format::of(Path::new(&video))?;
-                dir.put(&video, |p| {
+                dir.put(&video, |p| -> anyhow::Result<()> {
                     let mut enc = Encoder::start(p, format, w, h, a.fps)?;
                     for (i, &k) in frames.iter().enumerate() {
                         draw(k, &mut rgb)?;
@@ -235,7 +235,8 @@ use super::VideoFormat;
                             dir.put(format!("frames/{i:06}.png"), |p| write_png(p, &rgb, w, h))?;
                         }
                     }
-                    enc.finish_unless(stop).map(|_| ())
+                    enc.finish_unless(stop)?;
+                    Ok(())
                 })?;
             }
             if stopped() {
@@ -277,7 +278,7 @@ use super::VideoFormat;
         }
         match result {
             Ok(()) => {
-                dir.finish().map_err(runtime)?;
+                dir.finish().map_err(Failure::runtime)?;
                 ftauv::outln!(
                     "{} frames ({w} x {h}, {} fps, x{}) of {}; wrote {}/{}render.json, manifest.json",
                     frames.len(),

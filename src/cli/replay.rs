@@ -113,7 +113,7 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         .with(&params, a.dt, t0, &x0, |p| replay(p, &log, disturbance))
         .map_err(super::shared::experiment_failure)?
         .map_err(|e| Failure::Runtime(anyhow::anyhow!("replay on the {} plant: {e}", setup.name())))?;
-    dir.put("trajectory.csv", |p| write_trajectory(p, &rows)).map_err(Failure::Runtime)?;
+    dir.put("trajectory.csv", |p| write_trajectory(p, &rows)).map_err(Failure::runtime)?;
     let input_sha = log.sha256.clone();
     let info = serde_json::json!({
         "plant": setup.name(),
@@ -129,8 +129,8 @@ pub fn run(a: &ReplayArgs) -> Result<(), Failure> {
         "provenance": Provenance::new(&(&setup, &init, a.dt, a.uncertainty, a.disturbance, &input_sha), None),
     });
     dir.put_bytes("replay.json", (serde_json::to_string_pretty(&info).unwrap_or_default() + "\n").as_bytes())
-        .map_err(Failure::Runtime)?;
-    dir.finish().map_err(Failure::Runtime)?;
+        .map_err(Failure::runtime)?;
+    dir.finish().map_err(Failure::runtime)?;
     let last = rows.last().expect("at least one row");
     ftauv::outln!(
         "replayed {} rows over [{t0}, {t1}] s on the {} plant in {} steps of {} s; final r = [{:.6}, {:.6}, {:.6}] m; wrote {}/trajectory.csv, replay.json",

@@ -59,8 +59,8 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let dir = OutDir::open(&out).map_err(super::shared::output_failure)?;
     match experiment::run(&spec) {
         Ok(outcome) => {
-            report::write_run(&outcome, &dir, Path::new("")).map_err(Failure::Runtime)?;
-            dir.finish().map_err(Failure::Runtime)?;
+            report::write_run(&outcome, &dir, Path::new("")).map_err(Failure::runtime)?;
+            dir.finish().map_err(Failure::runtime)?;
             ftauv::out!("{}", report::summary_table(&[&outcome]));
             ftauv::outln!("{}", report::feasibility_line(&outcome));
             if let Some(t) = report::thruster_line(&outcome) {

@@ -80,7 +80,7 @@ pub fn sampling(a: &SamplingArgs) -> Result<(), Failure> {
         thresholds: &thresholds,
         provenance: &provenance,
     };
-    sampling_report::write(&dir, &report, &schemes).map_err(Failure::Runtime)?;
+    sampling_report::write(&dir, &report, &schemes).map_err(Failure::runtime)?;
     let failures: Vec<(String, String)> = rows
         .iter()
         .filter_map(|r| r.run.failure.as_ref().map(|f| (format!("{} at {}", r.scheme.name(), r.variant.label()), f.clone())))

@@ -21,6 +21,11 @@ pub enum Failure {
 }
 
 impl Failure {
+    /// A run that failed (exit 1), from any error.
+    pub(crate) fn runtime(e: impl Into<anyhow::Error>) -> Failure {
+        Failure::Runtime(e.into())
+    }
+
     pub(crate) fn code(&self) -> u8 {
         match self {
             Failure::Usage(_) => 2,
@@ -35,7 +40,7 @@ pub(crate) fn output_failure(e: OutputError) -> Failure {
         OutputError::Busy(_) | OutputError::NotADirectory(_) | OutputError::BadName(_) | OutputError::Foreign(..) => {
             Failure::Usage(e.into())
         }
-        OutputError::Io { .. } => Failure::Runtime(e.into()),
+        OutputError::Io { .. } | OutputError::Manifest(_) => Failure::Runtime(e.into()),
     }
 }
 
@@ -137,7 +142,7 @@ pub(crate) fn record_failure(dir: OutDir, spec: &RunSpec, e: ExperimentError) ->
     let kept = log.is_some();
     let failure = experiment_failure(e);
     let (Failure::Usage(err) | Failure::Runtime(err)) = &failure;
-    let recorded = written.and_then(|details| dir.fail(&format!("{err:#}"), details));
+    let recorded = written.and_then(|details| dir.fail(&format!("{err:#}"), details).map_err(Into::into));
     if let Err(w) = recorded {
         ftauv::errln!("warning: could not record the failure: {w:#}");
     } else if kept {
@@ -167,7 +172,7 @@ pub(crate) fn run_study(
         }
     }
     let runs = study::run(plant, schemes, cases).map_err(experiment_failure)?;
-    match study::write_runs(&dir, cases, runs).map_err(Failure::Runtime)? {
+    match study::write_runs(&dir, cases, runs).map_err(Failure::runtime)? {
         Ok(outcomes) => Ok((dir, outcomes)),
         Err(failed) => {
             let msg = format!("{} run(s) failed: {}", failed.len(), failed.join("; "));
@@ -185,7 +190,7 @@ pub(crate) fn run_study(
 /// study fails with exit 1, saying how many of its `total` runs failed.
 pub(crate) fn finish_study(dir: OutDir, failed: Vec<(String, String)>, total: usize) -> Result<(), Failure> {
     if failed.is_empty() {
-        return dir.finish().map_err(Failure::Runtime);
+        return dir.finish().map_err(Failure::runtime);
     }
     let list: Vec<String> = failed.iter().map(|(l, e)| format!("{l}: {e}")).collect();
     let msg = format!(

@@ -218,7 +218,8 @@ fn job_failure(e: JobError) -> Failure {
     match e {
         JobError::Usage(m) => usage(m),
         JobError::Output(e) => super::shared::output_failure(e),
-        JobError::Io(e) => Failure::Runtime(e),
+        JobError::Write(e) => Failure::Runtime(e.into()),
+        JobError::Io(e) => Failure::Runtime(anyhow::anyhow!(e)),
     }
 }
 

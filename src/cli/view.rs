@@ -9,6 +9,7 @@
 //! window) quits. Needs a display (GLFW); under a virtual one: `xvfb-run -a ftauv view`.
 //! `--frames N --screenshot F.png` stops after N frames and writes the last one (tests, CI).
 
+use super::choice::choice;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -27,7 +28,7 @@ pub struct ViewArgs {
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// How the MuJoCo plant applies the hydrodynamics (callback: every RK4 stage).
-    #[arg(long, value_enum, default_value = "callback")]
+    #[arg(long, value_parser = choice::<Coupling>(), default_value = "callback")]
     pub coupling: Coupling,
     /// Control scheme (`ftauv schemes`).
     #[arg(long, default_value = "ft-output")]
@@ -42,7 +43,7 @@ pub struct ViewArgs {
     #[arg(long, default_value = "1280x720", value_parser = super::render::parse_size)]
     pub size: (u32, u32),
     /// Camera.
-    #[arg(long, value_enum, default_value_t = CameraMode::Follow)]
+    #[arg(long, value_parser = choice::<CameraMode>(), default_value = "follow")]
     pub camera: CameraMode,
     /// Stop after this many frames, 1 to 1000000 (else when the window is closed).
     #[arg(long)]
@@ -316,7 +317,7 @@ use super::ViewArgs;
             if last_frame && let Some(p) = &a.screenshot {
                 r.read_rgb(&mut rgb).map_err(rt)?;
                 let (w, h) = r.size();
-                super::super::render::write_png(p, &rgb, w, h).map_err(Failure::Runtime)?;
+                super::super::render::write_png(p, &rgb, w, h).map_err(Failure::runtime)?;
             }
             r.present();
             if last_frame || r.gl().should_close() || r.gl().key_down(Key::Escape) {

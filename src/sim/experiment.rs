@@ -15,19 +15,27 @@ use crate::model::plant::{AnalyticPlant, Coupling, Plant, PlantError, PlantState
 use crate::io::provenance::{Provenance, sha256_hex};
 use crate::gnc::reference::Reference;
 use crate::sim::runner::{LoopConfig, RunError};
+use crate::base::choice::Choice;
 use crate::sim::scenario::Scenario;
 use crate::sim::registry;
 use crate::sim::registry::SchemeName;
 use crate::model::vehicle::{UncertaintyError, VehicleParams};
 
 /// Which plant to simulate.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PlantKind {
     /// Pure-Rust RK4 integration of (24)-(25).
     Analytic,
     /// MuJoCo 2.2's rigid-body step with the Rust hydrodynamics plugin.
     Mujoco,
+}
+
+impl Choice for PlantKind {
+    const CHOICES: &'static [(Self, &'static str, &'static str)] = &[
+        (PlantKind::Analytic, "analytic", "Pure-Rust RK4 integration of (24)-(25)"),
+        (PlantKind::Mujoco, "mujoco", "MuJoCo 2.2's rigid-body step with the Rust hydrodynamics plugin"),
+    ];
 }
 
 impl PlantKind {

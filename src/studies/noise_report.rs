@@ -2,6 +2,7 @@
 //! `noise.json` (with provenance) and `noise.png`/`.svg` (tracking, observer error, roughness and
 //! saturation against the sensor noise scale).
 
+use crate::outputs::error::WriteError;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -77,7 +78,7 @@ pub fn markdown(r: &NoiseReport<'_>) -> String {
 }
 
 /// `noise.csv`.
-pub fn csv(rows: &[NoiseRow]) -> anyhow::Result<Vec<u8>> {
+pub fn csv(rows: &[NoiseRow]) -> Result<Vec<u8>, WriteError> {
     let mut w = csv::Writer::from_writer(vec![]);
     w.write_record([
         "scheme",
@@ -115,11 +116,11 @@ pub fn csv(rows: &[NoiseRow]) -> anyhow::Result<Vec<u8>> {
             o(g.map(|g| g.force.max_step_tail)),
         ])?;
     }
-    Ok(w.into_inner()?)
+    w.into_inner().map_err(WriteError::table)
 }
 
 /// Write `report.md`, `noise.csv`, `noise.json` and the figures into `dir`.
-pub fn write(dir: &OutDir, r: &NoiseReport<'_>, schemes: &[SchemeName]) -> anyhow::Result<()> {
+pub fn write(dir: &OutDir, r: &NoiseReport<'_>, schemes: &[SchemeName]) -> Result<(), WriteError> {
     // x: the noise scale, with scale 0 drawn at 0.03 on the log axis (and said so)
     let x = |k: f64| if k == 0.0 { 0.03 } else { k };
     let lines = |f: &dyn Fn(&NoiseRow) -> Option<f64>| -> Vec<Line> {
@@ -154,5 +155,5 @@ pub fn write(dir: &OutDir, r: &NoiseReport<'_>, schemes: &[SchemeName]) -> anyho
     }
     dir.put_bytes("noise.csv", &csv(r.rows)?)?;
     dir.put_bytes("noise.json", (serde_json::to_string_pretty(r)? + "\n").as_bytes())?;
-    dir.put_bytes("report.md", markdown(r).as_bytes())
+    Ok(dir.put_bytes("report.md", markdown(r).as_bytes())?)
 }

@@ -23,9 +23,9 @@
 //! | `fig06_observer_convergence` / `fig13_observer_convergence` | (6, 13) | `V_ob` (C.1) of observer (42) and `‖r̃‖`, `‖ṽ‖` of both observers, log axes: the finite-time convergence |
 //! | `fig07_control` / `fig14_control` | 7, 14 | `τ₁` and `τ₂`, commanded and applied, with the limits |
 
+use crate::outputs::error::WriteError;
 use std::path::Path;
 
-use anyhow::Context;
 
 use crate::outputs::report::figures::{Panel, panels, paths_3d, thin};
 use crate::outputs::report::style::{Dash, Line, REFERENCE, component, scheme_colour};
@@ -122,17 +122,17 @@ pub fn write(
     ft: &Outcome,
     bs: &Outcome,
     disturbed: bool,
-) -> anyhow::Result<()> {
+) -> Result<(), WriteError> {
     let runs: Vec<(&str, Vec<Sample>)> =
         [("finite-time", ft), ("backstepping", bs)].iter().map(|(n, o)| (*n, thin(&o.log, 3000))).collect();
     let sc = &ft.spec.scenario;
     let zoom = zoom_s(sc.duration_s);
     let nums = if disturbed { [8, 9, 10, 11, 12, 13, 14] } else { [2, 3, 10, 4, 5, 6, 7] };
     // each figure drawn once, as SVG; the PNG is that SVG rasterised
-    let both = |stem: &str, f: &dyn Fn(&Path) -> anyhow::Result<()>| -> anyhow::Result<()> {
+    let both = |stem: &str, f: &dyn Fn(&Path) -> Result<(), WriteError>| -> Result<(), WriteError> {
         let svg = dir.join(format!("{stem}.svg"));
         out.put(&svg, f)?;
-        let text = std::fs::read_to_string(out.root().join(&svg)).with_context(|| format!("reading back {}", svg.display()))?;
+        let text = std::fs::read_to_string(out.root().join(&svg)).map_err(|e| WriteError::File { path: format!("{} (reading it back)", svg.display()), cause: e })?;
         out.put(dir.join(format!("{stem}.png")), |p| crate::outputs::report::raster::write_png(&text, p))
     };
     let title = |fig: u32, what: &str| {

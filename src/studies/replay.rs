@@ -15,6 +15,7 @@
 //! Output: `trajectory.csv` (`t`, `r_x..z`, `q_eta, q_eps1..3`, `v_1..3`, `omega_1..3`, and the applied
 //! `fx..mz`), in the paper's frames, one row per step.
 
+use crate::outputs::error::WriteError;
 use std::path::Path;
 
 use crate::model::disturbance::Disturbance;
@@ -181,12 +182,13 @@ pub fn replay(plant: &mut dyn Plant, log: &WrenchLog, disturbance: Disturbance) 
 }
 
 /// Write a replayed trajectory as CSV.
-pub fn write_trajectory(path: &Path, rows: &[TrajectoryRow]) -> anyhow::Result<()> {
-    let mut w = csv::Writer::from_path(path)?;
+pub fn write_trajectory(path: &Path, rows: &[TrajectoryRow]) -> Result<(), WriteError> {
+    let mut w = csv::Writer::from_path(path).map_err(WriteError::csv(path))?;
     w.write_record([
         "t", "r_x", "r_y", "r_z", "q_eta", "q_eps1", "q_eps2", "q_eps3", "v_1", "v_2", "v_3", "omega_1", "omega_2", "omega_3",
         "fx", "fy", "fz", "mx", "my", "mz",
-    ])?;
+    ])
+    .map_err(WriteError::csv(path))?;
     for (t, x, f) in rows {
         let mut v = vec![*t];
         v.extend(x.r.iter());
@@ -194,9 +196,9 @@ pub fn write_trajectory(path: &Path, rows: &[TrajectoryRow]) -> anyhow::Result<(
         v.extend(x.v.iter());
         v.extend(x.w.iter());
         v.extend(f.to_vector6().iter());
-        w.serialize(v)?;
+        w.serialize(v).map_err(WriteError::csv(path))?;
     }
-    w.flush()?;
+    w.flush().map_err(WriteError::file(path))?;
     Ok(())
 }
 

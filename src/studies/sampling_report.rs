@@ -3,6 +3,7 @@
 //! (roughness and tracking against the control rate) and `steps.png`/`.svg` (continuous time
 //! against the plant step).
 
+use crate::outputs::error::WriteError;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -103,7 +104,7 @@ pub fn markdown(r: &SamplingReport<'_>) -> String {
 }
 
 /// `sampling.csv`: one row per run.
-pub fn csv(rows: &[Row]) -> anyhow::Result<Vec<u8>> {
+pub fn csv(rows: &[Row]) -> Result<Vec<u8>, WriteError> {
     let mut w = csv::Writer::from_writer(vec![]);
     w.write_record([
         "scheme",
@@ -155,7 +156,7 @@ pub fn csv(rows: &[Row]) -> anyhow::Result<Vec<u8>> {
             r.verdict.degraded.to_string(),
         ])?;
     }
-    Ok(w.into_inner()?)
+    w.into_inner().map_err(WriteError::table)
 }
 
 fn lines(rows: &[Row], schemes: &[SchemeName], sampled: bool, value: impl Fn(&Row) -> Option<f64>) -> Vec<Line> {
@@ -184,7 +185,7 @@ fn lines(rows: &[Row], schemes: &[SchemeName], sampled: bool, value: impl Fn(&Ro
 }
 
 /// Write `report.md`, `sampling.csv`, `sampling.json` and the figures into `dir`.
-pub fn write(dir: &OutDir, r: &SamplingReport<'_>, schemes: &[SchemeName]) -> anyhow::Result<()> {
+pub fn write(dir: &OutDir, r: &SamplingReport<'_>, schemes: &[SchemeName]) -> Result<(), WriteError> {
     let tv = |x: &Row| x.run.roughness.map(|g| g.force.tv_per_s_tail);
     let err = |x: &Row| x.run.tail_e_r_m;
     let sat = |x: &Row| x.run.saturated_force.map(|v| 100.0 * v);
@@ -213,5 +214,5 @@ pub fn write(dir: &OutDir, r: &SamplingReport<'_>, schemes: &[SchemeName]) -> an
     }
     dir.put_bytes("sampling.csv", &csv(r.rows)?)?;
     dir.put_bytes("sampling.json", (serde_json::to_string_pretty(r)? + "\n").as_bytes())?;
-    dir.put_bytes("report.md", markdown(r).as_bytes())
+    Ok(dir.put_bytes("report.md", markdown(r).as_bytes())?)
 }

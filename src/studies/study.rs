@@ -5,6 +5,7 @@
 //! Runs are independent: each builds its own plant (and, for MuJoCo, loads its own model; the
 //! passive callback is dispatched per thread), so the parallel results equal the sequential ones.
 
+use crate::outputs::error::WriteError;
 use std::path::Path;
 
 use rayon::prelude::*;
@@ -71,7 +72,7 @@ pub fn run(plant: &PlantSetup, schemes: &[SchemeName], cases: &[Case]) -> Result
 /// Write every run into `<case>/<scheme>/` of `out`: a finished run's files, or a failed run's
 /// trajectory up to the failure with its `failure.json`. Returns the outcomes if every run
 /// finished, else one line per failed run.
-pub fn write_runs(out: &OutDir, cases: &[Case], runs: Vec<StudyRun>) -> anyhow::Result<Result<Vec<Outcome>, Vec<String>>> {
+pub fn write_runs(out: &OutDir, cases: &[Case], runs: Vec<StudyRun>) -> Result<Result<Vec<Outcome>, Vec<String>>, WriteError> {
     let mut outcomes = vec![];
     let mut failed = vec![];
     for (i, spec, r) in runs {
@@ -87,7 +88,7 @@ pub fn write_runs(out: &OutDir, cases: &[Case], runs: Vec<StudyRun>) -> anyhow::
                     _ => None,
                 };
                 let details = report::write_failed_run(&spec, log, out, &sub)?;
-                let message = format!("{:#}", anyhow::Error::from(e));
+                let message = crate::io::error_chain::chain(&e);
                 out.put_failure(&sub, &message, details)?;
                 failed.push(format!("{}: {message}", sub.display()));
             }
@@ -98,7 +99,7 @@ pub fn write_runs(out: &OutDir, cases: &[Case], runs: Vec<StudyRun>) -> anyhow::
 
 /// Per-case figures into `out/<case>/`, and the summary table (`summary.md`) and all summaries
 /// (`summaries.json`) into `out/`.
-pub fn write(out: &OutDir, cases: &[Case], outcomes: &[Outcome]) -> anyhow::Result<()> {
+pub fn write(out: &OutDir, cases: &[Case], outcomes: &[Outcome]) -> Result<(), WriteError> {
     for case in cases {
         let runs: Vec<&Outcome> = outcomes.iter().filter(|o| o.spec.scenario == case.scenario).collect();
         let dir = Path::new(&case.label);
@@ -172,7 +173,7 @@ impl Reduced {
                 saturated_force: Some(m.saturated_fraction.force),
                 roughness: Some(m.roughness),
             },
-            Err(e) => Reduced { failure: Some(format!("{:#}", anyhow::Error::from(e))), ..Reduced::default() },
+            Err(e) => Reduced { failure: Some(crate::io::error_chain::chain(&e)), ..Reduced::default() },
         }
     }
 }

@@ -555,6 +555,45 @@ fn no_import_circles() {
     assert!(c.is_empty(), "{} import circles: {c:#?}", c.len());
 }
 
+/// The crates that belong to the faces (the command line, the Python crate), never to the
+/// library: `clap` (argument parsing and its derives) and `anyhow` (untyped errors).
+const FACE_CRATES: [&str; 2] = ["clap", "anyhow"];
+
+/// Files of the library (everything under `src/` but the binary's `main.rs` and `cli/`) that
+/// name one of `crates` in their code (comments and strings removed), with the crate named.
+fn library_files_naming(files: &[SourceFile], crates: &[&str]) -> Vec<String> {
+    let mut found = vec![];
+    for f in files.iter().filter(|f| !(f.rel == "main.rs" || f.rel.starts_with("cli/"))) {
+        for c in crates {
+            let hit = f.code.match_indices(c).any(|(i, _)| {
+                let before = f.code[..i].chars().next_back();
+                let after = &f.code[i + c.len()..];
+                !before.is_some_and(|b| is_ident(b) || b == ':') && after.starts_with("::")
+            });
+            if hit {
+                found.push(format!("{} names {c}", f.rel));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn the_library_leaves_clap_and_anyhow_to_the_faces() {
+    let found = library_files_naming(&load(), &FACE_CRATES);
+    assert!(found.is_empty(), "the library's errors are typed and its enums parse without clap:\n{}", found.join("\n"));
+    // and the check can fail: a library file that derives clap's trait or returns anyhow's
+    let planted = SourceFile {
+        rel: "gnc/planted.rs".into(),
+        module: vec!["gnc".into(), "planted".into()],
+        is_mod_file: false,
+        code: drop_cfg_test(&strip(
+            "#[derive(clap::ValueEnum)] enum A { B }\nfn f() -> anyhow::Result<()> { Ok(()) }\n// clap::Parser in a comment\n",
+        )),
+    };
+    assert_eq!(library_files_naming(&[planted], &FACE_CRATES), ["gnc/planted.rs names clap", "gnc/planted.rs names anyhow"]);
+}
+
 #[test]
 fn the_graph_is_read_from_the_code() {
     // the reader finds the imports it must: a sanity check that a broken parser cannot pass the

@@ -11,3 +11,4 @@ mod render;
 mod view;
 mod docs;
 mod layers;
+mod choices;

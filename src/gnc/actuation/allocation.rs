@@ -37,7 +37,7 @@ use super::layout::{MAX_THRUSTERS, ThrusterLayout, Thrusts};
 use crate::base::wrench::Wrench;
 
 /// How the wrench is mapped to thrusts.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum AllocationMethod {
     /// Bounded weighted least squares, solved exactly (active set).
@@ -48,7 +48,7 @@ pub enum AllocationMethod {
 }
 
 /// What gives when the wrench is not reachable (the QP's weights).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Priority {
     /// Moments first (`w_f = 1, w_m = 10 /m`).

@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 use super::layout::{MAX_THRUSTERS, ThrusterLayout, Thrusts};
 
 /// Which response the thrusters have.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ThrusterModel {
     /// `T = c`.

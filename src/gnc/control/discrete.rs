@@ -33,10 +33,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::base::choice::Choice;
 use crate::base::math::{pow_pos, sig};
 
 /// How a sampled controller computes its finite-time feedback.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Discretization {
     /// Backward Euler of the closed loop (chattering-free); the default.
@@ -44,6 +45,13 @@ pub enum Discretization {
     Implicit,
     /// The continuous law evaluated at the sample (what the paper's formulas give).
     Explicit,
+}
+
+impl Choice for Discretization {
+    const CHOICES: &'static [(Self, &'static str, &'static str)] = &[
+        (Discretization::Implicit, "implicit", "Backward Euler of the closed loop (chattering-free); the default"),
+        (Discretization::Explicit, "explicit", "The continuous law evaluated at the sample (what the paper's formulas give)"),
+    ];
 }
 
 impl Discretization {

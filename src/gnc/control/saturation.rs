@@ -10,16 +10,24 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::base::choice::Choice;
 use crate::base::wrench::Wrench;
 
 /// How a limit applies to a 3-vector.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SaturationMode {
     /// Clamp each component.
     PerAxis,
     /// Scale the vector to the limit norm.
     Norm,
+}
+
+impl Choice for SaturationMode {
+    const CHOICES: &'static [(Self, &'static str, &'static str)] = &[
+        (SaturationMode::PerAxis, "per-axis", "Clamp each component"),
+        (SaturationMode::Norm, "norm", "Scale the vector to the limit norm"),
+    ];
 }
 
 /// Force and moment limits.

@@ -71,6 +71,29 @@ pub enum OutputError {
     /// A file name that would leave the directory.
     #[error("output file name {0} must be a relative path inside the output directory")]
     BadName(String),
+    /// The manifest could not be serialised.
+    #[error("cannot write the manifest: {0}")]
+    Manifest(#[from] serde_json::Error),
+}
+
+/// A finished directory that does not check out against its `manifest.json` ([`verify`]).
+#[derive(Debug, thiserror::Error)]
+pub enum VerifyError {
+    /// No manifest (as a regular file).
+    #[error("{0} has no {MANIFEST} (as a regular file): it is not a complete result")]
+    NoManifest(String),
+    /// The manifest cannot be read or parsed.
+    #[error("{0}")]
+    Unreadable(String),
+    /// The manifest does not say complete.
+    #[error("{0}/{MANIFEST} does not say complete")]
+    Incomplete(String),
+    /// An entry that names no regular file inside the directory.
+    #[error("{0}")]
+    BadEntry(String),
+    /// A file whose size or SHA-256 differs from the manifest's.
+    #[error("{0}/{1} does not match the manifest{2}")]
+    Mismatch(String, String, &'static str),
 }
 
 fn io<'a>(what: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> OutputError + 'a {
@@ -216,7 +239,11 @@ impl OutDir {
     /// Write the file `rel` (relative to the directory; parents are created): `write` is given a
     /// temporary path beside it with the same extension, and the file is renamed into place only
     /// if `write` succeeds.
-    pub fn put(&self, rel: impl AsRef<Path>, write: impl FnOnce(&Path) -> anyhow::Result<()>) -> anyhow::Result<()> {
+    pub fn put<E: From<OutputError>>(
+        &self,
+        rel: impl AsRef<Path>,
+        write: impl FnOnce(&Path) -> Result<(), E>,
+    ) -> Result<(), E> {
         let rel = checked_rel(rel.as_ref())?;
         let target = self.root.join(rel);
         let parent = target.parent().unwrap_or(&self.root).to_path_buf();
@@ -227,8 +254,8 @@ impl OutDir {
         let ext = target.extension().map(|e| format!(".{}", e.to_string_lossy())).unwrap_or_default();
         let tmp = parent.join(format!(".{stem}{TMP_TAG}{}{ext}", std::process::id()));
         signals::track(&tmp);
-        let r =
-            write(&tmp).and_then(|()| signals::commit(&tmp, &target).map_err(|e| io("cannot rename into", &target)(e).into()));
+        let r = write(&tmp)
+            .and_then(|()| signals::commit(&tmp, &target).map_err(|e| E::from(io("cannot rename into", &target)(e))));
         if r.is_err() {
             signals::abandon(&tmp);
         }
@@ -236,7 +263,7 @@ impl OutDir {
     }
 
     /// Write `bytes` to `rel` ([`OutDir::put`]).
-    pub fn put_bytes(&self, rel: impl AsRef<Path>, bytes: &[u8]) -> anyhow::Result<()> {
+    pub fn put_bytes(&self, rel: impl AsRef<Path>, bytes: &[u8]) -> Result<(), OutputError> {
         self.put(rel, |p| {
             let mut f = File::create(p).map_err(io("cannot write", p))?;
             f.write_all(bytes).map_err(io("cannot write", p))?;
@@ -247,11 +274,11 @@ impl OutDir {
     /// Open `rel` for appending (created if missing), recorded in the in-progress list: a file
     /// that grows as the command runs (a sweep's `runs.csv`), written in place rather than
     /// renamed into place; `manifest.json` lists it with its final size and hash.
-    pub fn append(&self, rel: impl AsRef<Path>) -> anyhow::Result<File> {
+    pub fn append(&self, rel: impl AsRef<Path>) -> Result<File, OutputError> {
         let rel = checked_rel(rel.as_ref())?;
         self.note(&rel.to_string_lossy().replace('\\', "/"))?;
         let p = self.root.join(rel);
-        Ok(File::options().create(true).append(true).open(&p).map_err(io("cannot open", &p))?)
+        File::options().create(true).append(true).open(&p).map_err(io("cannot open", &p))
     }
 
     /// Record `name` in the in-progress list before it is written.
@@ -268,7 +295,7 @@ impl OutDir {
 
     /// Mark the directory complete: `manifest.json` (every file written, with its size and
     /// SHA-256, and what produced it) is written last.
-    pub fn finish(mut self) -> anyhow::Result<()> {
+    pub fn finish(mut self) -> Result<(), OutputError> {
         let names = std::mem::take(&mut *self.written.lock().unwrap_or_else(|e| e.into_inner()));
         let mut files = vec![];
         for name in names {
@@ -293,7 +320,7 @@ impl OutDir {
 
     /// Record a failure: `failure.json` with the error and what produced it; no manifest. The
     /// files written so far stay (a failed run's trajectory up to the failure, for instance).
-    pub fn fail(mut self, error: &str, details: serde_json::Value) -> anyhow::Result<()> {
+    pub fn fail(mut self, error: &str, details: serde_json::Value) -> Result<(), OutputError> {
         self.put_failure(Path::new(""), error, details)?;
         self.closed = true;
         Ok(())
@@ -301,7 +328,7 @@ impl OutDir {
 
     /// Write `sub/failure.json` (a failed run inside a study's directory; the directory itself
     /// with `""`).
-    pub fn put_failure(&self, sub: &Path, error: &str, details: serde_json::Value) -> anyhow::Result<()> {
+    pub fn put_failure(&self, sub: &Path, error: &str, details: serde_json::Value) -> Result<(), OutputError> {
         self.put_bytes(sub.join(FAILURE), failure_json("failed", error, details).as_bytes())
     }
 }
@@ -333,28 +360,42 @@ const MAX_MANIFEST_BYTES: u64 = 64 << 20;
 /// Check a finished directory: `manifest.json` exists and every file it lists is a regular file
 /// inside the directory (not a link, a device or a path that leaves it) with the recorded size
 /// and SHA-256; a size that differs is found before the file is read. Returns the entries.
-pub fn verify(root: &Path) -> anyhow::Result<Vec<ManifestEntry>> {
+pub fn verify(root: &Path) -> Result<Vec<ManifestEntry>, VerifyError> {
     let path = root.join(MANIFEST);
+    let shown_root = root.display().to_string();
     if !path.symlink_metadata().is_ok_and(|m| m.is_file()) {
-        anyhow::bail!("{} has no {MANIFEST} (as a regular file): it is not a complete result", root.display());
+        return Err(VerifyError::NoManifest(shown_root));
     }
-    let bytes = crate::io::input::read_capped(&path, MAX_MANIFEST_BYTES, "manifest").map_err(|e| anyhow::anyhow!("{e}"))?;
-    let m: Manifest = serde_json::from_slice(&bytes).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    anyhow::ensure!(m.complete, "{}/{MANIFEST} does not say complete", root.display());
+    let bytes =
+        crate::io::input::read_capped(&path, MAX_MANIFEST_BYTES, "manifest").map_err(|e| VerifyError::Unreadable(e.to_string()))?;
+    let m: Manifest =
+        serde_json::from_slice(&bytes).map_err(|e| VerifyError::Unreadable(format!("{}: {e}", path.display())))?;
+    if !m.complete {
+        return Err(VerifyError::Incomplete(shown_root));
+    }
     for f in &m.files {
-        let rel = checked_rel(Path::new(&f.path))
-            .map_err(|_| anyhow::anyhow!("{}/{MANIFEST} lists `{}`, which is not a path inside the directory", root.display(), crate::io::input::shown(&f.path)))?;
+        let rel = checked_rel(Path::new(&f.path)).map_err(|_| {
+            VerifyError::BadEntry(format!(
+                "{}/{MANIFEST} lists `{}`, which is not a path inside the directory",
+                root.display(),
+                crate::io::input::shown(&f.path)
+            ))
+        })?;
         let p = root.join(rel);
-        let meta = p.symlink_metadata().map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-        anyhow::ensure!(meta.is_file(), "{} is not a regular file (a link, a directory or a device)", p.display());
-        anyhow::ensure!(meta.len() == f.bytes, "{}/{} does not match the manifest (its size)", root.display(), f.path);
-        let b = std::fs::read(&p)?;
-        anyhow::ensure!(
-            b.len() as u64 == f.bytes && sha256_hex(&b) == f.sha256,
-            "{}/{} does not match the manifest",
-            root.display(),
-            f.path
-        );
+        let meta = p.symlink_metadata().map_err(|e| VerifyError::BadEntry(format!("{}: {e}", p.display())))?;
+        if !meta.is_file() {
+            return Err(VerifyError::BadEntry(format!(
+                "{} is not a regular file (a link, a directory or a device)",
+                p.display()
+            )));
+        }
+        if meta.len() != f.bytes {
+            return Err(VerifyError::Mismatch(shown_root, f.path.clone(), " (its size)"));
+        }
+        let b = std::fs::read(&p).map_err(|e| VerifyError::BadEntry(format!("{}: {e}", p.display())))?;
+        if !(b.len() as u64 == f.bytes && sha256_hex(&b) == f.sha256) {
+            return Err(VerifyError::Mismatch(shown_root, f.path.clone(), ""));
+        }
     }
     Ok(m.files)
 }

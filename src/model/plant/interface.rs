@@ -4,18 +4,26 @@
 /// The vehicle state, defined in [`crate::base::state`] (the frame mapping needs it without a plant).
 pub use crate::base::state::PlantState;
 
+use crate::base::choice::Choice;
 use crate::base::integrate::Tableau;
 use crate::model::vehicle::VehicleParams;
 use crate::base::wrench::Wrench;
 
 /// How the plugin's forces enter MuJoCo's step.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Coupling {
     /// Through `xfrc_applied`, once per step (zero-order hold).
     Xfrc,
     /// Through the passive-force callback, at every RK4 stage, with exact added mass.
     Callback,
+}
+
+impl Choice for Coupling {
+    const CHOICES: &'static [(Self, &'static str, &'static str)] = &[
+        (Coupling::Xfrc, "xfrc", "Through `xfrc_applied`, once per step (zero-order hold)"),
+        (Coupling::Callback, "callback", "Through the passive-force callback, at every RK4 stage, with exact added mass"),
+    ];
 }
 
 impl Coupling {

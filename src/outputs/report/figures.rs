@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use anyhow::Context;
+use crate::outputs::error::WriteError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -92,7 +92,7 @@ macro_rules! render {
         let (size, scale): ((u32, u32), u32) = ($size, $scale);
         let mut text = String::new();
         crate::outputs::report::fine::begin();
-        let r: anyhow::Result<()> = {
+        let r: Result<(), crate::outputs::error::WriteError> = {
             let $root = SVGBackend::with_string(&mut text, (size.0 * scale, size.1 * scale)).into_drawing_area();
             $draw.and_then(|_| $root.present().map_err(plot_err))
         };
@@ -100,12 +100,12 @@ macro_rules! render {
             let text = crate::outputs::report::figures::at_size(&text, size, scale);
             let text = crate::outputs::report::fine::finish(&crate::outputs::report::figures::round_joins(&text));
             if path.extension().is_some_and(|e| e == "svg") {
-                std::fs::write(path, text.as_bytes()).map_err(anyhow::Error::from)
+                std::fs::write(path, text.as_bytes()).map_err(crate::outputs::error::WriteError::file(path))
             } else {
                 crate::outputs::report::raster::write_png(&text, path)
             }
         })
-        .with_context(|| format!("cannot draw {}", path.display()))
+        .map_err(|e| crate::outputs::error::WriteError::Figure { path: path.display().to_string(), cause: Box::new(e) })
     }};
 }
 pub(crate) use render;
@@ -145,7 +145,7 @@ pub fn trajectory_3d(
     runs: &[(&str, &Log)],
     reference: &dyn Reference,
     t_end: f64,
-) -> anyhow::Result<()> {
+) -> Result<(), WriteError> {
     let refpts: Vec<Vector3<f64>> = (0..=2000).map(|k| reference.at(t_end * k as f64 / 2000.0).r_d).collect();
     let series: Vec<(&str, Vec<Vector3<f64>>)> =
         runs.iter().map(|(n, l)| (*n, thin(l, 4000).iter().map(|s| s.x.r).collect())).collect();
@@ -159,7 +159,7 @@ pub fn paths_3d(
     title: &str,
     reference: Option<(&str, Vec<Vector3<f64>>)>,
     series: &[(&str, Vec<Vector3<f64>>)],
-) -> anyhow::Result<()> {
+) -> Result<(), WriteError> {
     ensure_font()?;
     render!(path, (1000, 800), |root| draw_paths(&root, title, &reference, series))
 }
@@ -169,7 +169,7 @@ fn draw_paths<DB: DrawingBackend>(
     title: &str,
     reference: &Option<(&str, Vec<Vector3<f64>>)>,
     series: &[(&str, Vec<Vector3<f64>>)],
-) -> anyhow::Result<()> {
+) -> Result<(), WriteError> {
     root.fill(&WHITE).map_err(plot_err)?;
     let view = |r: &Vector3<f64>| (r.x, -r.z, r.y);
     let mut lines: Vec<fine::Line3d> = vec![];
@@ -288,7 +288,7 @@ fn same_legend(panels: &[Panel]) -> bool {
 
 /// Panels in a grid of `cols` columns, each cell `cell` px: one legend under the title when every
 /// panel has the same lines, else one above each panel; never over the data.
-pub fn panels(path: &Path, title: &str, panels: &[Panel], cols: usize, cell: (u32, u32)) -> anyhow::Result<()> {
+pub fn panels(path: &Path, title: &str, panels: &[Panel], cols: usize, cell: (u32, u32)) -> Result<(), WriteError> {
     ensure_font()?;
     let rows = panels.len().div_ceil(cols.max(1));
     let shared = same_legend(panels);
@@ -299,7 +299,7 @@ pub fn panels(path: &Path, title: &str, panels: &[Panel], cols: usize, cell: (u3
 }
 
 /// `text` centred in `area` at font size `size` (canvas px).
-fn centred<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, size: u32) -> anyhow::Result<()> {
+fn centred<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, size: u32) -> Result<(), WriteError> {
     let (w, h) = area.dim_in_pixel();
     area.draw(&Text::new(
         text.to_string(),
@@ -318,7 +318,7 @@ fn draw_panels<DB: DrawingBackend>(
     panels: &[Panel],
     cols: usize,
     shared: bool,
-) -> anyhow::Result<()> {
+) -> Result<(), WriteError> {
     root.fill(&WHITE).map_err(plot_err)?;
     let (strip, rest) = root.split_vertically(k(34));
     centred(&strip, title, fitting_at(&strip, title, 22, K))?;
@@ -337,7 +337,7 @@ fn draw_panels<DB: DrawingBackend>(
     Ok(())
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, own_legend: bool) -> anyhow::Result<()> {
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, own_legend: bool) -> Result<(), WriteError> {
     let lines = panel.visible();
     let (cap, area) = area.split_vertically(k(26));
     centred(&cap, &panel.title, fitting_at(&cap, &panel.title, 16, K))?;
@@ -419,7 +419,7 @@ fn trim(v: f64) -> String {
 
 /// The error norms of Sec. V on log axes, one colour per scheme: `‖e_r‖`, `‖e_ε‖`, `‖e_v‖`,
 /// `‖e_ω‖` and the observers' `‖r̃‖`, `‖ṽ‖`.
-pub fn error_norms(path: &Path, title: &str, runs: &[(&str, &Log)]) -> anyhow::Result<()> {
+pub fn error_norms(path: &Path, title: &str, runs: &[(&str, &Log)]) -> Result<(), WriteError> {
     let thinned: Vec<(&str, Vec<Sample>)> = runs.iter().map(|(n, l)| (*n, thin(l, 5000))).collect();
     let norm = |what: &str, unit: &str, f: fn(&Sample) -> Option<f64>| {
         Panel::over_time(

@@ -212,7 +212,7 @@ pub(crate) fn legend<DB: DrawingBackend>(
     entries: &[&Line],
     width: f64,
     scale: u32,
-) -> anyhow::Result<()> {
+) -> Result<(), crate::outputs::error::WriteError> {
     let s = scale as i32;
     let (w, _) = area.dim_in_pixel();
     let (ox, oy) = area.get_base_pixel();

@@ -165,7 +165,7 @@ const SCRIPT: &str = r#"
 
 /// The page: `title`, the markdown `markdown` as HTML, and `plots` (grouped by section), with
 /// `footer` (what produced it) at the end.
-pub fn page(title: &str, markdown: &str, plots: &[Plot], footer: &str) -> anyhow::Result<String> {
+pub fn page(title: &str, markdown: &str, plots: &[Plot], footer: &str) -> Result<String, crate::outputs::error::WriteError> {
     let mut body = String::new();
     let opts = pulldown_cmark::Options::ENABLE_TABLES;
     pulldown_cmark::html::push_html(&mut body, pulldown_cmark::Parser::new_ext(markdown, opts));

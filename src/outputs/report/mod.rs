@@ -21,21 +21,22 @@ use std::path::Path;
 use crate::sim::experiment::{Outcome, RunSpec};
 use crate::sim::log::Log;
 use crate::io::output::OutDir;
+use crate::outputs::error::WriteError;
 use crate::io::provenance::Provenance;
 
 /// Write `timeseries.csv`, `scenario.toml` and, last, `summary.json` of `outcome` into `sub`
 /// of `out` (`""` for the directory itself).
-pub fn write_run(outcome: &Outcome, out: &OutDir, sub: &Path) -> anyhow::Result<()> {
+pub fn write_run(outcome: &Outcome, out: &OutDir, sub: &Path) -> Result<(), WriteError> {
     out.put(sub.join("timeseries.csv"), |p| write_timeseries(&outcome.log, outcome.spec.scenario.output.decimation, p))?;
     out.put_bytes(sub.join("scenario.toml"), outcome.spec.scenario.to_toml().as_bytes())?;
     let json = serde_json::to_string_pretty(&Summary::of(outcome))? + "\n";
-    out.put_bytes(sub.join("summary.json"), json.as_bytes())
+    Ok(out.put_bytes(sub.join("summary.json"), json.as_bytes())?)
 }
 
 /// What a failed run leaves in `sub` of `out`: `timeseries.csv` up to the failure (if the run
 /// got that far) and `scenario.toml`, never `summary.json`. Returns the details for its
 /// `failure.json` (plant, scheme, scenario, the time of the last sample, provenance).
-pub fn write_failed_run(spec: &RunSpec, log: Option<&Log>, out: &OutDir, sub: &Path) -> anyhow::Result<serde_json::Value> {
+pub fn write_failed_run(spec: &RunSpec, log: Option<&Log>, out: &OutDir, sub: &Path) -> Result<serde_json::Value, WriteError> {
     if let Some(log) = log.filter(|l| !l.is_empty()) {
         out.put(sub.join("timeseries.csv"), |p| write_timeseries(log, spec.scenario.output.decimation, p))?;
     }

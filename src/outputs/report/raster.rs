@@ -10,11 +10,11 @@
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
-use anyhow::{Context, anyhow};
+use crate::outputs::error::WriteError;
 
 static FONTS: OnceLock<Arc<resvg::usvg::fontdb::Database>> = OnceLock::new();
 
-fn fonts() -> anyhow::Result<Arc<resvg::usvg::fontdb::Database>> {
+fn fonts() -> Result<Arc<resvg::usvg::fontdb::Database>, WriteError> {
     let bytes = super::style::font_bytes()?;
     Ok(FONTS
         .get_or_init(|| {
@@ -31,25 +31,25 @@ fn fonts() -> anyhow::Result<Arc<resvg::usvg::fontdb::Database>> {
 }
 
 /// The picture of the SVG document `svg` as PNG bytes, at the SVG's size in pixels.
-pub fn png(svg: &str) -> anyhow::Result<Vec<u8>> {
+pub fn png(svg: &str) -> Result<Vec<u8>, WriteError> {
     let opt = resvg::usvg::Options { fontdb: fonts()?, font_family: "sans-serif".into(), ..Default::default() };
-    let tree = resvg::usvg::Tree::from_str(svg, &opt).context("the figure's SVG")?;
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| WriteError::Raster(format!("the figure's SVG: {e}")))?;
     let size = tree.size().to_int_size();
     let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
-        .ok_or_else(|| anyhow!("a figure of {} x {} pixels", size.width(), size.height()))?;
+        .ok_or_else(|| WriteError::Raster(format!("a figure of {} x {} pixels", size.width(), size.height())))?;
     resvg::render(&tree, resvg::tiny_skia::Transform::identity(), &mut pixmap.as_mut());
-    pixmap.encode_png().map_err(|e| anyhow!("encoding the PNG: {e}"))
+    pixmap.encode_png().map_err(|e| WriteError::Raster(format!("encoding the PNG: {e}")))
 }
 
 /// Rasterise `svg` into the PNG file `path`.
-pub fn write_png(svg: &str, path: &Path) -> anyhow::Result<()> {
-    std::fs::write(path, png(svg)?).with_context(|| format!("cannot write {}", path.display()))
+pub fn write_png(svg: &str, path: &Path) -> Result<(), WriteError> {
+    std::fs::write(path, png(svg)?).map_err(WriteError::file(path))
 }
 
 /// Every text node of `svg`, laid out with the figures' font, and the canvas size.
-fn texts(svg: &str) -> anyhow::Result<(Vec<resvg::usvg::Text>, f32, f32)> {
+fn texts(svg: &str) -> Result<(Vec<resvg::usvg::Text>, f32, f32), WriteError> {
     let opt = resvg::usvg::Options { fontdb: fonts()?, font_family: "sans-serif".into(), ..Default::default() };
-    let tree = resvg::usvg::Tree::from_str(svg, &opt).context("the figure's SVG")?;
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).map_err(|e| WriteError::Raster(format!("the figure's SVG: {e}")))?;
     let (w, h) = (tree.size().width(), tree.size().height());
     let mut out = vec![];
     let mut stack = vec![tree.root().clone()];
@@ -72,7 +72,7 @@ fn content(t: &resvg::usvg::Text) -> String {
 /// The text of `svg` that does not lie wholly inside its canvas (with half a pixel of slack),
 /// each with its laid-out box `[left, top, right, bottom]` (px): a title or tick label cut off.
 /// Laid out with the figures' font, as the PNG is drawn.
-pub fn text_outside_canvas(svg: &str) -> anyhow::Result<Vec<(String, [f32; 4])>> {
+pub fn text_outside_canvas(svg: &str) -> Result<Vec<(String, [f32; 4])>, WriteError> {
     let (texts, w, h) = texts(svg)?;
     Ok(texts
         .iter()
@@ -86,7 +86,7 @@ pub fn text_outside_canvas(svg: &str) -> anyhow::Result<Vec<(String, [f32; 4])>>
 
 /// The characters of `svg`'s text that the figures' font has no glyph for (drawn as empty
 /// boxes), with the text they are in: a math label (τ₁, ẽ, ṽ) the font cannot show.
-pub fn missing_glyphs(svg: &str) -> anyhow::Result<Vec<(String, String)>> {
+pub fn missing_glyphs(svg: &str) -> Result<Vec<(String, String)>, WriteError> {
     let (texts, _, _) = texts(svg)?;
     let mut out = vec![];
     for t in &texts {

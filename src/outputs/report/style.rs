@@ -8,7 +8,7 @@
 
 use std::sync::OnceLock;
 
-use anyhow::anyhow;
+use crate::outputs::error::WriteError;
 use plotters::style::{FontStyle, RGBColor};
 
 /// The reference `r_d` (51), and the limits drawn in a panel.
@@ -188,12 +188,12 @@ const FONT_PATHS: [&str; 2] = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
 static FONT: OnceLock<Result<&'static [u8], String>> = OnceLock::new();
 
 /// Register the font once (for plotters' text layout, and for the rasteriser of the PNGs).
-pub fn ensure_font() -> anyhow::Result<()> {
+pub fn ensure_font() -> Result<(), WriteError> {
     font_bytes().map(|_| ())
 }
 
 /// The font file's bytes (read and registered once).
-pub(crate) fn font_bytes() -> anyhow::Result<&'static [u8]> {
+pub(crate) fn font_bytes() -> Result<&'static [u8], WriteError> {
     FONT.get_or_init(|| {
         let candidates: Vec<String> = std::env::var("FTAUV_FONT").ok().into_iter().chain(FONT_PATHS.iter().map(|s| s.to_string())).collect();
         let bytes = candidates.iter().find_map(|p| std::fs::read(p).ok()).ok_or_else(|| {
@@ -204,10 +204,10 @@ pub(crate) fn font_bytes() -> anyhow::Result<&'static [u8]> {
         Ok(font)
     })
     .clone()
-    .map_err(|e| anyhow!(e))
+    .map_err(WriteError::Font)
 }
 
 /// A drawing backend's error as ours.
-pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("drawing failed: {e:?}")
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> WriteError {
+    WriteError::Draw(format!("{e:?}"))
 }

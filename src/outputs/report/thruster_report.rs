@@ -148,8 +148,8 @@ pub fn markdown(plant: &str, model: &str, rows: &[Row]) -> String {
 /// The thrust (solid) and set-point (dashed) of every thruster of `o` over time, horizontals and
 /// verticals apart (the first half of the layout and the second), over the whole run and the
 /// first 10 s, with the limits dashed.
-pub fn figure(path: &Path, title: &str, o: &Outcome) -> anyhow::Result<()> {
-    let tl = o.log.thrusters.as_ref().ok_or_else(|| anyhow::anyhow!("the run has no thrusters"))?;
+pub fn figure(path: &Path, title: &str, o: &Outcome) -> Result<(), crate::outputs::error::WriteError> {
+    let tl = o.log.thrusters.as_ref().ok_or_else(|| crate::outputs::error::WriteError::Missing("the run has no thrusters".into()))?;
     let n = tl.n();
     let times: Vec<f64> = o.log.records.iter().map(|r| r.t).collect();
     let every = (times.len() / 2000).max(1);

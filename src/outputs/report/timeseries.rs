@@ -9,18 +9,18 @@
 
 use std::path::Path;
 
-use anyhow::Context;
+use crate::outputs::error::WriteError;
 
 use crate::sim::log::{Log, Sample};
 
 /// Write the log to `path` as CSV with a header.
-pub fn write_timeseries(log: &Log, decimation: usize, path: &Path) -> anyhow::Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
-    w.write_record(columns(log))?;
+pub fn write_timeseries(log: &Log, decimation: usize, path: &Path) -> Result<(), WriteError> {
+    let mut w = csv::Writer::from_path(path).map_err(WriteError::csv(path))?;
+    w.write_record(columns(log)).map_err(WriteError::csv(path))?;
     for v in rows(log, decimation) {
-        w.serialize(v)?;
+        w.serialize(v).map_err(WriteError::csv(path))?;
     }
-    w.flush().with_context(|| format!("cannot write {}", path.display()))?;
+    w.flush().map_err(WriteError::file(path))?;
     Ok(())
 }
 

@@ -8,6 +8,8 @@ use std::io::Write;
 use std::path::Path;
 use std::process::{Child, ChildStdin, Command, Stdio};
 
+use crate::outputs::error::WriteError;
+
 /// The container and codec, from the output's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
@@ -19,11 +21,11 @@ pub enum Format {
 
 impl Format {
     /// The format of a file name (`.mp4` or `.gif`).
-    pub fn of(path: &Path) -> anyhow::Result<Self> {
+    pub fn of(path: &Path) -> Result<Self, WriteError> {
         match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("mp4") => Ok(Format::Mp4),
             Some("gif") => Ok(Format::Gif),
-            _ => anyhow::bail!("{}: a video is written as .mp4 or .gif", path.display()),
+            _ => Err(WriteError::Video(format!("{}: a video is written as .mp4 or .gif", path.display()))),
         }
     }
 }
@@ -38,9 +40,9 @@ pub struct Encoder {
 
 impl Encoder {
     /// Start encoding `width` x `height` RGB frames at `fps` into `path` as `format`.
-    pub fn start(path: &Path, format: Format, width: u32, height: u32, fps: f64) -> anyhow::Result<Self> {
+    pub fn start(path: &Path, format: Format, width: u32, height: u32, fps: f64) -> Result<Self, WriteError> {
         if format == Format::Mp4 && (!width.is_multiple_of(2) || !height.is_multiple_of(2)) {
-            anyhow::bail!("an MP4 (yuv420p) needs an even width and height, not {width} x {height}");
+            return Err(WriteError::Video(format!("an MP4 (yuv420p) needs an even width and height, not {width} x {height}")));
         }
         let mut cmd = Command::new("ffmpeg");
         cmd.args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y"])
@@ -60,9 +62,9 @@ impl Encoder {
         cmd.arg(path).stdin(Stdio::piped()).stdout(Stdio::null()).stderr(Stdio::piped());
         let mut child = cmd.spawn().map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
-                anyhow::anyhow!("a video needs ffmpeg: apt-get install -y ffmpeg (or write PNG frames only with --frames-only)")
+                WriteError::Video("a video needs ffmpeg: apt-get install -y ffmpeg (or write PNG frames only with --frames-only)".into())
             } else {
-                anyhow::anyhow!("cannot start ffmpeg: {e}")
+                WriteError::Video(format!("cannot start ffmpeg: {e}"))
             }
         })?;
         let stdin = child.stdin.take();
@@ -70,9 +72,11 @@ impl Encoder {
     }
 
     /// Add one frame (RGB, top row first).
-    pub fn push(&mut self, rgb: &[u8]) -> anyhow::Result<()> {
-        anyhow::ensure!(rgb.len() == self.frame_bytes, "a frame of {} bytes, not {}", rgb.len(), self.frame_bytes);
-        let Some(stdin) = self.stdin.as_mut() else { anyhow::bail!("the encoder is closed") };
+    pub fn push(&mut self, rgb: &[u8]) -> Result<(), WriteError> {
+        if rgb.len() != self.frame_bytes {
+            return Err(WriteError::Video(format!("a frame of {} bytes, not {}", rgb.len(), self.frame_bytes)));
+        }
+        let Some(stdin) = self.stdin.as_mut() else { return Err(WriteError::Video("the encoder is closed".into())) };
         if stdin.write_all(rgb).is_err() {
             // ffmpeg stopped: its own message says why
             return Err(self.failure());
@@ -82,30 +86,30 @@ impl Encoder {
     }
 
     /// Close ffmpeg's input and wait for it: its status and what it said.
-    fn wait(&mut self) -> anyhow::Result<std::process::Output> {
+    fn wait(&mut self) -> Result<std::process::Output, WriteError> {
         self.stdin = None;
-        let child = self.child.take().ok_or_else(|| anyhow::anyhow!("the encoder is closed"))?;
-        Ok(child.wait_with_output()?)
+        let child = self.child.take().ok_or_else(|| WriteError::Video("the encoder is closed".into()))?;
+        child.wait_with_output().map_err(|e| WriteError::Video(format!("ffmpeg failed: {e}")))
     }
 
-    fn failure(&mut self) -> anyhow::Error {
+    fn failure(&mut self) -> WriteError {
         match self.wait() {
-            Ok(o) => anyhow::anyhow!("ffmpeg failed ({}): {}", o.status, String::from_utf8_lossy(&o.stderr).trim()),
-            Err(e) => anyhow::anyhow!("ffmpeg failed: {e}"),
+            Ok(o) => WriteError::Video(format!("ffmpeg failed ({}): {}", o.status, String::from_utf8_lossy(&o.stderr).trim())),
+            Err(e) => WriteError::Video(format!("ffmpeg failed: {e}")),
         }
     }
 
     /// Close the input and wait for ffmpeg to write the file; returns the number of frames.
-    pub fn finish(self) -> anyhow::Result<usize> {
+    pub fn finish(self) -> Result<usize, WriteError> {
         self.finish_unless(&std::sync::atomic::AtomicBool::new(false))
     }
 
     /// As [`Encoder::finish`], but once `stop` is set (a signal) ffmpeg is killed and this
     /// returns an error within about 20 ms: a GIF's palette pass can take seconds.
-    pub fn finish_unless(mut self, stop: &std::sync::atomic::AtomicBool) -> anyhow::Result<usize> {
+    pub fn finish_unless(mut self, stop: &std::sync::atomic::AtomicBool) -> Result<usize, WriteError> {
         use std::io::Read;
         self.stdin = None;
-        let mut child = self.child.take().ok_or_else(|| anyhow::anyhow!("the encoder is closed"))?;
+        let mut child = self.child.take().ok_or_else(|| WriteError::Video("the encoder is closed".into()))?;
         // ffmpeg's messages, read beside the wait so that a full pipe never blocks it
         let reader = child.stderr.take().map(|mut e| {
             std::thread::spawn(move || {
@@ -115,18 +119,20 @@ impl Encoder {
             })
         });
         let status = loop {
-            if let Some(st) = child.try_wait()? {
+            if let Some(st) = child.try_wait().map_err(|e| WriteError::Video(format!("ffmpeg failed: {e}")))? {
                 break st;
             }
             if stop.load(std::sync::atomic::Ordering::SeqCst) {
                 let _ = child.kill();
                 let _ = child.wait();
-                anyhow::bail!("interrupted while ffmpeg was writing the video");
+                return Err(WriteError::Video("interrupted while ffmpeg was writing the video".into()));
             }
             std::thread::sleep(std::time::Duration::from_millis(20));
         };
         let stderr = reader.and_then(|r| r.join().ok()).unwrap_or_default();
-        anyhow::ensure!(status.success(), "ffmpeg failed ({status}): {}", String::from_utf8_lossy(&stderr).trim());
+        if !status.success() {
+            return Err(WriteError::Video(format!("ffmpeg failed ({status}): {}", String::from_utf8_lossy(&stderr).trim())));
+        }
         Ok(self.frames)
     }
 }

@@ -4,6 +4,7 @@
 //! N m), or
 //! taken from a run's log in memory.
 
+use crate::outputs::error::WriteError;
 use std::path::Path;
 
 use nalgebra::Vector3;
@@ -63,16 +64,21 @@ const COLUMNS: [&str; 17] = [
 /// Longest line of a timeseries read back.
 const MAX_LINE: usize = 64 << 10;
 
+/// A `timeseries.csv` that cannot be drawn: the message formatted.
+macro_rules! track_error {
+    ($($t:tt)*) => { WriteError::Track(format!($($t)*)) };
+}
+
 impl Track {
     /// Read a run's `timeseries.csv`.
-    pub fn from_csv(path: &Path) -> anyhow::Result<Self> {
+    pub fn from_csv(path: &Path) -> Result<Self, WriteError> {
         let name = path.display().to_string();
         let file =
-            open_capped(path, MAX_CSV_BYTES, MAX_LINE, "timeseries").map_err(|e| anyhow::anyhow!("{name}: {}", e.message))?;
+            open_capped(path, MAX_CSV_BYTES, MAX_LINE, "timeseries").map_err(|e| track_error!("{name}: {}", e.message))?;
         let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(file);
         let header = rdr
             .headers()
-            .map_err(|e| anyhow::anyhow!("{name}: cannot read the header: {}", shorten_message(&e.to_string())))?
+            .map_err(|e| track_error!("{name}: cannot read the header: {}", shorten_message(&e.to_string())))?
             .clone();
         let cols: Vec<usize> = COLUMNS
             .iter()
@@ -80,29 +86,29 @@ impl Track {
                 header
                     .iter()
                     .position(|h| h == *c)
-                    .ok_or_else(|| anyhow::anyhow!("{name}: no column `{c}` (is it an ftauv timeseries.csv?)"))
+                    .ok_or_else(|| track_error!("{name}: no column `{c}` (is it an ftauv timeseries.csv?)"))
             })
-            .collect::<anyhow::Result<_>>()?;
+            .collect::<Result<_, WriteError>>()?;
         let mut poses: Vec<Pose> = vec![];
         for (i, rec) in rdr.records().enumerate() {
             let line = i + 2;
-            let rec = rec.map_err(|e| anyhow::anyhow!("{name}: line {line}: {}", shorten_message(&e.to_string())))?;
+            let rec = rec.map_err(|e| track_error!("{name}: line {line}: {}", shorten_message(&e.to_string())))?;
             let mut v = [0.0; COLUMNS.len()];
             for (k, &c) in cols.iter().enumerate() {
                 let s = rec.get(c).unwrap_or("");
                 v[k] = s.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
-                    anyhow::anyhow!("{name}: line {line}: `{}` = `{}` is not a finite number", COLUMNS[k], shown(s))
+                    track_error!("{name}: line {line}: `{}` = `{}` is not a finite number", COLUMNS[k], shown(s))
                 })?;
             }
             if let Some(p) = poses.last()
                 && !(v[0] > p.t)
             {
-                anyhow::bail!("{name}: line {line}: time {} s does not increase (previous row: {} s)", v[0], p.t);
+                return Err(track_error!("{name}: line {line}: time {} s does not increase (previous row: {} s)", v[0], p.t));
             }
             let q = Quat::new(v[4], Vector3::new(v[5], v[6], v[7]));
             let n = q.as_vector4().norm();
             if !(n > 0.5 && n < 2.0) {
-                anyhow::bail!("{name}: line {line}: the attitude quaternion has norm {n}, not 1");
+                return Err(track_error!("{name}: line {line}: the attitude quaternion has norm {n}, not 1"));
             }
             poses.push(Pose {
                 t: v[0],
@@ -114,7 +120,7 @@ impl Track {
             });
         }
         if poses.len() < 2 {
-            anyhow::bail!("{name}: {} data rows: a trajectory needs at least two", poses.len());
+            return Err(track_error!("{name}: {} data rows: a trajectory needs at least two", poses.len()));
         }
         let sha256 = rdr.into_inner().sha256_hex();
         Ok(Track { poses, sha256 })

@@ -1,5 +1,6 @@
 //! `compare.json`, `compare.md` and the figures of a [`CompareReport`].
 
+use crate::outputs::error::WriteError;
 use std::fmt::Write as _;
 
 use super::verdict::CompareReport;
@@ -141,7 +142,7 @@ pub fn markdown(r: &CompareReport) -> String {
 }
 
 /// Write `compare.json`, `compare.md`, `open_loop_trajectories` and `open_loop_differences` (SVG and PNG).
-pub fn write(r: &CompareReport, out: &OutDir) -> anyhow::Result<()> {
+pub fn write(r: &CompareReport, out: &OutDir) -> Result<(), WriteError> {
     out.put_bytes("compare.json", (serde_json::to_string_pretty(r)? + "\n").as_bytes())?;
     out.put_bytes("compare.md", markdown(r).as_bytes())?;
     let at_1ms: Vec<_> = r.open_loop.iter().filter(|x| (x.dt - 1e-3).abs() < 1e-12).collect();

@@ -1,5 +1,6 @@
 //! The sweep itself: a spec made runnable (`Sweep`: its base scenario, schemes and draws), shards, and the run of its draws on threads and SIMD lanes, streamed to a row sink.
 
+use crate::outputs::error::WriteError;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
@@ -291,11 +292,11 @@ impl Sweep {
             None => checked.and_then(|()| experiment::run_metrics(&spec)),
             Some(l) => {
                 let r = checked.and_then(|()| experiment::run(&spec));
-                (l.write)(i, &spec, &r).map_err(|e| std::io::Error::other(format!("the log of draw {i}: {e:#}")))?;
+                (l.write)(i, &spec, &r).map_err(|e| std::io::Error::other(format!("the log of draw {i}: {}", crate::io::error_chain::chain(&e))))?;
                 r.map(|o| o.metrics)
             }
         };
-        let result = result.map_err(|e| format!("{:#}", anyhow::Error::from(e)));
+        let result = result.map_err(|e| crate::io::error_chain::chain(&e));
         Ok(rows::row(&draw, spec.scheme.name(), &result, &self.metric_columns))
     }
 
@@ -396,7 +397,7 @@ pub struct Logs<'a> {
     pub draws: std::collections::BTreeSet<usize>,
     /// Called with each such run's draw id, specification, and how it ended.
     #[allow(clippy::type_complexity)]
-    pub write: &'a (dyn Fn(usize, &RunSpec, &Result<experiment::Outcome, ExperimentError>) -> anyhow::Result<()> + Sync),
+    pub write: &'a (dyn Fn(usize, &RunSpec, &Result<experiment::Outcome, ExperimentError>) -> Result<(), WriteError> + Sync),
 }
 
 /// How a call to [`run`] ended.

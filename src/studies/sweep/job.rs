@@ -15,7 +15,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
-use anyhow::anyhow;
+use crate::outputs::error::WriteError;
 use rayon::prelude::*;
 
 use super::rows;
@@ -40,13 +40,16 @@ pub enum JobError {
     /// The output directory (busy, not a directory, another tool's).
     #[error(transparent)]
     Output(#[from] OutputError),
-    /// Writing or reading the outputs.
-    #[error("{0:#}")]
-    Io(anyhow::Error),
+    /// Writing the outputs (the rows' runs, the aggregate's report).
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// Reading or writing the rows and their digest in place, or starting the worker threads.
+    #[error("{0}")]
+    Io(String),
 }
 
-fn io(e: impl Into<anyhow::Error>) -> JobError {
-    JobError::Io(e.into())
+fn io(e: impl std::fmt::Display) -> JobError {
+    JobError::Io(e.to_string())
 }
 
 /// The rows of kept units a resume runs again by default ([`super::verify::recheck`]).
@@ -275,12 +278,12 @@ impl<'a> Job<'a> {
                 (0, super::digest::Chain::new(json.as_bytes(), &sw.header()))
             }
         };
-        dir.put_bytes("sweep.json", json.as_bytes()).map_err(JobError::Io)?;
-        let mut runs = dir.append("runs.csv").map_err(JobError::Io)?;
+        dir.put_bytes("sweep.json", json.as_bytes())?;
+        let mut runs = dir.append("runs.csv")?;
         if std::fs::metadata(&runs_path).map_or(0, |m| m.len()) == 0 {
             runs.write_all(&sw.header()).map_err(io)?;
         }
-        let mut digest = dir.append(super::digest::FILE).map_err(JobError::Io)?;
+        let mut digest = dir.append(super::digest::FILE)?;
         if std::fs::metadata(&digest_path).map_or(0, |m| m.len()) == 0 {
             digest.write_all(chain.line().as_bytes()).map_err(io)?;
         }
@@ -329,7 +332,7 @@ impl<'a> Job<'a> {
                         _ => None,
                     };
                     let details = crate::outputs::report::write_failed_run(spec, log, dir, &sub)?;
-                    dir.put_failure(&sub, &format!("{:#}", anyhow!("{e}")), details)
+                    Ok(dir.put_failure(&sub, &e.to_string(), details)?)
                 }
             }
         };
@@ -354,7 +357,7 @@ impl<'a> Job<'a> {
                 }
             }
             super::engine::run(sw, ids, from, writer, stop, logs, progress)
-                .map_err(|e| JobError::Io(anyhow!("writing {}: {e}", out.display())))
+                .map_err(|e| JobError::Io(format!("writing {}: {e}", out.display())))
         };
         match threads {
             Some(n) => pool(n)?.install(work),
@@ -372,7 +375,7 @@ impl<'a> Job<'a> {
                 Some(finalize(self.sw, &self.dir, std::io::BufReader::new(f))?)
             }
         };
-        self.dir.finish().map_err(JobError::Io)?;
+        self.dir.finish()?;
         Ok(agg)
     }
 
@@ -386,7 +389,7 @@ impl<'a> Job<'a> {
 /// `aggregate.json`, `report.md` and the figures from the rows `runs`.
 pub fn finalize(sw: &Sweep, dir: &OutDir, runs: impl std::io::BufRead) -> Result<Aggregate, JobError> {
     let schemes: Vec<String> = sw.schemes().map(String::from).collect();
-    let table = super::aggregate::Table::read(runs, &schemes).map_err(|e| JobError::Io(anyhow!(e)))?;
+    let table = super::aggregate::Table::read(runs, &schemes).map_err(io)?;
     let agg = super::aggregate::aggregate(
         &table,
         &sw.spec.name,
@@ -398,7 +401,7 @@ pub fn finalize(sw: &Sweep, dir: &OutDir, runs: impl std::io::BufRead) -> Result
     let footer =
         format!("ftauv {} (git {}), sweep config {}.", env!("CARGO_PKG_VERSION"), crate::io::provenance::GIT, sw.config_sha256);
     crate::studies::sweep::report::write(dir, &agg, &table, sw.base.duration_s, sw.spec.plant.name(), &footer)
-        .map_err(JobError::Io)?;
+        ?;
     Ok(agg)
 }
 
@@ -445,17 +448,17 @@ pub fn merge(sw: &Sweep, out: &Path, parts: &[Part], recheck: usize) -> Result<(
     let (merged, rechecked) = merge_rows(sw, parts, recheck).map_err(JobError::Usage)?;
     let dir = OutDir::open(out)?;
     let json = sw.sweep_json(None);
-    dir.put_bytes("sweep.json", json.as_bytes()).map_err(JobError::Io)?;
-    dir.put_bytes("runs.csv", &merged).map_err(JobError::Io)?;
+    dir.put_bytes("sweep.json", json.as_bytes())?;
+    dir.put_bytes("runs.csv", &merged)?;
     let mut chain = super::digest::Chain::new(json.as_bytes(), &sw.header());
     let mut digest = chain.line();
     for row in super::rows::complete_lines(&merged).skip(1) {
         chain.push(row);
         digest += &chain.line();
     }
-    dir.put_bytes(super::digest::FILE, digest.as_bytes()).map_err(JobError::Io)?;
+    dir.put_bytes(super::digest::FILE, digest.as_bytes())?;
     let agg = finalize(sw, &dir, &merged[..])?;
-    dir.finish().map_err(JobError::Io)?;
+    dir.finish()?;
     Ok((agg, rechecked))
 }
 
@@ -498,7 +501,7 @@ fn pool(n: usize) -> Result<rayon::ThreadPool, JobError> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build()
-        .map_err(|e| JobError::Io(anyhow!("cannot start {n} worker threads (--threads {n}): {e}")))
+        .map_err(|e| JobError::Io(format!("cannot start {n} worker threads (--threads {n}): {e}")))
 }
 
 /// Shard `shard` run in memory on `threads` threads: its `sweep.json` and its complete

@@ -8,10 +8,10 @@
 //!   failing to settle (or, when every run settles, with the tail error), for the scheme that
 //!   fails most, settled and unsettled draws marked apart.
 
+use crate::outputs::error::WriteError;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Context;
 use plotters::prelude::*;
 
 use crate::outputs::report::figures::fitting;
@@ -109,7 +109,7 @@ pub fn markdown(a: &Aggregate, footer: &str) -> String {
     s
 }
 
-fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64, label: &str) -> anyhow::Result<()> {
+fn settle_ecdf(path: &Path, a: &Aggregate, t: &Table, horizon: f64, label: &str) -> Result<(), WriteError> {
     let lines: Vec<Line> = t
         .schemes
         .iter()
@@ -164,7 +164,7 @@ fn log_range(v: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo / 2.0, (hi * 2.0).max(lo * 10.0))
 }
 
-fn tail_box(path: &Path, a: &Aggregate, t: &Table, label: &str) -> anyhow::Result<()> {
+fn tail_box(path: &Path, a: &Aggregate, t: &Table, label: &str) -> Result<(), WriteError> {
     let cols: Vec<Vec<f64>> = (0..t.schemes.len())
         .map(|s| crate::studies::sweep::stats::sorted(t.runs.iter().filter(|r| r[s].0).filter_map(|r| r[s].1[2]).filter(|x| *x > 0.0)))
         .collect();
@@ -219,7 +219,7 @@ fn tail_box(path: &Path, a: &Aggregate, t: &Table, label: &str) -> anyhow::Resul
     })
 }
 
-fn failure_driver(path: &Path, a: &Aggregate, t: &Table, label: &str) -> anyhow::Result<()> {
+fn failure_driver(path: &Path, a: &Aggregate, t: &Table, label: &str) -> Result<(), WriteError> {
     // the scheme that fails most (the first on a tie), and its strongest quantity
     let Some(f) =
         a.failures.iter().max_by_key(|f| (f.not_settled, std::cmp::Reverse(t.schemes.iter().position(|s| *s == f.scheme))))
@@ -309,7 +309,7 @@ fn plots(a: &Aggregate, t: &Table) -> Vec<crate::outputs::report::html::Plot> {
 }
 
 /// Write `aggregate.json`, `report.md`, `report.html` and the figures into `dir`.
-pub fn write(dir: &OutDir, a: &Aggregate, t: &Table, horizon: f64, plant: &str, footer: &str) -> anyhow::Result<()> {
+pub fn write(dir: &OutDir, a: &Aggregate, t: &Table, horizon: f64, plant: &str, footer: &str) -> Result<(), WriteError> {
     let label = format!("{}, {plant} plant", a.sweep);
     ensure_font()?;
     for ext in ["svg", "png"] {
@@ -317,8 +317,9 @@ pub fn write(dir: &OutDir, a: &Aggregate, t: &Table, horizon: f64, plant: &str, 
         dir.put(format!("tail_error_box.{ext}"), |p| tail_box(p, a, t, &label))?;
         dir.put(format!("failure_driver.{ext}"), |p| failure_driver(p, a, t, &label))?;
     }
-    dir.put_bytes("aggregate.json", (serde_json::to_string_pretty(a).context("aggregate")? + "\n").as_bytes())?;
+    dir.put_bytes("aggregate.json", (serde_json::to_string_pretty(a)? + "\n").as_bytes())?;
     let md = markdown(a, footer);
     dir.put_bytes("report.md", md.as_bytes())?;
-    dir.put_bytes("report.html", crate::outputs::report::html::page(&format!("ftauv sweep: {label}"), &md, &plots(a, t), footer)?.as_bytes())
+    let page = crate::outputs::report::html::page(&format!("ftauv sweep: {label}"), &md, &plots(a, t), footer)?;
+    Ok(dir.put_bytes("report.html", page.as_bytes())?)
 }
