@@ -6,16 +6,13 @@
 # dask[distributed], nbclient, nbformat, ipykernel, matplotlib, mypy), then pytest on
 # python/tests. The executed example notebook is kept in target/python-artifacts.
 #
-# Environment: VENV (default .venv), PYTHON (default python3).
+# Environment: VENV (default .venv), PYTHON (default python3); the environment itself is
+# scripts/python-env.sh's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VENV=${VENV:-.venv}
-PYTHON=${PYTHON:-python3}
-if [ ! -x "$VENV/bin/python" ]; then
-  "$PYTHON" -m venv "$VENV"
-fi
-"$VENV/bin/python" -m pip install -q --upgrade pip
-"$VENV/bin/python" -m pip install -q "maturin>=1.5,<2"
+export VENV
+scripts/python-env.sh
 rm -rf target/wheels
 "$VENV/bin/maturin" build --release -m python/Cargo.toml -o target/wheels
 wheel=$(ls target/wheels/ftauv-*.whl)
