@@ -137,6 +137,11 @@ pub fn main() -> ExitCode {
             return ExitCode::from(code as u8);
         }
     };
+    // FTAUV_PARSE_ONLY: check a command line (its command, options and values) and stop before
+    // anything runs or is written (the docs' commands are checked so; scripts can be too)
+    if std::env::var_os("FTAUV_PARSE_ONLY").is_some() {
+        return ExitCode::SUCCESS;
+    }
     if let Err(e) = ftauv::io::output::signals::install() {
         ftauv::errln!("warning: cannot handle interrupts ({e}): an interrupted run leaves temporary files");
     }

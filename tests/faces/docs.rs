@@ -152,3 +152,132 @@ fn every_link_in_the_book_resolves() {
     }
     assert!(bad.is_empty(), "links that resolve to nothing:\n{}", bad.join("\n"));
 }
+
+/// How a command is shown: a whole command line (a fenced `sh` block: it must parse as it is) or a
+/// mention in the prose or a synopsis (an inline span such as `ftauv run --scenario` or
+/// `ftauv sweep --spec FILE [--out DIR]`: its command and every option it names must exist).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Shown {
+    Line,
+    Mention,
+}
+
+/// Every command the README and the book show, with where and how: fenced `sh` blocks and inline
+/// code spans that start with `ftauv ` or `cargo run --release -- ` (the `apt-get ... &&` set-up
+/// prefix, a trailing `# comment`, a `> file` redirection and the `cargo run` wrapper taken off).
+/// Spans with a placeholder (`<...>`, `...`) are mentions too.
+fn shown_commands() -> Vec<(String, Shown, Vec<String>)> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut pages = book_pages();
+    pages.push(root.join("README.md"));
+    pages.sort();
+    let mut found = vec![];
+    for page in pages {
+        let text = std::fs::read_to_string(&page).unwrap();
+        let rel = page.strip_prefix(root).unwrap().display().to_string();
+        let mut lines: Vec<(Shown, String)> = vec![];
+        let mut in_sh = false;
+        for l in text.lines() {
+            if let Some(lang) = l.trim_start().strip_prefix("```") {
+                in_sh = !in_sh && matches!(lang.trim(), "sh" | "bash" | "shell");
+                continue;
+            }
+            if in_sh {
+                lines.push((Shown::Line, l.to_string()));
+            } else {
+                let parts: Vec<&str> = l.split('`').collect();
+                lines.extend(parts.iter().skip(1).step_by(2).map(|s| (Shown::Mention, s.to_string())));
+            }
+        }
+        for (how, l) in lines {
+            let l = l.split(" #").next().unwrap().split(" > ").next().unwrap().trim();
+            let l = l.rsplit("&& ").next().unwrap().trim();
+            let argv = if let Some(rest) = l.strip_prefix("cargo run --release -- ") {
+                rest
+            } else if l == "cargo run --release" {
+                ""
+            } else if let Some(rest) = l.strip_prefix("ftauv ") {
+                rest
+            } else {
+                continue;
+            };
+            if argv.starts_with('<') || argv.starts_with("...") {
+                continue; // `ftauv <command> --help`: a pattern, not a command
+            }
+            let how = if argv.contains('<') || argv.contains("..") || argv.contains('[') { Shown::Mention } else { how };
+            found.push((rel.clone(), how, argv.split_whitespace().map(String::from).collect()));
+        }
+    }
+    found
+}
+
+#[test]
+fn every_command_the_docs_show_parses() {
+    // a whole command line is checked by the binary itself (FTAUV_PARSE_ONLY: the command, its
+    // options and their values, as clap reads them), from the repository's root as the docs
+    // assume; a mention, by its command's --help (the command and each option it names exist);
+    // what each command then does is the other tests'
+    let cmds = shown_commands();
+    let lines = cmds.iter().filter(|c| c.1 == Shown::Line).count();
+    assert!(lines >= 10 && cmds.len() >= 60, "the reader found only {lines} lines, {} commands: is it broken?", cmds.len());
+    let mut bad = vec![];
+    for (page, how, argv) in &cmds {
+        let shown = format!("{page}: ftauv {}", argv.join(" "));
+        match how {
+            Shown::Line => {
+                let o = Command::new(env!("CARGO_BIN_EXE_ftauv"))
+                    .args(argv)
+                    .current_dir(env!("CARGO_MANIFEST_DIR"))
+                    .env("FTAUV_PARSE_ONLY", "1")
+                    .output()
+                    .unwrap();
+                if !o.status.success() {
+                    bad.push(format!("{shown}\n  {}", String::from_utf8_lossy(&o.stderr).trim()));
+                }
+            }
+            Shown::Mention => {
+                let sub: Vec<&str> = argv.iter().take_while(|a| !a.starts_with('-') && !a.starts_with('[')).map(String::as_str).take(1).collect();
+                let o = Command::new(env!("CARGO_BIN_EXE_ftauv")).args(&sub).arg("--help").output().unwrap();
+                let help = String::from_utf8_lossy(&o.stdout);
+                if !o.status.success() {
+                    bad.push(format!("{shown}\n  no such command"));
+                    continue;
+                }
+                for opt in argv.iter().filter_map(|a| a.trim_start_matches('[').split(['=', ']']).next()).filter(|a| a.starts_with("--")) {
+                    if !help.contains(&format!("{opt} ")) && !help.contains(&format!("{opt}\n")) && !help.contains(&format!("{opt}=")) {
+                        bad.push(format!("{shown}\n  `ftauv {} --help` has no {opt}", sub.join(" ")));
+                    }
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{} of {} commands in the docs are not the binary's:\n{}", bad.len(), cmds.len(), bad.join("\n"));
+    // and the check can fail
+    let o = Command::new(env!("CARGO_BIN_EXE_ftauv"))
+        .args(["run", "--no-such-option"])
+        .env("FTAUV_PARSE_ONLY", "1")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn the_quick_commands_the_docs_show_run() {
+    // the quick whole command lines, run for real (outputs into a temporary directory): single
+    // runs and the scenario printer; the rest (the main job, the paper, compare, sweeps of
+    // thousands of draws, renders) are run by their own tests with shorter settings
+    let tmp = std::env::temp_dir().join(format!("ftauv-docs-{}", std::process::id()));
+    let quick = |argv: &[String]| matches!(argv.first().map(String::as_str), Some("run" | "scenario" | "schemes"));
+    let mut ran = 0;
+    for (page, _, argv) in shown_commands().iter().filter(|(_, how, a)| *how == Shown::Line && quick(a)) {
+        let mut argv = argv.clone();
+        if let Some(k) = argv.iter().position(|a| a == "--out") {
+            argv[k + 1] = tmp.join(format!("{ran}")).display().to_string();
+        }
+        let o = Command::new(env!("CARGO_BIN_EXE_ftauv")).args(&argv).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap();
+        assert!(o.status.success(), "{page}: ftauv {}\n{}", argv.join(" "), String::from_utf8_lossy(&o.stderr));
+        ran += 1;
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+    assert!(ran >= 3, "only {ran} quick commands found");
+}
