@@ -14,7 +14,7 @@
 //! `qvel[0..3] = T R(q) v` and `qvel[3..6] = T omega`. Diagonal inertias and damping are the same in
 //! both body frames.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::base::math::Quat;
 use crate::base::state::PlantState;
@@ -33,20 +33,23 @@ pub fn quat_paper_to_mujoco(q: &Quat) -> Quat {
 
 /// MuJoCo attitude (FLU -> W) to paper attitude (B -> N).
 #[inline]
-pub fn quat_mujoco_to_paper(q: &Quat) -> Quat {
+#[cfg(any(feature = "mujoco", test))]
+pub(crate) fn quat_mujoco_to_paper(q: &Quat) -> Quat {
     Quat::new(q.eta, flip(&q.eps))
 }
 
-/// `R_W = T R T`: the MuJoCo rotation matrix of a paper attitude.
-#[inline]
-pub fn rotation_paper_to_mujoco(r: &Matrix3<f64>) -> Matrix3<f64> {
-    let t = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0));
+/// `R_W = T R T`: the MuJoCo rotation matrix of a paper attitude (the tests' check of the
+/// quaternion mapping).
+#[cfg(test)]
+fn rotation_paper_to_mujoco(r: &nalgebra::Matrix3<f64>) -> nalgebra::Matrix3<f64> {
+    let t = nalgebra::Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0));
     t * r * t
 }
 
 /// The paper state of a MuJoCo free joint: `qpos` (7) and `qvel` (6).
 #[inline]
-pub fn state_from_mujoco(qpos: &[f64], qvel: &[f64]) -> PlantState {
+#[cfg(any(feature = "mujoco", test))]
+pub(crate) fn state_from_mujoco(qpos: &[f64], qvel: &[f64]) -> PlantState {
     let r = flip(&Vector3::new(qpos[0], qpos[1], qpos[2]));
     let q = quat_mujoco_to_paper(&Quat::from_wxyz([qpos[3], qpos[4], qpos[5], qpos[6]]));
     let v_inertial = flip(&Vector3::new(qvel[0], qvel[1], qvel[2]));

@@ -1,7 +1,7 @@
 //! Explicit Runge-Kutta integration over typed states.
 //!
 //! The dynamics are plain functions `f(t, x) -> x_dot`; the integrator is separate. A
-//! [`Tableau`] describes the method (classical RK4, forward Euler), and [`StageCombiner`] keeps
+//! [`Tableau`] describes the method (classical RK4, forward Euler), and `StageCombiner` keeps
 //! the stage bookkeeping so that a second state (the observer and controller) can be integrated
 //! *with the same stages* as a plant whose stage loop we do not own (MuJoCo's `mj_RungeKutta`).
 
@@ -57,15 +57,12 @@ pub const RK4: Tableau = Tableau {
     c: [0.0, 0.5, 0.5, 1.0],
 };
 
-/// Forward Euler (one stage).
-pub const EULER: Tableau = Tableau { name: "euler", stages: 1, a: [[0.0; 4]; 4], b: [1.0, 0.0, 0.0, 0.0], c: [0.0; 4] };
-
 /// Stage bookkeeping of one explicit step of `tableau` from `x0` with step `h`.
 ///
 /// Call [`StageCombiner::stage_state`] for stage `i`, evaluate the rate there, [`StageCombiner::push`]
 /// it, and after the last stage [`StageCombiner::finish`] gives the new state.
 #[derive(Clone, Copy, Debug)]
-pub struct StageCombiner<S: OdeState> {
+pub(crate) struct StageCombiner<S: OdeState> {
     tableau: &'static Tableau,
     x0: S,
     h: f64,
@@ -83,14 +80,14 @@ impl<S: OdeState> StageCombiner<S> {
     }
 
     /// Number of rates pushed so far, extra ones included (the index of the next stage).
-    pub fn next_stage(&self) -> usize {
+    pub(crate) fn next_stage(&self) -> usize {
         self.n + self.extra
     }
 
     /// The state at the next stage: `x0 + h sum_j a[i][j] k_j`. Past the last stage (which a
     /// correct plant never asks for) it is the last stage's state.
     #[inline]
-    pub fn stage_state(&self) -> S {
+    pub(crate) fn stage_state(&self) -> S {
         let i = self.n.min(self.tableau.stages - 1);
         let mut x = self.x0;
         for j in 0..i {
@@ -116,7 +113,7 @@ impl<S: OdeState> StageCombiner<S> {
     }
 
     /// Whether every stage has been evaluated, and no more.
-    pub fn is_complete(&self) -> bool {
+    pub(crate) fn is_complete(&self) -> bool {
         self.n == self.tableau.stages && self.extra == 0
     }
 

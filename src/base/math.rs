@@ -31,7 +31,7 @@ pub fn sig(x: f64, a: f64) -> f64 {
     if x == 0.0 { 0.0 } else { x.signum() * pow_pos(x.abs(), a) }
 }
 
-/// Elementwise [`sig`] of a vector: the three powers in the lanes of one [`crate::base::power::pow4`]
+/// Elementwise [`sig`] of a vector: the three powers in the lanes of one `crate::base::power::pow4`
 /// (the same bits as three calls of [`sig`]; the fourth lane repeats the third, as a constant
 /// there would let the compiler split the call into a pair and a single value).
 #[inline]
@@ -45,7 +45,7 @@ pub fn sig_v(x: &Vector3<f64>, a: f64) -> Vector3<f64> {
 
 /// Elementwise `|x_i|^a` summed: `sum_i |x_i|^a`.
 #[inline]
-pub fn sum_abs_pow(x: &Vector3<f64>, a: f64) -> f64 {
+pub(crate) fn sum_abs_pow(x: &Vector3<f64>, a: f64) -> f64 {
     x.iter().map(|c| c.abs().powf(a)).sum()
 }
 
@@ -190,7 +190,7 @@ impl Quat {
 
     /// `self + h k`, componentwise (used by the integrators).
     #[inline]
-    pub fn add_scaled(&self, k: &Quat, h: f64) -> Quat {
+    pub(crate) fn add_scaled(&self, k: &Quat, h: f64) -> Quat {
         Quat { eta: self.eta + h * k.eta, eps: self.eps + k.eps * h }
     }
 

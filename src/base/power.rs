@@ -30,12 +30,12 @@
 //! **The same bits on every machine.** Each step is an IEEE operation or a fused multiply-add
 //! (`f64::mul_add`: one rounding, defined by IEEE 754 whether the CPU has the instruction or
 //! not), so the result does not depend on the CPU or on the C library (whose `pow` changes
-//! between versions and between its FMA and non-FMA code). [`pow4`] and [`pow_pos`] run the code
+//! between versions and between its FMA and non-FMA code). `pow4` and [`pow_pos`] run the code
 //! compiled for the CPU's SIMD level, chosen once at run time (`pulp`): with AVX2 and FMA here,
 //! a hardware `vfmadd` each; without FMA, the C library's correctly rounded `fma`, slower.
 //!
 //! **Why not `powf`**: the C library's power is a call the compiler cannot put in the lanes of
-//! a SIMD instruction. [`pow_lanes`] is straight-line code (selects and table reads, no branches,
+//! a SIMD instruction. `pow_lanes` is straight-line code (selects and table reads, no branches,
 //! no calls) written once for any [`Real`]: [`crate::sim::lanes`] runs it on four draws of a sweep
 //! at once ([`crate::base::simd::F4`]), the single run on the three components of a vector
 //! ([`crate::base::math::sig_v`], the observer's `sig_pair`) or on one `f64` ([`pow_pos`]), and every
@@ -192,7 +192,7 @@ fn exp2d<T: Real>(yhi: T, ylo: T) -> T {
 /// each lane of `x`. Inline code for a caller already compiled for its SIMD level (the lanes'
 /// loop); elsewhere call [`pow4`] or [`pow_pos`], which are.
 #[inline(always)]
-pub fn pow_lanes<T: Real>(x: T, a: f64) -> T {
+pub(crate) fn pow_lanes<T: Real>(x: T, a: f64) -> T {
     let (hi, lo) = ln2d(x);
     let a = T::splat(a);
     let yhi = a * hi;
@@ -224,11 +224,11 @@ impl<T: Real> pulp::WithSimd for Pow<T> {
 /// `x^a` of each lane of `x` (each `> 0`; [`pow_lanes`] at the CPU's SIMD level): what
 /// [`pow_pos`] gives each lane, to the bit.
 #[inline]
-pub fn pow4(x: F4, a: f64) -> F4 {
+pub(crate) fn pow4(x: F4, a: f64) -> F4 {
     arch().dispatch(Pow(x, a))
 }
 
-/// `x^a` for `x > 0`, `a > 0` ([`pow_lanes`] of one `f64`, at the CPU's SIMD level).
+/// `x^a` for `x > 0`, `a > 0` (`pow_lanes` of one `f64`, at the CPU's SIMD level).
 #[inline]
 pub fn pow_pos(x: f64, a: f64) -> f64 {
     arch().dispatch(Pow(x, a))

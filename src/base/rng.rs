@@ -26,7 +26,7 @@ pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
 }
 
 /// Three standard normal draws.
-pub fn normal3(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+pub(crate) fn normal3(rng: &mut ChaCha8Rng) -> Vector3<f64> {
     Vector3::new(normal(rng), normal(rng), normal(rng))
 }
 

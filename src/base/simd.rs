@@ -59,7 +59,7 @@ impl fmt::Debug for F4 {
 impl F4 {
     /// The same value in every lane.
     #[inline(always)]
-    pub fn splat(x: f64) -> Self {
+    pub(crate) fn splat(x: f64) -> Self {
         F4([x; LANES])
     }
 
@@ -103,7 +103,7 @@ impl F4 {
 
     /// Per lane: `yes` where `mask(self)`, else `no`.
     #[inline(always)]
-    pub fn select(self, mask: impl Fn(f64) -> bool, yes: F4, no: F4) -> Self {
+    pub(crate) fn select(self, mask: impl Fn(f64) -> bool, yes: F4, no: F4) -> Self {
         F4::from_fn(|i| if mask(self.0[i]) { yes.0[i] } else { no.0[i] })
     }
 }

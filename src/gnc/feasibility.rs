@@ -49,7 +49,7 @@ pub struct Feasibility {
 }
 
 /// The wrench the nominal model needs for perfect tracking of `reference` at time `t`.
-pub fn steady_wrench(nominal: &VehicleParams, reference: &dyn Reference, t: f64) -> Wrench {
+pub(crate) fn steady_wrench(nominal: &VehicleParams, reference: &dyn Reference, t: f64) -> Wrench {
     let rs = reference.at(t);
     let rt = rs.q_d.rot().transpose();
     let v = rt * rs.r_d_dot;

@@ -80,13 +80,13 @@ impl Spiral {
 pub struct ReferenceError(pub String);
 
 /// The fastest desired speed a spiral may ask for (m/s): ten times any AUV's.
-pub const MAX_REFERENCE_SPEED: f64 = 100.0;
+pub(crate) const MAX_REFERENCE_SPEED: f64 = 100.0;
 /// The fastest turn rate of the circle (rad/s).
-pub const MAX_REFERENCE_RATE: f64 = 100.0;
+pub(crate) const MAX_REFERENCE_RATE: f64 = 100.0;
 
 impl Spiral {
     /// Check that the spiral is finite, stays inside the region where a run is not declared
-    /// diverged over `duration_s`, and asks for at most [`MAX_REFERENCE_SPEED`].
+    /// diverged over `duration_s`, and asks for at most `MAX_REFERENCE_SPEED`.
     pub fn validate(&self, duration_s: f64) -> Result<(), ReferenceError> {
         self.check(duration_s).map_err(ReferenceError)
     }

@@ -22,7 +22,7 @@
 //! The analytic plant integrates it directly (state `v`, ground-relative, as a DVL with bottom
 //! lock measures it); the MuJoCo plugin, whose rigid body moves with `nu` and carries `M_A` in
 //! its mass matrix, adds `-C_A(nu_r) nu_r - D(nu_r) nu_r` and the force
-//! `M_A11 (v_c x omega) + M1 R^T a_c^n` ([`Flow::inertial_force`], derivation in
+//! `M_A11 (v_c x omega) + M1 R^T a_c^n` (`Flow::inertial_force`, derivation in
 //! [`crate::model::plant`]'s MuJoCo module).
 //!
 //! ## The process (`[current]` in a scenario; none = still water)
@@ -167,7 +167,8 @@ impl Flow {
     /// The force the MuJoCo plugin adds for the current (N, body frame), with `M_A11` in MuJoCo's
     /// mass matrix and the rigid body moving with `nu`: `M_A11 (v_c x omega) + M1 R^T a_c^n`.
     #[inline]
-    pub fn inertial_force(&self, added: &Vector3<f64>, m1: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
+    #[cfg(feature = "mujoco")]
+    pub(crate) fn inertial_force(&self, added: &Vector3<f64>, m1: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
         added.component_mul(&self.v_c.cross(w)) + m1.component_mul(&self.a_c)
     }
 }

@@ -77,7 +77,7 @@ impl InitialState {
 impl InitialState {
     /// As a plant state without the checks of [`InitialState::state`] (for a validated
     /// scenario): `q` normalised.
-    pub fn to_plant_state(&self) -> PlantState {
+    pub(crate) fn to_plant_state(&self) -> PlantState {
         let v3 = |a: &[f64; 3]| Vector3::new(a[0], a[1], a[2]);
         PlantState { r: v3(&self.r), q: Quat::from_wxyz(self.q).normalized(), v: v3(&self.v), w: v3(&self.omega) }
     }
@@ -85,7 +85,7 @@ impl InitialState {
 
 /// `a` (named `what`) must be finite with a norm of at most `bound` (`unit`): inside the region
 /// where a run is declared diverged ([`crate::model::plant::check_state`]).
-pub fn check_norm(what: &str, a: &[f64; 3], bound: f64, unit: &str) -> Result<(), String> {
+pub(crate) fn check_norm(what: &str, a: &[f64; 3], bound: f64, unit: &str) -> Result<(), String> {
     let n = a.iter().map(|c| c * c).sum::<f64>().sqrt();
     if n <= bound {
         Ok(())

@@ -59,7 +59,7 @@ pub struct ModelFile {
 
 impl ModelFile {
     /// Check and hash a model file: the SHA-256 of its bytes, followed by those of the files it
-    /// includes, if any (each a regular file of bounded size, [`crate::io::input::mjcf_files`]).
+    /// includes, if any (each a regular file of bounded size, `crate::io::input::mjcf_files`).
     pub fn open(path: &Path) -> Result<Self, ExperimentError> {
         let err = |e: crate::io::input::InputError| ExperimentError::ModelFile { path: e.path, message: e.message };
         let files = crate::io::input::mjcf_files::model_files(path).map_err(err)?;
@@ -179,7 +179,7 @@ impl PlantSetup {
     /// The nominal vehicle ([`PlantSetup::nominal`]) and the thrusters of the model file,
     /// configured by `cfg` (`None` in the paper's mode), from one load of the file. Both plants
     /// take them from the same file.
-    pub fn nominal_and_thrusters(
+    pub(crate) fn nominal_and_thrusters(
         &self,
         cfg: &crate::gnc::actuation::ActuationConfig,
     ) -> Result<(VehicleParams, Option<crate::gnc::actuation::Thrusters>), ExperimentError> {
@@ -412,7 +412,7 @@ pub fn run_on(plant: &mut dyn Plant, spec: &RunSpec) -> Result<Log, RunError> {
 }
 
 /// As [`run_on`], returning the log up to a failure too.
-pub fn run_on_keeping_log(plant: &mut dyn Plant, spec: &RunSpec) -> (Log, Result<(), RunError>) {
+pub(crate) fn run_on_keeping_log(plant: &mut dyn Plant, spec: &RunSpec) -> (Log, Result<(), RunError>) {
     let reference: Arc<dyn Reference> = Arc::new(spec.scenario.reference.clone());
     let mut log = Log::new(spec.scenario.steps() + 1, reference.clone(), spec.scenario.disturbance);
     let r = run_into(plant, spec, &reference, &mut log);

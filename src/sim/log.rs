@@ -22,7 +22,7 @@ use crate::base::wrench::Wrench;
 
 
 /// Where the loop's records go, in time order: a [`Log`] keeps every one; a
-/// [`crate::sim::metrics::online::OnlineMetrics`] reduces them to the run's metrics as they come
+/// `crate::sim::metrics::online::OnlineMetrics` reduces them to the run's metrics as they come
 /// (what a sweep uses: nothing of the run is kept).
 ///
 /// Per instant the loop calls [`Recorder::thrust`] (runs with thrusters only) and then
@@ -110,7 +110,7 @@ impl Sample {
 
     /// As [`Sample::new`], with the desired motion already derived at the record's state
     /// (`Tracking::new(rs, q, R(q), omega)`, e.g. by the scheme: [`crate::gnc::reference::Target`]).
-    pub fn with_tracking(rec: &Record, rs: &RefSample, des: &Tracking, tau_d: Wrench) -> Self {
+    pub(crate) fn with_tracking(rec: &Record, rs: &RefSample, des: &Tracking, tau_d: Wrench) -> Self {
         let x = &rec.x;
         let est = (!rec.r_hat.x.is_nan()).then_some(Estimate { r_hat: rec.r_hat, v_hat: rec.v_hat });
         Sample {
@@ -236,13 +236,13 @@ impl ThrusterLog {
     }
 
     /// Thrusts of record `k`.
-    pub fn thrust_at(&self, k: usize) -> &[f64] {
+    pub(crate) fn thrust_at(&self, k: usize) -> &[f64] {
         let n = self.n();
         &self.thrust[k * n..(k + 1) * n]
     }
 
     /// Set-points of record `k`.
-    pub fn set_at(&self, k: usize) -> &[f64] {
+    pub(crate) fn set_at(&self, k: usize) -> &[f64] {
         let n = self.n();
         &self.set[k * n..(k + 1) * n]
     }
@@ -283,11 +283,6 @@ impl Log {
     /// Whether it is empty.
     pub fn is_empty(&self) -> bool {
         self.records.is_empty()
-    }
-
-    /// Whether the scheme had an observer.
-    pub fn has_estimates(&self) -> bool {
-        self.records.first().is_some_and(|r| !r.r_hat.x.is_nan())
     }
 
     /// The derived view of a record.

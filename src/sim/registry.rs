@@ -107,7 +107,7 @@ impl SchemeName {
     /// `pid`: the PID baseline on the measured state (not from the paper).
     pub const PID: SchemeName = SchemeName(Cow::Borrowed("pid"));
     /// `ft-state-differentiated`: (35), (39) with `v` differentiated from the measured position.
-    pub const FT_STATE_DIFFERENTIATED: SchemeName = SchemeName(Cow::Borrowed("ft-state-differentiated"));
+    pub(crate) const FT_STATE_DIFFERENTIATED: SchemeName = SchemeName(Cow::Borrowed("ft-state-differentiated"));
 
     /// The six schemes the studies compare: every built-in but `ft-state-differentiated`.
     pub const ALL: [SchemeName; 6] = [

@@ -3,7 +3,7 @@
 //! Two timings ([`ControlTiming`]):
 //! - **continuous**: at every stage of the plant's integrator the scheme reads the stage state
 //!   (through its [`Measurement`] type), computes `tau`, saturates it, and its own state (observer)
-//!   is integrated with the *same* stages ([`StageCombiner`]), so plant and controller form one
+//!   is integrated with the *same* stages (`StageCombiner`), so plant and controller form one
 //!   ODE solved by the plant's RK4. Needs a plant that evaluates forces at its stages.
 //! - **sampled** at `rate_hz`: every `1/(rate_hz dt)` steps the scheme reads the state, the
 //!   applied wrench is held (zero-order hold), and the observer advances by one forward-Euler
@@ -22,7 +22,7 @@ use crate::gnc::actuation::{ThrusterBank, ThrusterModel, Thrusters, Thrusts};
 use crate::gnc::control::{Discretization, Saturation};
 use crate::model::disturbance::Disturbance;
 use crate::base::integrate::{OdeState, StageCombiner};
-use crate::sim::log::{Log, Record, Recorder};
+use crate::sim::log::{Record, Recorder};
 use crate::model::plant::{Plant, PlantError, PlantState, StageForces, StageInput};
 use std::sync::Arc;
 
@@ -265,27 +265,9 @@ impl<S: Scheme> Runnable for S {
     }
 }
 
-/// Run the closed loop for `cfg.steps` plant steps from the plant's current state.
-pub fn run_loop<P: Plant + ?Sized, S: Scheme>(plant: &mut P, scheme: &mut S, cfg: &LoopConfig) -> Result<Log, RunError> {
-    let (log, result) = run_loop_keeping_log(plant, scheme, cfg);
-    result.map(|()| log)
-}
-
-/// As [`run_loop`], but the log is returned whatever happens: after a failure (divergence, an
-/// engine error) it holds every sample up to the start of the step that failed, for debugging.
-pub fn run_loop_keeping_log<P: Plant + ?Sized, S: Scheme>(
-    plant: &mut P,
-    scheme: &mut S,
-    cfg: &LoopConfig,
-) -> (Log, Result<(), RunError>) {
-    let mut log = Log::new(cfg.steps + 1, cfg.reference.clone(), cfg.disturbance);
-    let r = run_loop_into(plant, scheme, cfg, &mut log);
-    (log, r)
-}
-
 /// Run the closed loop, handing every record to `rec` (the records up to a failure, then the
 /// error).
-pub fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
+pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     plant: &mut P,
     scheme: &mut S,
     cfg: &LoopConfig,

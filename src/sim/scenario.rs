@@ -199,9 +199,9 @@ fn v3(a: &[f64; 3]) -> Vector3<f64> {
 pub struct NameError(pub String);
 
 /// The most characters a scenario name may have.
-pub const MAX_NAME: usize = 64;
+pub(crate) const MAX_NAME: usize = 64;
 
-/// A scenario name names output directories (`results/<name>-...`): 1 to [`MAX_NAME`] letters,
+/// A scenario name names output directories (`results/<name>-...`): 1 to `MAX_NAME` letters,
 /// digits, `.`, `_`, `+` or `-`, not starting with `.` or `-` (so never `..`, a path separator,
 /// a control character or an option).
 pub fn check_name(name: &str) -> Result<(), NameError> {
@@ -308,7 +308,7 @@ impl Scenario {
     /// Make the vehicle and model files the scenario names absolute, relative ones taken relative
     /// to `dir` (the scenario file's directory), so that the scenario written back (a run's
     /// `scenario.toml`) names the same files from anywhere.
-    pub fn resolve_files(&mut self, dir: &Path) -> Result<(), crate::io::input::TomlError> {
+    pub(crate) fn resolve_files(&mut self, dir: &Path) -> Result<(), crate::io::input::TomlError> {
         for f in [&mut self.vehicle, &mut self.model].into_iter().flatten() {
             if f.is_relative() {
                 let joined = dir.join(&*f);

@@ -75,7 +75,7 @@ where
 
 /// An entry with gains of its own: `parse` reads and validates the scenario's
 /// `[scheme.custom.NAME]` table (`None` when absent), `make` builds the scheme from them.
-pub fn def_with_gains<G, S, P, F>(name: &str, about: &str, parse: P, make: F) -> impl SchemeDef + 'static
+pub(crate) fn def_with_gains<G, S, P, F>(name: &str, about: &str, parse: P, make: F) -> impl SchemeDef + 'static
 where
     G: 'static,
     S: Scheme + 'static,

@@ -9,7 +9,7 @@
 //! the `dt` grid the input is reproduced exactly; a row that no step would hold (rows closer
 //! together than `dt`) is an error, not a silent skip ([`WrenchLog::skipped_rows`]).
 //!
-//! Limits: at most [`MAX_ROWS`] data rows, lines of at most 64 KiB, files of at most 16 GiB
+//! Limits: at most `MAX_ROWS` data rows, lines of at most 64 KiB, files of at most 16 GiB
 //! ([`crate::io::input`]); values quoted in errors are cut to a readable length.
 //!
 //! Output: `trajectory.csv` (`t`, `r_x..z`, `q_eta, q_eps1..3`, `v_1..3`, `omega_1..3`, and the applied
@@ -57,7 +57,7 @@ pub enum ReplayError {
 const PLAIN: [&str; 6] = ["fx", "fy", "fz", "mx", "my", "mz"];
 
 /// The most data rows a wrench file may have (one more than the most steps of a run).
-pub const MAX_ROWS: usize = crate::sim::scenario::MAX_STEPS + 1;
+pub(crate) const MAX_ROWS: usize = crate::sim::scenario::MAX_STEPS + 1;
 
 impl WrenchLog {
     /// Read and check a CSV file.
@@ -162,7 +162,7 @@ impl StageInput for Replayed<'_> {
 }
 
 /// One row of the replayed trajectory: time, state, wrench held over the following step.
-pub type TrajectoryRow = (f64, PlantState, Wrench);
+pub(crate) type TrajectoryRow = (f64, PlantState, Wrench);
 
 /// Drive `plant` (already at `t_0` and the initial state) through the whole log.
 pub fn replay(plant: &mut dyn Plant, log: &WrenchLog, disturbance: Disturbance) -> Result<Vec<TrajectoryRow>, PlantError> {

@@ -4,7 +4,7 @@
 //!
 //! Each run is reduced to a [`Row`] (tracking, saturation, roughness) as soon as it ends, so a
 //! study of a hundred 100 s runs holds no logs. Every row is judged against the same scheme's
-//! reference run, continuous control at `dt = 1 ms` ([`REFERENCE_DT`]): it **degrades** when it
+//! reference run, continuous control at `dt = 1 ms` (`REFERENCE_DT`): it **degrades** when it
 //! fails, settles to 5 cm later than 1.5 times the reference (plus 1 s) or not at all where the
 //! reference does, has a tail mean `||e_r||` more than 1.5 times the reference's (plus 1 mm),
 //! a tail total variation of the force more than 10 times the reference's, or a commanded force
@@ -22,12 +22,12 @@ use crate::sim::registry::SchemeName;
 use crate::studies::study::Reduced;
 
 /// Control rates of the study (Hz).
-pub const RATES_HZ: [f64; 6] = [50.0, 100.0, 200.0, 500.0, 1000.0, 10000.0];
+pub(crate) const RATES_HZ: [f64; 6] = [50.0, 100.0, 200.0, 500.0, 1000.0, 10000.0];
 /// Plant steps of the continuous-time sweep (s).
-pub const DTS_S: [f64; 6] = [5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2];
+pub(crate) const DTS_S: [f64; 6] = [5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2];
 /// The plant step of the reference run and of the sampled runs up to 1 kHz (s); 10 kHz runs use
 /// 0.1 ms, the largest step that divides their period.
-pub const REFERENCE_DT: f64 = 1e-3;
+pub(crate) const REFERENCE_DT: f64 = 1e-3;
 
 /// How one run's control was timed.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -106,7 +106,7 @@ pub const ERROR_SLACK_M: f64 = 1e-3;
 pub const TV_RATIO: f64 = 10.0;
 
 /// Judge `row` against `reference` (the same scheme, continuous, `dt = 1 ms`).
-pub fn judge(row: &Reduced, reference: &Reduced) -> Verdict {
+pub(crate) fn judge(row: &Reduced, reference: &Reduced) -> Verdict {
     let mut reasons = vec![];
     if let Some(f) = &row.failure {
         reasons.push(format!("failed: {f}"));

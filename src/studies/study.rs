@@ -27,7 +27,7 @@ pub struct Case {
 
 impl Case {
     /// `base` with the force limit `force_n` (and its other fields unchanged).
-    pub fn with_force_limit(base: &Scenario, force_n: f64) -> Self {
+    pub(crate) fn with_force_limit(base: &Scenario, force_n: f64) -> Self {
         let mut s = base.clone();
         s.limits.force_n = Some(force_n);
         Case { label: format!("{}-{}N", s.name, force_n), scenario: s }
@@ -49,7 +49,7 @@ pub fn paper_cases(feasible_force_n: f64, adjust: impl Fn(&mut Scenario)) -> Vec
 }
 
 /// One run of a study: the index of its case, its specification and how it ended.
-pub type StudyRun = (usize, RunSpec, Result<Outcome, ExperimentError>);
+pub(crate) type StudyRun = (usize, RunSpec, Result<Outcome, ExperimentError>);
 
 /// Every scheme on every case, in parallel, in case-major, scheme-minor order. A run that fails
 /// does not stop the others; only a set-up error (an unreadable model) is returned at once.

@@ -62,7 +62,7 @@ pub enum Priority {
 
 impl Priority {
     /// `(w_f, w_m)`.
-    pub fn weights(&self) -> (f64, f64) {
+    pub(crate) fn weights(&self) -> (f64, f64) {
         match self {
             Priority::Attitude => (1.0, 10.0),
             Priority::Position => (10.0, 1.0),
@@ -72,7 +72,7 @@ impl Priority {
 }
 
 /// The residual weight `gamma` of the QP.
-pub const GAMMA: f64 = 1e8;
+pub(crate) const GAMMA: f64 = 1e8;
 
 /// One allocation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -187,8 +187,10 @@ impl Allocator {
         Allocation { u, achieved: self.layout.wrench(&u), iterations }
     }
 
-    /// `J(u) = u^T H u - 2 c^T u` (the QP's objective up to a constant) for `tau`.
-    pub fn objective(&self, tau: &Wrench, u: &Thrusts) -> f64 {
+    /// `J(u) = u^T H u - 2 c^T u` (the QP's objective up to a constant) for `tau` (the tests'
+    /// check of optimality).
+    #[cfg(test)]
+    fn objective(&self, tau: &Wrench, u: &Thrusts) -> f64 {
         let t = tau.to_vector6();
         let mut j = 0.0;
         for i in 0..self.n {

@@ -12,7 +12,7 @@
 //!   `k = k_forward` for `n > 0`, `k_reverse` for `n < 0`, and `T = 0` below the dead zone
 //!   `|n| < n_0` (friction and the ESC's dead band): small set-points give no thrust at all.
 //!
-//! Both responses are solved **exactly** for a held set-point ([`slew`]): a ramp at the rate limit
+//! Both responses are solved **exactly** for a held set-point (`slew`): a ramp at the rate limit
 //! while `|c - x| / t > r`, then the exponential `x = c + (x_1 - c) exp(-(s - s_1) / t)`; so a
 //! thrust evaluated at any RK4 stage time is exact, whatever the step. Thrusts stay inside
 //! `[-reverse, forward]` because the set-points do ([`super::allocation`]); the propeller's
@@ -41,7 +41,7 @@ pub enum ThrusterModel {
 /// `x(s)` for `x_dot = sat_r((c - x) / tau)` from `x(0) = x0` with `c` held: exact. `tau = 0` is
 /// a pure slew at the rate `r` (instantaneous when `r = 0` too); `r = 0` is no rate limit.
 #[inline]
-pub fn slew(x0: f64, c: f64, tau: f64, r: f64, s: f64) -> f64 {
+pub(crate) fn slew(x0: f64, c: f64, tau: f64, r: f64, s: f64) -> f64 {
     let e = c - x0;
     if e == 0.0 || s <= 0.0 {
         return if s <= 0.0 { x0 } else { c };

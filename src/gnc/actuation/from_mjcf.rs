@@ -3,7 +3,7 @@
 //! A thruster is a plain MJCF motor (`<general>` or `<motor>`: no activation dynamics, gain 1, no
 //! bias) with a **site** transmission on the vehicle body and `gear="0 0 1 0 0 0"` (it pushes
 //! along the site's z axis), `ctrllimited` with `ctrlrange="-REVERSE FORWARD"` (N), and eight
-//! `user` values (`<size nuser_actuator="8"/>`): the [`DYNAMICS_FIELDS`] in that order. The
+//! `user` values (`<size nuser_actuator="8"/>`): the `DYNAMICS_FIELDS` in that order. The
 //! site's position and z axis are converted from the file's forward-left-up body frame to the
 //! paper's forward-right-down one ([`crate::base::frames::flip`]).
 //!
@@ -96,7 +96,7 @@ pub fn load(path: &std::path::Path) -> Result<ThrusterLayout, MjError> {
 
 /// Load `path` once and read its nominal vehicle parameters ([`crate::model::plant::mjcf::read`]) and its
 /// thrusters.
-pub fn load_vehicle(path: &std::path::Path) -> Result<(crate::model::vehicle::VehicleParams, ThrusterLayout), MjError> {
+pub(crate) fn load_vehicle(path: &std::path::Path) -> Result<(crate::model::vehicle::VehicleParams, ThrusterLayout), MjError> {
     let m = Model::load(path)?;
     let (layout, params) = crate::model::plant::mjcf::read(&m)?;
     Ok((params, read(&m, layout.body)?))

@@ -42,7 +42,7 @@ pub struct ThrusterDynamics {
 }
 
 /// Names of [`ThrusterDynamics`]' fields, in the order of the MJCF `user` values.
-pub const DYNAMICS_FIELDS: [&str; 8] = [
+pub(crate) const DYNAMICS_FIELDS: [&str; 8] = [
     "time_constant_s",
     "rate_limit_n_per_s",
     "motor_time_constant_s",
@@ -55,7 +55,8 @@ pub const DYNAMICS_FIELDS: [&str; 8] = [
 
 impl ThrusterDynamics {
     /// From the MJCF `user` values (length [`DYNAMICS_FIELDS`]).
-    pub fn from_values(v: &[f64; 8]) -> Self {
+    #[cfg(any(feature = "mujoco", test))]
+    pub(crate) fn from_values(v: &[f64; 8]) -> Self {
         ThrusterDynamics {
             time_constant_s: v[0],
             rate_limit_n_per_s: v[1],
@@ -165,7 +166,7 @@ impl ThrusterLayout {
     }
 
     /// `B B^T` (6 x 6): full rank exactly when the thrusters actuate all six axes.
-    pub fn gram(&self) -> Matrix6<f64> {
+    pub(crate) fn gram(&self) -> Matrix6<f64> {
         self.thrusters.iter().map(|t| t.column() * t.column().transpose()).sum()
     }
 

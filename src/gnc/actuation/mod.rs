@@ -14,7 +14,7 @@
 //! control; at each sample in sampled control) and the thrusters take the set-point of the
 //! step's first stage for the whole plant step (`ideal` thrusters follow every stage's set-point).
 //! Logged per thruster: the set-point and the thrust at each step start; the metrics
-//! ([`crate::sim::metrics::thruster_usage`], in every run's metrics) give peak and mean thrust, the time at a limit, the energy
+//! (`crate::sim::metrics::thruster_usage`, in every run's metrics) give peak and mean thrust, the time at a limit, the energy
 //! ([`power`]) and how often the command was out of reach.
 
 pub mod allocation;
@@ -51,7 +51,7 @@ pub enum ActuationConfig {
 
 impl ActuationConfig {
     /// Whether this is the paper's mode.
-    pub fn is_paper(&self) -> bool {
+    pub(crate) fn is_paper(&self) -> bool {
         *self == ActuationConfig::Paper
     }
 

@@ -13,7 +13,7 @@
 
 /// `P = c |T|^(3/2)` (W) for thrust `t` (N) and coefficient `c` (W / N^(3/2)).
 #[inline]
-pub fn electrical_power(c: f64, t: f64) -> f64 {
+pub(crate) fn electrical_power(c: f64, t: f64) -> f64 {
     let a = t.abs();
     c * a * a.sqrt()
 }

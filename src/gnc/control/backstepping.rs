@@ -78,7 +78,7 @@ pub struct BacksteppingGains {
 
 impl BacksteppingGains {
     /// Table II of the paper.
-    pub fn table2() -> Self {
+    pub(crate) fn table2() -> Self {
         BacksteppingGains {
             k1: [1.0; 3],
             e1: [0.02; 3],
@@ -119,7 +119,7 @@ fn v4(a: &[f64; 4]) -> Vector4<f64> {
 }
 
 /// `q_d_dot = 1/2 U(q_d) w_dd` and `q_d_ddot = 1/2 U(q_d_dot) w_dd + 1/2 U(q_d) w_dd_dot`.
-pub fn desired_quaternion_rates(rs: &RefSample) -> (Vector4<f64>, Vector4<f64>) {
+pub(crate) fn desired_quaternion_rates(rs: &RefSample) -> (Vector4<f64>, Vector4<f64>) {
     let qd_dot = rs.q_d.rate(&rs.w_dd);
     let qd_ddot = qd_dot.rate(&rs.w_dd).add_scaled(&rs.q_d.rate(&rs.w_dd_dot), 1.0);
     (qd_dot.as_vector4(), qd_ddot.as_vector4())

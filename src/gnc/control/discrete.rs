@@ -23,7 +23,7 @@
 //!   e+ = e + h beta+,   beta+ = beta - h k2 sig^(2p1-1)(sig^(1/p1)(beta+) + k1^(1/p1) e+)
 //! ```
 //! i.e. the commanded acceleration is `a = (beta+ - beta)/h` with `beta+` the root of one scalar,
-//! strictly increasing equation per axis ([`Feedback::implicit_rate`]). Its gain is `1/(1 + h g)` with
+//! strictly increasing equation per axis (`Feedback::implicit_rate`). Its gain is `1/(1 + h g)` with
 //! `g >= 0`: never above one, whatever `h` and however small the error, so the held command
 //! cannot oscillate; it tends to the explicit law as `h -> 0` (consistent), and uses the same
 //! measurement, estimate and model terms. The rotational law is discretised the same way on
@@ -80,9 +80,11 @@ pub struct Feedback {
 }
 
 impl Feedback {
-    /// The explicit feedback `-k sig^q(sig^(1/p)(x) + c y)`.
-    #[inline]
-    pub fn explicit_rate(&self, x: f64, y: f64) -> f64 {
+
+    /// The explicit feedback `-k sig^q(sig^(1/p)(x) + c y)` (the tests' reference for the
+    /// implicit step's limit).
+    #[cfg(test)]
+    fn explicit_rate(&self, x: f64, y: f64) -> f64 {
         -self.k * sig(sig(x, self.inv_p) + self.c * y, self.q)
     }
 
@@ -95,7 +97,7 @@ impl Feedback {
     /// and the zero of the argument of `sig^q`, and is found by Newton's method safeguarded by
     /// bisection on that bracket, to `1e-13 max(|x|, |x - x+|)` (at most 100 iterations; about 7 in
     /// practice).
-    pub fn implicit_rate(&self, x: f64, y: f64, m: f64, h: f64) -> f64 {
+    pub(crate) fn implicit_rate(&self, x: f64, y: f64, m: f64, h: f64) -> f64 {
         let Feedback { k, q, inv_p, c } = *self;
         // Solved for w = x - x+ = h k sig^q(arg(x+)) rather than x+: with arg(b) =
         // sig^(1/p)(b) + c (y + h m b), the root is the zero of

@@ -35,13 +35,8 @@ impl Exponent {
         self.value
     }
 
-    /// `(num, den)` when given as a ratio.
-    pub fn as_ratio(&self) -> Option<(u64, u64)> {
-        self.ratio
-    }
-
     /// Whether it is a ratio of two odd positive integers.
-    pub fn is_odd_ratio(&self) -> bool {
+    pub(crate) fn is_odd_ratio(&self) -> bool {
         matches!(self.ratio, Some((n, d)) if n % 2 == 1 && d % 2 == 1)
     }
 }

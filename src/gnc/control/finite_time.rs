@@ -40,17 +40,6 @@ pub struct FtTranslational {
     pub(crate) k2: f64,
 }
 
-/// Intermediate quantities of (35), for tests and logs.
-#[derive(Clone, Copy, Debug)]
-pub struct Tau1Parts {
-    /// `beta2 = R M1^-1 R^T e_z2` (36), m/s, inertial.
-    pub beta2: Vector3<f64>,
-    /// `phi` of Theorem 1.
-    pub phi: Vector3<f64>,
-    /// `tau1` (N), body.
-    pub tau1: Vector3<f64>,
-}
-
 impl FtTranslational {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
@@ -64,7 +53,7 @@ impl FtTranslational {
     ///
     /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]); `target`
     /// the reference sample and the desired motion with `target.des.rot = R(q)`.
-    pub fn eval(
+    pub(crate) fn eval(
         &self,
         target: &Target,
         r: &Vector3<f64>,
@@ -72,7 +61,7 @@ impl FtTranslational {
         w: &Vector3<f64>,
         model: &ForceTerms,
         sample_period: Option<f64>,
-    ) -> Tau1Parts {
+    ) -> Vector3<f64> {
         let (rs, des) = (&target.rs, &target.des);
         let m1 = &self.nominal.m1;
         let rot = des.rot;
@@ -96,7 +85,7 @@ impl FtTranslational {
         };
         // + D1(v) v + g1(q): the model terms enter with the opposite of their right-hand-side sign
         let tau1 = feedback - coupling - model.damping.force - model.restoring.force + rt * des.z2d_dot;
-        Tau1Parts { beta2, phi, tau1 }
+        tau1
     }
 }
 
@@ -117,15 +106,6 @@ pub struct FtRotational {
     pub(crate) k4: f64,
 }
 
-/// Intermediate quantities of (39).
-#[derive(Clone, Copy, Debug)]
-pub struct Tau2Parts {
-    /// `xi` of Theorem 2.
-    pub xi: Vector3<f64>,
-    /// `tau2` (N m), body.
-    pub tau2: Vector3<f64>,
-}
-
 impl FtRotational {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
@@ -138,7 +118,7 @@ impl FtRotational {
     #[inline]
     /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]).
     /// With a `sample_period` `h`, its implicit discretisation ([`super::discrete`]).
-    pub fn eval(
+    pub(crate) fn eval(
         &self,
         des: &Desired,
         s: f64,
@@ -146,7 +126,7 @@ impl FtRotational {
         w: &Vector3<f64>,
         model: &ForceTerms,
         sample_period: Option<f64>,
-    ) -> Tau2Parts {
+    ) -> Vector3<f64> {
         let p = &self.nominal;
         let e_w = w - des.omega_d;
         let xi = sig_v(&e_w, self.inv_p2) + des.e_q.eps * (s * self.k3p);
@@ -163,7 +143,7 @@ impl FtRotational {
         };
         let tau2 = feedback - m1v.cross(v) - m2w.cross(w) - model.damping.moment - model.restoring.moment
             + p.m2.component_mul(&des.omega_d_dot);
-        Tau2Parts { xi, tau2 }
+        tau2
     }
 }
 
@@ -196,8 +176,8 @@ impl FtLaws {
     ) -> crate::base::wrench::Wrench {
         let (r_hat, v_hat) = seen.estimate();
         let model = ForceTerms::at(&self.nominal, &y.q, &v_hat, &y.w);
-        let f = self.tau1.eval(target, &r_hat, &v_hat, &y.w, &model, sample_period).tau1;
-        let m = self.tau2.eval(&target.des, self.s, &v_hat, &y.w, &model, sample_period).tau2;
+        let f = self.tau1.eval(target, &r_hat, &v_hat, &y.w, &model, sample_period);
+        let m = self.tau2.eval(&target.des, self.s, &v_hat, &y.w, &model, sample_period);
         crate::base::wrench::Wrench::new(f, m)
     }
 }

@@ -106,7 +106,7 @@ pub enum GainError {
 }
 
 /// Require `1/2 < p < 1`, a ratio of odd integers.
-pub fn check_power(name: &'static str, p: &Exponent) -> Result<(), GainError> {
+pub(crate) fn check_power(name: &'static str, p: &Exponent) -> Result<(), GainError> {
     if !p.is_odd_ratio() {
         return Err(GainError::NotOddRatio { name, value: p.to_string() });
     }
@@ -129,7 +129,7 @@ pub fn check_alpha1(alpha1: &Exponent, p1: &Exponent) -> Result<(), GainError> {
 }
 
 /// Require a positive finite value.
-pub fn check_positive(name: &'static str, x: f64) -> Result<(), GainError> {
+pub(crate) fn check_positive(name: &'static str, x: f64) -> Result<(), GainError> {
     if x.is_finite() && x > 0.0 { Ok(()) } else { Err(GainError::NotPositive { name, value: x }) }
 }
 
@@ -152,7 +152,7 @@ impl FiniteTimeGains {
     }
 
     /// `alpha2 = 2 alpha1 - 1` (44).
-    pub fn alpha2(&self) -> f64 {
+    pub(crate) fn alpha2(&self) -> f64 {
         2.0 * self.alpha1.value() - 1.0
     }
 
@@ -179,12 +179,12 @@ impl FiniteTimeGains {
 }
 
 /// Theorem 1: lower bound on `k1`.
-pub fn thm1_k1_min(p1: f64, c1: f64) -> f64 {
+pub(crate) fn thm1_k1_min(p1: f64, c1: f64) -> f64 {
     2f64.powf(1.0 - p1) / (1.0 + p1) + 2.0 * p1 / (1.0 + p1) + c1
 }
 
 /// Theorem 1: lower bound on `k2` for the `k1` used.
-pub fn thm1_k2_min(p1: f64, c1: f64, k1: f64) -> f64 {
+pub(crate) fn thm1_k2_min(p1: f64, c1: f64, k1: f64) -> f64 {
     (2.0 - p1)
         * 2f64.powf(-p1)
         * k1.powf(1.0 + 1.0 / p1)
@@ -197,7 +197,7 @@ pub fn thm2_k3_min(p2: f64, c2: f64) -> f64 {
 }
 
 /// Theorem 2: lower bound on `k4` for the `k3` used.
-pub fn thm2_k4_min(p2: f64, c2: f64, k3: f64) -> f64 {
+pub(crate) fn thm2_k4_min(p2: f64, c2: f64, k3: f64) -> f64 {
     k3.powf(1.0 + 1.0 / p2)
         * (2.0 - p2)
         * 2f64.powf(-p2)
@@ -206,13 +206,13 @@ pub fn thm2_k4_min(p2: f64, c2: f64, k3: f64) -> f64 {
 
 /// `phi1` of Theorem 4 from the initial observer errors `z~1(0) = r(0) - r^(0)` (m) and
 /// `z~2(0) = R(q0) M1 (v(0) - v^(0))` (N s): a bound on `|z~1i(t)|` (D.16).
-pub fn thm4_phi1(z1_tilde0: &Vector3<f64>, z2_tilde0: &Vector3<f64>, alpha1: f64, l2: f64) -> f64 {
+pub(crate) fn thm4_phi1(z1_tilde0: &Vector3<f64>, z2_tilde0: &Vector3<f64>, alpha1: f64, l2: f64) -> f64 {
     let s: f64 = z1_tilde0.iter().map(|x| x.abs().powf(2.0 * alpha1)).sum();
     (s + alpha1 / l2 * z2_tilde0.norm_squared()).powf(1.0 / (2.0 * alpha1))
 }
 
 /// `b1 = ||M1^-2|| = max_i m_ii^-2` (D.13).
-pub fn thm4_b1(m1: &Vector3<f64>) -> f64 {
+pub(crate) fn thm4_b1(m1: &Vector3<f64>) -> f64 {
     m1.iter().map(|m| 1.0 / (m * m)).fold(0.0, f64::max)
 }
 
@@ -222,7 +222,7 @@ pub fn thm4_k1_min(p1: f64, c1: f64, l1: f64, alpha1: f64, phi1: f64) -> f64 {
 }
 
 /// Theorem 4: `h1` for the `k1` used.
-pub fn thm4_h1(p1: f64, l2: f64, alpha1: f64, phi1: f64, b1: f64, k1: f64) -> f64 {
+pub(crate) fn thm4_h1(p1: f64, l2: f64, alpha1: f64, phi1: f64, b1: f64, k1: f64) -> f64 {
     (2f64.powf(1.0 - p1) * p1 + 2.0) / (1.0 + p1)
         + 2f64.powf(2.0 - p1) / k1
         + 3.0 * b1 * l2 * phi1.powf(2.0 * (alpha1 - p1)) / ((1.0 + p1) * 2f64.powf(-p1) * k1.powf(1.0 + 1.0 / p1))

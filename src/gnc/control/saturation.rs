@@ -59,7 +59,7 @@ pub struct SaturationError {
 mod limit_serde {
     use serde::{Deserializer, Serializer};
 
-    pub fn serialize<S: Serializer>(l: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    pub(crate) fn serialize<S: Serializer>(l: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
         match l {
             Some(v) => s.serialize_f64(*v),
             None => s.serialize_str("none"),
@@ -151,7 +151,7 @@ impl Saturation {
     }
 
     /// `(force saturated, moment saturated)` for a commanded wrench.
-    pub fn is_active(&self, cmd: &Wrench) -> (bool, bool) {
+    pub(crate) fn is_active(&self, cmd: &Wrench) -> (bool, bool) {
         (exceeds(&cmd.force, self.force_n, self.mode), exceeds(&cmd.moment, self.moment_nm, self.mode))
     }
 }

@@ -18,11 +18,11 @@ use crate::base::integrate::OdeState;
 use crate::gnc::sensing::OutputMeasurement;
 
 /// The differentiator's time constant (s).
-pub const TIME_CONSTANT_S: f64 = 1.0;
+pub(crate) const TIME_CONSTANT_S: f64 = 1.0;
 
 /// Its state: the filtered position `z` (m, inertial).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Filtered(pub Vector3<f64>);
+pub(crate) struct Filtered(pub Vector3<f64>);
 
 impl OdeState for Filtered {
     #[inline]
@@ -33,7 +33,7 @@ impl OdeState for Filtered {
 
 /// `v^` from the dirty derivative of the measured position.
 #[derive(Clone, Copy, Debug)]
-pub struct Differentiator {
+pub(crate) struct Differentiator {
     /// Nominal `diag(M1)` (for `z2 = R M1 v^`).
     pub m1: Vector3<f64>,
 }

@@ -110,7 +110,7 @@ impl ObserverState {
 
     /// `v^ = M1^-1 R^T z^2` (m/s, body).
     #[inline]
-    pub fn v_hat(&self, m1: &Vector3<f64>, q: &Quat) -> Vector3<f64> {
+    pub(crate) fn v_hat(&self, m1: &Vector3<f64>, q: &Quat) -> Vector3<f64> {
         (q.rot().transpose() * self.z2).component_div(m1)
     }
 
@@ -123,7 +123,7 @@ impl ObserverState {
 
 /// The model part of (42)/(50): `z1_dot = R M1^-1 R^T z^2`, `z2_dot = R [tau1 - D1(v^) v^ - g1(q)]`.
 #[derive(Clone, Copy, Debug)]
-pub struct ZModel {
+pub(crate) struct ZModel {
     rot: Matrix3<f64>,
     m1: Vector3<f64>,
     /// `R M1^-1 R^T z^2` (m/s).
@@ -133,16 +133,10 @@ pub struct ZModel {
 }
 
 impl ZModel {
-    /// Evaluate with the nominal parameters at the measured `q`, the estimate `x` and the
-    /// applied `tau1` (N, body).
-    #[inline]
-    pub fn new(p: &VehicleParams, q: &Quat, x: &ObserverState, tau1: &Vector3<f64>) -> Self {
-        Self::with_rotation(p, q, &q.rot(), x, tau1)
-    }
 
     /// [`ZModel::new`] with `R(q)` already computed.
     #[inline]
-    pub fn with_rotation(p: &VehicleParams, q: &Quat, rot: &Matrix3<f64>, x: &ObserverState, tau1: &Vector3<f64>) -> Self {
+    pub(crate) fn with_rotation(p: &VehicleParams, q: &Quat, rot: &Matrix3<f64>, x: &ObserverState, tau1: &Vector3<f64>) -> Self {
         let rot = *rot;
         let v_hat = (rot.transpose() * x.z2).component_div(&p.m1);
         let force = tau1 - damping(p, &v_hat, &Vector3::zeros()).force - restoring(p, q).force;
@@ -151,7 +145,7 @@ impl ZModel {
 
     /// `R M1^-1 R^T a`.
     #[inline]
-    pub fn rmr(&self, a: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn rmr(&self, a: &Vector3<f64>) -> Vector3<f64> {
         self.rot * (self.rot.transpose() * a).component_div(&self.m1)
     }
 }

@@ -67,14 +67,14 @@ impl FtObserver {
 
     /// `v^ = M1^-1 R^T z^2` (m/s, body).
     #[inline]
-    pub fn v_hat(&self, q: &Quat, x: &ObserverState) -> Vector3<f64> {
+    pub(crate) fn v_hat(&self, q: &Quat, x: &ObserverState) -> Vector3<f64> {
         x.v_hat(&self.nominal.m1, q)
     }
 
     /// `(z^1_dot, z^2_dot)` of (42) for measured `r`, `q` (`rot = R(q)`) and applied `tau1`
     /// (N, body).
     #[inline]
-    pub fn rate_with(
+    pub(crate) fn rate_with(
         &self,
         r: &Vector3<f64>,
         q: &Quat,

@@ -10,11 +10,11 @@
 //! the observer, and integrates `x_c` together with the plant.
 //!
 //! Every scheme is an observer feeding a controller ([`Composed`]):
-//! - [`FtStateFeedback`] (`ft-state`): (35) + (39), measuring `v`;
+//! - `FtStateFeedback` (`ft-state`): (35) + (39), measuring `v`;
 //! - [`FtOutputFeedback`] (`ft-output`): observer (42) + (46) + (47), the paper's scheme;
-//! - [`BacksteppingScheme`] (`backstepping`): observer (50) + (48) + (49), the baseline of \[15\];
-//! - [`FtObserverBackstepping`] (`ft-observer-backstepping`): observer (42) + (48) + (49);
-//! - [`PassiveObserverFt`] (`passive-observer-ft`): observer (50) + (46) + (47).
+//! - `BacksteppingScheme` (`backstepping`): observer (50) + (48) + (49), the baseline of \[15\];
+//! - `FtObserverBackstepping` (`ft-observer-backstepping`): observer (42) + (48) + (49);
+//! - `PassiveObserverFt` (`passive-observer-ft`): observer (50) + (46) + (47).
 
 mod compose;
 mod system;

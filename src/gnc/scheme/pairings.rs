@@ -12,13 +12,13 @@ use super::compose::Composed;
 /// `ft-output`: the finite-time observer (42) feeding the finite-time laws (46), (47).
 pub type FtOutputFeedback = Composed<FtObserver, FtLaws>;
 /// `ft-state`: the finite-time laws (35), (39) with the measured `r`, `v`.
-pub type FtStateFeedback = Composed<Measured, FtLaws>;
+pub(crate) type FtStateFeedback = Composed<Measured, FtLaws>;
 /// `backstepping`: the passive observer (50) feeding the backstepping laws (48), (49).
-pub type BacksteppingScheme = Composed<PassiveObserver, Backstepping>;
+pub(crate) type BacksteppingScheme = Composed<PassiveObserver, Backstepping>;
 /// `ft-observer-backstepping`: the finite-time observer (42) feeding the backstepping laws.
-pub type FtObserverBackstepping = Composed<FtObserver, Backstepping>;
+pub(crate) type FtObserverBackstepping = Composed<FtObserver, Backstepping>;
 /// `passive-observer-ft`: the passive observer (50) feeding the finite-time laws (46), (47).
-pub type PassiveObserverFt = Composed<PassiveObserver, FtLaws>;
+pub(crate) type PassiveObserverFt = Composed<PassiveObserver, FtLaws>;
 
 /// The observers' gains come with their own schemes' tables: (42) from Table I (`l1`, `l2`,
 /// `alpha1`), (50) from Table II (`K3`, `K4`).
@@ -39,7 +39,7 @@ impl FtOutputFeedback {
 
 impl FtStateFeedback {
     /// From validated gains and the nominal parameters.
-    pub fn ft_state(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
+    pub(crate) fn ft_state(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         Composed::new(Measured { m1: nominal.m1 }, FtLaws::new(g, nominal))
     }
 }
@@ -54,14 +54,14 @@ impl BacksteppingScheme {
 impl FtObserverBackstepping {
     /// The finite-time observer with Table I's `l1`, `l2`, `alpha1`, the backstepping laws with
     /// Table II.
-    pub fn ft_observer_backstepping(ft: &FiniteTimeGains, bs: &BacksteppingGains, nominal: &VehicleParams) -> Self {
+    pub(crate) fn ft_observer_backstepping(ft: &FiniteTimeGains, bs: &BacksteppingGains, nominal: &VehicleParams) -> Self {
         Composed::new(ft_observer(ft, nominal), Backstepping::new(bs, nominal))
     }
 }
 
 impl PassiveObserverFt {
     /// The passive observer with Table II's `K3`, `K4`, the finite-time laws with Table I.
-    pub fn passive_observer_ft(ft: &FiniteTimeGains, bs: &BacksteppingGains, nominal: &VehicleParams) -> Self {
+    pub(crate) fn passive_observer_ft(ft: &FiniteTimeGains, bs: &BacksteppingGains, nominal: &VehicleParams) -> Self {
         Composed::new(passive_observer(bs, nominal), FtLaws::new(ft, nominal))
     }
 }

@@ -44,7 +44,7 @@ pub fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N]
 
 /// `deserialize_with` for an optional `[f64; N]` (with `#[serde(default)]`: a missing field is
 /// `None`): exactly `N` numbers when given.
-pub fn exact_opt<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<Option<[f64; N]>, D::Error> {
+pub(crate) fn exact_opt<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<Option<[f64; N]>, D::Error> {
     d.deserialize_seq(Exact::<N>(PhantomData)).map(Some)
 }
 

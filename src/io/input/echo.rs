@@ -1,12 +1,12 @@
 //! Values echoed into error messages, cut to a readable length.
 //!
 //! A user's value (a CSV field, a command-line argument, a TOML line) can be megabytes long; an
-//! error message quotes at most [`MAX_SHOWN`] characters of it and says how long it was.
+//! error message quotes at most `MAX_SHOWN` characters of it and says how long it was.
 
 /// The most characters of a user's value quoted in a message.
-pub const MAX_SHOWN: usize = 60;
+pub(crate) const MAX_SHOWN: usize = 60;
 
-/// `s` as quoted in a message: whole if short, else its first [`MAX_SHOWN`] characters and its
+/// `s` as quoted in a message: whole if short, else its first `MAX_SHOWN` characters and its
 /// length in bytes. Control characters are escaped so that a message stays one line.
 pub fn shown(s: &str) -> String {
     let mut out = String::new();
@@ -37,7 +37,7 @@ pub fn num(x: f64) -> String {
 
 /// A whole message (which may quote user input, e.g. a parser's excerpt of a TOML line) cut so
 /// that no run of characters without a space is longer than `2 * MAX_SHOWN` (longer ones are cut
-/// to [`MAX_SHOWN`] with their length) and the message is at
+/// to `MAX_SHOWN` with their length) and the message is at
 /// most `16 * MAX_SHOWN` characters per line and 20 lines; control characters escaped.
 pub fn shorten_message(msg: &str) -> String {
     let lines: Vec<&str> = msg.lines().collect();

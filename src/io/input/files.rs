@@ -107,7 +107,7 @@ pub fn read_text(path: &Path, cap: u64, what: &'static str) -> Result<String, In
 /// A reader that fails once more than `max_bytes` have been read in all, or a line is longer
 /// than `max_line` bytes: a stream parser behind it (the CSV reader) never buffers more. It
 /// hashes what passes through (for provenance, without reading the file twice).
-pub struct Capped<R> {
+pub(crate) struct Capped<R> {
     inner: R,
     sha: Sha256,
     total: u64,
@@ -157,7 +157,7 @@ impl<R: Read> Read for Capped<R> {
 }
 
 /// Open a regular file or a pipe for streaming through [`Capped`].
-pub fn open_capped(
+pub(crate) fn open_capped(
     path: &Path,
     max_bytes: u64,
     max_line: usize,

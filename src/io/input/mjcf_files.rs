@@ -38,7 +38,7 @@ fn attributes<'a>(xml: &'a str, prefix: &str) -> Vec<(&'a str, &'a str)> {
 }
 
 /// The model file and every existing file it makes MuJoCo read, each checked; in the order met.
-pub fn model_files(path: &Path) -> Result<Vec<PathBuf>, InputError> {
+pub(crate) fn model_files(path: &Path) -> Result<Vec<PathBuf>, InputError> {
     let mut seen = vec![];
     visit(path, 0, &mut seen)?;
     Ok(seen)

@@ -35,11 +35,6 @@ pub fn err(args: fmt::Arguments) {
     write_to(&STDERR_GONE, std::io::stderr().lock(), args);
 }
 
-/// Whether a write to standard output has failed (its reader is gone).
-pub fn stdout_gone() -> bool {
-    STDOUT_GONE.load(Ordering::Relaxed)
-}
-
 /// `print!` that never panics ([`out`]).
 #[macro_export]
 macro_rules! out {

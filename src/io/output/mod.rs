@@ -19,7 +19,7 @@
 //!   a result. [`OutDir::fail`] writes `failure.json` (the error) instead;
 //! - **interruptions** ([`signals`]): on SIGINT, SIGTERM or SIGHUP the temporary files are
 //!   removed, and so is every file the command wrote but what it needs to be resumed
-//!   ([`OutDir::keep_on_interrupt`]); `failure.json` records the signal and lists what is left,
+//!   (`OutDir::keep_on_interrupt`); `failure.json` records the signal and lists what is left,
 //!   and the process exits with 128 + the signal number; no rename can happen after that.
 
 pub mod console;
@@ -145,7 +145,7 @@ impl OutDir {
     /// As [`OutDir::open`], but the earlier run's files named in `keep` (relative paths; one
     /// ending in `/` keeps everything under it) stay: what a resumed command continues (a
     /// sweep's `runs.csv` and its logs).
-    pub fn open_keeping(root: &Path, keep: &[&str]) -> Result<OutDir, OutputError> {
+    pub(crate) fn open_keeping(root: &Path, keep: &[&str]) -> Result<OutDir, OutputError> {
         if root.exists() && !root.is_dir() {
             return Err(OutputError::NotADirectory(root.display().to_string()));
         }
@@ -172,7 +172,7 @@ impl OutDir {
     /// What an interruption leaves here (relative paths; one ending in `/` keeps everything
     /// under it): what a resumed command continues. By default nothing: on a signal every file
     /// this command wrote is removed ([`signals`]).
-    pub fn keep_on_interrupt(&self, keep: Vec<String>) {
+    pub(crate) fn keep_on_interrupt(&self, keep: Vec<String>) {
         signals::keep(&self.root, keep);
     }
 
@@ -328,7 +328,7 @@ impl OutDir {
 
     /// Write `sub/failure.json` (a failed run inside a study's directory; the directory itself
     /// with `""`).
-    pub fn put_failure(&self, sub: &Path, error: &str, details: serde_json::Value) -> Result<(), OutputError> {
+    pub(crate) fn put_failure(&self, sub: &Path, error: &str, details: serde_json::Value) -> Result<(), OutputError> {
         self.put_bytes(sub.join(FAILURE), failure_json("failed", error, details).as_bytes())
     }
 }
@@ -338,7 +338,7 @@ impl Drop for OutDir {
     /// A directory dropped without [`OutDir::finish`] or [`OutDir::fail`] (an error returned
     /// early, or a library caller's stop such as a `KeyboardInterrupt` in Python) is treated as
     /// an interrupted one: every file the command wrote is removed but what it registered to be
-    /// resumed ([`OutDir::keep_on_interrupt`]), and `failure.json` ("incomplete") lists what is
+    /// resumed (`OutDir::keep_on_interrupt`), and `failure.json` ("incomplete") lists what is
     /// left: nothing that stops before the end is left unmarked or reads as a result.
     fn drop(&mut self) {
         if !self.closed {

@@ -6,7 +6,7 @@
 //! place (so none can be started or renamed afterwards), removes the temporary files in flight,
 //! and in every open output directory applies **the rule for interrupted outputs**: every file the
 //! interrupted command wrote there (its `.ftauv-files` list) is removed, except what the command
-//! registered as needed to resume it ([`super::OutDir::keep_on_interrupt`]: a sweep's
+//! registered as needed to resume it (`super::OutDir::keep_on_interrupt`: a sweep's
 //! `sweep.json`, `runs.csv`, `runs.digest` and the logs of the draws whose rows are all in
 //! `runs.csv`); `failure.json` ("interrupted", the signal) lists what is left and says that it
 //! belongs to the interrupted run. The process exits with 128 + the signal number. So after a
@@ -27,7 +27,7 @@ struct State {
 
 static STATE: Mutex<State> = Mutex::new(State { temps: vec![], roots: vec![] });
 
-/// A graceful stop: on a signal, `stop` is set and the handler waits (up to [`GRACE_S`]) for the
+/// A graceful stop: on a signal, `stop` is set and the handler waits (up to `GRACE_S`) for the
 /// work in flight to be drained ([`Grace::drained`]) before it does the rest.
 pub struct Grace {
     stop: std::sync::atomic::AtomicBool,
@@ -36,7 +36,7 @@ pub struct Grace {
 }
 
 /// The longest the handler waits for a graceful stop (s).
-pub const GRACE_S: u64 = 60;
+pub(crate) const GRACE_S: u64 = 60;
 
 static GRACE: Mutex<Option<std::sync::Arc<Grace>>> = Mutex::new(None);
 

@@ -78,7 +78,7 @@ impl Data {
     }
 
     /// Set the simulation time (s).
-    pub fn set_time(&mut self, t: f64) {
+    pub(crate) fn set_time(&mut self, t: f64) {
         self.raw_mut().time = t;
     }
 
@@ -116,7 +116,7 @@ impl Data {
 
     /// `qfrc_bias` (nv): Coriolis, centrifugal and gravitational generalized forces of the last
     /// evaluation (left-hand side of `M qacc + qfrc_bias = qfrc_total`).
-    pub fn qfrc_bias(&self) -> &[f64] {
+    pub(crate) fn qfrc_bias(&self) -> &[f64] {
         // SAFETY: qfrc_bias has nv entries.
         unsafe { std::slice::from_raw_parts(self.raw().qfrc_bias, self.model.nv()) }
     }

@@ -63,4 +63,4 @@ pub enum MjError {
 
 /// The payload of an unwinding `mju_error` (raised by the error handler, caught by
 /// [`super::handlers::catch`]).
-pub struct MjFatal(pub String);
+pub(crate) struct MjFatal(pub String);

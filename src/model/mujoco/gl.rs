@@ -226,7 +226,7 @@ impl GlContext {
     }
 
     /// Whether this context draws into a window (else off-screen).
-    pub fn is_window(&self) -> bool {
+    pub(crate) fn is_window(&self) -> bool {
         matches!(self.kind, Kind::Glfw { .. })
     }
 }

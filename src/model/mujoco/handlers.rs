@@ -52,7 +52,7 @@ unsafe extern "C-unwind" fn on_warning(msg: *const c_char) {
 }
 
 /// Take the warning texts MuJoCo reported on this thread since the last call.
-pub fn take_warnings() -> Vec<String> {
+pub(crate) fn take_warnings() -> Vec<String> {
     WARNINGS.with(|w| std::mem::take(&mut *w.borrow_mut()))
 }
 

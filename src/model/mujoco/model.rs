@@ -67,7 +67,7 @@ impl Model {
     }
 
     /// An independent copy (`mj_copyModel`), to be configured without touching `self`.
-    pub fn try_clone(&self) -> Result<Model, MjError> {
+    pub(crate) fn try_clone(&self) -> Result<Model, MjError> {
         // SAFETY: self is a valid compiled model; a NULL destination makes MuJoCo allocate one.
         let raw = handlers::catch(|| unsafe { ffi::mj_copyModel(std::ptr::null_mut(), self.as_ptr()) })?;
         let ptr = NonNull::new(raw).ok_or(MjError::Allocation)?;
@@ -109,7 +109,7 @@ impl Model {
     }
 
     /// Number of bodies (including the world body).
-    pub fn nbody(&self) -> usize {
+    pub(crate) fn nbody(&self) -> usize {
         self.raw().nbody as usize
     }
 
@@ -199,17 +199,17 @@ impl Model {
     }
 
     /// Principal inertia of body `id` (kg m^2), in its inertial frame.
-    pub fn body_inertia(&self, id: usize) -> [f64; 3] {
+    pub(crate) fn body_inertia(&self, id: usize) -> [f64; 3] {
         self.body_vec3(self.raw().body_inertia, id)
     }
 
     /// Centre of mass of body `id` in its body frame (m).
-    pub fn body_ipos(&self, id: usize) -> [f64; 3] {
+    pub(crate) fn body_ipos(&self, id: usize) -> [f64; 3] {
         self.body_vec3(self.raw().body_ipos, id)
     }
 
     /// Orientation of body `id`'s inertial frame relative to its body frame, `[w x y z]`.
-    pub fn body_iquat(&self, id: usize) -> [f64; 4] {
+    pub(crate) fn body_iquat(&self, id: usize) -> [f64; 4] {
         assert!(id < self.nbody());
         let q = self.raw().body_iquat;
         // SAFETY: id < nbody, 4 entries per body.
@@ -266,18 +266,8 @@ impl Model {
         }
     }
 
-    /// Whether joint 0 is a free joint on body `body` with dofs 0..6 (the vehicle's layout).
-    pub fn has_free_joint(&self, body: usize) -> bool {
-        let m = self.raw();
-        if m.njnt < 1 || body >= self.nbody() {
-            return false;
-        }
-        // SAFETY: njnt >= 1; jnt_type/jnt_bodyid have njnt entries.
-        unsafe { *m.jnt_type as u32 == ffi::mjtJoint__mjJNT_FREE && *m.jnt_bodyid == body as i32 && m.nv >= 6 && m.nq >= 7 }
-    }
-
     /// The body that carries the model's first joint, if that joint is free (the vehicle).
-    pub fn free_body(&self) -> Option<usize> {
+    pub(crate) fn free_body(&self) -> Option<usize> {
         let m = self.raw();
         if m.njnt < 1 {
             return None;
@@ -288,7 +278,7 @@ impl Model {
     }
 
     /// The name of body `id`, if it has one.
-    pub fn body_name(&self, id: usize) -> Option<String> {
+    pub(crate) fn body_name(&self, id: usize) -> Option<String> {
         if id >= self.nbody() {
             return None;
         }
@@ -302,27 +292,12 @@ impl Model {
         Some(unsafe { std::ffi::CStr::from_ptr(p) }.to_string_lossy().into_owned())
     }
 
-    /// Address of dof `i`'s diagonal in the sparse inertia `qM` (row `i` then holds
-    /// `M(i, parent(i))`, `M(i, parent(parent(i)))`, ...).
-    pub fn dof_madr(&self, i: usize) -> usize {
-        assert!(i < self.nv());
-        // SAFETY: i < nv.
-        unsafe { *self.raw().dof_Madr.add(i) as usize }
-    }
-
-    /// Parent of dof `i` (-1 for a root dof).
-    pub fn dof_parent(&self, i: usize) -> i32 {
-        assert!(i < self.nv());
-        // SAFETY: i < nv.
-        unsafe { *self.raw().dof_parentid.add(i) }
-    }
-
     /// Make this model copy actuator-free for simulation: `nu = 0`, so that MuJoCo neither
     /// computes the actuators' transmissions nor allocates their data. Only for a copy that no
     /// `Data` has been made from yet, and only when no sensor could refer to an actuator (the model
     /// has no sensors); returns whether it was done. The actuators' arrays stay in the model's
     /// buffer (read before, by [`Model::actuator`]) and are freed with it.
-    pub fn drop_actuators(&mut self) -> bool {
+    pub(crate) fn drop_actuators(&mut self) -> bool {
         let ptr = self.ptr.as_ptr();
         // SAFETY: &mut self excludes readers, and the caller makes no Data from this copy before
         // (Data::new takes the model by Arc after configuration); every engine loop over actuators
@@ -341,7 +316,7 @@ impl Model {
     /// Replace the mass (kg) and principal inertia (kg m^2) of body `id`, then recompute the
     /// model's derived constants (`mj_setConst`) so that nothing cached from the old values
     /// remains.
-    pub fn set_body_inertia(&mut self, id: usize, mass: f64, inertia: [f64; 3]) -> Result<(), MjError> {
+    pub(crate) fn set_body_inertia(&mut self, id: usize, mass: f64, inertia: [f64; 3]) -> Result<(), MjError> {
         assert!(id < self.nbody());
         let ptr = self.ptr.as_ptr();
         // SAFETY: id < nbody; body_mass has 1 and body_inertia 3 entries per body; &mut self
@@ -364,7 +339,7 @@ impl Model {
 
     /// Make every dof "non-simple", so that MuJoCo's factorisation and solves use the
     /// off-diagonal entries of `qM` (needed when the passive hook edits them).
-    pub fn disable_simple_dofs(&mut self) {
+    pub(crate) fn disable_simple_dofs(&mut self) {
         let nv = self.nv();
         let m = self.raw_mut();
         // SAFETY: dof_simplenum has nv entries; &mut self excludes concurrent readers.

@@ -37,7 +37,7 @@ impl PassiveStage<'_> {
     }
 
     /// `qfrc_passive` (nv): add generalized forces here.
-    pub fn qfrc_passive_mut(&mut self) -> &mut [f64] {
+    pub(crate) fn qfrc_passive_mut(&mut self) -> &mut [f64] {
         // SAFETY: qfrc_passive has nv entries; we hold the only access during the callback.
         unsafe { std::slice::from_raw_parts_mut(self.d.qfrc_passive, self.m.nv as usize) }
     }
@@ -45,7 +45,7 @@ impl PassiveStage<'_> {
     /// Add the symmetric 3x3 `a` to the inertia block of dofs `first..first+3` (a chain of dofs,
     /// each the parent of the next, as a free joint's dofs are). Call [`PassiveStage::factor_m`]
     /// afterwards. Needs [`super::Model::disable_simple_dofs`] (else MuJoCo ignores off-diagonals).
-    pub fn add_inertia_block(&mut self, first: usize, a: &[[f64; 3]; 3]) {
+    pub(crate) fn add_inertia_block(&mut self, first: usize, a: &[[f64; 3]; 3]) {
         let nv = self.m.nv as usize;
         assert!(first + 3 <= nv);
         // SAFETY: dof_Madr/dof_parentid have nv entries; qM has nM entries and row i of the
@@ -74,7 +74,7 @@ impl PassiveStage<'_> {
     }
 
     /// Refactor `qM` (`mj_factorM`) so that this stage's acceleration uses the edited inertia.
-    pub fn factor_m(&mut self) {
+    pub(crate) fn factor_m(&mut self) {
         // SAFETY: the valid model/data pair being evaluated by this thread.
         unsafe { ffi::mj_factorM(self.m, self.d) }
     }
@@ -116,7 +116,7 @@ impl Drop for Restore {
 /// and returned after `f`, on the Rust side of MuJoCo, for the caller to resume; a MuJoCo fatal error raised inside
 /// the hook (a MuJoCo call it makes) unwinds on to the caller's [`super::handlers::catch`], like
 /// any other `mju_error`, and so becomes [`super::MjError::Fatal`] with the data poisoned.
-pub fn with_hook<'a, T>(
+pub(crate) fn with_hook<'a, T>(
     data: *mut ffi::mjData,
     hook: &'a mut (dyn PassiveHook + 'a),
     f: impl FnOnce() -> T,
@@ -139,7 +139,7 @@ pub fn with_hook<'a, T>(
 }
 
 /// The first panic of a hook during [`with_hook`], to be resumed (after poisoning the data).
-pub struct HookPanic(pub Box<dyn std::any::Any + Send>);
+pub(crate) struct HookPanic(pub Box<dyn std::any::Any + Send>);
 
 /// The function installed as `mjcb_passive`.
 ///

@@ -96,7 +96,7 @@ pub use crate::base::state::{MAX_POSITION_M, MAX_RATE, MAX_SPEED};
 
 /// Check a state after a step: finite and inside the plausible region.
 #[inline]
-pub fn check_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
+pub(crate) fn check_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
     // squared norms against squared bounds on the hot path; NaN fails every comparison
     let ok = x.r.norm_squared() <= MAX_POSITION_M * MAX_POSITION_M
         && x.v.norm_squared() <= MAX_SPEED * MAX_SPEED
@@ -116,7 +116,7 @@ pub fn check_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
 }
 
 /// Check a state a caller wants to set: unit quaternion (within 1e-6), then [`check_state`].
-pub fn check_new_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
+pub(crate) fn check_new_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
     if !((x.q.norm() - 1.0).abs() <= 1e-6) {
         return Err(PlantError::InvalidState(format!("|q| = {} is not 1", x.q.norm())));
     }

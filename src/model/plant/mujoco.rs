@@ -269,7 +269,7 @@ impl MujocoPlant {
     /// terms as written into MuJoCo and converted back, and the acceleration from `qacc`. For
     /// the xfrc coupling `previous` is the state one step earlier (for its explicit added mass).
     /// The plant's own state is left unchanged.
-    pub fn terms_at(
+    pub(crate) fn terms_at(
         &mut self,
         t: f64,
         x: &PlantState,

@@ -101,7 +101,7 @@ impl VehicleFile {
     }
 
     /// Check the file as physics: [`VehicleParams::validate`] and a positive semi-definite added
-    /// mass ([`VehicleParams::validate_added_mass`]).
+    /// mass (`VehicleParams::validate_added_mass`).
     pub fn validate(&self) -> Result<(), ParamError> {
         let p = self.params();
         p.validate()?;

@@ -37,12 +37,12 @@ pub struct VehicleParams {
 
 /// Standard gravity (m/s^2): the rigid-body mass of a vehicle file is `W / G` (as the MJCF models
 /// take it, `gravity="0 0 -9.81"`).
-pub const G: f64 = 9.81;
+pub(crate) const G: f64 = 9.81;
 
 /// The ranges [`VehicleParams::validate`] allows, by the parameter's first letter: far beyond any
 /// vehicle (a 100 kt submarine is 1e8 kg), close enough that every product in the dynamics stays
 /// finite.
-pub const RANGES: [(&str, f64, f64, &str); 5] = [
+pub(crate) const RANGES: [(&str, f64, f64, &str); 5] = [
     ("m1", 1e-3, 1e8, "a translational inertia (kg) must lie in [1e-3, 1e8]"),
     ("m2", 1e-6, 1e10, "a rotational inertia (kg m^2) must lie in [1e-6, 1e10]"),
     ("d", 0.0, 1e9, "damping must be non-negative and at most 1e9"),
@@ -56,7 +56,7 @@ pub enum ParamError {
     /// A parameter is not finite, or not positive where it must be.
     #[error("vehicle parameter `{name}` = {} is invalid: {why}", crate::io::input::num(*.value))]
     Invalid {
-        /// Parameter name, as in [`VehicleParams::NAMES`].
+        /// Parameter name, as in `VehicleParams::NAMES`.
         name: &'static str,
         /// The offending value.
         value: f64,
@@ -104,7 +104,7 @@ impl VehicleParams {
     }
 
     /// Names of the scalar parameters, in the order of [`VehicleParams::for_each_mut`].
-    pub const NAMES: [&'static str; 26] = [
+    pub(crate) const NAMES: [&'static str; 26] = [
         "m11", "m22", "m33", "m44", "m55", "m66", //
         "dv1", "dv2", "dv3", "dq1", "dq2", "dq3", //
         "dw1", "dw2", "dw3", "dq4", "dq5", "dq6", //
@@ -112,7 +112,7 @@ impl VehicleParams {
     ];
 
     /// Visit every scalar parameter with its name (see [`VehicleParams::NAMES`]).
-    pub fn for_each_mut(&mut self, mut f: impl FnMut(&'static str, &mut f64)) {
+    pub(crate) fn for_each_mut(&mut self, mut f: impl FnMut(&'static str, &mut f64)) {
         let mut i = 0;
         let mut visit = |x: &mut f64| {
             f(Self::NAMES[i], x);
@@ -137,7 +137,7 @@ impl VehicleParams {
 
     /// Check every parameter as physics: finite, inertias positive, damping non-negative,
     /// weight and buoyancy positive, each within `RANGES`. (The added mass is checked where the
-    /// rigid mass is known: [`VehicleParams::validate_added_mass`].)
+    /// rigid mass is known: `VehicleParams::validate_added_mass`.)
     pub fn validate(&self) -> Result<(), ParamError> {
         let mut err = None;
         let mut c = self.clone();
@@ -169,7 +169,7 @@ impl VehicleParams {
     /// `W / G` (`G`, 9.81 m/s^2) is positive semi-definite: each `m11, m22, m33 >= W / G` (to 1e-9
     /// relative). `M2` is all rigid in the models (its added inertia is taken as zero), so it
     /// needs no such check.
-    pub fn validate_added_mass(&self) -> Result<(), ParamError> {
+    pub(crate) fn validate_added_mass(&self) -> Result<(), ParamError> {
         let rigid = self.weight / G;
         for (name, value) in [("m11", self.m1.x), ("m22", self.m1.y), ("m33", self.m1.z)] {
             if value < rigid * (1.0 - 1e-9) {

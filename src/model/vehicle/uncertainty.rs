@@ -138,7 +138,7 @@ impl Uncertainty {
     }
 
     /// The relative perturbation `delta_p` of every parameter, in [`VehicleParams::NAMES`] order.
-    pub fn deltas(&self) -> Result<Vec<(&'static str, f64)>, UncertaintyError> {
+    pub(crate) fn deltas(&self) -> Result<Vec<(&'static str, f64)>, UncertaintyError> {
         self.validate()?;
         let mut rng = self.seed().map(ChaCha8Rng::seed_from_u64);
         Ok(VehicleParams::NAMES

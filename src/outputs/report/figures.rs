@@ -21,7 +21,7 @@ use crate::sim::log::{Log, Sample};
 use crate::gnc::reference::Reference;
 
 /// At most `n` samples of a log, evenly spaced (the last included).
-pub fn thin(log: &Log, n: usize) -> Vec<Sample> {
+pub(crate) fn thin(log: &Log, n: usize) -> Vec<Sample> {
     let len = log.len();
     let step = (len / n.max(1)).max(1);
     let mut v: Vec<Sample> = log.records.iter().step_by(step).map(|r| log.derive(r)).collect();
@@ -154,7 +154,7 @@ pub fn trajectory_3d(
 
 /// 3-D paths in the NED frame (height `-z` drawn up), with an optional reference in black; each
 /// path in its scheme's colour ([`style::colour_of`] its name).
-pub fn paths_3d(
+pub(crate) fn paths_3d(
     path: &Path,
     title: &str,
     reference: Option<(&str, Vec<Vector3<f64>>)>,
@@ -247,7 +247,7 @@ pub struct Panel {
 
 impl Panel {
     /// A panel of lines against time `t (s)`.
-    pub fn over_time(title: impl Into<String>, ylabel: impl Into<String>, log_y: bool, lines: Vec<Line>) -> Self {
+    pub(crate) fn over_time(title: impl Into<String>, ylabel: impl Into<String>, log_y: bool, lines: Vec<Line>) -> Self {
         Panel {
             title: title.into(),
             xlabel: "t (s)".into(),
@@ -261,7 +261,7 @@ impl Panel {
     }
 
     /// The same panel on `[x0, x1]` only.
-    pub fn zoomed(mut self, x0: f64, x1: f64) -> Self {
+    pub(crate) fn zoomed(mut self, x0: f64, x1: f64) -> Self {
         self.x_range = Some((x0, x1));
         self
     }

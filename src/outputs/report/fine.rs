@@ -28,7 +28,7 @@ const SUB: i32 = 1000;
 pub(crate) type Line3d = (Vec<(f64, f64, f64)>, Line);
 
 /// A data panel as read back from an SVG: its rectangle `[x0, y0, x1, y1]` and its points (px).
-pub type DataPanel = ([f64; 4], Vec<(f64, f64)>);
+pub(crate) type DataPanel = ([f64; 4], Vec<(f64, f64)>);
 
 #[derive(Default)]
 struct Buffer {
@@ -250,7 +250,7 @@ pub(crate) fn legend<DB: DrawingBackend>(
 
 /// The data groups of `svg` as written by this module: each panel's rectangle `[x0, y0, x1, y1]`
 /// and the points of its polylines and circles (px), but not of the lines drawn off scale
-/// ([`Line::off_scale`]). For tests of where data is drawn.
+/// (`Line::off_scale`). For tests of where data is drawn.
 pub fn panels(svg: &str) -> Vec<DataPanel> {
     let mut out = vec![];
     for group in svg.split(r#"data-panel=""#).skip(1) {

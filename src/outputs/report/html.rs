@@ -94,7 +94,7 @@ pub fn case_plots(section: &str, runs: &[(&str, &Log)]) -> Vec<Plot> {
 
 /// The empirical distribution of `values` (finite ones) as a step line over `[0, 1]` of all
 /// `n` draws (a value that is missing counts as not reached).
-pub fn ecdf(name: &str, values: &[f64], n: usize) -> Series {
+pub(crate) fn ecdf(name: &str, values: &[f64], n: usize) -> Series {
     let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
     v.sort_by(f64::total_cmp);
     let (mut x, mut y) = (vec![], vec![]);

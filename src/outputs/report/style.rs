@@ -53,7 +53,7 @@ pub fn scheme_colour(name: &str) -> RGBColor {
 
 /// The colour of the `i`-th of several named lines: its scheme's if `name` is a known scheme,
 /// else the `i`-th of the colours for other lines.
-pub fn colour_of(name: &str, i: usize) -> RGBColor {
+pub(crate) fn colour_of(name: &str, i: usize) -> RGBColor {
     let key = name.split(':').next().unwrap_or(name).trim();
     KNOWN.iter().find(|(n, _)| *n == key).map_or_else(|| other_colour(i), |(_, c)| *c)
 }
@@ -64,7 +64,7 @@ const LINES: [RGBColor; 12] =
     [BLUE, VERMILION, GREEN, PURPLE, ORANGE, SKY, GREY, OTHERS[0], OTHERS[1], OTHERS[2], OTHERS[3], OTHERS[4]];
 
 /// A colour for the `i`-th of several lines that are not schemes (thrusters, draws' groups).
-pub fn other_colour(i: usize) -> RGBColor {
+pub(crate) fn other_colour(i: usize) -> RGBColor {
     LINES[i % LINES.len()]
 }
 
@@ -88,7 +88,7 @@ pub enum Dash {
 
 impl Dash {
     /// The SVG `stroke-dasharray` for a line `width` px wide (`None`: solid).
-    pub fn dasharray(self, width: f64) -> Option<String> {
+    pub(crate) fn dasharray(self, width: f64) -> Option<String> {
         let w = width.max(1.0);
         match self {
             Dash::Solid => None,
@@ -139,19 +139,19 @@ impl Line {
     }
 
     /// The same line with dash `dash`.
-    pub fn dashed(mut self, dash: Dash) -> Self {
+    pub(crate) fn dashed(mut self, dash: Dash) -> Self {
         self.dash = dash;
         self
     }
 
     /// The same line with a dot at each point.
-    pub fn with_markers(mut self) -> Self {
+    pub(crate) fn with_markers(mut self) -> Self {
         self.markers = true;
         self
     }
 
     /// The same line, not fitted into the axes: it is clipped where it leaves the panel.
-    pub fn off_scale(mut self) -> Self {
+    pub(crate) fn off_scale(mut self) -> Self {
         self.fit = false;
         self
     }

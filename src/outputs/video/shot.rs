@@ -105,7 +105,7 @@ impl Shot {
     }
 
     /// The geoms drawn besides the vehicle at instant `k` of `track`.
-    pub fn decor_at(&self, track: &Track, k: usize) -> Vec<Decor> {
+    pub(crate) fn decor_at(&self, track: &Track, k: usize) -> Vec<Decor> {
         let p = &track.poses[k];
         let flown: Vec<[f64; 3]> = thinned(&track.poses[..=k], 500).iter().map(|p| world(&p.r)).collect();
         let at = world(&p.r);

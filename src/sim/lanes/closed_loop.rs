@@ -2,8 +2,8 @@
 //! control instant sense -> reference -> (46), (47) -> saturate -> observer (42) by one
 //! forward-Euler step of the sample period; between them the applied wrench is held; the plant
 //! (24)-(25) takes RK4 steps of `dt` with the disturbance at its stage times. The records go
-//! to the lanes' accumulator ([`Metrics4`]) with what the single-run loop hands its
-//! [`crate::sim::metrics::online::OnlineMetrics`] (the same record, the same desired motion at
+//! to the lanes' accumulator (`Metrics4`) with what the single-run loop hands its
+//! `crate::sim::metrics::online::OnlineMetrics` (the same record, the same desired motion at
 //! control instants), so each lane's metrics are that run's to the bit.
 
 use std::sync::Arc;

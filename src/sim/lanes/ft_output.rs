@@ -51,7 +51,7 @@ fn sig_pair1(c: F4, a1: f64) -> (F4, F4) {
 
 /// The desired motion with the measured attitude and rate ([`crate::gnc::reference::Desired`]).
 #[derive(Clone, Copy, Debug)]
-pub struct Desired4 {
+pub(crate) struct Desired4 {
     /// `R(q)`.
     pub rot: M3,
     /// `e_q = q_d_bar (x) q` (28).
@@ -95,7 +95,7 @@ impl Desired4 {
 
 /// The observer state `(z^1, z^2)` in lanes ([`crate::gnc::observer::ObserverState`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Z4 {
+pub(crate) struct Z4 {
     /// `z^1 = r^` (m), I.
     pub z1: V3,
     /// `z^2 = R M1 v^` (N s), I.
@@ -105,21 +105,21 @@ pub struct Z4 {
 impl Z4 {
     /// `ObserverState::add_scaled`.
     #[inline(always)]
-    pub fn add_scaled(&self, k: &Z4, h: f64) -> Z4 {
+    pub(crate) fn add_scaled(&self, k: &Z4, h: f64) -> Z4 {
         let h = F4::splat(h);
         Z4 { z1: self.z1 + k.z1 * h, z2: self.z2 + k.z2 * h }
     }
 
     /// `v^ = M1^-1 R^T z^2` (`ObserverState::estimate`), with `rot = R(q)`.
     #[inline(always)]
-    pub fn v_hat(&self, m1: &V3, rot: &M3) -> V3 {
+    pub(crate) fn v_hat(&self, m1: &V3, rot: &M3) -> V3 {
         mtv(rot, &self.z2).component_div(m1)
     }
 }
 
 /// The scheme's constants: the nominal model in every lane and the gains of (46), (47), (42).
 #[derive(Clone, Debug)]
-pub struct FtOutput4 {
+pub(crate) struct FtOutput4 {
     nominal: P4,
     inv_p1: f64,
     e1: f64,
@@ -209,7 +209,7 @@ impl FtOutput4 {
     /// `(z^1_dot, z^2_dot)` of (42)-(44) (`FtObserver::rate_with` with `ZModel::with_rotation`)
     /// for the measured `r`, `q` (`rot = R(q)`) and the applied `tau1`.
     #[inline(always)]
-    pub fn observer_rate(&self, r: &V3, q: &Q4, rot: &M3, x: &Z4, tau1: &V3) -> Z4 {
+    pub(crate) fn observer_rate(&self, r: &V3, q: &Q4, rot: &M3, x: &Z4, tau1: &V3) -> Z4 {
         let p = &self.nominal;
         let v_hat = mtv(rot, &x.z2).component_div(&p.m1);
         let force = tau1 - damping(p, &v_hat, &V3::zeros()).force - restoring(p, q).force;

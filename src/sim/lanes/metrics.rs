@@ -1,4 +1,4 @@
-//! The online metrics of four runs in lanes: [`crate::sim::metrics::MetricsAcc`]'s sums, maxima,
+//! The online metrics of four runs in lanes: `crate::sim::metrics::MetricsAcc`'s sums, maxima,
 //! counts and settle clocks with one lane per run, pushed once per record for all four.
 //!
 //! Per record at `t` (shared by the lanes), from each lane's plant state, estimate `(r^, v^)`,
@@ -15,7 +15,7 @@
 //! ```
 //!
 //! Each is the same IEEE operation in the same order as the single run's accumulator, so lane
-//! `i` holds what [`crate::sim::metrics::MetricsAcc`] would hold for run `i`; [`Metrics4::finish`]
+//! `i` holds what `crate::sim::metrics::MetricsAcc` would hold for run `i`; `Metrics4::finish`
 //! hands each lane's values to that accumulator and finishes them there (one definition of
 //! the settle times, means and shares). `tests/sim/lanes.rs` checks the metrics to the bit.
 //!
@@ -93,7 +93,7 @@ impl Sums4 {
 }
 
 /// One record of the four lanes, with the desired motion at each lane's state.
-pub struct Sample4<'a> {
+pub(crate) struct Sample4<'a> {
     /// Time (s).
     pub t: f64,
     /// Plant state.
@@ -118,7 +118,7 @@ pub struct Sample4<'a> {
 
 /// [`MetricsAcc`] of four runs, one per lane.
 #[derive(Clone, Copy)]
-pub struct Metrics4 {
+pub(crate) struct Metrics4 {
     saturation: Saturation,
     every: usize,
     end: f64,

@@ -7,7 +7,7 @@
 //!   nalgebra);
 //! - [`plant`]: (9), (10), (24), (25), (19) and the RK4 step;
 //! - [`ft_output`]: (26)-(32), (46), (47), the saturation and the observer (42)-(44);
-//! - [`metrics`]: the runs' online metrics ([`crate::sim::metrics::MetricsAcc`] in lanes);
+//! - [`metrics`]: the runs' online metrics (`crate::sim::metrics::MetricsAcc` in lanes);
 //! - [`closed_loop`]: the sampled loop of [`crate::sim::runner`].
 //!
 //! What runs in lanes ([`batch_key`]): `ft-output` on the analytic plant in still water, ideal

@@ -14,14 +14,14 @@ use super::F4;
 use crate::model::vehicle::VehicleParams;
 
 /// A 3-vector of lanes.
-pub type V3 = Vector3<F4>;
+pub(crate) type V3 = Vector3<F4>;
 /// A 3x3 matrix of lanes.
-pub type M3 = Matrix3<F4>;
+pub(crate) type M3 = Matrix3<F4>;
 
 /// `m x` as nalgebra computes a 3x3 matrix times a 3-vector (`gemv`: the columns scaled and
 /// summed left to right), written out so that it is always inlined.
 #[inline(always)]
-pub fn mv(m: &M3, x: &V3) -> V3 {
+pub(crate) fn mv(m: &M3, x: &V3) -> V3 {
     Vector3::new(
         m.m11 * x.x + m.m12 * x.y + m.m13 * x.z,
         m.m21 * x.x + m.m22 * x.y + m.m23 * x.z,
@@ -31,7 +31,7 @@ pub fn mv(m: &M3, x: &V3) -> V3 {
 
 /// `m^T x`, as nalgebra computes `m.transpose() * x`.
 #[inline(always)]
-pub fn mtv(m: &M3, x: &V3) -> V3 {
+pub(crate) fn mtv(m: &M3, x: &V3) -> V3 {
     Vector3::new(
         m.m11 * x.x + m.m21 * x.y + m.m31 * x.z,
         m.m12 * x.x + m.m22 * x.y + m.m32 * x.z,
@@ -59,25 +59,25 @@ pub fn norm_squared(v: &V3) -> F4 {
 
 /// `|v|` componentwise.
 #[inline(always)]
-pub fn abs3(v: &V3) -> V3 {
+pub(crate) fn abs3(v: &V3) -> V3 {
     Vector3::new(v.x.abs(), v.y.abs(), v.z.abs())
 }
 
 /// `v` in every lane.
 #[inline(always)]
-pub fn splat3(v: &Vector3<f64>) -> V3 {
+pub(crate) fn splat3(v: &Vector3<f64>) -> V3 {
     v.map(F4::splat)
 }
 
 /// Lane `i` of `v`.
 #[inline(always)]
-pub fn lane3(v: &V3, i: usize) -> Vector3<f64> {
+pub(crate) fn lane3(v: &V3, i: usize) -> Vector3<f64> {
     Vector3::new(v.x.0[i], v.y.0[i], v.z.0[i])
 }
 
 /// Lanes from four vectors.
 #[inline(always)]
-pub fn from_lanes3(f: impl Fn(usize) -> Vector3<f64>) -> V3 {
+pub(crate) fn from_lanes3(f: impl Fn(usize) -> Vector3<f64>) -> V3 {
     let vs: [Vector3<f64>; 4] = std::array::from_fn(f);
     Vector3::from_fn(|r, _| F4::from_fn(|i| vs[i][r]))
 }
@@ -94,7 +94,7 @@ pub struct Q4 {
 impl Q4 {
     /// [`crate::base::math::Quat`] in every lane.
     #[inline(always)]
-    pub fn splat(q: &crate::base::math::Quat) -> Self {
+    pub(crate) fn splat(q: &crate::base::math::Quat) -> Self {
         Q4 { eta: F4::splat(q.eta), eps: splat3(&q.eps) }
     }
 
@@ -156,7 +156,7 @@ impl Q4 {
 
     /// `Quat::add_scaled`.
     #[inline(always)]
-    pub fn add_scaled(&self, k: &Q4, h: F4) -> Q4 {
+    pub(crate) fn add_scaled(&self, k: &Q4, h: F4) -> Q4 {
         Q4 { eta: self.eta + h * k.eta, eps: self.eps + k.eps * h }
     }
 }
@@ -217,7 +217,7 @@ pub struct P4 {
 
 impl P4 {
     /// Lane `i` has `p(i)`.
-    pub fn from_lanes(p: impl Fn(usize) -> VehicleParams) -> Self {
+    pub(crate) fn from_lanes(p: impl Fn(usize) -> VehicleParams) -> Self {
         let ps: [VehicleParams; 4] = std::array::from_fn(p);
         let v = |f: fn(&VehicleParams) -> Vector3<f64>| from_lanes3(|i| f(&ps[i]));
         P4 {
@@ -290,7 +290,7 @@ impl X4 {
     }
 
     /// Lane `i` has `x(i)`.
-    pub fn from_lanes(x: impl Fn(usize) -> crate::model::plant::PlantState) -> Self {
+    pub(crate) fn from_lanes(x: impl Fn(usize) -> crate::model::plant::PlantState) -> Self {
         let xs: [crate::model::plant::PlantState; 4] = std::array::from_fn(x);
         X4 {
             r: from_lanes3(|i| xs[i].r),
@@ -322,7 +322,7 @@ fn state_rate(p: &P4, x: &X4, tau: &W4) -> X4 {
 /// `dt` from `x`: `tau(stage time)` is the total wrench at each stage; the quaternion is
 /// renormalised after the step.
 #[inline(always)]
-pub fn rk4_step(p: &P4, x: &X4, t: f64, dt: f64, mut tau: impl FnMut(f64) -> W4) -> X4 {
+pub(crate) fn rk4_step(p: &P4, x: &X4, t: f64, dt: f64, mut tau: impl FnMut(f64) -> W4) -> X4 {
     let rk = &crate::base::integrate::RK4;
     let h = |a: f64| F4::splat(dt * a);
     let k0 = state_rate(p, x, &tau(t + rk.c[0] * dt));

@@ -19,7 +19,7 @@ use crate::sim::log::{Log, Sample};
 pub mod online;
 pub mod roughness;
 pub mod tail;
-pub mod thruster_usage;
+pub(crate) mod thruster_usage;
 pub use tail::TAIL_S;
 pub(crate) use tail::tail_from;
 use crate::sim::metrics::roughness::Roughness;
@@ -108,10 +108,10 @@ pub struct Metrics {
 
 
 /// The longest hold a settle time needs (s).
-pub const HOLD_S: f64 = 10.0;
+pub(crate) const HOLD_S: f64 = 10.0;
 
 /// The hold as a share of the run, for runs shorter than `HOLD_S / HOLD_SHARE`.
-pub const HOLD_SHARE: f64 = 0.1;
+pub(crate) const HOLD_SHARE: f64 = 0.1;
 
 /// The hold a settle time needs in a run of `horizon` seconds: `min(HOLD_S, HOLD_SHARE *
 /// horizon)` (10 s of a 100 s or 200 s run, 0.5 s of a 5 s one).
@@ -194,7 +194,7 @@ impl TailAcc {
 /// code path for both, so they agree to the bit). [`crate::sim::lanes::metrics::Metrics4`] holds the
 /// same sums for four runs in lanes and finishes each lane here (hence the crate-visible fields).
 #[derive(Clone, Debug)]
-pub struct MetricsAcc {
+pub(crate) struct MetricsAcc {
     saturation: Saturation,
     every: usize,
     tail_from: f64,
@@ -241,7 +241,7 @@ impl MetricsAcc {
     }
 
     /// The run has thrusters (their names, limits and power coefficients).
-    pub fn with_thrusters(&mut self, layout: &crate::gnc::actuation::ThrusterLayout) {
+    pub(crate) fn with_thrusters(&mut self, layout: &crate::gnc::actuation::ThrusterLayout) {
         self.thrusters = Some(crate::sim::metrics::thruster_usage::UsageAcc::new(layout));
     }
 

@@ -1,5 +1,5 @@
 //! The metrics of a run computed while it runs: a [`Recorder`] that turns each record into its
-//! [`Sample`] and hands it to a [`MetricsAcc`], keeping nothing else. What a sweep runs with: the
+//! [`Sample`] and hands it to a `MetricsAcc`, keeping nothing else. What a sweep runs with: the
 //! memory of a run does not grow with its length (the full [`crate::sim::log::Log`] holds 256 bytes a
 //! step, 25.6 MB for the paper's 100 s at 1 ms), and the numbers equal [`Metrics::from_log`] of
 //! the same run to the bit (the same accumulator reads the same samples; tested in
@@ -20,7 +20,7 @@ use crate::sim::log::Recorder;
 use crate::base::wrench::Wrench;
 
 /// A run's metrics, accumulated as the loop produces its records.
-pub struct OnlineMetrics {
+pub(crate) struct OnlineMetrics {
     acc: MetricsAcc,
     reference: Arc<dyn Reference>,
 }

@@ -93,7 +93,7 @@ impl Roughness {
 /// [`Roughness::of`] one control instant at a time, for a signal that ends at a known time
 /// (the tail is its last 20 s).
 #[derive(Clone, Copy, Debug)]
-pub struct RoughnessAcc {
+pub(crate) struct RoughnessAcc {
     tail_from: f64,
     pub(crate) first: Option<f64>,
     pub(crate) prev: Option<(f64, Wrench)>,

@@ -47,7 +47,7 @@ pub struct ThrusterUsage {
 /// each record, in time order (what [`crate::sim::metrics::Metrics::from_log`] and the online metrics
 /// both use).
 #[derive(Clone, Debug)]
-pub struct UsageAcc {
+pub(crate) struct UsageAcc {
     stats: Vec<ThrusterStats>,
     limits: Vec<[f64; 2]>,
     power_coefficient: Vec<f64>,

@@ -62,7 +62,7 @@ impl ClosedLoopComparison {
 }
 
 /// How far the sensitivity run's initial position is moved (m, along north).
-pub const NUDGE_M: f64 = 1e-9;
+pub(crate) const NUDGE_M: f64 = 1e-9;
 
 fn agree(a: Option<f64>, m: Option<f64>) -> bool {
     match (a, m) {
@@ -75,7 +75,7 @@ fn agree(a: Option<f64>, m: Option<f64>) -> bool {
 }
 
 /// The compared metrics of a run, by name.
-pub fn named_metrics(m: &Metrics) -> Vec<(String, Option<f64>)> {
+pub(crate) fn named_metrics(m: &Metrics) -> Vec<(String, Option<f64>)> {
     let mut v = vec![
         ("settle_s.e_r<0.05".to_string(), m.settle_s.e_r_005),
         ("settle_s.e_r<0.01".to_string(), m.settle_s.e_r_001),

@@ -1,7 +1,7 @@
 //! `aggregate.json`: a sweep reduced, from its `runs.csv` alone (so that a merged, a resumed
 //! and an uninterrupted sweep give the same bytes), to
 //! - per scheme: runs, failures, the share that settles with its Wilson interval, and the
-//!   5th/50th/95th percentiles of the key metrics ([`KEY_METRICS`]);
+//!   5th/50th/95th percentiles of the key metrics (`KEY_METRICS`);
 //! - per pair of schemes, paired by draw: the differences `a - b` of the settle time (draws where
 //!   both settle) and of the tail error (draws where both finish), their mean and median with
 //!   bootstrap 95 % intervals, and the share of draws where `a` is better;
@@ -21,7 +21,7 @@ use serde::Serialize;
 use super::stats::{self, bootstrap, percentile, sorted, spearman, wilson};
 
 /// The metrics summarised per scheme, with their units.
-pub const KEY_METRICS: [(&str, &str); 8] = [
+pub(crate) const KEY_METRICS: [(&str, &str); 8] = [
     ("settle_s.e_r<0.05", "s"),
     ("settle_s.e_r<0.01", "s"),
     ("tail20_mean.e_r", "m"),
@@ -159,7 +159,7 @@ pub struct SchemeSummary {
     pub failed: usize,
     /// Runs that settle (`||e_r|| < 0.05 m` to the end).
     pub settled: Share,
-    /// Percentiles of each key metric, in [`KEY_METRICS`] order.
+    /// Percentiles of each key metric, in `KEY_METRICS` order.
     pub metrics: Vec<(String, Percentiles)>,
 }
 
@@ -251,7 +251,7 @@ pub struct Aggregate {
 }
 
 /// The definitions, as written into `aggregate.json`.
-pub const DEFINITIONS: &str = "settles: ‖e_r‖ < 0.05 m from some time to the end of the run, for at least the hold (the last 10 s, or 10 % of a shorter run); tail: mean over the last 20 s; a failed run neither settles nor has a tail error; percentiles: linear interpolation (type 7), never-settled as +inf (null when a percentile falls on one); intervals: 95 %, Wilson for shares, bootstrap percentile for means and medians; paired differences a - b over the draws where both have the metric";
+pub(crate) const DEFINITIONS: &str = "settles: ‖e_r‖ < 0.05 m from some time to the end of the run, for at least the hold (the last 10 s, or 10 % of a shorter run); tail: mean over the last 20 s; a failed run neither settles nor has a tail error; percentiles: linear interpolation (type 7), never-settled as +inf (null when a percentile falls on one); intervals: 95 %, Wilson for shares, bootstrap percentile for means and medians; paired differences a - b over the draws where both have the metric";
 
 fn estimate(d: &[f64], stat: fn(&[f64]) -> f64, b: usize, seed: u64, name: &str) -> Option<Estimate> {
     (!d.is_empty()).then(|| Estimate { value: stat(d), interval: bootstrap(d, stat, b, seed, name) })

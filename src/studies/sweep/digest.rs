@@ -27,7 +27,7 @@ pub const FILE: &str = "runs.digest";
 const DOMAIN: &[u8] = b"ftauv runs.csv chain v1\0";
 
 /// A digest: 32 bytes.
-pub type Hash = [u8; 32];
+pub(crate) type Hash = [u8; 32];
 
 /// The chain as rows are added.
 #[derive(Clone, Debug)]

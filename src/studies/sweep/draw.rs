@@ -29,7 +29,7 @@ pub struct Draw {
     /// Its seed.
     pub seed: u64,
     /// Relative perturbation of each parameter that a perturbation changes (nonzero nominal,
-    /// nonzero size), as `(name, d_p)` in [`VehicleParams::NAMES`] order, and the bound `delta`
+    /// nonzero size), as `(name, d_p)` in `VehicleParams::NAMES` order, and the bound `delta`
     /// they lie within.
     pub parameters: Option<(Vec<(&'static str, f64)>, f64)>,
     /// Initial position (m), NED.
@@ -63,7 +63,7 @@ fn seed63(bytes: &[u8]) -> u64 {
 }
 
 /// The seed of draw `i` under master seed `seed`.
-pub fn draw_seed(seed: u64, i: usize) -> u64 {
+pub(crate) fn draw_seed(seed: u64, i: usize) -> u64 {
     let mut h = Sha256::new();
     h.update(b"ftauv-sweep-draw");
     h.update(seed.to_le_bytes());

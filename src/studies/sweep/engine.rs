@@ -359,7 +359,7 @@ impl Sweep {
     }
 
     /// The `sweep.json` of this sweep (of `shard`, if any).
-    pub fn sweep_json(&self, shard: Option<Shard>) -> String {
+    pub(crate) fn sweep_json(&self, shard: Option<Shard>) -> String {
         #[derive(Serialize)]
         struct J<'a> {
             sweep: &'a str,

@@ -29,7 +29,7 @@ use crate::sim::experiment::{ExperimentError, Outcome, RunSpec};
 use crate::io::output::{OutDir, OutputError};
 
 /// The most draws a job may keep the whole log of.
-pub const MAX_LOG_DRAWS: usize = 100;
+pub(crate) const MAX_LOG_DRAWS: usize = 100;
 
 /// Why a job could not be done.
 #[derive(Debug, thiserror::Error)]
@@ -63,7 +63,7 @@ pub struct Options {
     /// Complete the interrupted sweep in the directory (its finished rows are kept, once
     /// verified: [`super::verify`]).
     pub resume: bool,
-    /// Keep the whole log of these draws (at most [`MAX_LOG_DRAWS`]), in `logs/draw-<I>/<scheme>/`.
+    /// Keep the whole log of these draws (at most `MAX_LOG_DRAWS`), in `logs/draw-<I>/<scheme>/`.
     pub log_draws: BTreeSet<usize>,
     /// How many of the rows a resume keeps it runs again to compare (at random).
     pub recheck: usize,
@@ -442,7 +442,7 @@ pub struct Part {
 }
 
 /// The shards' rows merged into `out`: what the unsharded sweep writes, `manifest.json` aside
-/// (it records the command). Each shard is checked by [`merge_rows`] (every row verified,
+/// (it records the command). Each shard is checked by `merge_rows` (every row verified,
 /// `recheck` of each shard's rows run again); returns the aggregates and the rows re-run.
 pub fn merge(sw: &Sweep, out: &Path, parts: &[Part], recheck: usize) -> Result<(Aggregate, usize), JobError> {
     let (merged, rechecked) = merge_rows(sw, parts, recheck).map_err(JobError::Usage)?;
@@ -464,11 +464,11 @@ pub fn merge(sw: &Sweep, out: &Path, parts: &[Part], recheck: usize) -> Result<(
 
 /// How many worker threads a sweep may start per core (`--threads`): more than one per core
 /// gains nothing on runs that only compute; a few allow for cores shared with other work.
-pub const MAX_THREADS_PER_CORE: usize = 4;
+pub(crate) const MAX_THREADS_PER_CORE: usize = 4;
 
 /// The most worker threads a sweep may start here: [`MAX_THREADS_PER_CORE`] per core this
 /// process may use.
-pub fn max_threads() -> usize {
+pub(crate) fn max_threads() -> usize {
     MAX_THREADS_PER_CORE * std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
 }
 
@@ -485,9 +485,9 @@ pub fn check_threads(n: usize) -> Result<(), JobError> {
 }
 
 /// The most rows `--recheck` may ask to run again.
-pub const MAX_RECHECK: usize = 1_000_000;
+pub(crate) const MAX_RECHECK: usize = 1_000_000;
 
-/// `--recheck n` is allowed: at most [`MAX_RECHECK`].
+/// `--recheck n` is allowed: at most `MAX_RECHECK`.
 pub fn check_recheck(n: usize) -> Result<(), JobError> {
     if n > MAX_RECHECK {
         return Err(JobError::Usage(format!("--recheck {n}: at most {MAX_RECHECK} rows")));
@@ -528,7 +528,7 @@ pub fn shard_rows(
 /// how many rows were run again. Every shard must be one of `1..=N` of this sweep, present once,
 /// and complete, each row verified ([`verify::complete_rows`]) and `recheck` of its rows run
 /// again ([`verify::recheck`]).
-pub fn merge_rows(sweep: &Sweep, parts: &[Part], recheck: usize) -> Result<(Vec<u8>, usize), String> {
+pub(crate) fn merge_rows(sweep: &Sweep, parts: &[Part], recheck: usize) -> Result<(Vec<u8>, usize), String> {
     let Some(n) = parts.first().map(|p| p.shard.n) else { return Err("no shard given".into()) };
     let mut have = vec![None; n];
     let mut rechecked = 0;

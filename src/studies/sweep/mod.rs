@@ -27,7 +27,7 @@
 //! the rest. The result equals an uninterrupted sweep's, byte for byte.
 //!
 //! **Shards.** `k/N` runs draws `k-1, k-1+N, k-1+2N, ...` and writes `runs.csv`, `runs.digest`
-//! and `sweep.json` only; [`merge_rows`](job::merge_rows) checks that the shards are the `N` parts of one sweep,
+//! and `sweep.json` only; `merge_rows` checks that the shards are the `N` parts of one sweep,
 //! each complete and verified row by row, and writes what the unsharded sweep writes
 //! (`manifest.json` aside, which records the command).
 

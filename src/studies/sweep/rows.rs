@@ -44,7 +44,7 @@ fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, String)>) {
 }
 
 /// The metric columns and values of `m`.
-pub fn metric_values(m: &Metrics) -> Vec<(String, String)> {
+pub(crate) fn metric_values(m: &Metrics) -> Vec<(String, String)> {
     let mut out = vec![];
     flatten("", &serde_json::to_value(m).unwrap_or(Value::Null), &mut out);
     out
@@ -89,7 +89,7 @@ pub fn cells(line: &[u8]) -> Option<Vec<String>> {
 
 /// The complete lines of `bytes` (each with its line break), in order; a last line without a
 /// line break (a write cut short) is left out.
-pub fn complete_lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
+pub(crate) fn complete_lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
     let end = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     bytes[..end].split_inclusive(|&b| b == b'\n')
 }

@@ -32,7 +32,7 @@ use crate::model::plant::Coupling;
 use crate::model::vehicle::VehicleParams;
 
 /// The most draws a sweep may have.
-pub const MAX_DRAWS: usize = 100_000_000;
+pub(crate) const MAX_DRAWS: usize = 100_000_000;
 
 /// A sweep specification, as written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -151,7 +151,7 @@ pub struct ParameterDraw {
     pub distribution: Distribution,
     /// Its size `a` (half-width, or standard deviation).
     pub relative: f64,
-    /// `a` per parameter ([`VehicleParams::NAMES`]), overriding `relative` (0 holds it exact).
+    /// `a` per parameter (`VehicleParams::NAMES`), overriding `relative` (0 holds it exact).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub per_parameter: BTreeMap<String, f64>,
 }

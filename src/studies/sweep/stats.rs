@@ -15,7 +15,7 @@
 use rand::Rng;
 
 /// The 97.5 % quantile of the standard normal distribution.
-pub const Z95: f64 = 1.959_963_984_540_054;
+pub(crate) const Z95: f64 = 1.959_963_984_540_054;
 
 /// Percentile `p` (0..=100) of `sorted` (ascending; `+inf` allowed); `None` when empty.
 pub fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
@@ -31,7 +31,7 @@ pub fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
 }
 
 /// `values` sorted ascending (NaN left out).
-pub fn sorted(values: impl IntoIterator<Item = f64>) -> Vec<f64> {
+pub(crate) fn sorted(values: impl IntoIterator<Item = f64>) -> Vec<f64> {
     let mut v: Vec<f64> = values.into_iter().filter(|x| !x.is_nan()).collect();
     v.sort_by(f64::total_cmp);
     v
@@ -68,7 +68,7 @@ pub fn bootstrap(values: &[f64], stat: fn(&[f64]) -> f64, b: usize, seed: u64, n
 }
 
 /// The 95 % Wilson score interval of `k` successes in `n` trials; `None` when `n = 0`.
-pub fn wilson(k: usize, n: usize) -> Option<(f64, f64)> {
+pub(crate) fn wilson(k: usize, n: usize) -> Option<(f64, f64)> {
     if n == 0 {
         return None;
     }
@@ -80,7 +80,7 @@ pub fn wilson(k: usize, n: usize) -> Option<(f64, f64)> {
 }
 
 /// Ranks 1..=n of `v` (ties: the mean of their ranks; `+inf` ranks last).
-pub fn ranks(v: &[f64]) -> Vec<f64> {
+pub(crate) fn ranks(v: &[f64]) -> Vec<f64> {
     let mut idx: Vec<usize> = (0..v.len()).collect();
     idx.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
     let mut r = vec![0.0; v.len()];
@@ -101,7 +101,7 @@ pub fn ranks(v: &[f64]) -> Vec<f64> {
 
 /// Spearman's rank correlation of `x` and `y` (equal lengths, no NaN); `None` when either is
 /// constant or shorter than 3.
-pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
+pub(crate) fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
     if x.len() != y.len() || x.len() < 3 {
         return None;
     }

@@ -28,7 +28,7 @@ use super::rows;
 
 /// How the rows being checked were carried.
 #[derive(Clone, Copy, Debug)]
-pub enum Carried<'a> {
+pub(crate) enum Carried<'a> {
     /// From a directory: its `runs.digest` (`None` if there is none).
     Disk(Option<&'a [u8]>),
     /// In memory, from a worker this process handed the shard to (no digest: the sample re-run
@@ -59,7 +59,7 @@ fn canonical_metric(cell: &str) -> bool {
 }
 
 /// Check one row's cells against the row unit `u` of `ids` would be (see the module docs, 1-3).
-pub fn check_row(sw: &Sweep, header: &[String], ids: &[usize], u: usize, line: &[u8]) -> Result<(), String> {
+pub(crate) fn check_row(sw: &Sweep, header: &[String], ids: &[usize], u: usize, line: &[u8]) -> Result<(), String> {
     let s = sw.templates.len();
     let Some(&id) = ids.get(u / s) else {
         return Err(format!("the sweep has {} rows; this is one more", ids.len() * s));
@@ -119,7 +119,7 @@ fn at(sw: &Sweep, ids: &[usize], u: usize) -> String {
 
 /// The rows of `runs` (a `runs.csv` of `shard`'s draws `ids`) that can be kept, checked as the
 /// module docs say (1-4), or the first bad row and why.
-pub fn kept_rows(sw: &Sweep, shard: Option<Shard>, ids: &[usize], runs: &[u8], carried: Carried<'_>) -> Result<Kept, String> {
+pub(crate) fn kept_rows(sw: &Sweep, shard: Option<Shard>, ids: &[usize], runs: &[u8], carried: Carried<'_>) -> Result<Kept, String> {
     let header = sw.header();
     let chain = Chain::new(sw.sweep_json(shard).as_bytes(), &header);
     if header.starts_with(runs) {
@@ -184,7 +184,7 @@ pub fn kept_rows(sw: &Sweep, shard: Option<Shard>, ids: &[usize], runs: &[u8], c
 }
 
 /// As [`kept_rows`], and every row of the shard must be there, and nothing after them.
-pub fn complete_rows(sw: &Sweep, shard: Option<Shard>, ids: &[usize], runs: &[u8], carried: Carried<'_>) -> Result<Kept, String> {
+pub(crate) fn complete_rows(sw: &Sweep, shard: Option<Shard>, ids: &[usize], runs: &[u8], carried: Carried<'_>) -> Result<Kept, String> {
     let kept = kept_rows(sw, shard, ids, runs, carried)?;
     let want = ids.len() * sw.templates.len();
     if kept.rows != want || kept.runs_len != runs.len() {
