@@ -3,18 +3,10 @@
 # (with cargo-nextest when it is installed: one process per test, the slow ones beside the rest;
 # else `cargo test`), the doc tests, the Python package's (scripts/python-tests.sh), the build
 # without MuJoCo type-checked with its tests, and the library's documentation without a warning.
-# The type check runs beside the tests (its own target directory, target/no-mujoco: the tests
-# wait on processes and pipes as much as on the processor). Prints how long each part took.
+# Prints how long each part took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mkdir -p target
 t0=$(date +%s)
-# the build without MuJoCo (`--no-default-features`): type-checked with its tests, so that it
-# cannot break unnoticed (checking, not building: no second optimised build of the crate)
-CARGO_TARGET_DIR=target/no-mujoco cargo check --release --no-default-features --lib --bins --tests \
-  > target/no-mujoco-check.log 2>&1 &
-check_pid=$!
-trap 'kill "$check_pid" 2>/dev/null || true' EXIT
 if cargo nextest --version >/dev/null 2>&1; then
   cargo nextest run --release --no-fail-fast
   cargo test --release --doc
@@ -24,15 +16,10 @@ fi
 t1=$(date +%s)
 scripts/python-tests.sh
 t2=$(date +%s)
-if ! wait "$check_pid"; then
-  cat target/no-mujoco-check.log
-  echo "the build without MuJoCo does not type-check" >&2
-  exit 1
-fi
-trap - EXIT
-grep -E '^(warning|error)' target/no-mujoco-check.log || true
-t3=$(date +%s)
+# the build without MuJoCo (`--no-default-features`): type-checked with its tests, so that it
+# cannot break unnoticed (checking, not building: no second optimised build of the crate)
+cargo check --release --no-default-features --lib --bins --tests
 # the library's documentation builds without a warning (broken links, private items)
 RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --lib
-t4=$(date +%s)
-echo "tests: Rust $((t1 - t0)) s, Python package (venv, wheel, tests) $((t2 - t1)) s, then waiting for the no-MuJoCo check $((t3 - t2)) s, docs $((t4 - t3)) s"
+t3=$(date +%s)
+echo "tests: Rust $((t1 - t0)) s, Python package (venv, wheel, tests) $((t2 - t1)) s, no-MuJoCo check and docs $((t3 - t2)) s"
