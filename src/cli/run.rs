@@ -1,5 +1,6 @@
 //! `ftauv run`: one scheme, one plant, one scenario.
 
+use ftauv::sim::scheme_name::builtin;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -20,7 +21,7 @@ pub struct RunArgs {
     #[command(flatten)]
     pub plant: PlantArgs,
     /// Control scheme, by its registered name (`ftauv schemes` lists them).
-    #[arg(long, default_value = "ft-output")]
+    #[arg(long, default_value = builtin::FT_OUTPUT)]
     pub scheme: SchemeName,
     /// A preset (`paper`, `paper-disturbed`, `paper-realistic`, `paper-thrusters`,
     /// `paper-thrusters-current`) or a scenario .toml file.

@@ -1,6 +1,7 @@
 //! What the commands share: the failure type and the exit code each failure maps to, and the
 //! paper's study cases, their gains warnings and how a study's end is reported.
 
+use ftauv::sim::scheme_name::builtin;
 use std::path::Path;
 use ftauv::gnc::control::gains::Bounds;
 use ftauv::sim::experiment::{ExperimentError, Outcome, PlantSetup, RunSpec};
@@ -231,8 +232,8 @@ fn gains_warning(spec: &RunSpec) -> Option<String> {
     // Theorems 1, 2 are about (35), (39); Theorem 4 about (42) feeding (46), (47): they bound no
     // other scheme
     let output_feedback = match spec.scheme.name() {
-        "ft-output" => true,
-        "ft-state" => false,
+        builtin::FT_OUTPUT => true,
+        builtin::FT_STATE => false,
         _ => return None,
     };
     let sc = &spec.scenario;

@@ -9,6 +9,7 @@
 //! window) quits. Needs a display (GLFW); under a virtual one: `xvfb-run -a ftauv view`.
 //! `--frames N --screenshot F.png` stops after N frames and writes the last one (tests, CI).
 
+use ftauv::sim::scheme_name::builtin;
 use super::choice::choice;
 use std::path::PathBuf;
 
@@ -31,7 +32,7 @@ pub struct ViewArgs {
     #[arg(long, value_parser = choice::<Coupling>(), default_value = "callback")]
     pub coupling: Coupling,
     /// Control scheme (`ftauv schemes`).
-    #[arg(long, default_value = "ft-output")]
+    #[arg(long, default_value = builtin::FT_OUTPUT)]
     pub scheme: SchemeName,
     /// A preset or a scenario .toml file.
     #[arg(long, default_value = "paper")]

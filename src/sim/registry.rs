@@ -6,14 +6,13 @@
 //! like the built-in ones (`RunSpec::new(plant, "my-scheme", scenario)`). The built-in schemes
 //! ([`crate::sim::builtins`]) are registered on first use.
 
-use std::borrow::Cow;
 use std::sync::{Arc, OnceLock, RwLock};
 
-use serde::{Serialize, Serializer};
 
 use crate::gnc::scheme::{Scheme, UnknownScheme};
 use crate::model::vehicle::VehicleParams;
 use crate::sim::scenario::Scenario;
+pub use crate::sim::scheme_name::SchemeName;
 use crate::sim::scheme_def::{SchemeDef, def, def_with_gains};
 
 /// Register `make` as the scheme `name`, with gains of its own: `parse` reads and validates the
@@ -84,66 +83,10 @@ pub fn names() -> Vec<String> {
     registry().read().unwrap_or_else(|e| e.into_inner()).iter().map(|d| d.name().to_string()).collect()
 }
 
-/// The name of a registered scheme (checked when made from text).
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct SchemeName(Cow<'static, str>);
-
 impl SchemeName {
     /// A registered scheme's name.
     pub fn new(name: &str) -> Result<Self, UnknownScheme> {
-        find(name).map(|_| SchemeName(Cow::Owned(name.into())))
-    }
-
-    /// `ft-output`: observer (42) + (46), (47), the paper's scheme.
-    pub const FT_OUTPUT: SchemeName = SchemeName(Cow::Borrowed("ft-output"));
-    /// `ft-state`: (35), (39) on the measured state.
-    pub const FT_STATE: SchemeName = SchemeName(Cow::Borrowed("ft-state"));
-    /// `backstepping`: observer (50) + (48), (49), the paper's baseline.
-    pub const BACKSTEPPING: SchemeName = SchemeName(Cow::Borrowed("backstepping"));
-    /// `ft-observer-backstepping`: observer (42) + (48), (49).
-    pub const FT_OBSERVER_BACKSTEPPING: SchemeName = SchemeName(Cow::Borrowed("ft-observer-backstepping"));
-    /// `passive-observer-ft`: observer (50) + (46), (47).
-    pub const PASSIVE_OBSERVER_FT: SchemeName = SchemeName(Cow::Borrowed("passive-observer-ft"));
-    /// `pid`: the PID baseline on the measured state (not from the paper).
-    pub const PID: SchemeName = SchemeName(Cow::Borrowed("pid"));
-    /// `ft-state-differentiated`: (35), (39) with `v` differentiated from the measured position.
-    pub(crate) const FT_STATE_DIFFERENTIATED: SchemeName = SchemeName(Cow::Borrowed("ft-state-differentiated"));
-
-    /// The six schemes the studies compare: every built-in but `ft-state-differentiated`.
-    pub const ALL: [SchemeName; 6] = [
-        SchemeName::FT_OUTPUT,
-        SchemeName::FT_STATE,
-        SchemeName::BACKSTEPPING,
-        SchemeName::FT_OBSERVER_BACKSTEPPING,
-        SchemeName::PASSIVE_OBSERVER_FT,
-        SchemeName::PID,
-    ];
-
-    /// The paper's schemes: its two and the state-feedback laws.
-    pub const PAPER: [SchemeName; 3] = [SchemeName::FT_OUTPUT, SchemeName::FT_STATE, SchemeName::BACKSTEPPING];
-
-    /// The name.
-    pub fn name(&self) -> &str {
-        &self.0
-    }
-}
-
-impl From<&SchemeName> for SchemeName {
-    fn from(n: &SchemeName) -> Self {
-        n.clone()
-    }
-}
-
-impl std::fmt::Display for SchemeName {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-/// Serialised as its name (configuration hashes are those of the name alone).
-impl Serialize for SchemeName {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(&self.0)
+        find(name).map(|_| SchemeName::owned(name))
     }
 }
 

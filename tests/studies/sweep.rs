@@ -1017,3 +1017,28 @@ fn a_sweep_flies_the_vehicle_its_scenario_names() {
     assert!(json.contains("vehicle_sha256"), "{json}");
     assert!(!json.contains("vehicles/bluerov2-heavy.toml"), "the identity names a path");
 }
+
+/// A sweep spec whose `model` is not the model its scenario names is refused, naming both and
+/// the spec's field (not a command-line option).
+#[test]
+fn a_sweep_spec_whose_model_disagrees_with_its_scenario_names_both() {
+    let d = tempfile::tempdir().unwrap();
+    let scenario = std::fs::canonicalize("scenarios/bluerov2-heavy.toml").unwrap();
+    let kambara = std::fs::canonicalize("models/kambara.xml").unwrap();
+    let spec = d.path().join("s.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "name = \"b2\"\nscenario = \"{}\"\nplant = \"mujoco\"\nmodel = \"{}\"\nschemes = [\"ft-output\"]\ndraws = 2\nseed = 1\n",
+            scenario.display(),
+            kambara.display()
+        ),
+    )
+    .unwrap();
+    let out = d.path().join("out");
+    let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("its `model`") && err.contains("kambara.xml") && err.contains("bluerov2-heavy.xml"), "{err}");
+    assert!(!err.contains("--model"), "the spec's field, not an option: {err}");
+}

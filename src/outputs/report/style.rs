@@ -6,6 +6,7 @@
 //! deficiencies). A scheme this table does not know (a user's own) gets a colour from its name,
 //! the same in every figure.
 
+use crate::sim::scheme_name::builtin;
 use std::sync::OnceLock;
 
 use crate::outputs::error::WriteError;
@@ -25,14 +26,14 @@ const SKY: RGBColor = RGBColor(86, 180, 233);
 const GREY: RGBColor = RGBColor(90, 90, 90);
 
 const KNOWN: [(&str, RGBColor); 9] = [
-    ("ft-output", BLUE),
+    (builtin::FT_OUTPUT, BLUE),
     ("finite-time", BLUE),
-    ("backstepping", VERMILION),
-    ("ft-state", GREEN),
-    ("ft-observer-backstepping", PURPLE),
-    ("passive-observer-ft", ORANGE),
-    ("ft-state-differentiated", SKY),
-    ("pid", GREY),
+    (builtin::BACKSTEPPING, VERMILION),
+    (builtin::FT_STATE, GREEN),
+    (builtin::FT_OBSERVER_BACKSTEPPING, PURPLE),
+    (builtin::PASSIVE_OBSERVER_FT, ORANGE),
+    (builtin::FT_STATE_DIFFERENTIATED, SKY),
+    (builtin::PID, GREY),
     ("reference", REFERENCE),
 ];
 

@@ -4,6 +4,7 @@
 //! thrusters in a current ([`crate::model::current`]): tracking, thrust per thruster and energy
 //! (`report.md`, `thrusters/thrusters.json`), and a figure of the thrust over time.
 
+use crate::sim::scheme_name::builtin;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -120,7 +121,7 @@ pub fn markdown(plant: &str, model: &str, rows: &[Row]) -> String {
         );
     }
     // per thruster, for the finite-time scheme
-    for r in rows.iter().filter(|r| r.scheme == "ft-output" && r.thrusters.is_some()) {
+    for r in rows.iter().filter(|r| r.scheme == builtin::FT_OUTPUT && r.thrusters.is_some()) {
         let u = r.thrusters.as_ref().expect("filtered");
         let _ = writeln!(s, "\nPer thruster, `ft-output`, `{}`:\n", r.case);
         let _ = writeln!(s, "| thruster | peak (N) | mean abs (N) | at a limit | energy (kJ) |");

@@ -189,7 +189,11 @@ impl Sweep {
         let model = spec.model.as_ref().map(|m| resolve(dir, m));
         let coupling = spec.coupling.unwrap_or(crate::model::plant::Coupling::Callback);
         // the spec's model (relative to the spec), else the files the base scenario names
-        let plant = PlantSetup::for_scenario(spec.plant, coupling, model.as_deref(), None, &base)?;
+        let plant = PlantSetup::for_scenario(spec.plant, coupling, model.as_deref(), None, &base).map_err(|e| match e {
+            // the model came from the spec, not from a command-line option
+            ExperimentError::Disagrees { given, named, .. } => ExperimentError::Disagrees { what: "its `model`", given, named },
+            e => e,
+        })?;
         let mut templates = vec![];
         for s in &spec.schemes {
             let name = SchemeName::new(s).map_err(|e| SweepError::Run(ExperimentError::UnknownScheme(e)))?;

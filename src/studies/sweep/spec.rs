@@ -20,6 +20,7 @@
 //!   variation's spread and its range alike), and the set (deg) (the base scenario must have a
 //!   `[current]`; both ends of the factor's range must give a valid current).
 
+use crate::sim::scheme_name::builtin;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -416,8 +417,8 @@ impl SweepSpec {
     /// The scheme and the baseline of the paper's claims, if both are swept.
     pub fn claims(&self) -> Option<(String, String)> {
         let a = self.analysis.as_ref();
-        let s = a.and_then(|a| a.claims_scheme.clone()).unwrap_or_else(|| "ft-output".into());
-        let b = a.and_then(|a| a.claims_baseline.clone()).unwrap_or_else(|| "backstepping".into());
+        let s = a.and_then(|a| a.claims_scheme.clone()).unwrap_or_else(|| builtin::FT_OUTPUT.into());
+        let b = a.and_then(|a| a.claims_baseline.clone()).unwrap_or_else(|| builtin::BACKSTEPPING.into());
         (s != b && self.schemes.contains(&s) && self.schemes.contains(&b)).then_some((s, b))
     }
 
