@@ -62,10 +62,15 @@ pub mod prelude {
     //! ([`PlantSetup`]: analytic or MuJoCo, its model and vehicle files), one run ([`RunSpec`],
     //! [`run`], its [`Outcome`]), a scheme of your own ([`Scheme`], [`Composed`], [`Controller`],
     //! [`Observer`], registered by name with [`register`] or [`register_with_gains`] and named by
-    //! [`SchemeName`]), and a Monte Carlo sweep ([`SweepSpec`], [`Sweep`]).
+    //! [`SchemeName`]; what its law reads: the [`Target`], the [`OutputMeasurement`], what the
+    //! observer has [`Seen`]; what it returns: a [`Wrench`]; [`Measured`], the observer that is the
+    //! measured state), and a Monte Carlo sweep ([`SweepSpec`], [`Sweep`]).
 
+    pub use crate::base::wrench::Wrench;
     pub use crate::gnc::control::Controller;
-    pub use crate::gnc::observer::{Estimate, Observer, ObserverInit};
+    pub use crate::gnc::observer::{Estimate, Measured, Observer, ObserverInit, Seen};
+    pub use crate::gnc::reference::Target;
+    pub use crate::gnc::sensing::OutputMeasurement;
     pub use crate::gnc::scheme::{Composed, Scheme};
     pub use crate::model::plant::Coupling;
     pub use crate::model::vehicle::VehicleParams;

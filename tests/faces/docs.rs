@@ -281,3 +281,15 @@ fn the_quick_commands_the_docs_show_run() {
     let _ = std::fs::remove_dir_all(&tmp);
     assert!(ran >= 3, "only {ran} quick commands found");
 }
+
+#[test]
+fn the_own_scheme_guide_shows_its_example_whole() {
+    // the guide's code is examples/own_scheme.rs, which `cargo test` compiles: the page cannot
+    // show code that does not build
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let page = std::fs::read_to_string(root.join("docs/src/guides/own-scheme.md")).unwrap();
+    let example = std::fs::read_to_string(root.join("examples/own_scheme.rs")).unwrap();
+    let start = page.find("```rust\n").expect("a rust block") + "```rust\n".len();
+    let end = start + page[start..].find("```").unwrap();
+    assert_eq!(&page[start..end], example, "docs/src/guides/own-scheme.md does not show examples/own_scheme.rs as it is");
+}
