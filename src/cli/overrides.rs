@@ -61,7 +61,7 @@ pub enum OnOff {
 pub enum SensorSet {
     /// Every sensor ideal (the schemes read the state itself).
     Ideal,
-    /// The typical values of `src/sensors/` (USBL fix, depth, AHRS, gyro, DVL).
+    /// The typical values of `src/gnc/sensors/` (USBL fix, depth, AHRS, gyro, DVL).
     Realistic,
 }
 

@@ -293,3 +293,43 @@ fn the_own_scheme_guide_shows_its_example_whole() {
     let end = start + page[start..].find("```").unwrap();
     assert_eq!(&page[start..end], example, "docs/src/guides/own-scheme.md does not show examples/own_scheme.rs as it is");
 }
+
+#[test]
+fn every_file_the_docs_name_exists() {
+    // a path into the repository (`src/...`, `tests/...`, `scripts/...`, ...) named in the README
+    // or the book is there: a file moved without its docs fails here
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tops = ["src/", "tests/", "examples/", "scripts/", "benches/", "models/", "vehicles/", "scenarios/", "sweeps/", "python/", "docs/"];
+    let mut pages = book_pages();
+    pages.push(root.join("README.md"));
+    let mut missing = vec![];
+    let mut seen = 0;
+    for page in pages {
+        let text = std::fs::read_to_string(&page).unwrap();
+        let b = text.as_bytes();
+        for top in tops {
+            for (i, _) in text.match_indices(top) {
+                // a path starts here: not inside another path or word
+                if i > 0 && (b[i - 1].is_ascii_alphanumeric() || b"/._-~$".contains(&b[i - 1])) {
+                    continue;
+                }
+                let end = text[i..]
+                    .find(|c: char| !(c.is_ascii_alphanumeric() || "/._-".contains(c)))
+                    .map_or(text.len(), |e| i + e);
+                let path = text[i..end].trim_end_matches(['.', ',']);
+                // `myauv`: the files the vehicle guide has the reader make
+                if path.len() <= top.len() || path.contains("..") || path.contains("myauv") {
+                    continue;
+                }
+                seen += 1;
+                if !root.join(path).exists() {
+                    missing.push(format!("{}: {path}", page.strip_prefix(root).unwrap().display()));
+                }
+            }
+        }
+    }
+    missing.sort();
+    missing.dedup();
+    assert!(seen > 100, "only {seen} paths read: is the reader broken?");
+    assert!(missing.is_empty(), "{} paths the docs name do not exist:\n{}", missing.len(), missing.join("\n"));
+}
