@@ -989,21 +989,22 @@ fn a_resume_writes_the_logs_of_kept_draws_again_and_checks_their_rows() {
     assert!(stderr(&o).contains("row 3 (draw 1, ft-output) kept from the interrupted sweep differs from its re-run"), "{}", stderr(&o));
 }
 
+/// A two-draw `ft-output` sweep spec of the BlueROV2's scenario (which names its vehicle and
+/// model) in `d`, with `extra` lines: its path.
+fn bluerov2_spec(d: &std::path::Path, extra: &str) -> std::path::PathBuf {
+    let scenario = std::fs::canonicalize("scenarios/bluerov2-heavy.toml").unwrap();
+    let spec = d.join("s.toml");
+    let head = format!("name = \"b2\"\nscenario = \"{}\"\nschemes = [\"ft-output\"]\ndraws = 2\nseed = 1\n", scenario.display());
+    std::fs::write(&spec, head + extra).unwrap();
+    spec
+}
+
 /// A sweep of a scenario that names its vehicle flies that vehicle (the BlueROV2's 50 N limit
 /// binds), and its identity holds the vehicle file's hash, not its path.
 #[test]
 fn a_sweep_flies_the_vehicle_its_scenario_names() {
     let d = tempfile::tempdir().unwrap();
-    let scenario = std::fs::canonicalize("scenarios/bluerov2-heavy.toml").unwrap();
-    let spec = d.path().join("s.toml");
-    std::fs::write(
-        &spec,
-        format!(
-            "name = \"b2\"\nscenario = \"{}\"\nschemes = [\"ft-output\"]\ndraws = 2\nseed = 1\n[base]\nduration_s = 3.0\n",
-            scenario.display()
-        ),
-    )
-    .unwrap();
+    let spec = bluerov2_spec(d.path(), "[base]\nduration_s = 3.0\n");
     let out = d.path().join("out");
     let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -1023,18 +1024,8 @@ fn a_sweep_flies_the_vehicle_its_scenario_names() {
 #[test]
 fn a_sweep_spec_whose_model_disagrees_with_its_scenario_names_both() {
     let d = tempfile::tempdir().unwrap();
-    let scenario = std::fs::canonicalize("scenarios/bluerov2-heavy.toml").unwrap();
     let kambara = std::fs::canonicalize("models/kambara.xml").unwrap();
-    let spec = d.path().join("s.toml");
-    std::fs::write(
-        &spec,
-        format!(
-            "name = \"b2\"\nscenario = \"{}\"\nplant = \"mujoco\"\nmodel = \"{}\"\nschemes = [\"ft-output\"]\ndraws = 2\nseed = 1\n",
-            scenario.display(),
-            kambara.display()
-        ),
-    )
-    .unwrap();
+    let spec = bluerov2_spec(d.path(), &format!("plant = \"mujoco\"\nmodel = \"{}\"\n", kambara.display()));
     let out = d.path().join("out");
     let o = ftauv(&["sweep", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&o.stderr);
