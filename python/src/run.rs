@@ -103,7 +103,7 @@ pub fn run<'py>(
         }
         Err(e) => {
             let ExperimentError::Run { log, .. } = &e else {
-                return Err(value_error(format!("{:#}", anyhow::Error::from(e))));
+                return Err(value_error(ftauv::io::error_chain::chain(&e)));
             };
             d.set_item("summary", py.None())?;
             match log {
@@ -114,7 +114,7 @@ pub fn run<'py>(
                     d.set_item("data", PyBytes::new(py, &[]))?;
                 }
             }
-            d.set_item("error", format!("{:#}", anyhow::Error::from(e)))?;
+            d.set_item("error", ftauv::io::error_chain::chain(&e))?;
         }
     }
     Ok(d)

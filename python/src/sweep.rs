@@ -35,15 +35,15 @@ fn job_err(e: JobError) -> PyErr {
 }
 
 fn open(spec: &Path) -> PyResult<Sweep> {
-    Sweep::open(spec).map_err(|e| value_error(format!("{:#}", anyhow::Error::from(e))))
+    Sweep::open(spec).map_err(|e| value_error(ftauv::io::error_chain::chain(&e)))
 }
 
 /// The sweep of the spec file `spec`, set up: `name`, `draws`, `schemes`, `plant` and
 /// `source` (JSON of the spec's and scenario's text, for workers).
 #[pyfunction]
 pub fn sweep_info<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, PyDict>> {
-    let source = Source::read(&spec).map_err(|e| value_error(format!("{:#}", anyhow::Error::from(e))))?;
-    let sw = py.detach(|| Sweep::from_source(&source)).map_err(|e| value_error(format!("{:#}", anyhow::Error::from(e))))?;
+    let source = Source::read(&spec).map_err(|e| value_error(ftauv::io::error_chain::chain(&e)))?;
+    let sw = py.detach(|| Sweep::from_source(&source)).map_err(|e| value_error(ftauv::io::error_chain::chain(&e)))?;
     let d = PyDict::new(py);
     d.set_item("name", &sw.spec.name)?;
     d.set_item("draws", sw.spec.draws)?;
@@ -155,7 +155,7 @@ pub fn sweep_shard<'py>(
     let source: Source = serde_json::from_str(source).map_err(|e| value_error(format!("sweep source: {e}")))?;
     let never = AtomicBool::new(false);
     let r = py.detach(|| {
-        let sw = Sweep::from_source(&source).map_err(|e| value_error(format!("{:#}", anyhow::Error::from(e))))?;
+        let sw = Sweep::from_source(&source).map_err(|e| value_error(ftauv::io::error_chain::chain(&e)))?;
         job::shard_rows(&sw, shard, threads, &never).map_err(job_err)
     })?;
     let (json, rows) = r.ok_or_else(|| PyRuntimeError::new_err("the shard stopped before it finished"))?;

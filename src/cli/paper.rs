@@ -3,7 +3,6 @@
 //! paper's limits and at a feasible limit — as a report directory (`report.md`, Figs. 2-14 in PNG
 //! and SVG per case, each run's files).
 
-use ftauv::sim::scheme_name::builtin;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -99,7 +98,7 @@ fn thrusters(a: &PaperArgs, model: &Path, dir: OutDir) -> Result<(OutDir, Vec<ft
     let text = serde_json::to_string_pretty(&json).map_err(|e| Failure::Runtime(e.into()))? + "\n";
     dir.put_bytes("thrusters/thrusters.json", text.as_bytes()).map_err(Failure::runtime)?;
     if let Some(o) = outcomes.iter().find(|o| {
-        o.spec.scheme.name() == builtin::FT_OUTPUT && o.spec.scenario.name == thruster_report::scenario_name("thrusters-current")
+        o.spec.scheme == SchemeName::FT_OUTPUT && o.spec.scenario.name == thruster_report::scenario_name("thrusters-current")
     }) {
         let title = format!("thrust of every thruster, ft-output, thrusters-current, {} plant", plant.name());
         for ext in ["png", "svg"] {

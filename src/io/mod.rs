@@ -1,6 +1,6 @@
 //! Input and output discipline: strictly parsed, capped input files; locked, atomically written output directories; the console; provenance.
 
-pub(crate) mod error_chain;
+pub mod error_chain;
 pub mod input;
 pub mod output;
 pub mod provenance;

@@ -33,14 +33,14 @@ pub enum PlantKind {
 
 impl Choice for PlantKind {
     const CHOICES: &'static [(Self, &'static str, &'static str)] = &[
-        (PlantKind::Analytic, "analytic", "Pure-Rust RK4 integration of (24)-(25)"),
-        (PlantKind::Mujoco, "mujoco", "MuJoCo 2.2's rigid-body step with the Rust hydrodynamics plugin"),
+        (PlantKind::Analytic, PlantKind::Analytic.name(), "Pure-Rust RK4 integration of (24)-(25)"),
+        (PlantKind::Mujoco, PlantKind::Mujoco.name(), "MuJoCo 2.2's rigid-body step with the Rust hydrodynamics plugin"),
     ];
 }
 
 impl PlantKind {
     /// Output name.
-    pub fn name(&self) -> &'static str {
+    pub const fn name(&self) -> &'static str {
         match self {
             PlantKind::Analytic => "analytic",
             PlantKind::Mujoco => "mujoco",

@@ -116,6 +116,14 @@ fn book_pages() -> Vec<std::path::PathBuf> {
     pages
 }
 
+/// The book's pages and the README, in a fixed order.
+fn book_and_readme() -> Vec<std::path::PathBuf> {
+    let mut pages = book_pages();
+    pages.push(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"));
+    pages.sort();
+    pages
+}
+
 #[test]
 fn every_page_of_the_book_is_in_its_summary() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/src");
@@ -168,11 +176,8 @@ enum Shown {
 /// Spans with a placeholder (`<...>`, `...`) are mentions too.
 fn shown_commands() -> Vec<(String, Shown, Vec<String>)> {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut pages = book_pages();
-    pages.push(root.join("README.md"));
-    pages.sort();
     let mut found = vec![];
-    for page in pages {
+    for page in book_and_readme() {
         let text = std::fs::read_to_string(&page).unwrap();
         let rel = page.strip_prefix(root).unwrap().display().to_string();
         let mut lines: Vec<(Shown, String)> = vec![];
@@ -300,11 +305,9 @@ fn every_file_the_docs_name_exists() {
     // or the book is there: a file moved without its docs fails here
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let tops = ["src/", "tests/", "examples/", "scripts/", "benches/", "models/", "vehicles/", "scenarios/", "sweeps/", "python/", "docs/"];
-    let mut pages = book_pages();
-    pages.push(root.join("README.md"));
     let mut missing = vec![];
     let mut seen = 0;
-    for page in pages {
+    for page in book_and_readme() {
         let text = std::fs::read_to_string(&page).unwrap();
         let b = text.as_bytes();
         for top in tops {

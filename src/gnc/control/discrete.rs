@@ -49,14 +49,14 @@ pub enum Discretization {
 
 impl Choice for Discretization {
     const CHOICES: &'static [(Self, &'static str, &'static str)] = &[
-        (Discretization::Implicit, "implicit", "Backward Euler of the closed loop (chattering-free); the default"),
-        (Discretization::Explicit, "explicit", "The continuous law evaluated at the sample (what the paper's formulas give)"),
+        (Discretization::Implicit, Discretization::Implicit.name(), "Backward Euler of the closed loop (chattering-free); the default"),
+        (Discretization::Explicit, Discretization::Explicit.name(), "The continuous law evaluated at the sample (what the paper's formulas give)"),
     ];
 }
 
 impl Discretization {
     /// Name in files and on the command line.
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Discretization::Implicit => "implicit",
             Discretization::Explicit => "explicit",

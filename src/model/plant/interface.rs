@@ -21,14 +21,14 @@ pub enum Coupling {
 
 impl Choice for Coupling {
     const CHOICES: &'static [(Self, &'static str, &'static str)] = &[
-        (Coupling::Xfrc, "xfrc", "Through `xfrc_applied`, once per step (zero-order hold)"),
-        (Coupling::Callback, "callback", "Through the passive-force callback, at every RK4 stage, with exact added mass"),
+        (Coupling::Xfrc, Coupling::Xfrc.name(), "Through `xfrc_applied`, once per step (zero-order hold)"),
+        (Coupling::Callback, Coupling::Callback.name(), "Through the passive-force callback, at every RK4 stage, with exact added mass"),
     ];
 }
 
 impl Coupling {
     /// Output name.
-    pub fn name(&self) -> &'static str {
+    pub const fn name(&self) -> &'static str {
         match self {
             Coupling::Xfrc => "xfrc",
             Coupling::Callback => "callback",

@@ -33,7 +33,7 @@ pub mod plant;
 
 pub use crate::base::simd::{F4, LANES};
 
-use crate::sim::scheme_name::builtin;
+use crate::sim::scheme_name::SchemeName;
 use crate::gnc::control::Discretization;
 use crate::sim::experiment::{PlantKind, RunSpec};
 use crate::sim::scenario::{ControlTiming, Scenario};
@@ -50,7 +50,7 @@ pub struct BatchKey {
 pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
     let sc = &spec.scenario;
     let eligible = spec.plant.kind == PlantKind::Analytic
-        && spec.scheme.name() == builtin::FT_OUTPUT
+        && spec.scheme == SchemeName::FT_OUTPUT
         && spec.thrusters.is_none()
         && sc.current.is_none()
         && sc.sensors.is_ideal()
