@@ -86,7 +86,7 @@ fn sensors(c: &mut Criterion) {
 #[cfg(feature = "mujoco")]
 fn thrusters(c: &mut Criterion) {
     use ftauv::gnc::actuation::{AllocationMethod, Allocator, MAX_THRUSTERS, Priority, ThrusterBank, ThrusterModel, from_mjcf};
-    let layout = from_mjcf::load(std::path::Path::new("models/kambara-thrusters.xml")).unwrap();
+    let layout = from_mjcf::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../models/kambara-thrusters.xml"))).unwrap();
     let reachable = Wrench::new(Vector3::new(600.0, -300.0, 150.0), Vector3::new(60.0, -40.0, 30.0));
     let beyond = Wrench::new(Vector3::new(1500.0, -1300.0, 1200.0), Vector3::new(300.0, -250.0, 220.0));
     for (m, mname) in [(AllocationMethod::Qp, "qp"), (AllocationMethod::PseudoInverse, "pseudo-inverse")] {
@@ -177,7 +177,7 @@ fn whole_scenario(c: &mut Criterion) {
     let model = ftauv::sim::experiment::PlantSetup::new(
         ftauv::sim::experiment::PlantKind::Analytic,
         ftauv::model::plant::Coupling::Callback,
-        Some(std::path::Path::new("models/kambara-thrusters.xml")),
+        Some(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../models/kambara-thrusters.xml"))),
     )
     .unwrap();
     #[cfg(feature = "mujoco")]
@@ -231,7 +231,7 @@ position_m = [0.5, 0.5, 0.5]
 "#;
     let disturbed = format!("{text}[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]\n");
     for (name, text) in [("", text.to_string()), (", disturbed", disturbed)] {
-        let sw = ftauv::studies::sweep::Sweep::new(ftauv::io::input::parse_toml(&text).unwrap(), std::path::Path::new(".")).unwrap();
+        let sw = ftauv::studies::sweep::Sweep::new(ftauv::studies::sweep::SweepSpec::from_toml(&text).unwrap(), std::path::Path::new(".")).unwrap();
         let ids = sw.ids(None);
         let block = 4 * rayon::current_num_threads();
         g.throughput(Throughput::Elements(block as u64));

@@ -16,7 +16,7 @@ use ftauv::model::vehicle::VehicleParams;
 use ftauv::base::wrench::Wrench;
 use nalgebra::Vector3;
 
-const MODEL: &str = "models/kambara.xml";
+const MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/kambara.xml");
 
 /// A constant thrust plus the paper's disturbance, evaluated wherever the plant asks.
 struct Input;

@@ -136,7 +136,7 @@ impl Vehicle {
     /// Parse and check vehicle TOML text.
     #[staticmethod]
     fn from_toml(text: &str) -> PyResult<Self> {
-        let f: VehicleFile = ftauv::io::input::parse_toml(text).map_err(|e| value_error(e.0))?;
+        let f = VehicleFile::from_toml(text).map_err(|e| value_error(e.0))?;
         check(&f).map_err(value_error)?;
         Ok(Vehicle { inner: f })
     }

@@ -31,7 +31,7 @@ angular_velocity_radps = [0.05, 0.05, 0.05]
 {extra}
 "#
     );
-    Sweep::new(ftauv::io::input::parse_toml(&text).unwrap(), std::path::Path::new(".")).unwrap()
+    Sweep::new(ftauv::studies::sweep::SweepSpec::from_toml(&text).unwrap(), std::path::Path::new(".")).unwrap()
 }
 
 /// The metrics as text: `Debug` prints every `f64` so that it reads back to the same bits.
@@ -96,7 +96,7 @@ discretization = "explicit"
 distribution = "normal"
 relative = 0.1
 "#;
-    let mut sw = Sweep::new(ftauv::io::input::parse_toml(text).unwrap(), std::path::Path::new(".")).unwrap();
+    let mut sw = Sweep::new(ftauv::studies::sweep::SweepSpec::from_toml(text).unwrap(), std::path::Path::new(".")).unwrap();
     sw.base.limits.mode = ftauv::gnc::control::SaturationMode::Norm;
     let specs: Vec<RunSpec> = (0..4)
         .map(|i| {

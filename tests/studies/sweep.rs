@@ -59,7 +59,7 @@ fn write_spec(dir: &Path, text: &str) -> PathBuf {
 }
 
 fn sweep_in(dir: &Path, text: &str) -> Sweep {
-    Sweep::new(ftauv::io::input::parse_toml::<SweepSpec>(text).unwrap(), dir).unwrap()
+    Sweep::new(SweepSpec::from_toml(text).unwrap(), dir).unwrap()
 }
 
 const TWO: &str = r#""ft-output", "backstepping""#;
@@ -198,7 +198,7 @@ fn a_draw_re_runs_from_its_scenario_and_gives_its_row() {
         }
     }
     // and the drawn values are the scenario's: the initial position, the disturbance
-    let sc: Scenario = ftauv::io::input::parse_toml(&String::from_utf8(std::fs::read(&toml).unwrap()).unwrap()).unwrap();
+    let sc = Scenario::from_toml(&String::from_utf8(std::fs::read(&toml).unwrap()).unwrap()).unwrap();
     assert_eq!(col("r0_x").parse::<f64>().unwrap(), sc.initial.r[0]);
     assert_eq!(col("disturbance_phase_s").parse::<f64>().unwrap(), sc.disturbance.phase_s);
     assert_eq!(

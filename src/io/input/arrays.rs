@@ -3,7 +3,7 @@
 //! serde's own `[T; N]` reads the first `N` elements of a longer array and ignores the rest, so
 //! `r = [1, 2, 3, 4]` would run as `[1, 2, 3]`. Every fixed-length field of a scenario or an
 //! initial-state file is read with [`exact`] instead: too few or too many elements is an error
-//! ("invalid length 4, expected exactly 3 numbers"), which [`super::toml_doc::parse_toml`] prefixes with the
+//! ("invalid length 4, expected exactly 3 numbers"), which `parse_toml` (`super::toml_doc`) prefixes with the
 //! field's path.
 
 use std::fmt;

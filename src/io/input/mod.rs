@@ -11,4 +11,5 @@ pub(crate) mod toml_doc;
 
 pub use echo::{num, shown};
 pub use files::{InputError, MAX_CSV_BYTES, MAX_CSV_LINE, MAX_MODEL_BYTES, MAX_TOML_BYTES, check_file, read_capped};
-pub use toml_doc::{TomlError, parse_toml};
+pub use toml_doc::TomlError;
+pub(crate) use toml_doc::parse_toml;

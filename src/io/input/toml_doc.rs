@@ -25,7 +25,7 @@ impl TomlError {
 }
 
 /// Parse `text` as a `T`; on error, one line that starts with the field's path.
-pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, TomlError> {
+pub(crate) fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, TomlError> {
     let de = toml::Deserializer::new(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();

@@ -80,6 +80,12 @@ fn v3(a: &[f64; 3]) -> Vector3<f64> {
 }
 
 impl VehicleFile {
+    /// Parse a vehicle file's TOML text (not yet validated); the error names the field. One
+    /// instance of the deserialiser, in the library, for every caller.
+    pub fn from_toml(text: &str) -> Result<Self, crate::io::input::TomlError> {
+        crate::io::input::parse_toml(text)
+    }
+
     /// The file of parameters `p`, named `name`, from `source` (the inverse of
     /// [`VehicleFile::params`]).
     pub fn of(name: &str, source: &str, p: &VehicleParams) -> Self {
@@ -130,8 +136,7 @@ impl VehicleParams {
     pub fn from_file(path: &Path) -> Result<Self, VehicleError> {
         let shown = path.display().to_string();
         let text = crate::io::input::files::read_text(path, crate::io::input::MAX_TOML_BYTES, "vehicle file")?;
-        let f: VehicleFile =
-            crate::io::input::parse_toml(&text).map_err(|error| VehicleError::Parse { path: shown.clone(), error })?;
+        let f = VehicleFile::from_toml(&text).map_err(|error| VehicleError::Parse { path: shown.clone(), error })?;
         let p = f.params();
         f.validate().map_err(|error| VehicleError::Invalid { path: shown, error })?;
         Ok(p)
