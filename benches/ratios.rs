@@ -18,6 +18,10 @@
 //! produced it.
 
 use std::path::{Path, PathBuf};
+
+use ftauv::gnc::control::Discretization;
+use ftauv::studies::sweep::SweepSpec;
+use ftauv::studies::sweep::spec::{ContinuousWord, ControlRate};
 use std::process::Command;
 use std::time::Instant;
 
@@ -32,15 +36,16 @@ const CASES: [(&str, &[&str]); 7] = [
     ("backstepping, continuous", &["--scheme", "backstepping"]),
 ];
 
-/// A sweep case: a name, the scheme, and the spec's `control` and `discretization` lines.
-const SWEEPS: [(&str, &str, &str); 7] = [
-    ("sweep: ft-output, 1 kHz, explicit (lanes)", "ft-output", "control = 1000.0\ndiscretization = \"explicit\""),
-    ("sweep: ft-output, 1 kHz, implicit", "ft-output", "control = 1000.0\ndiscretization = \"implicit\""),
-    ("sweep: ft-output, continuous", "ft-output", "control = \"continuous\""),
-    ("sweep: ft-state, 1 kHz, implicit", "ft-state", "control = 1000.0\ndiscretization = \"implicit\""),
-    ("sweep: backstepping, 1 kHz", "backstepping", "control = 1000.0"),
-    ("sweep: pid, 1 kHz", "pid", "control = 1000.0"),
-    ("sweep: backstepping, continuous", "backstepping", "control = \"continuous\""),
+/// A sweep case: a name, the scheme, its control rate (Hz; `None`: continuous) and, for a
+/// sampled finite-time law, the discretisation.
+const SWEEPS: [(&str, &str, Option<f64>, Option<Discretization>); 7] = [
+    ("sweep: ft-output, 1 kHz, explicit (lanes)", "ft-output", Some(1000.0), Some(Discretization::Explicit)),
+    ("sweep: ft-output, 1 kHz, implicit", "ft-output", Some(1000.0), Some(Discretization::Implicit)),
+    ("sweep: ft-output, continuous", "ft-output", None, None),
+    ("sweep: ft-state, 1 kHz, implicit", "ft-state", Some(1000.0), Some(Discretization::Implicit)),
+    ("sweep: backstepping, 1 kHz", "backstepping", Some(1000.0), None),
+    ("sweep: pid, 1 kHz", "pid", Some(1000.0), None),
+    ("sweep: backstepping, continuous", "backstepping", None, None),
 ];
 
 /// Worker threads of the sweep cases (the machines this is measured on have 2 cores).
@@ -70,45 +75,27 @@ fn c_seconds(exe: &Path) -> f64 {
     ns * 1e-9 * STEPS as f64
 }
 
-/// Seconds of one whole `ftauv run` process of the case.
-fn ftauv_seconds(args: &[&str], out: &Path) -> f64 {
-    let t0 = Instant::now();
-    let o = Command::new(env!("CARGO_BIN_EXE_ftauv"))
-        .arg("run")
-        .args(args)
-        .args(["--limit-force", "1000", "--decimation", "100", "--duration", "100", "--dt", "0.001", "--out"])
-        .arg(out)
-        .output()
-        .expect("ftauv runs");
-    let s = t0.elapsed().as_secs_f64();
-    assert!(o.status.success(), "ftauv run {args:?}: {}", String::from_utf8_lossy(&o.stderr));
-    s
+/// The spec of a sweep case: `sweeps/paper-robustness.toml` (the default sweep's draws and
+/// distributions) with one scheme, `draws` draws, the case's control and no analysis.
+fn sweep_spec(scheme: &str, control: Option<f64>, discretization: Option<Discretization>, draws: usize) -> String {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/paper-robustness.toml");
+    let mut spec = SweepSpec::from_toml(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    spec.name = "ratios".into();
+    spec.schemes = vec![scheme.into()];
+    spec.draws = draws;
+    spec.base.control = Some(control.map_or(ControlRate::Word(ContinuousWord::Continuous), ControlRate::Hz));
+    spec.base.discretization = discretization;
+    spec.analysis = None;
+    toml::to_string(&spec).unwrap()
 }
 
-/// The spec of a sweep case: the default sweep's distributions, one scheme, `draws` draws.
-fn sweep_spec(scheme: &str, control: &str, draws: usize) -> String {
-    format!(
-        "name = \"ratios\"\nscenario = \"paper\"\nschemes = [\"{scheme}\"]\nplant = \"analytic\"\ndraws = {draws}\nseed = 1\n\n\
-         [base]\nduration_s = 100.0\n{control}\nlimit_force_n = 1000.0\n\n\
-         [parameters]\ndistribution = \"uniform\"\nrelative = 0.03\n\n\
-         [initial]\nposition_m = [0.5, 0.5, 0.5]\nattitude_deg = [10.0, 10.0, 20.0]\nvelocity_mps = [0.1, 0.1, 0.1]\nangular_velocity_radps = [0.05, 0.05, 0.05]\n\n\
-         [disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]\n"
-    )
-}
-
-/// Seconds of one whole `ftauv sweep` process of `spec` on `SWEEP_THREADS` threads.
-fn sweep_seconds(spec: &Path, out: &Path) -> f64 {
-    let _ = std::fs::remove_dir_all(out);
+/// Seconds of one whole `ftauv` process with `args`.
+fn ftauv_seconds<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> f64 {
     let t0 = Instant::now();
-    let o = Command::new(env!("CARGO_BIN_EXE_ftauv"))
-        .args(["sweep", "--threads", &SWEEP_THREADS.to_string(), "--spec"])
-        .arg(spec)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .expect("ftauv runs");
+    let o = Command::new(env!("CARGO_BIN_EXE_ftauv")).args(args).output().expect("ftauv runs");
     let s = t0.elapsed().as_secs_f64();
-    assert!(o.status.success(), "ftauv sweep {}: {}", spec.display(), String::from_utf8_lossy(&o.stderr));
+    let shown: Vec<_> = args.iter().map(|a| a.as_ref().to_string_lossy()).collect();
+    assert!(o.status.success(), "ftauv {}: {}", shown.join(" "), String::from_utf8_lossy(&o.stderr));
     s
 }
 
@@ -130,9 +117,9 @@ fn main() {
     let filter: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
     let pairs: usize = std::env::var("FTAUV_RATIO_PAIRS").ok().and_then(|s| s.parse().ok()).unwrap_or(5).max(1);
     let draws: usize = std::env::var("FTAUV_RATIO_DRAWS").ok().and_then(|s| s.parse().ok()).unwrap_or(40).max(1);
-    let tmp = std::env::temp_dir().join(format!("ftauv-ratios-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
-    let exe = c_reference(&tmp);
+    let tmp = tempfile::tempdir().expect("a temporary directory");
+    let tmp = tmp.path();
+    let exe = c_reference(tmp);
     println!(
         "whole `ftauv run`, or one run per core of a {draws}-draw `ftauv sweep` on {SWEEP_THREADS} threads, / C plant-only reference, same 1e5 steps, median of {pairs} alternated pairs ({})",
         cpu()
@@ -140,20 +127,29 @@ fn main() {
     println!("{:<46} {:>8} {:>17} {:>10} {:>10}", "case", "ratio", "range", "run (ms)", "runs/min/core");
     let picked = |n: &str| filter.is_empty() || filter.iter().any(|f| n.contains(f.as_str()));
     let mut rows = vec![];
-    // each case: its name, what it ran, and one measurement: the seconds of one run (for a
-    // sweep, of one run per core: the process's wall time x threads / draws)
-    let mut cases: Vec<(String, serde_json::Value, Box<dyn Fn(&Path) -> f64>)> = vec![];
+    // each case: its name, what it ran, the `ftauv` process's arguments, and the share of its
+    // wall time that is one run's cost on one core (1 for a run; threads / draws for a sweep)
+    let mut cases: Vec<(String, serde_json::Value, Vec<String>, f64)> = vec![];
     for (name, args) in CASES.iter().filter(|(n, _)| picked(n)) {
-        cases.push((name.to_string(), serde_json::json!({ "run": args }), Box::new(move |out: &Path| ftauv_seconds(args, out))));
+        let common = ["--limit-force", "1000", "--decimation", "100", "--duration", "100", "--dt", "0.001"];
+        let argv = ["run"].iter().chain(args.iter()).chain(common.iter()).map(|a| a.to_string()).collect();
+        cases.push((name.to_string(), serde_json::json!({ "run": args }), argv, 1.0));
     }
-    for (name, scheme, control) in SWEEPS.iter().filter(|(n, _, _)| picked(n)) {
+    for (name, scheme, control, discretization) in SWEEPS.iter().filter(|c| picked(c.0)) {
         let spec = tmp.join(format!("sweep-{}.toml", cases.len()));
-        let text = sweep_spec(scheme, control, draws);
+        let text = sweep_spec(scheme, *control, *discretization, draws);
         std::fs::write(&spec, &text).unwrap();
-        let per_run = move |out: &Path| sweep_seconds(&spec, out) * SWEEP_THREADS as f64 / draws as f64;
-        cases.push((name.to_string(), serde_json::json!({ "sweep_spec": text, "threads": SWEEP_THREADS }), Box::new(per_run)));
+        let argv = ["sweep", "--threads", &SWEEP_THREADS.to_string(), "--spec", &spec.display().to_string()].map(String::from).to_vec();
+        let what = serde_json::json!({ "sweep_spec": text, "threads": SWEEP_THREADS });
+        cases.push((name.to_string(), what, argv, SWEEP_THREADS as f64 / draws as f64));
     }
-    for (name, what, measure) in &cases {
+    for (name, what, argv, share) in &cases {
+        let measure = |out: &Path| {
+            let _ = std::fs::remove_dir_all(out);
+            let mut a = argv.clone();
+            a.extend(["--out".to_string(), out.display().to_string()]);
+            ftauv_seconds(&a) * share
+        };
         let (mut ratios, mut walls, mut cs) = (vec![], vec![], vec![]);
         // one warm-up of each (page cache, the binary's first start)
         let _ = (c_seconds(&exe), measure(&tmp.join("warm")));
@@ -178,7 +174,6 @@ fn main() {
             "ratios": ratios, "run_s_median": w, "c_reference_s_median": c, "runs_per_min": 60.0 / w,
         }));
     }
-    let _ = std::fs::remove_dir_all(&tmp);
     let report = serde_json::json!({
         "what": "whole `ftauv run` processes of the 100 s paper scenario (1e5 steps, 1000 N, --decimation 100), and the per-core cost of one such run in whole `ftauv sweep` processes on 2 threads (wall x threads / draws), over the plain C plant-only reference (benches/c_reference/fossen_rk4.c, gcc -O2) for the same steps, alternated pairs, median",
         "pairs": pairs,

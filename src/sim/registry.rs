@@ -8,7 +8,6 @@
 
 use std::sync::{Arc, OnceLock, RwLock};
 
-
 use crate::gnc::scheme::{Scheme, UnknownScheme};
 use crate::model::vehicle::VehicleParams;
 use crate::sim::scenario::Scenario;

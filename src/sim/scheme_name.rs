@@ -35,19 +35,19 @@ impl SchemeName {
         SchemeName(Cow::Owned(name.into()))
     }
 
-    /// `ft-output`: observer (42) + (46), (47), the paper's scheme.
+    /// [`builtin::FT_OUTPUT`], the paper's scheme.
     pub const FT_OUTPUT: SchemeName = SchemeName(Cow::Borrowed(builtin::FT_OUTPUT));
-    /// `ft-state`: (35), (39) on the measured state.
+    /// [`builtin::FT_STATE`].
     pub const FT_STATE: SchemeName = SchemeName(Cow::Borrowed(builtin::FT_STATE));
-    /// `backstepping`: observer (50) + (48), (49), the paper's baseline.
+    /// [`builtin::BACKSTEPPING`], the paper's baseline.
     pub const BACKSTEPPING: SchemeName = SchemeName(Cow::Borrowed(builtin::BACKSTEPPING));
-    /// `ft-observer-backstepping`: observer (42) + (48), (49).
+    /// [`builtin::FT_OBSERVER_BACKSTEPPING`].
     pub const FT_OBSERVER_BACKSTEPPING: SchemeName = SchemeName(Cow::Borrowed(builtin::FT_OBSERVER_BACKSTEPPING));
-    /// `passive-observer-ft`: observer (50) + (46), (47).
+    /// [`builtin::PASSIVE_OBSERVER_FT`].
     pub const PASSIVE_OBSERVER_FT: SchemeName = SchemeName(Cow::Borrowed(builtin::PASSIVE_OBSERVER_FT));
-    /// `pid`: the PID baseline on the measured state (not from the paper).
+    /// [`builtin::PID`] (not from the paper).
     pub const PID: SchemeName = SchemeName(Cow::Borrowed(builtin::PID));
-    /// `ft-state-differentiated`: (35), (39) with `v` differentiated from the measured position.
+    /// [`builtin::FT_STATE_DIFFERENTIATED`].
     pub(crate) const FT_STATE_DIFFERENTIATED: SchemeName = SchemeName(Cow::Borrowed(builtin::FT_STATE_DIFFERENTIATED));
 
     /// The six schemes the studies compare: every built-in but `ft-state-differentiated`.

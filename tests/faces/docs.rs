@@ -271,19 +271,18 @@ fn the_quick_commands_the_docs_show_run() {
     // the quick whole command lines, run for real (outputs into a temporary directory): single
     // runs and the scenario printer; the rest (the main job, the paper, compare, sweeps of
     // thousands of draws, renders) are run by their own tests with shorter settings
-    let tmp = std::env::temp_dir().join(format!("ftauv-docs-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
     let quick = |argv: &[String]| matches!(argv.first().map(String::as_str), Some("run" | "scenario" | "schemes"));
     let mut ran = 0;
     for (page, _, argv) in shown_commands().iter().filter(|(_, how, a)| *how == Shown::Line && quick(a)) {
         let mut argv = argv.clone();
         if let Some(k) = argv.iter().position(|a| a == "--out") {
-            argv[k + 1] = tmp.join(format!("{ran}")).display().to_string();
+            argv[k + 1] = tmp.path().join(format!("{ran}")).display().to_string();
         }
         let o = Command::new(env!("CARGO_BIN_EXE_ftauv")).args(&argv).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap();
         assert!(o.status.success(), "{page}: ftauv {}\n{}", argv.join(" "), String::from_utf8_lossy(&o.stderr));
         ran += 1;
     }
-    let _ = std::fs::remove_dir_all(&tmp);
     assert!(ran >= 3, "only {ran} quick commands found");
 }
 

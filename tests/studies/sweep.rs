@@ -993,10 +993,8 @@ fn a_resume_writes_the_logs_of_kept_draws_again_and_checks_their_rows() {
 /// model) in `d`, with `extra` lines: its path.
 fn bluerov2_spec(d: &std::path::Path, extra: &str) -> std::path::PathBuf {
     let scenario = std::fs::canonicalize("scenarios/bluerov2-heavy.toml").unwrap();
-    let spec = d.join("s.toml");
     let head = format!("name = \"b2\"\nscenario = \"{}\"\nschemes = [\"ft-output\"]\ndraws = 2\nseed = 1\n", scenario.display());
-    std::fs::write(&spec, head + extra).unwrap();
-    spec
+    write_spec(d, &(head + extra))
 }
 
 /// A sweep of a scenario that names its vehicle flies that vehicle (the BlueROV2's 50 N limit

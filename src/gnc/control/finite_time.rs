@@ -84,8 +84,7 @@ impl FtTranslational {
             }
         };
         // + D1(v) v + g1(q): the model terms enter with the opposite of their right-hand-side sign
-        let tau1 = feedback - coupling - model.damping.force - model.restoring.force + rt * des.z2d_dot;
-        tau1
+        feedback - coupling - model.damping.force - model.restoring.force + rt * des.z2d_dot
     }
 }
 
@@ -141,9 +140,8 @@ impl FtRotational {
                 p.m2.component_mul(&Vector3::from_fn(|i, _| fb.implicit_rate(e_w[i], s * des.e_q.eps[i], m, h)))
             }
         };
-        let tau2 = feedback - m1v.cross(v) - m2w.cross(w) - model.damping.moment - model.restoring.moment
-            + p.m2.component_mul(&des.omega_d_dot);
-        tau2
+        feedback - m1v.cross(v) - m2w.cross(w) - model.damping.moment - model.restoring.moment
+            + p.m2.component_mul(&des.omega_d_dot)
     }
 }
 
