@@ -41,9 +41,7 @@
 //! ([`crate::base::math::sig_v`], the observer's `sig_pair`) or on one `f64` ([`pow_pos`]), and every
 //! lane of each gives the same bits.
 
-use std::sync::OnceLock;
-
-use crate::base::simd::{F4, Real};
+use crate::base::simd::{F4, Real, arch};
 
 
 impl Real for f64 {
@@ -200,12 +198,6 @@ pub(crate) fn pow_lanes<T: Real>(x: T, a: f64) -> T {
     let r = exp2d(yhi, ylo);
     // inf and NaN pass through (the split reads inf as 2^1024, NaN as a number)
     T::select_lt(x, T::splat(f64::INFINITY), r, x)
-}
-
-/// The CPU's SIMD level, detected once.
-fn arch() -> pulp::Arch {
-    static ARCH: OnceLock<pulp::Arch> = OnceLock::new();
-    *ARCH.get_or_init(pulp::Arch::new)
 }
 
 /// [`pow_lanes`] of one value or four, as pulp's unit of dispatch (compiled once per SIMD

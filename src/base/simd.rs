@@ -42,6 +42,13 @@ pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     fn gather(table: &[f64], i: Self::Bits) -> Self;
 }
 
+/// The CPU's SIMD level, detected once (`pulp`): code run through its `dispatch` is compiled
+/// for that level (AVX2 and FMA where the CPU has them), with the same bits at every level.
+pub(crate) fn arch() -> pulp::Arch {
+    static ARCH: std::sync::OnceLock<pulp::Arch> = std::sync::OnceLock::new();
+    *ARCH.get_or_init(pulp::Arch::new)
+}
+
 /// The number of lanes.
 pub const LANES: usize = 4;
 
@@ -260,7 +267,11 @@ mod tests {
         for (i, v) in vs.iter().enumerate() {
             let want = a * v.cross(&v.component_mul(v)) / 3.0 + v * v.dot(v);
             for r in 0..3 {
-                assert_eq!(out[r].lane(i).to_bits(), want[r].to_bits(), "lane {i}, row {r}");
+                // the same bits, or NaN in both: IEEE 754 leaves a NaN's sign and payload to the
+                // implementation (x86's scalar and SIMD instructions and LLVM's constant folding
+                // give different ones), and nothing reads them (1e300 in lane 3 gives inf - inf)
+                let (got, want) = (out[r].lane(i), want[r]);
+                assert!(got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()), "lane {i}, row {r}: {got:e} against {want:e}");
             }
         }
     }

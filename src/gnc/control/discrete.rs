@@ -33,8 +33,13 @@
 
 use serde::{Deserialize, Serialize};
 
+use nalgebra::Vector3;
+
 use crate::base::choice::Choice;
-use crate::base::math::{pow_pos, sig};
+#[cfg(test)]
+use crate::base::math::sig;
+use crate::base::power::pow_lanes;
+use crate::base::simd::{F4, LANES, arch};
 
 /// How a sampled controller computes its finite-time feedback.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -88,8 +93,8 @@ impl Feedback {
         -self.k * sig(sig(x, self.inv_p) + self.c * y, self.q)
     }
 
-    /// The rate `(x+ - x)/h` of its backward-Euler step over `h > 0`, with `y_dot = m x`
-    /// (`m >= 0`), i.e. with `x+` the root of
+    /// The rates `(x+ - x)/h` of the backward-Euler steps over `h > 0` of up to four axes at
+    /// once, one per lane of `x` and `y`, with `y_dot = m x` (`m >= 0`), i.e. with `x+` the root of
     /// ```text
     ///   F(x+) = x+ - x + h k sig^q(sig^(1/p)(x+) + c (y + h m x+)) = 0.
     /// ```
@@ -97,8 +102,46 @@ impl Feedback {
     /// and the zero of the argument of `sig^q`, and is found by Newton's method safeguarded by
     /// bisection on that bracket, to `1e-13 max(|x|, |x - x+|)` (at most 100 iterations; about 7 in
     /// practice).
-    pub(crate) fn implicit_rate(&self, x: f64, y: f64, m: f64, h: f64) -> f64 {
-        let Feedback { k, q, inv_p, c } = *self;
+    ///
+    /// The lanes iterate together: the powers of every lane in one [`pow_lanes`] of four (the
+    /// dear part: two per iteration), the bracket and the stopping test lane by lane, a lane that
+    /// has stopped left as it is while the others go on. Each lane does the operations one axis
+    /// alone would, in the same order: the same bits as solving the axes one at a time.
+    pub(crate) fn implicit_rates(&self, x: F4, y: F4, m: f64, h: f64) -> F4 {
+        arch().dispatch(Implicit { fb: *self, x, y, m, h })
+    }
+
+    /// [`Feedback::implicit_rates`] of the three axes of a vector (the fourth lane repeats the
+    /// third, as in [`crate::base::math::sig_v`]).
+    pub(crate) fn implicit_rate_v(&self, x: &Vector3<f64>, y: &Vector3<f64>, m: f64, h: f64) -> Vector3<f64> {
+        let r = self.implicit_rates(F4([x.x, x.y, x.z, x.z]), F4([y.x, y.y, y.z, y.z]), m, h);
+        Vector3::new(r.0[0], r.0[1], r.0[2])
+    }
+
+    /// [`Feedback::implicit_rates`] of one axis.
+    #[cfg(test)]
+    fn implicit_rate(&self, x: f64, y: f64, m: f64, h: f64) -> f64 {
+        self.implicit_rates(F4::splat(x), F4::splat(y), m, h).0[0]
+    }
+}
+
+/// One call of [`Feedback::implicit_rates`], as pulp's unit of dispatch: compiled for the CPU's
+/// SIMD level, with the powers inline.
+struct Implicit {
+    fb: Feedback,
+    x: F4,
+    y: F4,
+    m: f64,
+    h: f64,
+}
+
+impl pulp::WithSimd for Implicit {
+    type Output = F4;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> F4 {
+        let Implicit { fb: Feedback { k, q, inv_p, c }, x, y, m, h } = self;
+        let sp = F4::splat;
         // Solved for w = x - x+ = h k sig^q(arg(x+)) rather than x+: with arg(b) =
         // sig^(1/p)(b) + c (y + h m b), the root is the zero of
         //   G(w) = arg(x - w) - sig^(1/q)(w / (h k)),
@@ -107,49 +150,75 @@ impl Feedback {
         // Newton on F converge only linearly.
         let hk = h * k;
         let inv_q = 1.0 / q;
+        // sig^a of each lane, as crate::base::math::sig
+        let sig4 = |v: F4, a: f64| {
+            let p = pow_lanes(v.abs(), a);
+            F4::from_fn(|i| if v.0[i] == 0.0 { 0.0 } else { v.0[i].signum() * p.0[i] })
+        };
         // G(w) and G'(w) = -(|x - w|^(1/p - 1)/p + c h m) - |w/(h k)|^(1/q - 1) / (q h k), from
-        // one power per term (|a|^(r-1) = |a|^r / |a|)
-        let g_and_slope = |w: f64| {
-            let (a, b) = ((x - w).abs(), (w / hk).abs());
-            let (pa, pb) = (if a > 0.0 { pow_pos(a, inv_p) } else { 0.0 }, if b > 0.0 { pow_pos(b, inv_q) } else { 0.0 });
-            let g = (x - w).signum() * pa + c * (y + h * m * (x - w)) - w.signum() * pb;
-            let da = if a > 0.0 { inv_p * pa / a } else { 0.0 };
-            let db = if b > 0.0 { inv_q * pb / b / hk } else { 0.0 };
-            (g, -(da + c * h * m) - db)
+        // one power per term (|a|^(r-1) = |a|^r / |a|; a power of 0 is taken as 0), and the
+        // Newton step from w (NaN where G' is not negative): every lane's divisions and powers
+        // computed, then the lanes' values chosen without a branch
+        let positive = |v: F4, t: F4| F4::from_fn(|i| if v.0[i] > 0.0 { t.0[i] } else { 0.0 });
+        let newton_step = |w: F4| {
+            let d = x - w;
+            let (a, b) = (d.abs(), (w / sp(hk)).abs());
+            let pa = positive(a, pow_lanes(a, inv_p));
+            let pb = positive(b, pow_lanes(b, inv_q));
+            let g = d.signum() * pa + sp(c) * (y + sp(h * m) * d) - w.signum() * pb;
+            let da = positive(a, sp(inv_p) * pa / a);
+            let db = positive(b, sp(inv_q) * pb / b / sp(hk));
+            let slope = -(da + sp(c * h * m)) - db;
+            let step = w - g / slope;
+            (g, F4::from_fn(|i| if slope.0[i] < 0.0 { step.0[i] } else { f64::NAN }))
         };
         // The root x+ lies between x and the zero b0 of arg, and |b0| <= (c |y|)^p (the term
         // c h m b only brings b0 nearer 0): x+ in [min(x, -B), max(x, B)], B = (c |y|)^p, so
         // w in [x - max(x, B), x - min(x, -B)], with G >= 0 at the left end and <= 0 at the right.
-        let big_b = pow_pos(c * y.abs(), 1.0 / inv_p);
-        let (mut lo, mut hi) = (x - x.max(big_b), x - x.min(-big_b));
+        let big_b = pow_lanes(sp(c) * y.abs(), 1.0 / inv_p);
+        let mut lo = F4::from_fn(|i| x.0[i] - x.0[i].max(big_b.0[i]));
+        let mut hi = F4::from_fn(|i| x.0[i] - x.0[i].min(-big_b.0[i]));
         // start from the explicit step, the root when h is small
-        let explicit = hk * sig(sig(x, inv_p) + c * y, q);
-        let mut w = if explicit > lo && explicit < hi { explicit } else { 0.5 * (lo + hi) };
+        let explicit = sp(hk) * sig4(sig4(x, inv_p) + sp(c) * y, q);
+        let mut w = F4::from_fn(|i| {
+            let e = explicit.0[i];
+            if e > lo.0[i] && e < hi.0[i] { e } else { 0.5 * (lo.0[i] + hi.0[i]) }
+        });
+        let mut done = [false; LANES];
         for _ in 0..100 {
-            let (gw, slope) = g_and_slope(w);
-            if gw == 0.0 {
+            let (g, newton) = newton_step(w);
+            for i in 0..LANES {
+                if done[i] {
+                    continue;
+                }
+                let (wi, gw, newton, (lo, hi)) = (w.0[i], g.0[i], newton.0[i], (&mut lo.0[i], &mut hi.0[i]));
+                if gw == 0.0 {
+                    done[i] = true;
+                    continue;
+                }
+                if gw > 0.0 {
+                    *lo = wi;
+                } else {
+                    *hi = wi;
+                }
+                // converged: a Newton step below 1e-13 max(|w|, |x|), the accuracy x+ = x - w can
+                // have (G is evaluated to rounding of its terms, which may be much larger than G
+                // near the root; such a step may also land on the bracket's end w itself)
+                if (newton - wi).abs() <= 1e-13 * wi.abs().max(x.0[i].abs()) {
+                    done[i] = true;
+                    continue;
+                }
+                let next = if newton > *lo && newton < *hi { newton } else { 0.5 * (*lo + *hi) };
+                w.0[i] = next;
+                if *hi - *lo <= 4.0 * f64::EPSILON * wi.abs().max(f64::MIN_POSITIVE) {
+                    done[i] = true;
+                }
+            }
+            if done.iter().all(|d| *d) {
                 break;
             }
-            if gw > 0.0 {
-                lo = w;
-            } else {
-                hi = w;
-            }
-            let newton = if slope < 0.0 { w - gw / slope } else { f64::NAN };
-            // converged: a Newton step below 1e-13 max(|w|, |x|), the accuracy x+ = x - w can
-            // have (G is evaluated to rounding of its terms, which may be much larger than G
-            // near the root; such a step may also land on the bracket's end w itself)
-            if (newton - w).abs() <= 1e-13 * w.abs().max(x.abs()) {
-                break;
-            }
-            let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
-            if hi - lo <= 4.0 * f64::EPSILON * w.abs().max(f64::MIN_POSITIVE) {
-                w = next;
-                break;
-            }
-            w = next;
         }
-        -w / h
+        -w / sp(h)
     }
 }
 
@@ -203,5 +272,26 @@ mod tests {
         let err = |h: f64| (law(k, c).implicit_rate(x, y, 1.0, h) - explicit).abs();
         assert!(err(1e-6) < 1e-2 * explicit.abs());
         assert!(err(1e-7) < 0.2 * err(1e-6));
+    }
+
+    /// Solved in lanes, each axis gives the bits it gives alone (every lane the same axis), whatever
+    /// the other lanes hold and however many iterations they take: from a steady state (a root
+    /// at once), small and large errors, the bisection's ends, a zero and a huge error.
+    #[test]
+    fn each_lane_is_the_axis_alone() {
+        let fb = law(240.0, 10.4);
+        let xs = [0.0, 1e-9, -0.3, 5.0, 1e-300, 2.0, -1e-7, 1e6];
+        let ys = [0.0, -1e-7, 2.0, -5.0, 0.0, 1e-3, 0.4, -3.0];
+        for &(m, h) in &[(1.0, 1e-3), (0.4, 1e-2), (0.0, 0.1)] {
+            for start in 0..xs.len() {
+                let pick = |v: &[f64; 8]| F4::from_fn(|i| v[(start + 3 * i) % 8]);
+                let (x, y) = (pick(&xs), pick(&ys));
+                let together = fb.implicit_rates(x, y, m, h);
+                for i in 0..LANES {
+                    let alone = fb.implicit_rate(x.0[i], y.0[i], m, h);
+                    assert_eq!(together.0[i].to_bits(), alone.to_bits(), "lane {i}: x {} y {} m {m} h {h}", x.0[i], y.0[i]);
+                }
+            }
+        }
     }
 }

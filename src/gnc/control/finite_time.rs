@@ -79,7 +79,7 @@ impl FtTranslational {
             // the backward-Euler step of d/dt beta2 = -k2 sig^(2p1-1)(phi), d/dt e_z1 = beta2
             Some(h) => {
                 let fb = self.feedback();
-                let a = Vector3::from_fn(|i, _| fb.implicit_rate(beta2[i], e_z1[i], 1.0, h));
+                let a = fb.implicit_rate_v(&beta2, &e_z1, 1.0, h);
                 m1.component_mul(&(rt * a))
             }
         };
@@ -137,7 +137,7 @@ impl FtRotational {
             Some(h) => {
                 let fb = Feedback { k: self.k4, q: self.e2, inv_p: self.inv_p2, c: self.k3p };
                 let m = (0.5 * s * des.e_q.eta).max(0.0);
-                p.m2.component_mul(&Vector3::from_fn(|i, _| fb.implicit_rate(e_w[i], s * des.e_q.eps[i], m, h)))
+                p.m2.component_mul(&fb.implicit_rate_v(&e_w, &Vector3::from_fn(|i, _| s * des.e_q.eps[i]), m, h))
             }
         };
         feedback - m1v.cross(v) - m2w.cross(w) - model.damping.moment - model.restoring.moment
