@@ -19,7 +19,7 @@
 use nalgebra::Vector3;
 
 use crate::gnc::actuation::{ThrusterBank, ThrusterModel, Thrusters, Thrusts};
-use crate::gnc::control::{Discretization, Saturation};
+use crate::gnc::control::Saturation;
 use crate::model::disturbance::Disturbance;
 use crate::base::integrate::{OdeState, StageCombiner};
 use crate::sim::log::{Record, Recorder};
@@ -137,7 +137,7 @@ impl<S: Scheme> StageInput for CoIntegrated<'_, S> {
             seen = self.sensors.read(x);
             &seen
         };
-        let e = self.cfg.evaluate(self.scheme, t, y, &xc, None);
+        let e = self.cfg.evaluate(t, y, |y, target| self.scheme.command(y, &xc, target));
         self.comb.push(self.scheme.rate(&e.y, &xc, &e.target, &e.app));
         if stage == 0 {
             self.first = Some((e.cmd, e.app, e.u));
@@ -218,27 +218,15 @@ impl LoopConfig<'_> {
         Target::new(&**self.reference, t, &self.nominal_m1, &o.q, &o.w)
     }
 
-    /// sense -> target -> command -> saturate at `(t, x)` with the scheme's state `xc`: the one
-    /// evaluation of the control system, used at every RK4 stage (continuous), at every sample
-    /// (sampled) and at the final instant.
+    /// sense -> target -> command -> saturate at `(t, x)`: the one evaluation of the control
+    /// system, used at every RK4 stage (continuous), at every sample (sampled) and at the final
+    /// instant. `command` is the scheme's law at what it measured and the desired motion: its
+    /// continuous law ([`Scheme::command`]) or its digital one ([`Scheme::command_sampled`]).
     #[inline]
-    ///
-    /// `sampled` is the sample period and discretisation of a digital controller, `None` for
-    /// the continuous law.
-    fn evaluate<S: Scheme>(
-        &self,
-        scheme: &S,
-        t: f64,
-        x: &PlantState,
-        xc: &S::State,
-        sampled: Option<(f64, Discretization)>,
-    ) -> Evaluation<S::Meas> {
-        let y = S::Meas::sense(x);
+    fn evaluate<M: Measurement>(&self, t: f64, x: &PlantState, command: impl FnOnce(&M, &Target) -> Wrench) -> Evaluation<M> {
+        let y = M::sense(x);
         let target = self.target(t, &y);
-        let cmd = match sampled {
-            None => scheme.command(&y, xc, &target),
-            Some((h, d)) => scheme.command_sampled(&y, xc, &target, h, d),
-        };
+        let cmd = command(&y, &target);
         let sat = self.saturation.apply(&cmd);
         let (app, u) = match self.thrusters {
             None => (sat, None),
@@ -278,7 +266,6 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     sensors.update(plant.time(), &plant.state());
     let y0 = S::Meas::sense(&sensors.read(&plant.state()));
     let mut xc = scheme.init(&y0, &cfg.target(plant.time(), &y0), &cfg.observer_init);
-    let scheme: &S = scheme;
     let ideal = sensors.is_ideal();
     // the scheme's desired motion at a record's own state, for a recorder that reads it
     let keep_target = ideal && log.uses_target();
@@ -295,6 +282,7 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     // one record: the true state, what the scheme saw (`seen`, the sensors' reading), its
     // estimate from that, and the wrenches
     let record = |log: &mut R,
+                  scheme: &S,
                   t: f64,
                   x: &PlantState,
                   seen: &PlantState,
@@ -317,7 +305,7 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 }
                 let seen = sensors.read(&x);
                 let mut input = CoIntegrated {
-                    scheme,
+                    scheme: &*scheme,
                     cfg,
                     sensors: &sensors,
                     comb: StageCombiner::new(tableau, xc, dt),
@@ -340,14 +328,14 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 if let Err(e) = stepped {
                     // keep the last valid state (the start of the failed step) in the log
                     if let Some((cmd, app, _)) = first {
-                        record(log, t, &x, &seen, &xc, cmd, app, target.as_ref());
+                        record(log, scheme, t, &x, &seen, &xc, cmd, app, target.as_ref());
                     }
                     return Err(e.into());
                 }
                 let (Some((cmd, app, _)), true) = (first, comb.is_complete()) else {
                     return Err(RunError::StageMismatch { plant: plant.name(), got: comb.next_stage(), want: tableau.stages });
                 };
-                record(log, t, &x, &seen, &xc, cmd, app, target.as_ref());
+                record(log, scheme, t, &x, &seen, &xc, cmd, app, target.as_ref());
                 xc = comb.finish();
             }
         }
@@ -370,7 +358,7 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 let seen = sensors.read(&x);
                 let mut target = None;
                 if k % every == 0 {
-                    let e = cfg.evaluate(scheme, t, &seen, &xc, Some((ts, discretization)));
+                    let e = cfg.evaluate(t, &seen, |y, target| scheme.command_sampled(y, &xc, target, ts, discretization));
                     if keep_target {
                         target = Some(e.target);
                     }
@@ -391,7 +379,7 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 if let Some(b) = &mut bank {
                     b.finish(dt);
                 }
-                record(log, t, &x, &seen, &xc_logged, cmd, app, target.as_ref());
+                record(log, scheme, t, &x, &seen, &xc_logged, cmd, app, target.as_ref());
                 stepped?;
             }
         }
@@ -400,8 +388,11 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
     let (t, x) = (plant.time(), plant.state());
     sensors.update(t, &x);
     let seen = sensors.read(&x);
-    let e = cfg.evaluate(scheme, t, &seen, &xc, final_law);
+    let e = cfg.evaluate(t, &seen, |y, target| match final_law {
+        None => scheme.command(y, &xc, target),
+        Some((h, d)) => scheme.command_sampled(y, &xc, target, h, d),
+    });
     record_thrust(log, &bank, &e.u);
-    record(log, t, &x, &seen, &xc, e.cmd, e.app, keep_target.then_some(&e.target));
+    record(log, scheme, t, &x, &seen, &xc, e.cmd, e.app, keep_target.then_some(&e.target));
     Ok(())
 }

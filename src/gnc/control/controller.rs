@@ -21,10 +21,12 @@ pub trait Controller: Send + Sync {
     fn command<O: Observer>(&self, y: &OutputMeasurement, seen: &Seen<'_, O>, xc: &Self::State, target: &Target) -> Wrench;
 
     /// The command of a digital implementation sampled every `h` seconds, held until the next
-    /// sample, discretised as `d`. By default the continuous law evaluated at the sample (the
+    /// sample, discretised as `d`: called once per sample, in order, so a law may keep what it
+    /// computed at the previous sample (the finite-time laws keep their backward-Euler roots,
+    /// where the next solves start). By default the continuous law evaluated at the sample (the
     /// same for either `d`); the finite-time laws implement `Implicit` ([`discrete`](super::discrete)).
     fn command_sampled<O: Observer>(
-        &self,
+        &mut self,
         y: &OutputMeasurement,
         seen: &Seen<'_, O>,
         xc: &Self::State,

@@ -23,7 +23,7 @@
 //!   e+ = e + h beta+,   beta+ = beta - h k2 sig^(2p1-1)(sig^(1/p1)(beta+) + k1^(1/p1) e+)
 //! ```
 //! i.e. the commanded acceleration is `a = (beta+ - beta)/h` with `beta+` the root of one scalar,
-//! strictly increasing equation per axis (`Feedback::implicit_rate`). Its gain is `1/(1 + h g)` with
+//! strictly increasing equation per axis (`Feedback::implicit_rates`, warm-started from the previous sample). Its gain is `1/(1 + h g)` with
 //! `g >= 0`: never above one, whatever `h` and however small the error, so the held command
 //! cannot oscillate; it tends to the explicit law as `h -> 0` (consistent), and uses the same
 //! measurement, estimate and model terms. The rotational law is discretised the same way on
@@ -100,30 +100,50 @@ impl Feedback {
     /// ```
     /// `F` is continuous and strictly increasing, so the root is unique; it lies between `x`
     /// and the zero of the argument of `sig^q`, and is found by Newton's method safeguarded by
-    /// bisection on that bracket, to `1e-13 max(|x|, |x - x+|)` (at most 100 iterations; about 7 in
-    /// practice).
+    /// bisection on that bracket, to `1e-13 max(|x|, |x - x+|)`: stopped at a Newton step below
+    /// that, or at a step whose successor, at the rate the last two steps converged, would be
+    /// below a tenth of it (quadratic convergence: the step just taken is the root to the
+    /// tolerance); at most 100 iterations.
     ///
     /// The lanes iterate together: the powers of every lane in one [`pow_lanes`] of four (the
     /// dear part: two per iteration), the bracket and the stopping test lane by lane, a lane that
     /// has stopped left as it is while the others go on. Each lane does the operations one axis
     /// alone would, in the same order: the same bits as solving the axes one at a time.
-    pub(crate) fn implicit_rates(&self, x: F4, y: F4, m: f64, h: f64) -> F4 {
-        arch().dispatch(Implicit { fb: *self, x, y, m, h })
+    ///
+    /// Newton starts from `start` where it is given and finite (each lane's root at the previous
+    /// sample: [`WarmStart`]), else from the explicit step where it is inside the bracket. A warm
+    /// start needs the a-priori bracket (one more power) only where a step leaves the bracket of
+    /// the signs seen or after four iterations. The root is the same to the tolerance from any
+    /// start (tested); its last bits depend on where Newton started.
+    pub(crate) fn implicit_rates(&self, x: F4, y: F4, m: f64, h: f64, start: Option<F4>) -> (F4, F4) {
+        arch().dispatch(Implicit { fb: *self, x, y, m, h, start })
     }
 
     /// [`Feedback::implicit_rates`] of the three axes of a vector (the fourth lane repeats the
-    /// third, as in [`crate::base::math::sig_v`]).
-    pub(crate) fn implicit_rate_v(&self, x: &Vector3<f64>, y: &Vector3<f64>, m: f64, h: f64) -> Vector3<f64> {
-        let r = self.implicit_rates(F4([x.x, x.y, x.z, x.z]), F4([y.x, y.y, y.z, y.z]), m, h);
+    /// third, as in [`crate::base::math::sig_v`]), started from the previous sample's roots in
+    /// `warm` (none at the first sample), which then holds this sample's.
+    pub(crate) fn implicit_rate_v(&self, x: &Vector3<f64>, y: &Vector3<f64>, m: f64, h: f64, warm: &mut WarmStart) -> Vector3<f64> {
+        let (r, w) = self.implicit_rates(F4([x.x, x.y, x.z, x.z]), F4([y.x, y.y, y.z, y.z]), m, h, warm.0);
+        warm.0 = Some(w);
         Vector3::new(r.0[0], r.0[1], r.0[2])
     }
 
-    /// [`Feedback::implicit_rates`] of one axis.
+    /// [`Feedback::implicit_rates`] of one axis, from the explicit step.
     #[cfg(test)]
     fn implicit_rate(&self, x: f64, y: f64, m: f64, h: f64) -> f64 {
-        self.implicit_rates(F4::splat(x), F4::splat(y), m, h).0[0]
+        self.implicit_rates(F4::splat(x), F4::splat(y), m, h, None).0.0[0]
     }
 }
+
+/// Where a sampled finite-time law's next backward-Euler solves start: the roots `w = x - x+` of
+/// its three axes at the previous sample (none before the first). The error moves little
+/// between samples, so Newton starts next to the root and, with the stopping test on its
+/// quadratic convergence, takes about 2.1 iterations a solve (three axes in lanes) on the paper's
+/// run at 1 kHz and 2.6 on `paper-disturbed`, against 7.0 from the explicit step with one
+/// iteration to confirm. A law keeps one per solve, and starts again without one at
+/// [`crate::gnc::control::Controller::init`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WarmStart(Option<F4>);
 
 /// One call of [`Feedback::implicit_rates`], as pulp's unit of dispatch: compiled for the CPU's
 /// SIMD level, with the powers inline.
@@ -133,14 +153,16 @@ struct Implicit {
     y: F4,
     m: f64,
     h: f64,
+    start: Option<F4>,
 }
 
 impl pulp::WithSimd for Implicit {
-    type Output = F4;
+    /// The rates and the roots `w`.
+    type Output = (F4, F4);
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> F4 {
-        let Implicit { fb: Feedback { k, q, inv_p, c }, x, y, m, h } = self;
+    fn with_simd<S: pulp::Simd>(self, _: S) -> (F4, F4) {
+        let Implicit { fb: Feedback { k, q, inv_p, c }, x, y, m, h, start } = self;
         let sp = F4::splat;
         // Solved for w = x - x+ = h k sig^q(arg(x+)) rather than x+: with arg(b) =
         // sig^(1/p)(b) + c (y + h m b), the root is the zero of
@@ -175,42 +197,81 @@ impl pulp::WithSimd for Implicit {
         // The root x+ lies between x and the zero b0 of arg, and |b0| <= (c |y|)^p (the term
         // c h m b only brings b0 nearer 0): x+ in [min(x, -B), max(x, B)], B = (c |y|)^p, so
         // w in [x - max(x, B), x - min(x, -B)], with G >= 0 at the left end and <= 0 at the right.
-        let big_b = pow_lanes(sp(c) * y.abs(), 1.0 / inv_p);
-        let mut lo = F4::from_fn(|i| x.0[i] - x.0[i].max(big_b.0[i]));
-        let mut hi = F4::from_fn(|i| x.0[i] - x.0[i].min(-big_b.0[i]));
-        // start from the explicit step, the root when h is small
-        let explicit = sp(hk) * sig4(sig4(x, inv_p) + sp(c) * y, q);
-        let mut w = F4::from_fn(|i| {
-            let e = explicit.0[i];
-            if e > lo.0[i] && e < hi.0[i] { e } else { 0.5 * (lo.0[i] + hi.0[i]) }
-        });
+        // Narrowed by the sign of every G evaluated (G is decreasing). A cold start needs it to
+        // check the explicit step; a warm one only where a Newton step leaves the bracket of the
+        // signs seen so far and one of its ends is still open (one power for all lanes, once).
+        let (mut lo, mut hi) = (sp(f64::NEG_INFINITY), sp(f64::INFINITY));
+        let mut bounded = false;
+        let mut bound = |lo: &mut F4, hi: &mut F4| {
+            if !bounded {
+                bounded = true;
+                let big_b = pow_lanes(sp(c) * y.abs(), 1.0 / inv_p);
+                *lo = F4::from_fn(|i| lo.0[i].max(x.0[i] - x.0[i].max(big_b.0[i])));
+                *hi = F4::from_fn(|i| hi.0[i].min(x.0[i] - x.0[i].min(-big_b.0[i])));
+            }
+        };
+        // start from the previous sample's root, or from the explicit step (the root when h is
+        // small) where it is inside the bracket
+        let start = start.filter(|w0| w0.0.iter().all(|v| v.is_finite()));
+        let mut w = match start {
+            Some(w0) => w0,
+            None => {
+                bound(&mut lo, &mut hi);
+                let e = sp(hk) * sig4(sig4(x, inv_p) + sp(c) * y, q);
+                F4::from_fn(|i| if e.0[i] > lo.0[i] && e.0[i] < hi.0[i] { e.0[i] } else { 0.5 * (lo.0[i] + hi.0[i]) })
+            }
+        };
         let mut done = [false; LANES];
-        for _ in 0..100 {
+        // each lane's last Newton step (NaN after a bisection)
+        let mut last = [f64::NAN; LANES];
+        for it in 0..100 {
+            // a warm start far from the root (after a jump of the reference, say) can take many
+            // Newton steps on these powers: past four, the a-priori bracket, and its middle for a
+            // lane outside it
+            if it == 4 {
+                bound(&mut lo, &mut hi);
+                for i in 0..LANES {
+                    if !done[i] && !(w.0[i] > lo.0[i] && w.0[i] < hi.0[i]) {
+                        (w.0[i], last[i]) = (0.5 * (lo.0[i] + hi.0[i]), f64::NAN);
+                    }
+                }
+            }
             let (g, newton) = newton_step(w);
             for i in 0..LANES {
                 if done[i] {
                     continue;
                 }
-                let (wi, gw, newton, (lo, hi)) = (w.0[i], g.0[i], newton.0[i], (&mut lo.0[i], &mut hi.0[i]));
+                let (wi, gw, newton) = (w.0[i], g.0[i], newton.0[i]);
                 if gw == 0.0 {
                     done[i] = true;
                     continue;
                 }
                 if gw > 0.0 {
-                    *lo = wi;
+                    lo.0[i] = wi;
                 } else {
-                    *hi = wi;
+                    hi.0[i] = wi;
                 }
                 // converged: a Newton step below 1e-13 max(|w|, |x|), the accuracy x+ = x - w can
                 // have (G is evaluated to rounding of its terms, which may be much larger than G
                 // near the root; such a step may also land on the bracket's end w itself)
-                if (newton - wi).abs() <= 1e-13 * wi.abs().max(x.0[i].abs()) {
+                let (step, tol) = ((newton - wi).abs(), 1e-13 * wi.abs().max(x.0[i].abs()));
+                if step <= tol {
                     done[i] = true;
                     continue;
                 }
-                let next = if newton > *lo && newton < *hi { newton } else { 0.5 * (*lo + *hi) };
-                w.0[i] = next;
-                if *hi - *lo <= 4.0 * f64::EPSILON * wi.abs().max(f64::MIN_POSITIVE) {
+                let inside = newton > lo.0[i] && newton < hi.0[i];
+                if !inside && !(lo.0[i].is_finite() && hi.0[i].is_finite()) {
+                    bound(&mut lo, &mut hi);
+                }
+                w.0[i] = if inside { newton } else { 0.5 * (lo.0[i] + hi.0[i]) };
+                // converging quadratically, the next step would be about (step / last^2) step^2:
+                // a tenth of the tolerance or less, and this Newton step is the root to it
+                if inside && step * step * step <= 0.1 * tol * last[i] * last[i] {
+                    done[i] = true;
+                    continue;
+                }
+                last[i] = if inside { step } else { f64::NAN };
+                if hi.0[i] - lo.0[i] <= 4.0 * f64::EPSILON * wi.abs().max(f64::MIN_POSITIVE) {
                     done[i] = true;
                 }
             }
@@ -218,7 +279,7 @@ impl pulp::WithSimd for Implicit {
                 break;
             }
         }
-        -w / sp(h)
+        (-w / sp(h), w)
     }
 }
 
@@ -286,11 +347,66 @@ mod tests {
             for start in 0..xs.len() {
                 let pick = |v: &[f64; 8]| F4::from_fn(|i| v[(start + 3 * i) % 8]);
                 let (x, y) = (pick(&xs), pick(&ys));
-                let together = fb.implicit_rates(x, y, m, h);
+                let together = fb.implicit_rates(x, y, m, h, None).0;
                 for i in 0..LANES {
                     let alone = fb.implicit_rate(x.0[i], y.0[i], m, h);
                     assert_eq!(together.0[i].to_bits(), alone.to_bits(), "lane {i}: x {} y {} m {m} h {h}", x.0[i], y.0[i]);
                 }
+            }
+        }
+    }
+
+    /// `b` solves the backward-Euler equation of `(x, y, m, h)` to `1e-12 max(|b|, |x - b|)`:
+    /// `F` changes sign within that of it.
+    fn is_root(fb: &Feedback, x: f64, y: f64, m: f64, h: f64, b: f64) -> bool {
+        let f = |b: f64| b - x + h * fb.k * sig(sig(b, fb.inv_p) + fb.c * (y + h * m * b), fb.q);
+        let d = 1e-12 * b.abs().max((x - b).abs()).max(1e-300);
+        (x == 0.0 && y == 0.0 && b == 0.0) || (f(b - d) <= 0.0 && f(b + d) >= 0.0)
+    }
+
+    /// Started anywhere (next to the root, at 0, far on either side, beyond the a-priori
+    /// bracket, at a non-finite value), the solve finds the root the cold start finds, to the
+    /// tolerance.
+    #[test]
+    fn a_warm_start_finds_the_same_root() {
+        let fb = law(240.0, 10.4);
+        for &(x, y) in &[(1.0, 0.0), (-0.3, 2.0), (1e-9, -1e-7), (0.0, 1e-3), (5.0, -5.0), (1e-300, 0.0), (2e-4, 3e-5)] {
+            for &(m, h) in &[(1.0, 1e-3), (0.4, 1e-2), (1.0, 0.1)] {
+                let (cold, root) = fb.implicit_rates(F4::splat(x), F4::splat(y), m, h, None);
+                let (cold, root) = (cold.0[0], root.0[0]);
+                for s in [root * (1.0 + 1e-3), root * (1.0 - 1e-6), 0.0, -10.0 * x - 1.0, 1e6, -1e6, f64::NAN] {
+                    let start = F4([s, root, s, -s]);
+                    let (warm, _) = fb.implicit_rates(F4::splat(x), F4::splat(y), m, h, Some(start));
+                    for i in 0..LANES {
+                        let b = x + h * warm.0[i];
+                        assert!(is_root(&fb, x, y, m, h, b), "x {x} y {y} m {m} h {h} from {}: x+ = {b} is not the root", start.0[i]);
+                        let scale = b.abs().max((x - b).abs()).max(1e-300);
+                        assert!((h * (warm.0[i] - cold)).abs() <= 2e-12 * scale, "x {x} y {y} m {m} h {h} from {}: {} against {cold}", start.0[i], warm.0[i]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Along a decaying, turning error (what a sampled loop feeds it), each solve started from
+    /// the previous one's root gives the cold start's root to the tolerance.
+    #[test]
+    fn warm_starts_along_a_trajectory_give_the_cold_roots() {
+        let fb = law(240.0, 10.4);
+        let h = 1e-3;
+        let mut warm = WarmStart::default();
+        for k in 0..5000 {
+            let t = k as f64 * h;
+            let decay = (-t / 0.8).exp();
+            let x = Vector3::new(0.5 * decay * (7.0 * t).cos(), -0.2 * decay * decay, 1e-6 * (3.0 * t).sin());
+            let y = Vector3::new(0.1 * decay * (5.0 * t).sin(), 0.3 * decay, -2e-7 * (2.0 * t).cos());
+            let r = fb.implicit_rate_v(&x, &y, 1.0, h, &mut warm);
+            for i in 0..3 {
+                let cold = fb.implicit_rate(x[i], y[i], 1.0, h);
+                let b = x[i] + h * r[i];
+                assert!(is_root(&fb, x[i], y[i], 1.0, h, b), "sample {k} axis {i}: x+ = {b} is not the root");
+                let scale = b.abs().max((x[i] - b).abs()).max(1e-300);
+                assert!((h * (r[i] - cold)).abs() <= 2e-12 * scale, "sample {k} axis {i}: {} against {cold}", r[i]);
             }
         }
     }

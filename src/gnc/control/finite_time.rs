@@ -24,7 +24,7 @@
 use nalgebra::Vector3;
 
 use super::gains::FiniteTimeGains;
-use super::discrete::{Discretization, Feedback};
+use super::discrete::{Discretization, Feedback, WarmStart};
 use crate::base::math::sig_v;
 use crate::gnc::reference::{Desired, Target};
 use crate::model::vehicle::{ForceTerms, VehicleParams};
@@ -48,7 +48,8 @@ impl FtTranslational {
     }
 
     /// `tau1` (35) at position (estimate) `r`, body velocity (estimate) `v`, measured `q`, `w`;
-    /// with a `sample_period` `h`, its implicit discretisation ([`super::discrete`]).
+    /// with `implicit = (h, warm)`, its implicit discretisation over the sample period `h`
+    /// ([`super::discrete`]), started from the previous sample's roots in `warm`.
     #[inline]
     ///
     /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]); `target`
@@ -60,7 +61,7 @@ impl FtTranslational {
         v: &Vector3<f64>,
         w: &Vector3<f64>,
         model: &ForceTerms,
-        sample_period: Option<f64>,
+        implicit: Option<(f64, &mut WarmStart)>,
     ) -> Vector3<f64> {
         let (rs, des) = (&target.rs, &target.des);
         let m1 = &self.nominal.m1;
@@ -74,12 +75,11 @@ impl FtTranslational {
         let phi = sig_v(&beta2, self.inv_p1) + e_z1 * self.k1p;
         // M1 [S(w) M1^-1 R^T - M1^-1 S(w) R^T] e_z2 = M1 (w x M1^-1 R^T e_z2) - w x R^T e_z2
         let coupling = m1.component_mul(&w.cross(&rt_ez2.component_div(m1))) - w.cross(&rt_ez2);
-        let feedback = match sample_period {
+        let feedback = match implicit {
             None => -self.k2 * m1.component_mul(&(rt * sig_v(&phi, self.e1))),
             // the backward-Euler step of d/dt beta2 = -k2 sig^(2p1-1)(phi), d/dt e_z1 = beta2
-            Some(h) => {
-                let fb = self.feedback();
-                let a = fb.implicit_rate_v(&beta2, &e_z1, 1.0, h);
+            Some((h, warm)) => {
+                let a = self.feedback().implicit_rate_v(&beta2, &e_z1, 1.0, h, warm);
                 m1.component_mul(&(rt * a))
             }
         };
@@ -116,7 +116,7 @@ impl FtRotational {
     /// `C1(v) v` (true `v` in (39), the estimate `v^` in (47)).
     #[inline]
     /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]).
-    /// With a `sample_period` `h`, its implicit discretisation ([`super::discrete`]).
+    /// With `implicit = (h, warm)`, its implicit discretisation ([`super::discrete`]).
     pub(crate) fn eval(
         &self,
         des: &Desired,
@@ -124,20 +124,20 @@ impl FtRotational {
         v: &Vector3<f64>,
         w: &Vector3<f64>,
         model: &ForceTerms,
-        sample_period: Option<f64>,
+        implicit: Option<(f64, &mut WarmStart)>,
     ) -> Vector3<f64> {
         let p = &self.nominal;
         let e_w = w - des.omega_d;
         let xi = sig_v(&e_w, self.inv_p2) + des.e_q.eps * (s * self.k3p);
         let m1v = p.m1.component_mul(v);
         let m2w = p.m2.component_mul(w);
-        let feedback = match sample_period {
+        let feedback = match implicit {
             None => -self.k4 * p.m2.component_mul(&sig_v(&xi, self.e2)),
             // the backward-Euler step of (B.19) with d/dt (s e_eps) = (s e_eta / 2) e_w
-            Some(h) => {
+            Some((h, warm)) => {
                 let fb = Feedback { k: self.k4, q: self.e2, inv_p: self.inv_p2, c: self.k3p };
                 let m = (0.5 * s * des.e_q.eta).max(0.0);
-                p.m2.component_mul(&fb.implicit_rate_v(&e_w, &Vector3::from_fn(|i, _| s * des.e_q.eps[i]), m, h))
+                p.m2.component_mul(&fb.implicit_rate_v(&e_w, &Vector3::from_fn(|i, _| s * des.e_q.eps[i]), m, h, warm))
             }
         };
         feedback - m1v.cross(v) - m2w.cross(w) - model.damping.moment - model.restoring.moment
@@ -147,19 +147,21 @@ impl FtRotational {
 
 /// The finite-time laws as one controller: (46), (47) fed by an observer's `r^`, `v^`, or (35),
 /// (39) fed by the measured `r`, `v` ([`crate::gnc::observer::Measured`]). Its only state is
-/// `s = sgn(e_eta(0))`, frozen at `t0`.
+/// `s = sgn(e_eta(0))`, frozen at `t0`; sampled with the implicit discretisation, also the
+/// previous sample's roots of its two backward-Euler solves, where the next ones start.
 #[derive(Clone, Debug)]
 pub struct FtLaws {
     nominal: VehicleParams,
     pub(crate) tau1: FtTranslational,
     pub(crate) tau2: FtRotational,
     s: f64,
+    warm: [WarmStart; 2],
 }
 
 impl FtLaws {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
-        FtLaws { nominal: nominal.clone(), tau1: FtTranslational::new(g, nominal), tau2: FtRotational::new(g, nominal), s: 1.0 }
+        FtLaws { nominal: nominal.clone(), tau1: FtTranslational::new(g, nominal), tau2: FtRotational::new(g, nominal), s: 1.0, warm: Default::default() }
     }
 }
 
@@ -170,12 +172,16 @@ impl FtLaws {
         y: &crate::gnc::sensing::OutputMeasurement,
         seen: &crate::gnc::observer::Seen<'_, O>,
         target: &crate::gnc::reference::Target,
-        sample_period: Option<f64>,
+        implicit: Option<(f64, &mut [WarmStart; 2])>,
     ) -> crate::base::wrench::Wrench {
         let (r_hat, v_hat) = seen.estimate();
         let model = ForceTerms::at(&self.nominal, &y.q, &v_hat, &y.w);
-        let f = self.tau1.eval(target, &r_hat, &v_hat, &y.w, &model, sample_period);
-        let m = self.tau2.eval(&target.des, self.s, &v_hat, &y.w, &model, sample_period);
+        let (i1, i2) = match implicit {
+            Some((h, [w1, w2])) => (Some((h, w1)), Some((h, w2))),
+            None => (None, None),
+        };
+        let f = self.tau1.eval(target, &r_hat, &v_hat, &y.w, &model, i1);
+        let m = self.tau2.eval(&target.des, self.s, &v_hat, &y.w, &model, i2);
         crate::base::wrench::Wrench::new(f, m)
     }
 }
@@ -185,6 +191,7 @@ impl super::controller::Controller for FtLaws {
 
     fn init(&mut self, target0: &crate::gnc::reference::Target) {
         self.s = crate::base::math::sgn_nonzero(target0.des.e_q.eta);
+        self.warm = Default::default();
     }
 
     #[inline]
@@ -201,7 +208,7 @@ impl super::controller::Controller for FtLaws {
     /// Implicit: the backward-Euler discretisation of the feedback ([`super::discrete`]).
     #[inline]
     fn command_sampled<O: crate::gnc::observer::Observer>(
-        &self,
+        &mut self,
         y: &crate::gnc::sensing::OutputMeasurement,
         seen: &crate::gnc::observer::Seen<'_, O>,
         _: &(),
@@ -209,7 +216,10 @@ impl super::controller::Controller for FtLaws {
         h: f64,
         d: Discretization,
     ) -> crate::base::wrench::Wrench {
-        self.wrench(y, seen, target, (d == Discretization::Implicit).then_some(h))
+        let mut warm = self.warm;
+        let wrench = self.wrench(y, seen, target, (d == Discretization::Implicit).then_some((h, &mut warm)));
+        self.warm = warm;
+        wrench
     }
 
     #[inline]

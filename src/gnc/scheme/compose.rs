@@ -56,7 +56,7 @@ impl<O: Observer, C: Controller> Scheme for Composed<O, C> {
 
     #[inline]
     fn command_sampled(
-        &self,
+        &mut self,
         y: &O::Meas,
         xc: &Self::State,
         target: &Target,

@@ -22,10 +22,11 @@ pub trait Scheme: Send {
     /// (evaluated at the same instant with the measured attitude and rate).
     fn command(&self, y: &Self::Meas, xc: &Self::State, target: &Target) -> Wrench;
 
-    /// The command of a digital implementation sampled every `h` seconds and discretised as `d`
-    /// (by default the continuous law at the sample; see [`crate::gnc::control::Controller::command_sampled`]).
+    /// The command of a digital implementation sampled every `h` seconds and discretised as `d`,
+    /// once per sample, in order (by default the continuous law at the sample; see
+    /// [`crate::gnc::control::Controller::command_sampled`]).
     fn command_sampled(
-        &self,
+        &mut self,
         y: &Self::Meas,
         xc: &Self::State,
         target: &Target,
