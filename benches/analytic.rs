@@ -50,8 +50,10 @@ fn scheme_eval(c: &mut Criterion) {
             black_box(scheme.rate(&y, &xc, &tg, &cmd))
         })
     });
-    // the sampled law per sample: explicit (the continuous law) and implicit (six scalar
-    // backward-Euler solves, src/control/discrete.rs)
+    // the sampled law per sample: explicit (the continuous law) and implicit (two backward-Euler
+    // solves of three axes, src/gnc/control/discrete.rs). The implicit one repeats one sample, so
+    // after the first it starts at its own root (its best case); the closed-loop group below has
+    // a run's mix of samples.
     for d in [ftauv::gnc::control::Discretization::Explicit, ftauv::gnc::control::Discretization::Implicit] {
         c.bench_function(&format!("ft-output sampled command, {}", d.name()), |b| {
             b.iter(|| {
