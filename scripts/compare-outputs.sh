@@ -6,14 +6,18 @@
 # For a change that must not move a number (a reorganisation): it prints how many files are
 # identical and names any that differ (exit 1). The studies: the main job (MuJoCo), `paper` on the analytic
 # plant, the BlueROV2 on MuJoCo and on its thrusters, Kambara's thrusters in a current on both
-# plants, and a 16-draw sweep of four schemes.
+# plants, and a 16-draw sweep of four schemes (explicit law).
 set -euo pipefail
 OLD=$(realpath "$1"); NEW=$(realpath "$2"); OUT=$(realpath -m "$3")
 cd "$(dirname "$0")/.."
 runs() {
   local bin=$1 out=$2
   rm -rf "$out"; mkdir -p "$out"
+  # the explicit law: the implicit one's Newton solve starts from the previous sample's root
+  # since issue 27, so its last bits differ from a build before that by design (tested to the
+  # solve's tolerance, not bit for bit); continuous runs and the explicit law must not move
   sed -e 's/^draws = 2000/draws = 16/' -e 's/^schemes = .*/schemes = ["ft-output", "backstepping", "pid", "ft-state"]/' \
+    -e 's/^discretization = "implicit"/discretization = "explicit"/' \
     sweeps/paper-robustness.toml > "$out/small-sweep.toml"
   # the scenarios without the vehicle and model they name (a build from before scenarios could
   # name them refuses those fields; the runs below give --model, which is the same file)
