@@ -199,7 +199,9 @@ impl pulp::WithSimd for Implicit {
         // w in [x - max(x, B), x - min(x, -B)], with G >= 0 at the left end and <= 0 at the right.
         // Narrowed by the sign of every G evaluated (G is decreasing). A cold start needs it to
         // check the explicit step; a warm one only where a Newton step leaves the bracket of the
-        // signs seen so far and one of its ends is still open (one power for all lanes, once).
+        // signs seen so far while one of its ends is still open, or after four iterations (one
+        // power for all lanes, once). Where the two brackets' intersection is empty (rounding
+        // of G's sign at the a-priori ends), the bisection's test below ends the solve.
         let (mut lo, mut hi) = (sp(f64::NEG_INFINITY), sp(f64::INFINITY));
         let mut bounded = false;
         let mut bound = |lo: &mut F4, hi: &mut F4| {
