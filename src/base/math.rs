@@ -31,6 +31,16 @@ pub fn sig(x: f64, a: f64) -> f64 {
     if x == 0.0 { 0.0 } else { x.signum() * pow_pos(x.abs(), a) }
 }
 
+/// [`sig`] of each lane of `x`, with the four powers in one [`crate::base::power::pow_lanes`]: the
+/// same bits as [`sig`] of each lane. Inline code for a caller already compiled for its SIMD
+/// level (a `pulp` dispatch: the sweep's lanes, the implicit law's solve).
+#[inline(always)]
+pub(crate) fn sig_lanes(x: crate::base::simd::F4, a: f64) -> crate::base::simd::F4 {
+    use crate::base::simd::F4;
+    let p = x.signum() * crate::base::power::pow_lanes(x.abs(), a);
+    x.select(|x| x == 0.0, F4::splat(0.0), p)
+}
+
 /// Elementwise [`sig`] of a vector: the three powers in the lanes of one `crate::base::power::pow4`
 /// (the same bits as three calls of [`sig`]; the fourth lane repeats the third, as a constant
 /// there would let the compiler split the call into a pair and a single value).

@@ -36,6 +36,7 @@ use serde::{Deserialize, Serialize};
 use nalgebra::Vector3;
 
 use crate::base::choice::Choice;
+use crate::base::math::sig_lanes;
 #[cfg(test)]
 use crate::base::math::sig;
 use crate::base::power::pow_lanes;
@@ -172,16 +173,11 @@ impl pulp::WithSimd for Implicit {
         // Newton on F converge only linearly.
         let hk = h * k;
         let inv_q = 1.0 / q;
-        // sig^a of each lane, as crate::base::math::sig
-        let sig4 = |v: F4, a: f64| {
-            let p = pow_lanes(v.abs(), a);
-            F4::from_fn(|i| if v.0[i] == 0.0 { 0.0 } else { v.0[i].signum() * p.0[i] })
-        };
         // G(w) and G'(w) = -(|x - w|^(1/p - 1)/p + c h m) - |w/(h k)|^(1/q - 1) / (q h k), from
         // one power per term (|a|^(r-1) = |a|^r / |a|; a power of 0 is taken as 0), and the
         // Newton step from w (NaN where G' is not negative): every lane's divisions and powers
         // computed, then the lanes' values chosen without a branch
-        let positive = |v: F4, t: F4| F4::from_fn(|i| if v.0[i] > 0.0 { t.0[i] } else { 0.0 });
+        let positive = |v: F4, t: F4| v.select(|a| a > 0.0, t, sp(0.0));
         let newton_step = |w: F4| {
             let d = x - w;
             let (a, b) = (d.abs(), (w / sp(hk)).abs());
@@ -192,7 +188,7 @@ impl pulp::WithSimd for Implicit {
             let db = positive(b, sp(inv_q) * pb / b / sp(hk));
             let slope = -(da + sp(c * h * m)) - db;
             let step = w - g / slope;
-            (g, F4::from_fn(|i| if slope.0[i] < 0.0 { step.0[i] } else { f64::NAN }))
+            (g, slope.select(|s| s < 0.0, step, sp(f64::NAN)))
         };
         // The root x+ lies between x and the zero b0 of arg, and |b0| <= (c |y|)^p (the term
         // c h m b only brings b0 nearer 0): x+ in [min(x, -B), max(x, B)], B = (c |y|)^p, so
@@ -219,7 +215,7 @@ impl pulp::WithSimd for Implicit {
             Some(w0) => w0,
             None => {
                 bound(&mut lo, &mut hi);
-                let e = sp(hk) * sig4(sig4(x, inv_p) + sp(c) * y, q);
+                let e = sp(hk) * sig_lanes(sig_lanes(x, inv_p) + sp(c) * y, q);
                 F4::from_fn(|i| if e.0[i] > lo.0[i] && e.0[i] < hi.0[i] { e.0[i] } else { 0.5 * (lo.0[i] + hi.0[i]) })
             }
         };
@@ -299,18 +295,15 @@ mod tests {
     /// residual itself is no measure: `F` is infinitely steep where `sig^q`'s argument is 0).
     #[test]
     fn the_root_solves_the_backward_euler_equation() {
-        let (k, c, m) = (240.0, 10.4, 1.0);
-        let f = |x: f64, y: f64, h: f64, b: f64| b - x + h * k * sig(sig(b, 1.0 / P) + c * (y + h * m * b), 2.0 * P - 1.0);
+        let (fb, m) = (law(240.0, 10.4), 1.0);
         for &(x, y) in &[(1.0, 0.0), (-0.3, 2.0), (1e-9, -1e-7), (0.0, 1e-3), (5.0, -5.0), (1e-300, 0.0), (0.0, 0.0)] {
             for &h in &[1e-4, 1e-3, 1e-2, 0.1] {
-                let b = x + h * law(k, c).implicit_rate(x, y, m, h);
+                let b = x + h * fb.implicit_rate(x, y, m, h);
                 if x == 0.0 && y == 0.0 {
                     assert_eq!(b, 0.0);
                     continue;
                 }
-                // the solver's accuracy is relative to the step w = x - x+ (what the rate is)
-                let d = 1e-12 * b.abs().max((x - b).abs()).max(1e-300);
-                assert!(f(x, y, h, b - d) <= 0.0 && f(x, y, h, b + d) >= 0.0, "x {x} y {y} h {h}: x+ = {b} is not the root");
+                assert!(is_root(&fb, x, y, m, h, b), "x {x} y {y} h {h}: x+ = {b} is not the root");
             }
         }
     }
@@ -359,7 +352,8 @@ mod tests {
     }
 
     /// `b` solves the backward-Euler equation of `(x, y, m, h)` to `1e-12 max(|b|, |x - b|)`:
-    /// `F` changes sign within that of it.
+    /// `F` changes sign within that of it (the solver's accuracy is relative to the step
+    /// `w = x - x+`, which is what the rate is).
     fn is_root(fb: &Feedback, x: f64, y: f64, m: f64, h: f64, b: f64) -> bool {
         let f = |b: f64| b - x + h * fb.k * sig(sig(b, fb.inv_p) + fb.c * (y + h * m * b), fb.q);
         let d = 1e-12 * b.abs().max((x - b).abs()).max(1e-300);

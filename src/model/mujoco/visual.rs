@@ -102,23 +102,20 @@ impl Renderer {
         }
         let mut m = model.try_clone()?;
         {
-            let offscreen = !gl.is_window();
-            let g = &mut m.raw_mut().vis.global;
-            if offscreen {
-                // frames are drawn into the off-screen buffer: exactly their size (the model's
-                // 1280 x 960 would be cleared and multisampled at every frame for nothing)
-                (g.offwidth, g.offheight) = (width as i32, height as i32);
-            } else {
+            let vis = &mut m.raw_mut().vis;
+            // 4x multisampling of the off-screen buffer: smooth edges
+            vis.quality.offsamples = 4;
+            let (g, q) = (&mut vis.global, &mut vis.quality);
+            if gl.is_window() {
                 g.offwidth = g.offwidth.max(width as i32);
                 g.offheight = g.offheight.max(height as i32);
-            }
-            let q = &mut m.raw_mut().vis.quality;
-            // 4x multisampling of the off-screen buffer: smooth edges
-            q.offsamples = 4;
-            if offscreen {
+            } else {
+                // frames are drawn into the off-screen buffer: exactly their size (the model's
+                // 1280 x 960 would be cleared and multisampled at every frame for nothing), and
                 // the light's shadow map (drawn at every frame, MuJoCo's default 4096 x 4096) at
                 // twice the frame's larger side, a power of two from 512 up to the model's size:
                 // the same for 1280 x 720, a sixty-fourth of the work for a 160 x 90 thumbnail
+                (g.offwidth, g.offheight) = (width as i32, height as i32);
                 let side = (2 * width.max(height)).next_power_of_two().max(512) as i32;
                 q.shadowsize = q.shadowsize.min(side);
             }

@@ -112,18 +112,9 @@ fn simplified(pts: &[(f64, f64)], tol: f64) -> Vec<(f64, f64)> {
         if b <= a + 1 {
             continue;
         }
-        let (pa, pb) = (pts[a], pts[b]);
-        let (dx, dy) = (pb.0 - pa.0, pb.1 - pa.1);
-        let len = dx.hypot(dy);
-        // the distance of p from the segment a-b (from a where a and b coincide)
-        let dist = |p: (f64, f64)| {
-            let (ex, ey) = (p.0 - pa.0, p.1 - pa.1);
-            let t = if len > 0.0 { ((ex * dx + ey * dy) / (len * len)).clamp(0.0, 1.0) } else { 0.0 };
-            (ex - t * dx).hypot(ey - t * dy)
-        };
         let (mut far, mut at) = (-1.0, a);
         for (i, p) in pts.iter().enumerate().take(b).skip(a + 1) {
-            let d = dist(*p);
+            let d = segment_distance(*p, pts[a], pts[b]);
             if d > far {
                 (far, at) = (d, i);
             }
@@ -135,6 +126,15 @@ fn simplified(pts: &[(f64, f64)], tol: f64) -> Vec<(f64, f64)> {
         }
     }
     pts.iter().zip(keep).filter(|(_, k)| *k).map(|(p, _)| *p).collect()
+}
+
+/// The distance of `p` from the segment `a`-`b` (from `a` where the two coincide).
+fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (ex, ey) = (p.0 - a.0, p.1 - a.1);
+    let len = dx.hypot(dy);
+    let t = if len > 0.0 { ((ex * dx + ey * dy) / (len * len)).clamp(0.0, 1.0) } else { 0.0 };
+    (ex - t * dx).hypot(ey - t * dy)
 }
 
 /// A panel's lines, mapped to pixels by `map`, in a group clipped to `rect` `[x0, y0, x1, y1]`.
@@ -339,15 +339,7 @@ mod tests {
 
     /// The distance of `p` from the polyline `line`.
     fn distance(p: (f64, f64), line: &[(f64, f64)]) -> f64 {
-        line.windows(2)
-            .map(|w| {
-                let (a, b) = (w[0], w[1]);
-                let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-                let l2 = dx * dx + dy * dy;
-                let t = if l2 > 0.0 { (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
-                (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
-            })
-            .fold(f64::INFINITY, f64::min)
+        line.windows(2).map(|w| segment_distance(p, w[0], w[1])).fold(f64::INFINITY, f64::min)
     }
 
     /// A straight run keeps its two ends; a curve, a step and noise keep what they need: every

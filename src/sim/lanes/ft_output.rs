@@ -14,16 +14,10 @@ use super::F4;
 use super::plant::{M3, P4, Q4, V3, W4, X4, cross, damping, mtv, mv, norm_squared, restoring, splat3};
 use crate::gnc::control::{FtLaws, Saturation, SaturationMode};
 use crate::gnc::observer::FtObserver;
+use crate::base::math::sig_lanes as sig;
 use crate::base::power::pow_lanes;
 use crate::gnc::reference::RefSample;
 
-/// `sig^a(x)` of each lane ([`crate::base::math::sig`]: `0` at `0`, else `sgn(x) |x|^a`), with the
-/// power of the four lanes in one evaluation ([`pow_lanes`]).
-#[inline(always)]
-fn sig(x: F4, a: f64) -> F4 {
-    let p = x.signum() * pow_lanes(x.abs(), a);
-    x.select(|x| x == 0.0, F4::splat(0.0), p)
-}
 
 /// [`crate::base::math::sig_v`].
 #[inline(always)]
