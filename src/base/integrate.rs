@@ -75,6 +75,7 @@ pub(crate) struct StageCombiner<S: OdeState> {
 
 impl<S: OdeState> StageCombiner<S> {
     /// Start a step.
+    #[inline(always)]
     pub fn new(tableau: &'static Tableau, x0: S, h: f64) -> Self {
         StageCombiner { tableau, x0, h, k: [x0; 4], n: 0, extra: 0 }
     }
@@ -86,7 +87,7 @@ impl<S: OdeState> StageCombiner<S> {
 
     /// The state at the next stage: `x0 + h sum_j a[i][j] k_j`. Past the last stage (which a
     /// correct plant never asks for) it is the last stage's state.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn stage_state(&self) -> S {
         let i = self.n.min(self.tableau.stages - 1);
         let mut x = self.x0;
@@ -102,7 +103,7 @@ impl<S: OdeState> StageCombiner<S> {
     /// Record the rate evaluated at the current stage. A rate offered after the last stage is
     /// dropped and makes the step incomplete (checked in release builds too: the stage count
     /// comes from a plant, which may be an engine that re-runs a stage).
-    #[inline]
+    #[inline(always)]
     pub fn push(&mut self, k: S) {
         if self.n < self.tableau.stages {
             self.k[self.n] = k;
@@ -119,7 +120,7 @@ impl<S: OdeState> StageCombiner<S> {
 
     /// `x0 + h sum_i b_i k_i`. Meaningful only when [`StageCombiner::is_complete`] (stages
     /// never evaluated count with the rate 0 there).
-    #[inline]
+    #[inline(always)]
     pub fn finish(&self) -> S {
         let mut x = self.x0;
         for i in 0..self.n {
@@ -129,13 +130,35 @@ impl<S: OdeState> StageCombiner<S> {
     }
 }
 
+/// The rate of an ODE at a stage: `rate(stage, t, x)` at stage time `t` and stage state `x`.
+/// A closure is one; a type whose `rate` is `#[inline(always)]` is inlined into the step for
+/// certain (a closure's body is left to the compiler, which keeps a large one out of line:
+/// compiled for the baseline target even inside a `pulp` dispatch).
+pub trait Rate<S> {
+    /// The rate at stage `stage`, time `t`, state `x`.
+    fn rate(&mut self, stage: usize, t: f64, x: &S) -> S;
+}
+
+impl<S, F: FnMut(usize, f64, &S) -> S> Rate<S> for F {
+    #[inline(always)]
+    fn rate(&mut self, stage: usize, t: f64, x: &S) -> S {
+        self(stage, t, x)
+    }
+}
+
 /// One explicit step of `tableau`: `f(stage, t, x)` returns the rate at stage time `t`.
-#[inline]
-pub fn step<S: OdeState>(tableau: &'static Tableau, t: f64, x: &S, h: f64, mut f: impl FnMut(usize, f64, &S) -> S) -> S {
+#[inline(always)]
+pub fn step<S: OdeState>(tableau: &'static Tableau, t: f64, x: &S, h: f64, f: impl FnMut(usize, f64, &S) -> S) -> S {
+    step_with(tableau, t, x, h, f)
+}
+
+/// [`step`] with the rate `f.rate(stage, t, x)`.
+#[inline(always)]
+pub fn step_with<S: OdeState>(tableau: &'static Tableau, t: f64, x: &S, h: f64, mut f: impl Rate<S>) -> S {
     let mut c = StageCombiner::new(tableau, *x, h);
     for i in 0..tableau.stages {
         let xs = c.stage_state();
-        c.push(f(i, t + tableau.c[i] * h, &xs));
+        c.push(f.rate(i, t + tableau.c[i] * h, &xs));
     }
     c.finish()
 }

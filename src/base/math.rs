@@ -15,6 +15,9 @@
 
 use nalgebra::{Matrix3, Matrix4x3, Quaternion, UnitQuaternion, Vector3, Vector4};
 
+use crate::base::real::{Real, cross, dot, lane3, norm_squared, splat3};
+use crate::base::simd::F4;
+
 /// Skew-symmetric matrix `S(a)` of Sec. III-A: `S(a) b = a x b`, `S(a) = -S(a)^T`.
 #[inline]
 pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
@@ -35,8 +38,7 @@ pub fn sig(x: f64, a: f64) -> f64 {
 /// same bits as [`sig`] of each lane. Inline code for a caller already compiled for its SIMD
 /// level (a `pulp` dispatch: the sweep's lanes, the implicit law's solve).
 #[inline(always)]
-pub(crate) fn sig_lanes(x: crate::base::simd::F4, a: f64) -> crate::base::simd::F4 {
-    use crate::base::simd::F4;
+pub(crate) fn sig_lanes(x: F4, a: f64) -> F4 {
     let p = x.signum() * crate::base::power::pow_lanes(x.abs(), a);
     x.select(|x| x == 0.0, F4::splat(0.0), p)
 }
@@ -46,11 +48,74 @@ pub(crate) fn sig_lanes(x: crate::base::simd::F4, a: f64) -> crate::base::simd::
 /// there would let the compiler split the call into a pair and a single value).
 #[inline]
 pub fn sig_v(x: &Vector3<f64>, a: f64) -> Vector3<f64> {
-    use crate::base::simd::F4;
     let v = F4([x.x, x.y, x.z, x.z]);
     let p = crate::base::power::pow4(v.abs(), a);
     let s = F4::from_fn(|i| if v.0[i] == 0.0 { 0.0 } else { v.0[i].signum() * p.0[i] });
     Vector3::new(s.0[0], s.0[1], s.0[2])
+}
+
+/// The fractional powers of a [`Real`]: `sig^a` for one value (`f64`) or for each lane
+/// ([`F4`]), the same bits either way ([`crate::base::power`]).
+pub trait Sig: Real {
+    /// `sig^a(x) = sgn(x) |x|^a`, 0 at 0 ([`sig`]'s bits in each lane).
+    fn sig(self, a: f64) -> Self;
+    /// `sig^a` of each component ([`sig_v`]'s bits in each lane).
+    fn sig3(x: &Vector3<Self>, a: f64) -> Vector3<Self>;
+    /// `(sig^a1(x), sig^a2(x))`, `a2 = 2 a1 - 1`, of each component from one power
+    /// (`|x|^a2 = (|x|^a1)^2 / |x|`; both 0 where `|x|` is not positive).
+    fn sig_pair3(x: &Vector3<Self>, a1: f64) -> (Vector3<Self>, Vector3<Self>);
+}
+
+impl Sig for f64 {
+    #[inline(always)]
+    fn sig(self, a: f64) -> f64 {
+        sig(self, a)
+    }
+    #[inline(always)]
+    fn sig3(x: &Vector3<f64>, a: f64) -> Vector3<f64> {
+        sig_v(x, a)
+    }
+    #[inline(always)]
+    fn sig_pair3(x: &Vector3<f64>, a1: f64) -> (Vector3<f64>, Vector3<f64>) {
+        // the three powers in the lanes of one evaluation ([`crate::base::power::pow4`])
+        let v = F4([x.x, x.y, x.z, x.z]);
+        let p = crate::base::power::pow4(v.abs(), a1);
+        let mut s1 = Vector3::zeros();
+        let mut s2 = Vector3::zeros();
+        for i in 0..3 {
+            let a = x[i].abs();
+            if a > 0.0 {
+                let p = p.0[i];
+                s1[i] = x[i].signum() * p;
+                s2[i] = x[i].signum() * (p * p / a);
+            }
+        }
+        (s1, s2)
+    }
+}
+
+/// Inline code for a caller compiled for its SIMD level (a `pulp` dispatch: the sweep's lanes).
+impl Sig for F4 {
+    #[inline(always)]
+    fn sig(self, a: f64) -> F4 {
+        sig_lanes(self, a)
+    }
+    #[inline(always)]
+    fn sig3(x: &Vector3<F4>, a: f64) -> Vector3<F4> {
+        Vector3::new(sig_lanes(x.x, a), sig_lanes(x.y, a), sig_lanes(x.z, a))
+    }
+    #[inline(always)]
+    fn sig_pair3(x: &Vector3<F4>, a1: f64) -> (Vector3<F4>, Vector3<F4>) {
+        let one = |c: F4| {
+            let a = c.abs();
+            let p = crate::base::power::pow_lanes(a, a1);
+            let (s1, s2) = (c.signum() * p, c.signum() * (p * p / a));
+            let zero = F4::splat(0.0);
+            (a.select(|a| a > 0.0, s1, zero), a.select(|a| a > 0.0, s2, zero))
+        };
+        let (a, b, c) = (one(x.x), one(x.y), one(x.z));
+        (Vector3::new(a.0, b.0, c.0), Vector3::new(a.1, b.1, c.1))
+    }
 }
 
 /// Elementwise `|x_i|^a` summed: `sum_i |x_i|^a`.
@@ -69,12 +134,107 @@ pub fn sgn_nonzero(x: f64) -> f64 {
 ///
 /// Attitudes are unit quaternions; intermediate RK4 stage values and rates (`q_dot`) are not,
 /// which is why this type does not enforce a unit norm.
+///
+/// Generic over the number type ([`Real`]): `Quat` is one quaternion, `Quat<F4>` one per lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Quat {
+pub struct Quat<T: nalgebra::Scalar = f64> {
     /// Scalar part `eta = cos(Phi/2)`.
-    pub eta: f64,
+    pub eta: T,
     /// Vector part `eps = n sin(Phi/2)`.
-    pub eps: Vector3<f64>,
+    pub eps: Vector3<T>,
+}
+
+impl<T: Real> Quat<T> {
+    /// From the scalar and the vector part.
+    #[inline(always)]
+    pub fn new(eta: T, eps: Vector3<T>) -> Self {
+        Quat { eta, eps }
+    }
+
+    /// `q` in every lane.
+    #[inline(always)]
+    pub fn splat(q: &Quat) -> Self {
+        Quat { eta: T::splat(q.eta), eps: splat3(&q.eps) }
+    }
+
+    /// Lane `i`.
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Quat {
+        Quat { eta: self.eta.lane(i), eps: lane3(&self.eps, i) }
+    }
+
+    /// Euclidean norm `sqrt(eta^2 + eps^T eps)` (8).
+    #[inline(always)]
+    pub fn norm(&self) -> T {
+        (self.eta * self.eta + norm_squared(&self.eps)).sqrt()
+    }
+
+    /// `q / |q|`.
+    #[inline(always)]
+    pub fn normalized(&self) -> Self {
+        let n = self.norm();
+        Quat { eta: self.eta / n, eps: self.eps / n }
+    }
+
+    /// Conjugate `q_bar = [eta, -eps]`; the inverse of a unit quaternion.
+    #[inline(always)]
+    pub fn conj(&self) -> Self {
+        Quat { eta: self.eta, eps: -self.eps }
+    }
+
+    /// `-q`: the same attitude, `R(-q) = R(q)` (13).
+    #[inline(always)]
+    pub fn neg(&self) -> Self {
+        Quat { eta: -self.eta, eps: -self.eps }
+    }
+
+    /// The quaternion product (28): `q_a (x) q_b = [eta_a eta_b - eps_a^T eps_b;
+    /// eta_a eps_b + eta_b eps_a + eps_a x eps_b]` (Hamilton convention).
+    #[inline(always)]
+    pub fn mul(&self, b: &Self) -> Self {
+        Quat { eta: self.eta * b.eta - dot(&self.eps, &b.eps), eps: b.eps * self.eta + self.eps * b.eta + cross(&self.eps, &b.eps) }
+    }
+
+    /// `R(q) = I + 2 eta S(eps) + 2 S(eps)^2` (9): body -> inertial rotation matrix.
+    #[inline(always)]
+    pub fn rot(&self) -> Matrix3<T> {
+        let (w, x, y, z) = (self.eta, self.eps.x, self.eps.y, self.eps.z);
+        let (one, two) = (T::splat(1.0), T::splat(2.0));
+        // Expanded form of I + 2 eta S(eps) + 2 S(eps)^2, valid also for |q| != 1 (RK4 stages).
+        Matrix3::new(
+            one - two * (y * y + z * z),
+            two * (x * y - w * z),
+            two * (x * z + w * y),
+            two * (x * y + w * z),
+            one - two * (x * x + z * z),
+            two * (y * z - w * x),
+            two * (x * z - w * y),
+            two * (y * z + w * x),
+            one - two * (x * x + y * y),
+        )
+    }
+
+    /// `R(q)^T e3`: the inertial "down" axis (NED) seen in the body frame (the third row of
+    /// [`Quat::rot`]).
+    #[inline(always)]
+    pub fn down(&self) -> Vector3<T> {
+        let (w, x, y, z) = (self.eta, self.eps.x, self.eps.y, self.eps.z);
+        let (one, two) = (T::splat(1.0), T::splat(2.0));
+        Vector3::new(two * (x * z - w * y), two * (y * z + w * x), one - two * (x * x + y * y))
+    }
+
+    /// `q_dot = 1/2 U(q) omega` (10) with `omega` in the body frame.
+    #[inline(always)]
+    pub fn rate(&self, omega: &Vector3<T>) -> Self {
+        Quat { eta: T::splat(-0.5) * dot(&self.eps, omega), eps: (omega * self.eta + cross(&self.eps, omega)) * T::splat(0.5) }
+    }
+
+    /// `self + h k`, componentwise (used by the integrators).
+    #[inline(always)]
+    pub(crate) fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        let h = T::splat(h);
+        Quat { eta: self.eta + h * k.eta, eps: self.eps + k.eps * h }
+    }
 }
 
 impl Quat {
@@ -84,11 +244,6 @@ impl Quat {
         Quat { eta: 1.0, eps: Vector3::zeros() }
     }
 
-    /// From the scalar and the vector part.
-    #[inline]
-    pub fn new(eta: f64, eps: Vector3<f64>) -> Self {
-        Quat { eta, eps }
-    }
 
     /// From `[w, x, y, z]` (paper order = MuJoCo `qpos[3..7]` order).
     #[inline]
@@ -123,55 +278,11 @@ impl Quat {
         Quat { eta: (0.5 * angle).cos(), eps: n * (0.5 * angle).sin() }
     }
 
-    /// Euclidean norm `sqrt(eta^2 + eps^T eps)` (8).
-    #[inline]
-    pub fn norm(&self) -> f64 {
-        (self.eta * self.eta + self.eps.norm_squared()).sqrt()
-    }
 
-    /// `q / |q|`.
-    #[inline]
-    pub fn normalized(&self) -> Self {
-        let n = self.norm();
-        Quat { eta: self.eta / n, eps: self.eps / n }
-    }
 
-    /// Conjugate `q_bar = [eta, -eps]`; the inverse of a unit quaternion.
-    #[inline]
-    pub fn conj(&self) -> Self {
-        Quat { eta: self.eta, eps: -self.eps }
-    }
 
-    /// `-q`: the same attitude, `R(-q) = R(q)` (13).
-    #[inline]
-    pub fn neg(&self) -> Self {
-        Quat { eta: -self.eta, eps: -self.eps }
-    }
 
-    /// The quaternion product (28): `q_a (x) q_b = [eta_a eta_b - eps_a^T eps_b;
-    /// eta_a eps_b + eta_b eps_a + eps_a x eps_b]` (Hamilton convention).
-    #[inline]
-    pub fn mul(&self, b: &Quat) -> Quat {
-        Quat { eta: self.eta * b.eta - self.eps.dot(&b.eps), eps: b.eps * self.eta + self.eps * b.eta + self.eps.cross(&b.eps) }
-    }
 
-    /// `R(q) = I + 2 eta S(eps) + 2 S(eps)^2` (9): body -> inertial rotation matrix.
-    #[inline]
-    pub fn rot(&self) -> Matrix3<f64> {
-        let (w, x, y, z) = (self.eta, self.eps.x, self.eps.y, self.eps.z);
-        // Expanded form of I + 2 eta S(eps) + 2 S(eps)^2, valid also for |q| != 1 (RK4 stages).
-        Matrix3::new(
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - w * z),
-            2.0 * (x * z + w * y),
-            2.0 * (x * y + w * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - w * x),
-            2.0 * (x * z - w * y),
-            2.0 * (y * z + w * x),
-            1.0 - 2.0 * (x * x + y * y),
-        )
-    }
 
     /// `U(q) = [-eps^T; eta I + S(eps)]` (10), a 4x3 matrix.
     pub fn u_mat(&self) -> Matrix4x3<f64> {
@@ -192,17 +303,7 @@ impl Quat {
         )
     }
 
-    /// `q_dot = 1/2 U(q) omega` (10) with `omega` in the body frame.
-    #[inline]
-    pub fn rate(&self, omega: &Vector3<f64>) -> Quat {
-        Quat { eta: -0.5 * self.eps.dot(omega), eps: 0.5 * (omega * self.eta + self.eps.cross(omega)) }
-    }
 
-    /// `self + h k`, componentwise (used by the integrators).
-    #[inline]
-    pub(crate) fn add_scaled(&self, k: &Quat, h: f64) -> Quat {
-        Quat { eta: self.eta + h * k.eta, eps: self.eps + k.eps * h }
-    }
 
     /// Rotation angle (rad, in `[0, pi]`) of the unit quaternion: `2 acos(|eta|)`, robust near 0.
     pub fn angle(&self) -> f64 {

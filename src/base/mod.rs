@@ -3,6 +3,7 @@
 pub mod choice;
 pub mod math;
 pub mod power;
+pub mod real;
 pub mod simd;
 pub mod rng;
 pub mod state;

@@ -41,44 +41,9 @@
 //! ([`crate::base::math::sig_v`], the observer's `sig_pair`) or on one `f64` ([`pow_pos`]), and every
 //! lane of each gives the same bits.
 
-use crate::base::simd::{F4, Real, arch};
+use crate::base::real::Real;
+use crate::base::simd::{F4, arch};
 
-
-impl Real for f64 {
-    type Bits = u64;
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        x
-    }
-    #[inline(always)]
-    fn splat_bits(b: u64) -> u64 {
-        b
-    }
-    #[inline(always)]
-    fn to_bits(self) -> u64 {
-        f64::to_bits(self)
-    }
-    #[inline(always)]
-    fn from_bits(b: u64) -> Self {
-        f64::from_bits(b)
-    }
-    #[inline(always)]
-    fn mul_add(self, b: f64, c: f64) -> f64 {
-        f64::mul_add(self, b, c)
-    }
-    #[inline(always)]
-    fn select_lt(a: f64, b: f64, yes: f64, no: f64) -> f64 {
-        if a < b { yes } else { no }
-    }
-    #[inline(always)]
-    fn select_lt_bits(a: f64, b: f64, yes: u64, no: u64) -> u64 {
-        if a < b { yes } else { no }
-    }
-    #[inline(always)]
-    fn gather(table: &[f64], i: u64) -> f64 {
-        table[(i as usize).min(table.len() - 1)]
-    }
-}
 
 /// `2^54`, the scale that makes a subnormal `x` normal.
 const TWO54: f64 = 18014398509481984.0;

@@ -8,39 +8,9 @@
 //! the baseline x86-64 target, one with AVX).
 
 use std::fmt;
-use std::ops::{Add, AddAssign, BitAnd, BitOr, Div, DivAssign, Mul, MulAssign, Neg, Shl, Shr, Sub, SubAssign};
+use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-
-/// What the algorithm needs of a number type: `f64` (one value) or
-/// [`crate::base::simd::F4`] (four lanes), with its bits as unsigned integers of the same width. The
-/// one implementation below, instantiated for both, does the same operations in each lane as on
-/// one `f64`: the same bits.
-pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> {
-    /// The bits (`u64` lane by lane).
-    type Bits: Copy
-        + Add<Output = Self::Bits>
-        + Sub<Output = Self::Bits>
-        + BitAnd<Output = Self::Bits>
-        + BitOr<Output = Self::Bits>
-        + Shr<u32, Output = Self::Bits>
-        + Shl<u32, Output = Self::Bits>;
-    /// `x` in every lane.
-    fn splat(x: f64) -> Self;
-    /// `b` in every lane.
-    fn splat_bits(b: u64) -> Self::Bits;
-    /// The bits of each lane.
-    fn to_bits(self) -> Self::Bits;
-    /// The number of each lane's bits.
-    fn from_bits(b: Self::Bits) -> Self;
-    /// `self * b + c` of each lane with one rounding ([`f64::mul_add`]).
-    fn mul_add(self, b: Self, c: Self) -> Self;
-    /// Per lane: `yes` where `a < b`, else `no`.
-    fn select_lt(a: Self, b: Self, yes: Self, no: Self) -> Self;
-    /// Per lane: `yes` where `a < b`, else `no` (bits).
-    fn select_lt_bits(a: Self, b: Self, yes: Self::Bits, no: Self::Bits) -> Self::Bits;
-    /// Per lane: `table[i]` (an index past the end reads the last entry).
-    fn gather(table: &[f64], i: Self::Bits) -> Self;
-}
+use crate::base::real::Real;
 
 /// The CPU's SIMD level, detected once (`pulp`): code run through its `dispatch` is compiled
 /// for that level (AVX2 and FMA where the CPU has them), with the same bits at every level.
@@ -192,6 +162,7 @@ impl std::ops::Shl<u32> for U4 {
 
 impl Real for F4 {
     type Bits = U4;
+    const LANES: usize = LANES;
     #[inline(always)]
     fn splat(x: f64) -> Self {
         F4::splat(x)
@@ -211,8 +182,32 @@ impl Real for F4 {
         F4([f64::from_bits(x[0]), f64::from_bits(x[1]), f64::from_bits(x[2]), f64::from_bits(x[3])])
     }
     #[inline(always)]
+    fn lane(self, i: usize) -> f64 {
+        self.0[i]
+    }
+    #[inline(always)]
+    fn from_lanes(f: impl FnMut(usize) -> f64) -> Self {
+        F4::from_fn(f)
+    }
+    #[inline(always)]
     fn mul_add(self, b: F4, c: F4) -> F4 {
         F4::from_fn(|i| self.0[i].mul_add(b.0[i], c.0[i]))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        F4::abs(self)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        F4::sqrt(self)
+    }
+    #[inline(always)]
+    fn signum(self) -> Self {
+        F4::signum(self)
+    }
+    #[inline(always)]
+    fn select(self, mask: impl Fn(f64) -> bool, yes: F4, no: F4) -> F4 {
+        F4::select(self, mask, yes, no)
     }
     #[inline(always)]
     fn select_lt(a: F4, b: F4, yes: F4, no: F4) -> F4 {

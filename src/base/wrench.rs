@@ -6,22 +6,48 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub};
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
-/// `[force; moment]` in the body frame (N, N m).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Wrench {
+use crate::base::real::{Real, from_lanes3, lane3};
+
+/// `[force; moment]` in the body frame (N, N m); generic over the number type ([`Real`]:
+/// `Wrench<F4>` is one wrench per lane).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(bound(serialize = "T: nalgebra::Scalar + Serialize", deserialize = "T: nalgebra::Scalar + Deserialize<'de>"))]
+pub struct Wrench<T: nalgebra::Scalar = f64> {
     /// Force `tau1` (N), B frame.
-    pub force: Vector3<f64>,
+    pub force: Vector3<T>,
     /// Moment `tau2` (N m) about the B origin, B frame.
-    pub moment: Vector3<f64>,
+    pub moment: Vector3<T>,
 }
 
-impl Wrench {
+impl<T: Real> Default for Wrench<T> {
+    /// The zero wrench.
+    #[inline(always)]
+    fn default() -> Self {
+        Wrench { force: Vector3::zeros(), moment: Vector3::zeros() }
+    }
+}
+
+impl<T: Real> Wrench<T> {
     /// From force and moment.
-    #[inline]
-    pub fn new(force: Vector3<f64>, moment: Vector3<f64>) -> Self {
+    #[inline(always)]
+    pub fn new(force: Vector3<T>, moment: Vector3<T>) -> Self {
         Wrench { force, moment }
     }
 
+    /// Lane `i`.
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Wrench {
+        Wrench { force: lane3(&self.force, i), moment: lane3(&self.moment, i) }
+    }
+
+    /// `f(i)` in lane `i`.
+    #[inline(always)]
+    pub fn from_lanes(f: impl Fn(usize) -> Wrench) -> Self {
+        Wrench { force: from_lanes3(|i| f(i).force), moment: from_lanes3(|i| f(i).moment) }
+    }
+}
+
+impl Wrench {
     /// The zero wrench.
     #[inline]
     pub fn zero() -> Self {
@@ -44,34 +70,34 @@ impl Wrench {
     }
 }
 
-impl Add for Wrench {
-    type Output = Wrench;
-    #[inline]
-    fn add(self, o: Wrench) -> Wrench {
+impl<T: Real> Add for Wrench<T> {
+    type Output = Wrench<T>;
+    #[inline(always)]
+    fn add(self, o: Wrench<T>) -> Wrench<T> {
         Wrench { force: self.force + o.force, moment: self.moment + o.moment }
     }
 }
 
-impl AddAssign for Wrench {
-    #[inline]
-    fn add_assign(&mut self, o: Wrench) {
+impl<T: Real> AddAssign for Wrench<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Wrench<T>) {
         self.force += o.force;
         self.moment += o.moment;
     }
 }
 
-impl Sub for Wrench {
-    type Output = Wrench;
-    #[inline]
-    fn sub(self, o: Wrench) -> Wrench {
+impl<T: Real> Sub for Wrench<T> {
+    type Output = Wrench<T>;
+    #[inline(always)]
+    fn sub(self, o: Wrench<T>) -> Wrench<T> {
         Wrench { force: self.force - o.force, moment: self.moment - o.moment }
     }
 }
 
-impl Neg for Wrench {
-    type Output = Wrench;
-    #[inline]
-    fn neg(self) -> Wrench {
+impl<T: Real> Neg for Wrench<T> {
+    type Output = Wrench<T>;
+    #[inline(always)]
+    fn neg(self) -> Wrench<T> {
         Wrench { force: -self.force, moment: -self.moment }
     }
 }

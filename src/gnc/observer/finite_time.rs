@@ -18,28 +18,15 @@ use super::estimator::Observer;
 use super::estimator::ObserverInit;
 use super::estimator::ObserverState;
 use super::estimator::ZModel;
-use crate::base::math::{Quat, sum_abs_pow};
+use crate::base::math::{Quat, Sig, sum_abs_pow};
 use crate::gnc::sensing::OutputMeasurement;
 use crate::model::vehicle::VehicleParams;
 
-/// `(sig^a1(x), sig^a2(x))` with `a2 = 2 a1 - 1`, from one power per component:
-/// `|x|^a2 = (|x|^a1)^2 / |x|`.
+/// `(sig^a1(x), sig^a2(x))` with `a2 = 2 a1 - 1`, from one power per component
+/// ([`Sig::sig_pair3`]).
 #[inline]
 fn sig_pair(x: &Vector3<f64>, a1: f64) -> (Vector3<f64>, Vector3<f64>) {
-    // the three powers in the lanes of one evaluation ([`crate::base::power::pow4`])
-    let v = crate::base::simd::F4([x.x, x.y, x.z, x.z]);
-    let p = crate::base::power::pow4(v.abs(), a1);
-    let mut s1 = Vector3::zeros();
-    let mut s2 = Vector3::zeros();
-    for i in 0..3 {
-        let a = x[i].abs();
-        if a > 0.0 {
-            let p = p.0[i];
-            s1[i] = x[i].signum() * p;
-            s2[i] = x[i].signum() * (p * p / a);
-        }
-    }
-    (s1, s2)
+    f64::sig_pair3(x, a1)
 }
 
 /// The observer (42)-(44) with its gains and the nominal model.

@@ -15,6 +15,7 @@
 use crate::model::current::Current;
 use crate::base::integrate::{self, RK4, Tableau};
 use crate::model::vehicle::{VehicleParams, accelerations};
+use crate::base::real::{Real, mv};
 use crate::base::wrench::Wrench;
 
 use super::clock::Clock;
@@ -43,11 +44,43 @@ pub struct AnalyticPlant {
     current: Option<Current>,
 }
 
-/// `x_dot` of (9), (10), (24), (25) for the total generalized force `tau + tau_d` (B frame).
-#[inline]
-pub fn state_rate(p: &VehicleParams, x: &PlantState, tau_total: &Wrench) -> PlantState {
+/// `x_dot` of (9), (10), (24), (25) for the total generalized force `tau + tau_d` (B frame), for
+/// one vehicle or one per lane ([`Real`]).
+#[inline(always)]
+pub fn state_rate<T: Real>(p: &VehicleParams<T>, x: &PlantState<T>, tau_total: &Wrench<T>) -> PlantState<T> {
     let (v_dot, w_dot) = accelerations(p, &x.q, &x.v, &x.w, tau_total);
-    PlantState { r: x.q.rot() * x.v, q: x.q.rate(&x.w), v: v_dot, w: w_dot }
+    PlantState { r: mv(&x.q.rot(), &x.v), q: x.q.rate(&x.w), v: v_dot, w: w_dot }
+}
+
+/// One classical RK4 step of `dt` from `x` at `t` in still water, the quaternion renormalised
+/// after it: `tau(stage, stage time, stage state)` is the total wrench `tau + tau_d` there. The
+/// analytic plant's step, and the sweep's lanes' (one vehicle per lane).
+#[inline(always)]
+pub fn rk4_step<T: Real>(
+    p: &VehicleParams<T>,
+    t: f64,
+    x: &PlantState<T>,
+    dt: f64,
+    tau: impl FnMut(usize, f64, &PlantState<T>) -> Wrench<T>,
+) -> PlantState<T> {
+    let mut x = integrate::step_with(&RK4, t, x, dt, StillWater { p, tau });
+    x.q = x.q.normalized();
+    x
+}
+
+/// [`state_rate`] for the wrench `tau(stage, t, x)`, as the step's [`integrate::Rate`]
+/// (always inlined into the step).
+struct StillWater<'a, T: nalgebra::Scalar, F> {
+    p: &'a VehicleParams<T>,
+    tau: F,
+}
+
+impl<T: Real, F: FnMut(usize, f64, &PlantState<T>) -> Wrench<T>> integrate::Rate<PlantState<T>> for StillWater<'_, T, F> {
+    #[inline(always)]
+    fn rate(&mut self, stage: usize, t: f64, x: &PlantState<T>) -> PlantState<T> {
+        let tau = (self.tau)(stage, t, x);
+        state_rate(self.p, x, &tau)
+    }
 }
 
 impl AnalyticPlant {
@@ -113,17 +146,20 @@ impl Plant for AnalyticPlant {
     #[inline]
     fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
         let p = &self.params;
-        let mut x = match &self.current {
-            None => integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
+        let x = match &self.current {
+            None => rk4_step(p, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
                 let f = input.forces(stage, t, xs);
-                state_rate(p, xs, &(f.control + f.disturbance))
+                f.control + f.disturbance
             }),
-            Some(c) => integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
-                let f = input.forces(stage, t, xs);
-                state_rate_in_current(p, c, t, xs, &(f.control + f.disturbance))
-            }),
+            Some(c) => {
+                let mut x = integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
+                    let f = input.forces(stage, t, xs);
+                    state_rate_in_current(p, c, t, xs, &(f.control + f.disturbance))
+                });
+                x.q = x.q.normalized();
+                x
+            }
         };
-        x.q = x.q.normalized();
         check_state(self.clock.next(), &x)?;
         self.clock.advance();
         self.x = x;

@@ -98,11 +98,7 @@ pub use crate::base::state::{MAX_POSITION_M, MAX_RATE, MAX_SPEED};
 #[inline]
 pub(crate) fn check_state(t: f64, x: &PlantState) -> Result<(), PlantError> {
     // squared norms against squared bounds on the hot path; NaN fails every comparison
-    let ok = x.r.norm_squared() <= MAX_POSITION_M * MAX_POSITION_M
-        && x.v.norm_squared() <= MAX_SPEED * MAX_SPEED
-        && x.w.norm_squared() <= MAX_RATE * MAX_RATE
-        && (x.q.norm() - 1.0).abs() <= 1e-3;
-    if ok {
+    if x.plausible() != 0 {
         return Ok(());
     }
     let checks = [

@@ -13,86 +13,82 @@
 //! All functions take the B-frame velocities `v` (m/s), `omega` (rad/s) and return B-frame
 //! generalized forces (N, N m). [`ForceTerms`] holds them with the sign they have on the right-hand
 //! side of (24)-(25), so that `M nu_dot = coriolis + damping + restoring + tau + tau_d`.
+//!
+//! Written once for any number type ([`Real`]): one vehicle (`f64`) or one per lane of a sweep.
 
 use nalgebra::Vector3;
 
 use super::params::VehicleParams;
 use crate::base::math::Quat;
+use crate::base::real::{Real, abs3, cross};
 use crate::base::wrench::Wrench;
 
 /// The model's generalized forces on the right-hand side of (24)-(25), B frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ForceTerms {
+pub struct ForceTerms<T: nalgebra::Scalar = f64> {
     /// `-C(nu) nu` (21).
-    pub coriolis: Wrench,
+    pub coriolis: Wrench<T>,
     /// `-D(nu) nu` (18).
-    pub damping: Wrench,
+    pub damping: Wrench<T>,
     /// `-g(q)` (19).
-    pub restoring: Wrench,
+    pub restoring: Wrench<T>,
 }
 
-impl ForceTerms {
+impl<T: Real> ForceTerms<T> {
     /// Evaluate every model term at `(q, v, omega)`.
-    #[inline]
-    pub fn at(p: &VehicleParams, q: &Quat, v: &Vector3<f64>, w: &Vector3<f64>) -> Self {
+    #[inline(always)]
+    pub fn at(p: &VehicleParams<T>, q: &Quat<T>, v: &Vector3<T>, w: &Vector3<T>) -> Self {
         ForceTerms { coriolis: -coriolis(p, v, w), damping: -damping(p, v, w), restoring: -restoring(p, q) }
     }
 
     /// `coriolis + damping + restoring`.
-    #[inline]
-    pub fn total(&self) -> Wrench {
+    #[inline(always)]
+    pub fn total(&self) -> Wrench<T> {
         self.coriolis + self.damping + self.restoring
     }
 }
 
 /// `C(nu) nu` of (21): `[C1(v) omega; C1(v) v + C2(omega) omega]`
 /// `= [-(M1 v) x omega; -(M1 v) x v - (M2 omega) x omega]`.
-#[inline]
-pub fn coriolis(p: &VehicleParams, v: &Vector3<f64>, w: &Vector3<f64>) -> Wrench {
+#[inline(always)]
+pub fn coriolis<T: Real>(p: &VehicleParams<T>, v: &Vector3<T>, w: &Vector3<T>) -> Wrench<T> {
     coriolis_of(&p.m1, &p.m2, v, w)
 }
 
 /// `C(nu) nu` of (17)/(21) for any diagonal inertia `diag(m1, m2)` (the lumped `M`, the rigid
 /// body's `M_RB` or the added mass `M_A`: (17) is linear in `M`).
-#[inline]
-pub fn coriolis_of(m1: &Vector3<f64>, m2: &Vector3<f64>, v: &Vector3<f64>, w: &Vector3<f64>) -> Wrench {
+#[inline(always)]
+pub fn coriolis_of<T: Real>(m1: &Vector3<T>, m2: &Vector3<T>, v: &Vector3<T>, w: &Vector3<T>) -> Wrench<T> {
     let m1v = m1.component_mul(v);
     let m2w = m2.component_mul(w);
-    Wrench { force: -m1v.cross(w), moment: -m1v.cross(v) - m2w.cross(w) }
+    Wrench { force: -cross(&m1v, w), moment: -cross(&m1v, v) - cross(&m2w, w) }
 }
 
 /// `D(nu) nu` of (18): `diag(d_lin + d_quad |nu|) nu`.
-#[inline]
-pub fn damping(p: &VehicleParams, v: &Vector3<f64>, w: &Vector3<f64>) -> Wrench {
-    let d1 = p.d1_lin + p.d1_quad.component_mul(&v.abs());
-    let d2 = p.d2_lin + p.d2_quad.component_mul(&w.abs());
+#[inline(always)]
+pub fn damping<T: Real>(p: &VehicleParams<T>, v: &Vector3<T>, w: &Vector3<T>) -> Wrench<T> {
+    let d1 = p.d1_lin + p.d1_quad.component_mul(&abs3(v));
+    let d2 = p.d2_lin + p.d2_quad.component_mul(&abs3(w));
     Wrench { force: d1.component_mul(v), moment: d2.component_mul(w) }
 }
 
-/// `R^T e3`: the inertial "down" axis (NED) seen in the body frame (third row of `R(q)`).
-#[inline]
-fn down(q: &Quat) -> Vector3<f64> {
-    let (w, x, y, z) = (q.eta, q.eps.x, q.eps.y, q.eps.z);
-    Vector3::new(2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y))
-}
-
 /// The weight as a body-frame wrench about the B origin: `[f_G; r_G x f_G]`, `f_G = R^T [0 0 W]^T`.
-#[inline]
-pub fn gravity_wrench(p: &VehicleParams, q: &Quat) -> Wrench {
-    let f_g = down(q) * p.weight;
-    Wrench { force: f_g, moment: p.r_g.cross(&f_g) }
+#[inline(always)]
+pub fn gravity_wrench<T: Real>(p: &VehicleParams<T>, q: &Quat<T>) -> Wrench<T> {
+    let f_g = q.down() * p.weight;
+    Wrench { force: f_g, moment: cross(&p.r_g, &f_g) }
 }
 
 /// The buoyancy as a body-frame wrench about the B origin: `[f_B; r_B x f_B]`, `f_B = -R^T [0 0 B]^T`.
-#[inline]
-pub fn buoyancy_wrench(p: &VehicleParams, q: &Quat) -> Wrench {
-    let f_b = -down(q) * p.buoyancy;
-    Wrench { force: f_b, moment: p.r_b.cross(&f_b) }
+#[inline(always)]
+pub fn buoyancy_wrench<T: Real>(p: &VehicleParams<T>, q: &Quat<T>) -> Wrench<T> {
+    let f_b = -q.down() * p.buoyancy;
+    Wrench { force: f_b, moment: cross(&p.r_b, &f_b) }
 }
 
 /// `g(q)` of (19), in Fossen's form `-[f_G + f_B; r_G x f_G + r_B x f_B]` (NED, z down).
-#[inline]
-pub fn restoring(p: &VehicleParams, q: &Quat) -> Wrench {
+#[inline(always)]
+pub fn restoring<T: Real>(p: &VehicleParams<T>, q: &Quat<T>) -> Wrench<T> {
     -(gravity_wrench(p, q) + buoyancy_wrench(p, q))
 }
 
@@ -116,14 +112,14 @@ pub fn restoring_eq19(p: &VehicleParams, q: &Quat) -> Wrench {
 }
 
 /// `(v_dot, omega_dot)` of (24)-(25) for the total external wrench `tau + tau_d`.
-#[inline]
-pub fn accelerations(
-    p: &VehicleParams,
-    q: &Quat,
-    v: &Vector3<f64>,
-    w: &Vector3<f64>,
-    tau: &Wrench,
-) -> (Vector3<f64>, Vector3<f64>) {
+#[inline(always)]
+pub fn accelerations<T: Real>(
+    p: &VehicleParams<T>,
+    q: &Quat<T>,
+    v: &Vector3<T>,
+    w: &Vector3<T>,
+    tau: &Wrench<T>,
+) -> (Vector3<T>, Vector3<T>) {
     let f = ForceTerms::at(p, q, v, w).total() + *tau;
     (f.force.component_div(&p.m1), f.moment.component_div(&p.m2))
 }

@@ -4,35 +4,41 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::base::real::{Real, from_lanes3};
+
 /// Parameters of the 6-DOF model (24)-(25). All vectors are diagonals or B-frame points.
 ///
 /// - `m1 = diag(M1)` (kg) and `m2 = diag(M2)` (kg m^2): rigid body plus added mass, (20).
 /// - `D1(v) = diag(d1_lin + d1_quad |v|)` (N s/m, N s^2/m^2) and
 ///   `D2(w) = diag(d2_lin + d2_quad |w|)` (N m s, N m s^2), (18).
 /// - `weight = W = m g` and `buoyancy = B = rho g V` (N); `r_g`, `r_b` (m, B frame), (19).
+///
+/// Generic over the number type ([`Real`]): `VehicleParams<F4>` is one vehicle per lane (the
+/// dynamics of [`super::dynamics`] take either); files, checks and reports use `f64`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct VehicleParams {
+#[serde(bound(serialize = "T: nalgebra::Scalar + Serialize", deserialize = "T: nalgebra::Scalar + Deserialize<'de>"))]
+pub struct VehicleParams<T: nalgebra::Scalar = f64> {
     /// `diag(M1)`: surge, sway, heave inertia including added mass (kg).
-    pub m1: Vector3<f64>,
+    pub m1: Vector3<T>,
     /// `diag(M2)`: roll, pitch, yaw inertia including added inertia (kg m^2).
-    pub m2: Vector3<f64>,
+    pub m2: Vector3<T>,
     /// Linear translational damping `d_v1..3` (N s/m).
-    pub d1_lin: Vector3<f64>,
+    pub d1_lin: Vector3<T>,
     /// Quadratic translational damping `d_Q1..3` (N s^2/m^2).
-    pub d1_quad: Vector3<f64>,
+    pub d1_quad: Vector3<T>,
     /// Linear rotational damping `d_w1..3` (N m s/rad).
-    pub d2_lin: Vector3<f64>,
+    pub d2_lin: Vector3<T>,
     /// Quadratic rotational damping `d_Q4..6` (N m s^2/rad^2).
-    pub d2_quad: Vector3<f64>,
+    pub d2_quad: Vector3<T>,
     /// Weight `W` (N).
-    pub weight: f64,
+    pub weight: T,
     /// Buoyancy `B` (N).
-    pub buoyancy: f64,
+    pub buoyancy: T,
     /// Centre of gravity `r_G` in B (m). The B origin is the CG, so this is zero for Kambara.
-    pub r_g: Vector3<f64>,
+    pub r_g: Vector3<T>,
     /// Centre of buoyancy `r_B` in B (m).
-    pub r_b: Vector3<f64>,
+    pub r_b: Vector3<T>,
 }
 
 /// Standard gravity (m/s^2): the rigid-body mass of a vehicle file is `W / G` (as the MJCF models
@@ -77,6 +83,25 @@ pub enum ParamError {
         /// `W / g` (kg).
         rigid: f64,
     },
+}
+
+impl<T: Real> VehicleParams<T> {
+    /// `f(i)`'s parameters in lane `i`.
+    pub fn from_lanes(f: impl Fn(usize) -> VehicleParams) -> Self {
+        let v = |g: fn(&VehicleParams) -> Vector3<f64>| from_lanes3(|i| g(&f(i)));
+        VehicleParams {
+            m1: v(|p| p.m1),
+            m2: v(|p| p.m2),
+            d1_lin: v(|p| p.d1_lin),
+            d1_quad: v(|p| p.d1_quad),
+            d2_lin: v(|p| p.d2_lin),
+            d2_quad: v(|p| p.d2_quad),
+            weight: T::from_lanes(|i| f(i).weight),
+            buoyancy: T::from_lanes(|i| f(i).buoyancy),
+            r_g: v(|p| p.r_g),
+            r_b: v(|p| p.r_b),
+        }
+    }
 }
 
 impl VehicleParams {

@@ -11,7 +11,9 @@ use std::sync::Arc;
 use super::F4;
 use super::ft_output::{Desired4, FtOutput4, Z4};
 use super::metrics::{Metrics4, Sample4};
-use super::plant::{P4, W4, X4, from_lanes3, lane3, plausible, rk4_step};
+use super::{P4, V3, W4, X4};
+use crate::base::real::{from_lanes3, lane3};
+use crate::model::plant::rk4_step;
 use crate::gnc::control::{Discretization, FtLaws};
 use crate::sim::experiment::RunSpec;
 use crate::base::math::sgn_nonzero;
@@ -27,8 +29,8 @@ use crate::base::wrench::Wrench;
 struct Rec<'a> {
     t: f64,
     x: &'a X4,
-    z1: &'a super::plant::V3,
-    v_hat: &'a super::plant::V3,
+    z1: &'a V3,
+    v_hat: &'a V3,
     cmd: &'a W4,
     app: &'a W4,
     target: Option<(&'a crate::gnc::reference::RefSample, &'a Desired4)>,
@@ -122,7 +124,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let mut clock = crate::model::plant::Clock::new(0.0, dt);
     let m1 = *scheme.m1();
 
-    let zero = W4 { force: super::plant::V3::zeros(), moment: super::plant::V3::zeros() };
+    let zero = W4::default();
     let (mut cmd, mut app) = (zero, zero);
     let mut xc_logged = xc;
     let mut cached: Option<(f64, W4)> = None;
@@ -143,8 +145,8 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         }
         let held = app;
         // the applied wrench held over the step, plus each lane's disturbance at the stage times
-        let tau = |ts: f64| if disturbed { held.add(&disturbance(&dist, &mut cached, ts)) } else { held.add(&zero) };
-        let next = rk4_step(&p, &x, t, dt, tau);
+        let tau = |_, ts: f64, _: &X4| if disturbed { held + disturbance(&dist, &mut cached, ts) } else { held + zero };
+        let next = rk4_step(&p, t, &x, dt, tau);
         let target = target.as_ref().map(|(r, d)| (r, d));
         record(
             &mut online,
@@ -152,7 +154,8 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
             &m1,
             Rec { t, x: &x, z1: &xc_logged.z1, v_hat: &v_hat_logged, cmd: &cmd, app: &app, target },
         );
-        let ok = plausible(&next);
+        let plausible = next.plausible();
+        let ok: [bool; 4] = std::array::from_fn(|i| plausible >> i & 1 == 1);
         for i in 0..4 {
             alive[i] &= ok[i];
         }
@@ -166,7 +169,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
             let live = (0..4).find(|&i| alive[i]).expect("one is alive");
             let (xs, zs) = (x.lane(live), (lane3(&xc.z1, live), lane3(&xc.z2, live)));
             x = X4::from_lanes(|i| if ok[i] { x.lane(i) } else { xs });
-            let z = |v: &super::plant::V3, w: nalgebra::Vector3<f64>| from_lanes3(|i| if ok[i] { lane3(v, i) } else { w });
+            let z = |v: &V3, w: nalgebra::Vector3<f64>| from_lanes3(|i| if ok[i] { lane3(v, i) } else { w });
             xc = Z4 { z1: z(&xc.z1, zs.0), z2: z(&xc.z2, zs.1) };
         }
         clock.advance();
@@ -194,7 +197,7 @@ fn evaluate(
     t: f64,
     x: &X4,
     xc: &Z4,
-) -> (crate::gnc::reference::RefSample, Desired4, super::plant::V3, W4, W4) {
+) -> (crate::gnc::reference::RefSample, Desired4, V3, W4, W4) {
     let m1 = scheme.m1();
     let rs = reference.at(t);
     let des = Desired4::new(&rs, m1, &x.q, &x.w);
@@ -211,7 +214,7 @@ fn disturbance(dist: &[crate::model::disturbance::Disturbance; 4], cached: &mut 
         Some((t0, w)) if t0 == ts => w,
         _ => {
             let w: [Wrench; 4] = std::array::from_fn(|i| dist[i].at(ts));
-            let d = W4 { force: from_lanes3(|i| w[i].force), moment: from_lanes3(|i| w[i].moment) };
+            let d = W4::from_lanes(|i| w[i]);
             *cached = Some((ts, d));
             d
         }
@@ -223,7 +226,7 @@ fn disturbance(dist: &[crate::model::disturbance::Disturbance; 4], cached: &mut 
 /// at a control instant the one the scheme derived there (the single-run loop's `Target`), else
 /// derived here (`Sample::new`'s `Tracking::new`).
 #[inline(always)]
-fn record(online: &mut Metrics4, reference: &dyn Reference, m1: &super::plant::V3, rec: Rec<'_>) {
+fn record(online: &mut Metrics4, reference: &dyn Reference, m1: &V3, rec: Rec<'_>) {
     let own;
     let (rs, des) = match rec.target {
         Some(target) => target,

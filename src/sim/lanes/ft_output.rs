@@ -11,7 +11,9 @@
 use nalgebra::Vector3;
 
 use super::F4;
-use super::plant::{M3, P4, Q4, V3, W4, X4, cross, damping, mtv, mv, norm_squared, restoring, splat3};
+use super::{M3, P4, Q4, V3, W4, X4};
+use crate::base::real::{cross, mtv, mv, norm_squared, splat3};
+use crate::model::vehicle::{damping, restoring};
 use crate::gnc::control::{FtLaws, Saturation, SaturationMode};
 use crate::gnc::observer::FtObserver;
 use crate::base::math::sig_lanes as sig;
@@ -164,8 +166,8 @@ impl FtOutput4 {
     pub fn command(&self, rs: &RefSample, des: &Desired4, s: F4, x: &X4, r_hat: &V3, v_hat: &V3) -> W4 {
         let (p, q, w) = (&self.nominal, &x.q, &x.w);
         // ForceTerms::at(nominal, q, v^, w): the laws read its damping and restoring terms
-        let model_damping = damping(p, v_hat, w).neg();
-        let model_restoring = restoring(p, q).neg();
+        let model_damping = -damping(p, v_hat, w);
+        let model_restoring = -restoring(p, q);
         // tau1, FtTranslational::eval (35)/(46)
         let m1 = &p.m1;
         let rot = des.rot;

@@ -25,7 +25,8 @@
 //! `examples/sweep_run.rs`).
 
 use super::F4;
-use super::plant::{Q4, V3, W4, X4, norm_squared};
+use super::{Q4, V3, W4, X4};
+use crate::base::real::norm_squared;
 use crate::gnc::control::{Saturation, SaturationMode};
 use crate::sim::metrics::{Metrics, MetricsAcc};
 
