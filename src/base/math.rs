@@ -106,16 +106,20 @@ impl Sig for F4 {
     }
     #[inline(always)]
     fn sig_pair3(x: &Vector3<F4>, a1: f64) -> (Vector3<F4>, Vector3<F4>) {
-        let one = |c: F4| {
-            let a = c.abs();
-            let p = crate::base::power::pow_lanes(a, a1);
-            let (s1, s2) = (c.signum() * p, c.signum() * (p * p / a));
-            let zero = F4::splat(0.0);
-            (a.select(|a| a > 0.0, s1, zero), a.select(|a| a > 0.0, s2, zero))
-        };
-        let (a, b, c) = (one(x.x), one(x.y), one(x.z));
+        let (a, b, c) = (sig_pair_lanes(x.x, a1), sig_pair_lanes(x.y, a1), sig_pair_lanes(x.z, a1));
         (Vector3::new(a.0, b.0, c.0), Vector3::new(a.1, b.1, c.1))
     }
+}
+
+/// [`Sig::sig_pair3`] of one component in lanes (a function, not a closure: always inlined into
+/// the caller's SIMD level).
+#[inline(always)]
+fn sig_pair_lanes(c: F4, a1: f64) -> (F4, F4) {
+    let a = c.abs();
+    let p = crate::base::power::pow_lanes(a, a1);
+    let (s1, s2) = (c.signum() * p, c.signum() * (p * p / a));
+    let zero = F4::splat(0.0);
+    (a.select(|a| a > 0.0, s1, zero), a.select(|a| a > 0.0, s2, zero))
 }
 
 /// Elementwise `|x_i|^a` summed: `sum_i |x_i|^a`.

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::io::input::num;
 use crate::base::math::Quat;
+use crate::base::real::{Real, cross, mtv, mv, splat3};
 
 /// The desired motion at one instant (inertial frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -148,67 +149,70 @@ impl Reference for Spiral {
     }
 }
 
-/// The body-frame desired quantities and errors that depend on the measured attitude and rate.
+/// The body-frame desired quantities and errors that depend on the measured attitude and rate;
+/// generic over the number type ([`Real`]: one run, or one per lane of a sweep, which share the
+/// reference sample).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Desired {
+pub struct Desired<T: nalgebra::Scalar = f64> {
     /// `R(q)` of the measured attitude.
-    pub rot: Matrix3<f64>,
+    pub rot: Matrix3<T>,
     /// Attitude error `e_q = q_d_bar (x) q` (28).
-    pub e_q: Quat,
+    pub e_q: Quat<T>,
     /// `v_d = R^T(q) r_d_dot` (26), m/s, B frame.
-    pub v_d: Vector3<f64>,
+    pub v_d: Vector3<T>,
     /// `omega_d = R^T(e_q) w_dd` (26), rad/s, B frame.
-    pub omega_d: Vector3<f64>,
+    pub omega_d: Vector3<T>,
     /// `omega_d_dot` (31), rad/s^2, B frame.
-    pub omega_d_dot: Vector3<f64>,
+    pub omega_d_dot: Vector3<T>,
     /// `z_2d = R M1 v_d` (32), N s, I frame.
-    pub z2d: Vector3<f64>,
+    pub z2d: Vector3<T>,
     /// `z_2d_dot` (N), I frame.
-    pub z2d_dot: Vector3<f64>,
+    pub z2d_dot: Vector3<T>,
 }
 
 /// The attitude error and desired body velocities of (26), (28) — the part of [`Desired`] the
 /// log needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tracking {
+pub struct Tracking<T: nalgebra::Scalar = f64> {
     /// `e_q = q_d_bar (x) q` (28).
-    pub e_q: Quat,
+    pub e_q: Quat<T>,
     /// `v_d = R^T(q) r_d_dot` (26), m/s, B frame.
-    pub v_d: Vector3<f64>,
+    pub v_d: Vector3<T>,
     /// `omega_d = R^T(e_q) w_dd` (26), rad/s, B frame.
-    pub omega_d: Vector3<f64>,
+    pub omega_d: Vector3<T>,
     /// `omega_d_dot` (31), rad/s^2, B frame.
-    pub omega_d_dot: Vector3<f64>,
+    pub omega_d_dot: Vector3<T>,
 }
 
-impl Tracking {
+impl<T: Real> Tracking<T> {
     /// With the measured attitude `q` (rotation `rot = R(q)`) and rate `w`.
-    #[inline]
-    pub fn new(rs: &RefSample, q: &Quat, rot: &Matrix3<f64>, w: &Vector3<f64>) -> Self {
-        let e_q = rs.q_d.conj().mul(q);
+    #[inline(always)]
+    pub fn new(rs: &RefSample, q: &Quat<T>, rot: &Matrix3<T>, w: &Vector3<T>) -> Self {
+        let e_q = Quat::<T>::splat(&rs.q_d).conj().mul(q);
         let (omega_d, omega_d_dot) = if rs.w_dd == Vector3::zeros() && rs.w_dd_dot == Vector3::zeros() {
             (Vector3::zeros(), Vector3::zeros())
         } else {
             let re_t = e_q.rot().transpose();
-            let omega_d = re_t * rs.w_dd;
+            let omega_d = mv(&re_t, &splat3(&rs.w_dd));
             let e_w = w - omega_d;
-            (omega_d, re_t * rs.w_dd_dot - e_w.cross(&omega_d))
+            (omega_d, mv(&re_t, &splat3(&rs.w_dd_dot)) - cross(&e_w, &omega_d))
         };
-        Tracking { e_q, v_d: rot.transpose() * rs.r_d_dot, omega_d, omega_d_dot }
+        Tracking { e_q, v_d: mtv(rot, &splat3(&rs.r_d_dot)), omega_d, omega_d_dot }
     }
 }
 
-impl Desired {
+impl<T: Real> Desired<T> {
     /// Evaluate with the measured attitude `q` and angular rate `w` and the nominal `diag(M1)`.
-    #[inline]
-    pub fn new(rs: &RefSample, m1: &Vector3<f64>, q: &Quat, w: &Vector3<f64>) -> Self {
+    #[inline(always)]
+    pub fn new(rs: &RefSample, m1: &Vector3<T>, q: &Quat<T>, w: &Vector3<T>) -> Self {
         let rot = q.rot();
         let rt = rot.transpose();
         let Tracking { e_q, v_d, omega_d, omega_d_dot } = Tracking::new(rs, q, &rot, w);
         let m1vd = m1.component_mul(&v_d);
-        let z2d = rot * m1vd;
+        let z2d = mv(&rot, &m1vd);
         // [S(w) M1 - M1 S(w)] v_d = w x (M1 v_d) - M1 (w x v_d)
-        let z2d_dot = rot * (w.cross(&m1vd) - m1.component_mul(&w.cross(&v_d)) + m1.component_mul(&(rt * rs.r_d_ddot)));
+        let z2d_dot =
+            mv(&rot, &(cross(w, &m1vd) - m1.component_mul(&cross(w, &v_d)) + m1.component_mul(&mv(&rt, &splat3(&rs.r_d_ddot)))));
         Desired { rot, e_q, v_d, omega_d, omega_d_dot, z2d, z2d_dot }
     }
 }
@@ -217,17 +221,17 @@ impl Desired {
 /// quantities derived from it with the measured attitude and rate. The loop computes it once per
 /// evaluation and hands it to the scheme and the log.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Target {
+pub struct Target<T: nalgebra::Scalar = f64> {
     /// The reference at `t`.
     pub rs: RefSample,
     /// Derived with the measured `q`, `omega` and the nominal `M1`.
-    pub des: Desired,
+    pub des: Desired<T>,
 }
 
-impl Target {
+impl<T: Real> Target<T> {
     /// Evaluate `reference` at `t` with the measured `q`, `w` and the nominal `diag(M1)`.
-    #[inline]
-    pub fn new(reference: &dyn Reference, t: f64, m1: &Vector3<f64>, q: &Quat, w: &Vector3<f64>) -> Self {
+    #[inline(always)]
+    pub fn new(reference: &dyn Reference, t: f64, m1: &Vector3<T>, q: &Quat<T>, w: &Vector3<T>) -> Self {
         let rs = reference.at(t);
         Target { rs, des: Desired::new(&rs, m1, q, w) }
     }

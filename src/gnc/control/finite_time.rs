@@ -21,23 +21,41 @@
 //!
 //! Frames: `r`, `r_d`, `z1`, `z2` inertial (NED); `v`, `w`, `tau` body. Units SI.
 
-use nalgebra::Vector3;
+//!
+//! Written once for any number type ([`Sig`]): the single run calls it with `f64`, the sweep's
+//! lanes with one run per lane ([`crate::sim::lanes`]); the implicit discretisation is the single
+//! run's.
+
+use nalgebra::{Matrix3, Vector3};
 
 use super::gains::FiniteTimeGains;
 use super::discrete::{Discretization, Feedback, WarmStart};
-use crate::base::math::sig_v;
-use crate::gnc::reference::{Desired, Target};
+use crate::base::math::{Quat, Sig};
+use crate::base::real::{cross, mv, splat3};
+use crate::base::wrench::Wrench;
+use crate::gnc::reference::{Desired, RefSample, Target};
 use crate::model::vehicle::{ForceTerms, VehicleParams};
 
-/// `tau1` of (35)/(46), with exponents and `k1^(1/p1)` precomputed.
+/// `tau1` of (35)/(46), with exponents and `k1^(1/p1)` precomputed; generic over the number type
+/// ([`Sig`]: one run, or one per lane of a sweep with the nominal model in every lane).
 #[derive(Clone, Debug)]
-pub struct FtTranslational {
-    nominal: VehicleParams,
-    // read by the lanes' copy of the law (`crate::sim::lanes`), which must use the same constants
-    pub(crate) inv_p1: f64,
-    pub(crate) e1: f64,
-    pub(crate) k1p: f64,
-    pub(crate) k2: f64,
+pub struct FtTranslational<T: nalgebra::Scalar = f64> {
+    nominal: VehicleParams<T>,
+    inv_p1: f64,
+    e1: f64,
+    k1p: f64,
+    k2: f64,
+}
+
+/// What (35) reads of the errors at one instant: `R^T`, `e_z1`, `beta2` (36),
+/// `phi = sig^(1/p1)(beta2) + k1^(1/p1) e_z1` and the coupling term.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Tau1Errors<T: nalgebra::Scalar> {
+    rt: Matrix3<T>,
+    e_z1: Vector3<T>,
+    beta2: Vector3<T>,
+    phi: Vector3<T>,
+    coupling: Vector3<T>,
 }
 
 impl FtTranslational {
@@ -50,10 +68,10 @@ impl FtTranslational {
     /// `tau1` (35) at position (estimate) `r`, body velocity (estimate) `v`, measured `q`, `w`;
     /// with `implicit = (h, warm)`, its implicit discretisation over the sample period `h`
     /// ([`super::discrete`]), started from the previous sample's roots in `warm`.
-    #[inline]
     ///
     /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]); `target`
     /// the reference sample and the desired motion with `target.des.rot = R(q)`.
+    #[inline]
     pub(crate) fn eval(
         &self,
         target: &Target,
@@ -63,46 +81,71 @@ impl FtTranslational {
         model: &ForceTerms,
         implicit: Option<(f64, &mut WarmStart)>,
     ) -> Vector3<f64> {
-        let (rs, des) = (&target.rs, &target.des);
-        let m1 = &self.nominal.m1;
-        let rot = des.rot;
-        let rt = rot.transpose();
-        let z2 = rot * m1.component_mul(v);
-        let e_z1 = r - rs.r_d;
-        let e_z2 = z2 - des.z2d;
-        let rt_ez2 = rt * e_z2;
-        let beta2 = rot * rt_ez2.component_div(m1);
-        let phi = sig_v(&beta2, self.inv_p1) + e_z1 * self.k1p;
-        // M1 [S(w) M1^-1 R^T - M1^-1 S(w) R^T] e_z2 = M1 (w x M1^-1 R^T e_z2) - w x R^T e_z2
-        let coupling = m1.component_mul(&w.cross(&rt_ez2.component_div(m1))) - w.cross(&rt_ez2);
+        let e = self.errors(&target.rs, &target.des, r, v, w);
         let feedback = match implicit {
-            None => -self.k2 * m1.component_mul(&(rt * sig_v(&phi, self.e1))),
+            None => self.explicit(&e),
             // the backward-Euler step of d/dt beta2 = -k2 sig^(2p1-1)(phi), d/dt e_z1 = beta2
             Some((h, warm)) => {
-                let a = self.feedback().implicit_rate_v(&beta2, &e_z1, 1.0, h, warm);
-                m1.component_mul(&(rt * a))
+                let a = self.feedback().implicit_rate_v(&e.beta2, &e.e_z1, 1.0, h, warm);
+                self.nominal.m1.component_mul(&(e.rt * a))
             }
         };
-        // + D1(v) v + g1(q): the model terms enter with the opposite of their right-hand-side sign
-        feedback - coupling - model.damping.force - model.restoring.force + rt * des.z2d_dot
+        self.assemble(&feedback, &e, model, &target.des)
     }
-}
 
-impl FtTranslational {
     /// The feedback of (A.15) on one axis.
     fn feedback(&self) -> Feedback {
         Feedback { k: self.k2, q: self.e1, inv_p: self.inv_p1, c: self.k1p }
     }
 }
 
-/// `tau2` of (39)/(47), with exponents and `k3^(1/p2)` precomputed.
+impl<T: Sig> FtTranslational<T> {
+    /// `f` in every lane.
+    pub fn in_lanes(f: &FtTranslational) -> Self {
+        FtTranslational { nominal: VehicleParams::from_lanes(|_| f.nominal.clone()), inv_p1: f.inv_p1, e1: f.e1, k1p: f.k1p, k2: f.k2 }
+    }
+
+    /// The errors of (35)-(36) at the position (estimate) `r`, velocity (estimate) `v` and the
+    /// measured rate `w`, with `des.rot = R(q)`.
+    #[inline(always)]
+    pub(crate) fn errors(&self, rs: &RefSample, des: &Desired<T>, r: &Vector3<T>, v: &Vector3<T>, w: &Vector3<T>) -> Tau1Errors<T> {
+        let m1 = &self.nominal.m1;
+        let rot = des.rot;
+        let rt = rot.transpose();
+        let z2 = mv(&rot, &m1.component_mul(v));
+        let e_z1 = r - splat3(&rs.r_d);
+        let e_z2 = z2 - des.z2d;
+        let rt_ez2 = mv(&rt, &e_z2);
+        let beta2 = mv(&rot, &rt_ez2.component_div(m1));
+        let phi = T::sig3(&beta2, self.inv_p1) + e_z1 * T::splat(self.k1p);
+        // M1 [S(w) M1^-1 R^T - M1^-1 S(w) R^T] e_z2 = M1 (w x M1^-1 R^T e_z2) - w x R^T e_z2
+        let coupling = m1.component_mul(&cross(w, &rt_ez2.component_div(m1))) - cross(w, &rt_ez2);
+        Tau1Errors { rt, e_z1, beta2, phi, coupling }
+    }
+
+    /// The continuous law's feedback `-k2 M1 R^T sig^(2p1-1)(phi)` (what the explicit sampled
+    /// law commands).
+    #[inline(always)]
+    pub(crate) fn explicit(&self, e: &Tau1Errors<T>) -> Vector3<T> {
+        self.nominal.m1.component_mul(&mv(&e.rt, &T::sig3(&e.phi, self.e1))) * T::splat(-self.k2)
+    }
+
+    /// `tau1` of (35) for the feedback term `feedback`.
+    #[inline(always)]
+    pub(crate) fn assemble(&self, feedback: &Vector3<T>, e: &Tau1Errors<T>, model: &ForceTerms<T>, des: &Desired<T>) -> Vector3<T> {
+        // + D1(v) v + g1(q): the model terms enter with the opposite of their right-hand-side sign
+        feedback - e.coupling - model.damping.force - model.restoring.force + mv(&e.rt, &des.z2d_dot)
+    }
+}
+
+/// `tau2` of (39)/(47), with exponents and `k3^(1/p2)` precomputed; generic as [`FtTranslational`].
 #[derive(Clone, Debug)]
-pub struct FtRotational {
-    nominal: VehicleParams,
-    pub(crate) inv_p2: f64,
-    pub(crate) e2: f64,
-    pub(crate) k3p: f64,
-    pub(crate) k4: f64,
+pub struct FtRotational<T: nalgebra::Scalar = f64> {
+    nominal: VehicleParams<T>,
+    inv_p2: f64,
+    e2: f64,
+    k3p: f64,
+    k4: f64,
 }
 
 impl FtRotational {
@@ -114,9 +157,9 @@ impl FtRotational {
 
     /// `tau2` (39) with `s = sgn(e_eta(0))`, measured `q`, `w`, and the velocity `v` used in
     /// `C1(v) v` (true `v` in (39), the estimate `v^` in (47)).
-    #[inline]
     /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]).
     /// With `implicit = (h, warm)`, its implicit discretisation ([`super::discrete`]).
+    #[inline]
     pub(crate) fn eval(
         &self,
         des: &Desired,
@@ -126,22 +169,46 @@ impl FtRotational {
         model: &ForceTerms,
         implicit: Option<(f64, &mut WarmStart)>,
     ) -> Vector3<f64> {
-        let p = &self.nominal;
-        let e_w = w - des.omega_d;
-        let xi = sig_v(&e_w, self.inv_p2) + des.e_q.eps * (s * self.k3p);
-        let m1v = p.m1.component_mul(v);
-        let m2w = p.m2.component_mul(w);
+        let (e_w, xi) = self.errors(des, s, w);
         let feedback = match implicit {
-            None => -self.k4 * p.m2.component_mul(&sig_v(&xi, self.e2)),
+            None => self.explicit(&xi),
             // the backward-Euler step of (B.19) with d/dt (s e_eps) = (s e_eta / 2) e_w
             Some((h, warm)) => {
                 let fb = Feedback { k: self.k4, q: self.e2, inv_p: self.inv_p2, c: self.k3p };
                 let m = (0.5 * s * des.e_q.eta).max(0.0);
-                p.m2.component_mul(&fb.implicit_rate_v(&e_w, &Vector3::from_fn(|i, _| s * des.e_q.eps[i]), m, h, warm))
+                self.nominal.m2.component_mul(&fb.implicit_rate_v(&e_w, &Vector3::from_fn(|i, _| s * des.e_q.eps[i]), m, h, warm))
             }
         };
-        feedback - m1v.cross(v) - m2w.cross(w) - model.damping.moment - model.restoring.moment
-            + p.m2.component_mul(&des.omega_d_dot)
+        self.assemble(&feedback, des, v, w, model)
+    }
+}
+
+impl<T: Sig> FtRotational<T> {
+    /// `f` in every lane.
+    pub fn in_lanes(f: &FtRotational) -> Self {
+        FtRotational { nominal: VehicleParams::from_lanes(|_| f.nominal.clone()), inv_p2: f.inv_p2, e2: f.e2, k3p: f.k3p, k4: f.k4 }
+    }
+
+    /// `(e_w, xi)`: `e_w = w - omega_d` and `xi = sig^(1/p2)(e_w) + s k3^(1/p2) e_eps`.
+    #[inline(always)]
+    pub(crate) fn errors(&self, des: &Desired<T>, s: T, w: &Vector3<T>) -> (Vector3<T>, Vector3<T>) {
+        let e_w = w - des.omega_d;
+        (e_w, T::sig3(&e_w, self.inv_p2) + des.e_q.eps * (s * T::splat(self.k3p)))
+    }
+
+    /// The continuous law's feedback `-k4 M2 sig^(2p2-1)(xi)`.
+    #[inline(always)]
+    pub(crate) fn explicit(&self, xi: &Vector3<T>) -> Vector3<T> {
+        self.nominal.m2.component_mul(&T::sig3(xi, self.e2)) * T::splat(-self.k4)
+    }
+
+    /// `tau2` of (39) for the feedback term `feedback`, with the velocity `v` of `C1(v) v`.
+    #[inline(always)]
+    pub(crate) fn assemble(&self, feedback: &Vector3<T>, des: &Desired<T>, v: &Vector3<T>, w: &Vector3<T>, model: &ForceTerms<T>) -> Vector3<T> {
+        let p = &self.nominal;
+        let m1v = p.m1.component_mul(v);
+        let m2w = p.m2.component_mul(w);
+        feedback - cross(&m1v, v) - cross(&m2w, w) - model.damping.moment - model.restoring.moment + p.m2.component_mul(&des.omega_d_dot)
     }
 }
 
@@ -149,11 +216,14 @@ impl FtRotational {
 /// (39) fed by the measured `r`, `v` ([`crate::gnc::observer::Measured`]). Its only state is
 /// `s = sgn(e_eta(0))`, frozen at `t0`; sampled with the implicit discretisation, also the
 /// previous sample's roots of its two backward-Euler solves, where the next ones start.
+///
+/// Generic over the number type: `FtLaws<F4>` ([`FtLaws::in_lanes`]) is the same laws in every
+/// lane of a sweep, each lane with its own `s = sgn(e_eta(0))`.
 #[derive(Clone, Debug)]
-pub struct FtLaws {
-    nominal: VehicleParams,
-    pub(crate) tau1: FtTranslational,
-    pub(crate) tau2: FtRotational,
+pub struct FtLaws<T: nalgebra::Scalar = f64> {
+    nominal: VehicleParams<T>,
+    pub(crate) tau1: FtTranslational<T>,
+    pub(crate) tau2: FtRotational<T>,
     s: f64,
     warm: [WarmStart; 2],
 }
@@ -163,9 +233,7 @@ impl FtLaws {
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         FtLaws { nominal: nominal.clone(), tau1: FtTranslational::new(g, nominal), tau2: FtRotational::new(g, nominal), s: 1.0, warm: Default::default() }
     }
-}
 
-impl FtLaws {
     #[inline]
     fn wrench<O: crate::gnc::observer::Observer>(
         &self,
@@ -175,14 +243,54 @@ impl FtLaws {
         implicit: Option<(f64, &mut [WarmStart; 2])>,
     ) -> crate::base::wrench::Wrench {
         let (r_hat, v_hat) = seen.estimate();
-        let model = ForceTerms::at(&self.nominal, &y.q, &v_hat, &y.w);
         let (i1, i2) = match implicit {
             Some((h, [w1, w2])) => (Some((h, w1)), Some((h, w2))),
-            None => (None, None),
+            None => return self.explicit_wrench(target, self.s, &y.q, &y.w, &r_hat, &v_hat),
         };
+        let model = ForceTerms::at(&self.nominal, &y.q, &v_hat, &y.w);
         let f = self.tau1.eval(target, &r_hat, &v_hat, &y.w, &model, i1);
         let m = self.tau2.eval(&target.des, self.s, &v_hat, &y.w, &model, i2);
         crate::base::wrench::Wrench::new(f, m)
+    }
+}
+
+impl<T: Sig> FtLaws<T> {
+    /// `laws` in every lane.
+    pub fn in_lanes(laws: &FtLaws) -> Self {
+        FtLaws {
+            nominal: VehicleParams::from_lanes(|_| laws.nominal.clone()),
+            tau1: FtTranslational::in_lanes(&laws.tau1),
+            tau2: FtRotational::in_lanes(&laws.tau2),
+            s: laws.s,
+            warm: Default::default(),
+        }
+    }
+
+    /// The nominal model.
+    pub fn nominal(&self) -> &VehicleParams<T> {
+        &self.nominal
+    }
+
+    /// `[tau1; tau2]` of (46), (47) with the continuous law's feedback (what the explicit
+    /// sampled law commands) at the measured `q`, `w`, the estimate (or measurement) `r^`, `v^`,
+    /// `target.des` derived at `q`, and `s = sgn(e_eta(0))` of each lane.
+    #[inline(always)]
+    pub(crate) fn explicit_wrench(
+        &self,
+        target: &Target<T>,
+        s: T,
+        q: &Quat<T>,
+        w: &Vector3<T>,
+        r_hat: &Vector3<T>,
+        v_hat: &Vector3<T>,
+    ) -> Wrench<T> {
+        let des = &target.des;
+        let model = ForceTerms::at(&self.nominal, q, v_hat, w);
+        let e1 = self.tau1.errors(&target.rs, des, r_hat, v_hat, w);
+        let f = self.tau1.assemble(&self.tau1.explicit(&e1), &e1, &model, des);
+        let (_, xi) = self.tau2.errors(des, s, w);
+        let m = self.tau2.assemble(&self.tau2.explicit(&xi), des, v_hat, w, &model);
+        Wrench::new(f, m)
     }
 }
 

@@ -11,6 +11,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::base::choice::Choice;
+use crate::base::real::{Real, norm_squared};
 use crate::base::wrench::Wrench;
 
 /// How a limit applies to a 3-vector.
@@ -100,16 +101,27 @@ mod limit_serde {
     }
 }
 
-#[inline]
-fn limit(x: &Vector3<f64>, l: Option<f64>, mode: SaturationMode) -> Vector3<f64> {
+/// `x` clamped per axis to `[-l, l]`, or scaled to the norm `l` where it exceeds it; each lane
+/// on its own (a select, no branch on a lane's value).
+#[inline(always)]
+fn limit<T: Real>(x: &Vector3<T>, l: Option<f64>, mode: SaturationMode) -> Vector3<T> {
     match (l, mode) {
         (None, _) => *x,
-        (Some(l), SaturationMode::PerAxis) => x.map(|c| c.clamp(-l, l)),
+        (Some(l), SaturationMode::PerAxis) => Vector3::new(clamp(x.x, l), clamp(x.y, l), clamp(x.z, l)),
         (Some(l), SaturationMode::Norm) => {
-            let n = x.norm();
-            if n > l { x * (l / n) } else { *x }
+            let n = norm_squared(x).sqrt();
+            let scaled = x * (T::splat(l) / n);
+            let pick = |s: T, c: T| n.select(|n| n > l, s, c);
+            Vector3::new(pick(scaled.x, x.x), pick(scaled.y, x.y), pick(scaled.z, x.z))
         }
     }
+}
+
+/// [`f64::clamp`]`(c, -l, l)` of each lane (`l >= 0`): `-l` below, `l` above, else `c` (NaN too).
+#[inline(always)]
+fn clamp<T: Real>(c: T, l: f64) -> T {
+    let c = c.select(|c| c < -l, T::splat(-l), c);
+    c.select(|c| c > l, T::splat(l), c)
 }
 
 #[inline]
@@ -144,9 +156,9 @@ impl Saturation {
         Ok(())
     }
 
-    /// The applied wrench for the commanded one.
-    #[inline]
-    pub fn apply(&self, cmd: &Wrench) -> Wrench {
+    /// The applied wrench for the commanded one (one, or one per lane).
+    #[inline(always)]
+    pub fn apply<T: Real>(&self, cmd: &Wrench<T>) -> Wrench<T> {
         Wrench { force: limit(&cmd.force, self.force_n, self.mode), moment: limit(&cmd.moment, self.moment_nm, self.mode) }
     }
 

@@ -5,6 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use crate::base::integrate::OdeState;
 use crate::base::math::Quat;
+use crate::base::real::{Real, from_lanes3, lane3, mtv, mv};
 use crate::gnc::sensing::Measurement;
 use crate::model::vehicle::{VehicleParams, damping, restoring};
 
@@ -86,18 +87,20 @@ impl<O: Observer> Seen<'_, O> {
     }
 }
 
-/// Observer state `(z^1, z^2)`: `z^1` (m) and `z^2` (N s), inertial frame.
+/// Observer state `(z^1, z^2)`: `z^1` (m) and `z^2` (N s), inertial frame; generic over the
+/// number type ([`Real`]: one run, or one per lane).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ObserverState {
-    /// `z^1 = r^` (m).
-    pub z1: Vector3<f64>,
-    /// `z^2 = R M1 v^` (N s).
-    pub z2: Vector3<f64>,
+pub struct ObserverState<T: nalgebra::Scalar = f64> {
+    /// `z^1 = r^` (m), inertial.
+    pub z1: Vector3<T>,
+    /// `z^2 = R M1 v^` (N s), inertial.
+    pub z2: Vector3<T>,
 }
 
-impl OdeState for ObserverState {
-    #[inline]
+impl<T: Real> OdeState for ObserverState<T> {
+    #[inline(always)]
     fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        let h = T::splat(h);
         ObserverState { z1: self.z1 + k.z1 * h, z2: self.z2 + k.z2 * h }
     }
 }
@@ -107,45 +110,57 @@ impl ObserverState {
     pub fn initial(m1: &Vector3<f64>, q0: &Quat, r_hat0: &Vector3<f64>, v_hat0: &Vector3<f64>) -> Self {
         ObserverState { z1: *r_hat0, z2: q0.rot() * m1.component_mul(v_hat0) }
     }
+}
 
+impl<T: Real> ObserverState<T> {
     /// `v^ = M1^-1 R^T z^2` (m/s, body).
-    #[inline]
-    pub(crate) fn v_hat(&self, m1: &Vector3<f64>, q: &Quat) -> Vector3<f64> {
-        (q.rot().transpose() * self.z2).component_div(m1)
+    #[inline(always)]
+    pub(crate) fn v_hat(&self, m1: &Vector3<T>, q: &Quat<T>) -> Vector3<T> {
+        mtv(&q.rot(), &self.z2).component_div(m1)
     }
 
     /// `(r^, v^) = (z^1, M1^-1 R^T z^2)` with `rot = R(q)` already computed.
-    #[inline]
-    pub fn estimate(&self, m1: &Vector3<f64>, rot: &Matrix3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        (self.z1, (rot.transpose() * self.z2).component_div(m1))
+    #[inline(always)]
+    pub fn estimate(&self, m1: &Vector3<T>, rot: &Matrix3<T>) -> (Vector3<T>, Vector3<T>) {
+        (self.z1, mtv(rot, &self.z2).component_div(m1))
+    }
+
+    /// Lane `i`.
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> ObserverState {
+        ObserverState { z1: lane3(&self.z1, i), z2: lane3(&self.z2, i) }
+    }
+
+    /// `f(i)` in lane `i`.
+    pub fn from_lanes(f: impl Fn(usize) -> ObserverState) -> Self {
+        ObserverState { z1: from_lanes3(|i| f(i).z1), z2: from_lanes3(|i| f(i).z2) }
     }
 }
 
 /// The model part of (42)/(50): `z1_dot = R M1^-1 R^T z^2`, `z2_dot = R [tau1 - D1(v^) v^ - g1(q)]`.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct ZModel {
-    rot: Matrix3<f64>,
-    m1: Vector3<f64>,
+pub(crate) struct ZModel<T: nalgebra::Scalar = f64> {
+    rot: Matrix3<T>,
+    m1: Vector3<T>,
     /// `R M1^-1 R^T z^2` (m/s).
-    pub z1_dot: Vector3<f64>,
+    pub z1_dot: Vector3<T>,
     /// `R [tau1 - D1(v^) v^ - g1(q)]` (N).
-    pub z2_dot: Vector3<f64>,
+    pub z2_dot: Vector3<T>,
 }
 
-impl ZModel {
-
-    /// [`ZModel::new`] with `R(q)` already computed.
-    #[inline]
-    pub(crate) fn with_rotation(p: &VehicleParams, q: &Quat, rot: &Matrix3<f64>, x: &ObserverState, tau1: &Vector3<f64>) -> Self {
+impl<T: Real> ZModel<T> {
+    /// The model part with `R(q)` already computed.
+    #[inline(always)]
+    pub(crate) fn with_rotation(p: &VehicleParams<T>, q: &Quat<T>, rot: &Matrix3<T>, x: &ObserverState<T>, tau1: &Vector3<T>) -> Self {
         let rot = *rot;
-        let v_hat = (rot.transpose() * x.z2).component_div(&p.m1);
+        let v_hat = mtv(&rot, &x.z2).component_div(&p.m1);
         let force = tau1 - damping(p, &v_hat, &Vector3::zeros()).force - restoring(p, q).force;
-        ZModel { rot, m1: p.m1, z1_dot: rot * v_hat, z2_dot: rot * force }
+        ZModel { rot, m1: p.m1, z1_dot: mv(&rot, &v_hat), z2_dot: mv(&rot, &force) }
     }
 
     /// `R M1^-1 R^T a`.
-    #[inline]
-    pub(crate) fn rmr(&self, a: &Vector3<f64>) -> Vector3<f64> {
-        self.rot * (self.rot.transpose() * a).component_div(&self.m1)
+    #[inline(always)]
+    pub(crate) fn rmr(&self, a: &Vector3<T>) -> Vector3<T> {
+        mv(&self.rot, &mtv(&self.rot, a).component_div(&self.m1))
     }
 }

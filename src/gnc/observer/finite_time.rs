@@ -30,14 +30,44 @@ fn sig_pair(x: &Vector3<f64>, a1: f64) -> (Vector3<f64>, Vector3<f64>) {
 }
 
 /// The observer (42)-(44) with its gains and the nominal model.
+///
+/// Generic over the number type ([`Real`](crate::base::real::Real)): `FtObserver<F4>` is the same
+/// observer in every lane of a sweep ([`FtObserver::in_lanes`]).
 #[derive(Clone, Debug)]
-pub struct FtObserver {
-    nominal: VehicleParams,
-    // read by the lanes' copy of the observer (`crate::sim::lanes`)
-    pub(crate) l1: f64,
-    pub(crate) l2: f64,
-    pub(crate) a1: f64,
+pub struct FtObserver<T: nalgebra::Scalar = f64> {
+    nominal: VehicleParams<T>,
+    l1: f64,
+    l2: f64,
+    a1: f64,
     a2: f64,
+}
+
+impl<T: Sig> FtObserver<T> {
+    /// `o` in every lane.
+    pub fn in_lanes(o: &FtObserver) -> Self {
+        FtObserver { nominal: VehicleParams::from_lanes(|_| o.nominal.clone()), l1: o.l1, l2: o.l2, a1: o.a1, a2: o.a2 }
+    }
+
+    /// The nominal model.
+    pub fn nominal(&self) -> &VehicleParams<T> {
+        &self.nominal
+    }
+
+    /// `(z^1_dot, z^2_dot)` of (42) for measured `r`, `q` (`rot = R(q)`) and applied `tau1`
+    /// (N, body).
+    #[inline(always)]
+    pub(crate) fn rate_with(
+        &self,
+        r: &Vector3<T>,
+        q: &Quat<T>,
+        rot: &Matrix3<T>,
+        x: &ObserverState<T>,
+        tau1: &Vector3<T>,
+    ) -> ObserverState<T> {
+        let model = ZModel::with_rotation(&self.nominal, q, rot, x, tau1);
+        let (s1, s2) = T::sig_pair3(&(r - x.z1), self.a1);
+        ObserverState { z1: model.z1_dot + s1 * T::splat(self.l1), z2: model.z2_dot + model.rmr(&s2) * T::splat(self.l2) }
+    }
 }
 
 impl FtObserver {
@@ -56,22 +86,6 @@ impl FtObserver {
     #[inline]
     pub(crate) fn v_hat(&self, q: &Quat, x: &ObserverState) -> Vector3<f64> {
         x.v_hat(&self.nominal.m1, q)
-    }
-
-    /// `(z^1_dot, z^2_dot)` of (42) for measured `r`, `q` (`rot = R(q)`) and applied `tau1`
-    /// (N, body).
-    #[inline]
-    pub(crate) fn rate_with(
-        &self,
-        r: &Vector3<f64>,
-        q: &Quat,
-        rot: &Matrix3<f64>,
-        x: &ObserverState,
-        tau1: &Vector3<f64>,
-    ) -> ObserverState {
-        let model = ZModel::with_rotation(&self.nominal, q, rot, x, tau1);
-        let (s1, s2) = sig_pair(&(r - x.z1), self.a1);
-        ObserverState { z1: model.z1_dot + s1 * self.l1, z2: model.z2_dot + model.rmr(&s2) * self.l2 }
     }
 
     /// `V_ob = l2/(1+alpha2) sum_i |z~1i|^(1+alpha2) + 1/2 z~2^T z~2` (C.1).

@@ -14,7 +14,8 @@ use crate::base::real::{Real, from_lanes3};
 /// - `weight = W = m g` and `buoyancy = B = rho g V` (N); `r_g`, `r_b` (m, B frame), (19).
 ///
 /// Generic over the number type ([`Real`]): `VehicleParams<F4>` is one vehicle per lane (the
-/// dynamics of [`super::dynamics`] take either); files, checks and reports use `f64`.
+/// dynamics ([`super::damping`], [`super::accelerations`], ...) take either); files, checks and
+/// reports use `f64`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[serde(bound(serialize = "T: nalgebra::Scalar + Serialize", deserialize = "T: nalgebra::Scalar + Deserialize<'de>"))]

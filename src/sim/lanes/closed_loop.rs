@@ -9,12 +9,12 @@
 use std::sync::Arc;
 
 use super::F4;
-use super::ft_output::{Desired4, FtOutput4, Z4};
 use super::metrics::{Metrics4, Sample4};
 use super::{P4, V3, W4, X4};
-use crate::base::real::{from_lanes3, lane3};
+use crate::base::integrate::OdeState;
 use crate::model::plant::rk4_step;
-use crate::gnc::control::{Discretization, FtLaws};
+use crate::gnc::control::{Discretization, FtLaws, Saturation};
+use crate::gnc::observer::ObserverState;
 use crate::sim::experiment::RunSpec;
 use crate::base::math::sgn_nonzero;
 use crate::sim::metrics::Metrics;
@@ -25,6 +25,18 @@ use crate::gnc::reference::{Reference, Target};
 use crate::sim::scenario::ControlTiming;
 use crate::base::wrench::Wrench;
 
+/// The observer state per lane.
+type Z4 = ObserverState<F4>;
+/// The desired motion per lane.
+type Target4 = Target<F4>;
+
+/// The scheme in every lane: the single run's laws (46), (47), observer (42)-(44) and limits.
+struct FtOutput4 {
+    laws: FtLaws<F4>,
+    observer: FtObserver<F4>,
+    saturation: Saturation,
+}
+
 /// What one record of the four lanes holds.
 struct Rec<'a> {
     t: f64,
@@ -33,7 +45,7 @@ struct Rec<'a> {
     v_hat: &'a V3,
     cmd: &'a W4,
     app: &'a W4,
-    target: Option<(&'a crate::gnc::reference::RefSample, &'a Desired4)>,
+    target: Option<&'a Target4>,
 }
 
 /// One lane's run, set up as `experiment::run_metrics` sets it up.
@@ -103,7 +115,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let laws = FtLaws::new(&sc.scheme.finite_time, &first.nominal);
     let g = &sc.scheme.finite_time;
     let observer = FtObserver::new(g.l1, g.l2, g.alpha1.value(), &first.nominal);
-    let scheme = FtOutput4::new(&laws, &observer, &first.nominal, sc.limits);
+    let scheme = FtOutput4 { laws: FtLaws::in_lanes(&laws), observer: FtObserver::in_lanes(&observer), saturation: sc.limits };
     let setups: Vec<Option<Setup>> = specs.iter().map(|s| setup(s, &*reference, &observer)).collect();
     // lanes without a run (fewer than 4, or a failed set-up) repeat a lane that has one
     let Some(filler) = setups.iter().position(Option::is_some) else {
@@ -112,7 +124,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let pick = |i: usize| setups.get(i).and_then(Option::as_ref).unwrap_or_else(|| setups[filler].as_ref().expect("some"));
     let p = P4::from_lanes(|i| pick(i).params.clone());
     let mut x = X4::from_lanes(|i| pick(i).x0);
-    let mut xc = Z4 { z1: from_lanes3(|i| pick(i).z0.z1), z2: from_lanes3(|i| pick(i).z0.z2) };
+    let mut xc = Z4::from_lanes(|i| pick(i).z0);
     let s = F4::from_fn(|i| pick(i).s);
     let dist: [crate::model::disturbance::Disturbance; 4] = std::array::from_fn(|i| pick(i).disturbance);
     let disturbed = dist.iter().any(|d| d.enabled);
@@ -122,7 +134,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let end = steps as f64 * dt;
     let mut online = Metrics4::new(&sc.limits, sc.steps_per_sample(), end);
     let mut clock = crate::model::plant::Clock::new(0.0, dt);
-    let m1 = *scheme.m1();
+    let m1 = scheme.laws.nominal().m1;
 
     let zero = W4::default();
     let (mut cmd, mut app) = (zero, zero);
@@ -133,21 +145,21 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         let mut target = None;
         let v_hat_logged;
         if k % every == 0 {
-            let (rs, des, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
+            let (tg, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
             xc_logged = xc;
             (cmd, app) = (c, a);
-            let rate = scheme.observer_rate(&x.r, &x.q, &des.rot, &xc, &app.force);
+            let rate = scheme.observer.rate_with(&x.r, &x.q, &tg.des.rot, &xc, &app.force);
             xc = xc.add_scaled(&rate, ts);
             v_hat_logged = v_hat;
-            target = Some((rs, des));
+            target = Some(tg);
         } else {
-            v_hat_logged = xc_logged.v_hat(&m1, &x.q.rot());
+            v_hat_logged = xc_logged.v_hat(&m1, &x.q);
         }
         let held = app;
         // the applied wrench held over the step, plus each lane's disturbance at the stage times
         let tau = |_, ts: f64, _: &X4| if disturbed { held + disturbance(&dist, &mut cached, ts) } else { held + zero };
         let next = rk4_step(&p, t, &x, dt, tau);
-        let target = target.as_ref().map(|(r, d)| (r, d));
+        let target = target.as_ref();
         record(
             &mut online,
             &*reference,
@@ -167,44 +179,30 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         x = next;
         if ok.iter().any(|o| !o) {
             let live = (0..4).find(|&i| alive[i]).expect("one is alive");
-            let (xs, zs) = (x.lane(live), (lane3(&xc.z1, live), lane3(&xc.z2, live)));
+            let (xs, zs) = (x.lane(live), xc.lane(live));
             x = X4::from_lanes(|i| if ok[i] { x.lane(i) } else { xs });
-            let z = |v: &V3, w: nalgebra::Vector3<f64>| from_lanes3(|i| if ok[i] { lane3(v, i) } else { w });
-            xc = Z4 { z1: z(&xc.z1, zs.0), z2: z(&xc.z2, zs.1) };
+            xc = Z4::from_lanes(|i| if ok[i] { xc.lane(i) } else { zs });
         }
         clock.advance();
     }
     // the final instant, with the sampled law
     let t = clock.time();
-    let (rs, des, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
-    record(
-        &mut online,
-        &*reference,
-        &m1,
-        Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some((&rs, &des)) },
-    );
+    let (tg, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
+    record(&mut online, &*reference, &m1, Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
     (0..specs.len()).map(|i| alive[i].then(|| online.finish(i))).collect()
 }
 
 /// sense -> target -> command -> saturate at `(t, x)` with the observer state `xc`
-/// (`LoopConfig::evaluate` of the single-run loop): the reference sample, the desired motion,
-/// the estimate `v^`, the commanded and the applied wrench.
+/// (`LoopConfig::evaluate` of the single-run loop): the reference sample with the desired
+/// motion, the estimate `v^`, the commanded and the applied wrench.
 #[inline(always)]
-fn evaluate(
-    scheme: &FtOutput4,
-    reference: &dyn Reference,
-    s: F4,
-    t: f64,
-    x: &X4,
-    xc: &Z4,
-) -> (crate::gnc::reference::RefSample, Desired4, V3, W4, W4) {
-    let m1 = scheme.m1();
-    let rs = reference.at(t);
-    let des = Desired4::new(&rs, m1, &x.q, &x.w);
-    let v_hat = xc.v_hat(m1, &des.rot);
-    let cmd = scheme.command(&rs, &des, s, x, &xc.z1, &v_hat);
-    let app = scheme.saturate(&cmd);
-    (rs, des, v_hat, cmd, app)
+fn evaluate(scheme: &FtOutput4, reference: &dyn Reference, s: F4, t: f64, x: &X4, xc: &Z4) -> (Target4, V3, W4, W4) {
+    let m1 = &scheme.laws.nominal().m1;
+    let target = Target4::new(reference, t, m1, &x.q, &x.w);
+    let (r_hat, v_hat) = xc.estimate(m1, &target.des.rot);
+    let cmd = scheme.laws.explicit_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat);
+    let app = scheme.saturation.apply(&cmd);
+    (target, v_hat, cmd, app)
 }
 
 /// The disturbance of each lane at the stage time `ts`, computed once per distinct time
@@ -228,13 +226,11 @@ fn disturbance(dist: &[crate::model::disturbance::Disturbance; 4], cached: &mut 
 #[inline(always)]
 fn record(online: &mut Metrics4, reference: &dyn Reference, m1: &V3, rec: Rec<'_>) {
     let own;
-    let (rs, des) = match rec.target {
+    let Target { rs, des } = match rec.target {
         Some(target) => target,
         None => {
-            let rs = reference.at(rec.t);
-            let des = Desired4::new(&rs, m1, &rec.x.q, &rec.x.w);
-            own = (rs, des);
-            (&own.0, &own.1)
+            own = Target4::new(reference, rec.t, m1, &rec.x.q, &rec.x.w);
+            &own
         }
     };
     online.push(&Sample4 {

@@ -6,8 +6,10 @@
 //! - [`crate::base::simd`]: the lane type [`F4`] (four `f64`, lane-wise IEEE arithmetic; a scalar to
 //!   nalgebra);
 //! - the plant (9), (10), (24), (25), (19) and its RK4 step are the single run's own, generic
-//!   over the number type ([`crate::model::plant::rk4_step`] on [`X4`], [`P4`]);
-//! - [`ft_output`]: (26)-(32), (46), (47), the saturation and the observer (42)-(44);
+//!   over the number type ([`crate::model::plant::rk4_step`] on a `PlantState<F4>`);
+//! - the scheme (26)-(32), (46), (47), the saturation and the observer (42)-(44) are the single
+//!   run's own, generic over the number type ([`crate::gnc::control::FtLaws`] and
+//!   [`crate::gnc::observer::FtObserver`] on [`F4`]);
 //! - [`metrics`]: the runs' online metrics (`crate::sim::metrics::MetricsAcc` in lanes);
 //! - [`closed_loop`]: the sampled loop of [`crate::sim::runner`].
 //!
@@ -28,15 +30,12 @@
 
 pub mod closed_loop;
 
-pub mod ft_output;
 pub mod metrics;
 
 pub use crate::base::simd::{F4, LANES};
 
 /// A 3-vector of lanes.
 pub(crate) type V3 = nalgebra::Vector3<F4>;
-/// A 3x3 matrix of lanes.
-pub(crate) type M3 = nalgebra::Matrix3<F4>;
 /// A quaternion per lane.
 pub(crate) type Q4 = crate::base::math::Quat<F4>;
 /// A wrench per lane.
