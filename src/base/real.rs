@@ -66,6 +66,8 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// [`f64::signum`] (`+-1`, NaN for NaN).
     fn signum(self) -> Self;
+    /// [`f64::max`] of each lane (a NaN lane takes the other value).
+    fn max(self, b: Self) -> Self;
     /// Per lane: `yes` where `mask(lane)`, else `no`.
     fn select(self, mask: impl Fn(f64) -> bool, yes: Self, no: Self) -> Self;
     /// Per lane: `yes` where `a < b`, else `no`.
@@ -130,6 +132,10 @@ impl Real for f64 {
     #[inline(always)]
     fn signum(self) -> Self {
         f64::signum(self)
+    }
+    #[inline(always)]
+    fn max(self, b: f64) -> f64 {
+        f64::max(self, b)
     }
     #[inline(always)]
     fn select(self, mask: impl Fn(f64) -> bool, yes: f64, no: f64) -> f64 {

@@ -206,6 +206,10 @@ impl Real for F4 {
         F4::signum(self)
     }
     #[inline(always)]
+    fn max(self, b: F4) -> F4 {
+        F4::from_fn(|i| self.0[i].max(b.0[i]))
+    }
+    #[inline(always)]
     fn select(self, mask: impl Fn(f64) -> bool, yes: F4, no: F4) -> F4 {
         F4::select(self, mask, yes, no)
     }

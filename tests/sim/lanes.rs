@@ -45,7 +45,7 @@ fn single(spec: &RunSpec) -> String {
 
 fn check_equal(sw: &Sweep, draws: &[usize]) {
     let specs: Vec<RunSpec> = draws.iter().map(|&i| sw.run_spec(i, 0)).collect();
-    let key = lanes::batch_key(&specs[0]).expect("ft-output, analytic, explicit: in lanes");
+    let key = lanes::batch_key(&specs[0]).expect("ft-output, analytic, sampled: in lanes");
     for s in &specs {
         assert_eq!(lanes::batch_key(s).as_ref(), Some(&key), "the draws of one sweep batch together");
     }
@@ -111,10 +111,27 @@ relative = 0.1
     }
 }
 
+/// The implicit (chattering-free, default) law in lanes: each axis's backward-Euler solve takes
+/// the four runs in its lanes, each warm-started from its own previous root; every lane is the
+/// single run to the bit, in any company, at 1 kHz and 100 Hz, with the paper's limits and the
+/// disturbance drawn per lane.
+#[test]
+fn the_implicit_law_in_lanes_equals_the_single_runs_to_the_bit() {
+    let sw = sweep(
+        "[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]",
+        "control = 1000.0\ndiscretization = \"implicit\"\nlimit_force_n = 1000.0",
+    );
+    check_equal(&sw, &[0, 1, 2, 3]);
+    check_equal(&sw, &[9, 2, 33, 17]);
+    check_equal(&sw, &[6, 8, 40]);
+    let sw = sweep("", "control = 100.0\ndiscretization = \"implicit\"");
+    check_equal(&sw, &[0, 1, 2, 3]);
+    let key = |d: &str| lanes::batch_key(&sweep("", &format!("control = 1000.0\ndiscretization = \"{d}\"")).run_spec(0, 0));
+    assert_ne!(key("implicit"), key("explicit"), "the two laws do not share a batch");
+}
+
 #[test]
 fn what_the_lanes_do_not_take_is_left_to_the_single_run() {
-    let sw = sweep("", "control = 1000.0\ndiscretization = \"implicit\"");
-    assert!(lanes::batch_key(&sw.run_spec(0, 0)).is_none(), "the implicit law runs alone");
     let sw = sweep("", "control = 1000.0\ndiscretization = \"explicit\"");
     assert!(lanes::batch_key(&sw.run_spec(0, 1)).is_none(), "backstepping runs alone");
     let sw = sweep("", "control = \"continuous\"");

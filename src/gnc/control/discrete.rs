@@ -36,7 +36,7 @@ use serde::{Deserialize, Serialize};
 use nalgebra::Vector3;
 
 use crate::base::choice::Choice;
-use crate::base::math::sig_lanes;
+use crate::base::math::{Sig, sig_lanes};
 #[cfg(test)]
 use crate::base::math::sig;
 use crate::base::power::pow_lanes;
@@ -107,16 +107,19 @@ impl Feedback {
     /// tolerance); at most 100 iterations.
     ///
     /// The lanes iterate together: the powers of every lane in one [`pow_lanes`] of four (the
-    /// dear part: two per iteration), the bracket and the stopping test lane by lane, a lane that
-    /// has stopped left as it is while the others go on. Each lane does the operations one axis
-    /// alone would, in the same order: the same bits as solving the axes one at a time.
+    /// dear part: two per iteration), the bracket, the start and the stopping test lane by lane,
+    /// a lane that has stopped left as it is while the others go on. Each lane does the
+    /// operations one axis alone would, in the same order, whatever the other lanes hold: the
+    /// same bits as solving the axes one at a time, so the lanes may be the three axes of one run
+    /// or one axis of four runs (each with its own `m`).
     ///
-    /// Newton starts from `start` where it is given and finite (each lane's root at the previous
-    /// sample: [`WarmStart`]), else from the explicit step where it is inside the bracket. A warm
-    /// start needs the a-priori bracket (one more power) only where a step leaves the bracket of
-    /// the signs seen or after four iterations. The root is the same to the tolerance from any
+    /// Newton starts from `start` where it is given and finite in that lane (each lane's root at
+    /// the previous sample: [`WarmStart`]), else from the explicit step where it is inside the
+    /// bracket. A warm start needs the a-priori bracket (one more power, for all lanes at once)
+    /// only where a step leaves the bracket of the signs seen or after four iterations; a lane
+    /// takes it only where it needs it. The root is the same to the tolerance from any
     /// start (tested); its last bits depend on where Newton started.
-    pub(crate) fn implicit_rates(&self, x: F4, y: F4, m: f64, h: f64, start: Option<F4>) -> (F4, F4) {
+    pub(crate) fn implicit_rates(&self, x: F4, y: F4, m: F4, h: f64, start: Option<F4>) -> (F4, F4) {
         arch().dispatch(Implicit { fb: *self, x, y, m, h, start })
     }
 
@@ -124,7 +127,7 @@ impl Feedback {
     /// third, as in [`crate::base::math::sig_v`]), started from the previous sample's roots in
     /// `warm` (none at the first sample), which then holds this sample's.
     pub(crate) fn implicit_rate_v(&self, x: &Vector3<f64>, y: &Vector3<f64>, m: f64, h: f64, warm: &mut WarmStart) -> Vector3<f64> {
-        let (r, w) = self.implicit_rates(F4([x.x, x.y, x.z, x.z]), F4([y.x, y.y, y.z, y.z]), m, h, warm.0);
+        let (r, w) = self.implicit_rates(F4([x.x, x.y, x.z, x.z]), F4([y.x, y.y, y.z, y.z]), F4::splat(m), h, warm.0);
         warm.0 = Some(w);
         Vector3::new(r.0[0], r.0[1], r.0[2])
     }
@@ -132,7 +135,38 @@ impl Feedback {
     /// [`Feedback::implicit_rates`] of one axis, from the explicit step.
     #[cfg(test)]
     fn implicit_rate(&self, x: f64, y: f64, m: f64, h: f64) -> f64 {
-        self.implicit_rates(F4::splat(x), F4::splat(y), m, h, None).0.0[0]
+        self.implicit_rates(F4::splat(x), F4::splat(y), F4::splat(m), h, None).0.0[0]
+    }
+}
+
+/// The backward-Euler solves of a law's three axes, for one run (`f64`: the three axes in the
+/// lanes of one solve) or for one run per lane (`F4`: one solve per axis, four runs in its
+/// lanes), each lane with its own warm start; the same bits either way (each lane of a solve is
+/// what it would be alone).
+pub trait Solve3: Sig {
+    /// The previous sample's roots of the three axes.
+    type Warm: Copy + Default + std::fmt::Debug + PartialEq + Send + Sync;
+    /// The three axes' rates (`Feedback::implicit_rate_v` for this number type), with `m` per run.
+    fn implicit_rate_v(fb: &Feedback, x: &Vector3<Self>, y: &Vector3<Self>, m: Self, h: f64, warm: &mut Self::Warm) -> Vector3<Self>;
+}
+
+impl Solve3 for f64 {
+    type Warm = WarmStart;
+    #[inline]
+    fn implicit_rate_v(fb: &Feedback, x: &Vector3<f64>, y: &Vector3<f64>, m: f64, h: f64, warm: &mut WarmStart) -> Vector3<f64> {
+        fb.implicit_rate_v(x, y, m, h, warm)
+    }
+}
+
+impl Solve3 for F4 {
+    type Warm = [WarmStart; 3];
+    #[inline]
+    fn implicit_rate_v(fb: &Feedback, x: &Vector3<F4>, y: &Vector3<F4>, m: F4, h: f64, warm: &mut [WarmStart; 3]) -> Vector3<F4> {
+        Vector3::from_fn(|i, _| {
+            let (rate, root) = fb.implicit_rates(x[i], y[i], m, h, warm[i].0);
+            warm[i].0 = Some(root);
+            rate
+        })
     }
 }
 
@@ -152,7 +186,7 @@ struct Implicit {
     fb: Feedback,
     x: F4,
     y: F4,
-    m: f64,
+    m: F4,
     h: f64,
     start: Option<F4>,
 }
@@ -183,10 +217,10 @@ impl pulp::WithSimd for Implicit {
             let (a, b) = (d.abs(), (w / sp(hk)).abs());
             let pa = positive(a, pow_lanes(a, inv_p));
             let pb = positive(b, pow_lanes(b, inv_q));
-            let g = d.signum() * pa + sp(c) * (y + sp(h * m) * d) - w.signum() * pb;
+            let g = d.signum() * pa + sp(c) * (y + sp(h) * m * d) - w.signum() * pb;
             let da = positive(a, sp(inv_p) * pa / a);
             let db = positive(b, sp(inv_q) * pb / b / sp(hk));
-            let slope = -(da + sp(c * h * m)) - db;
+            let slope = -(da + sp(c * h) * m) - db;
             let step = w - g / slope;
             (g, slope.select(|s| s < 0.0, step, sp(f64::NAN)))
         };
@@ -199,26 +233,30 @@ impl pulp::WithSimd for Implicit {
         // power for all lanes, once). Where the two brackets' intersection is empty (rounding
         // of G's sign at the a-priori ends), the bisection's test below ends the solve.
         let (mut lo, mut hi) = (sp(f64::NEG_INFINITY), sp(f64::INFINITY));
-        let mut bounded = false;
-        let mut bound = |lo: &mut F4, hi: &mut F4| {
-            if !bounded {
-                bounded = true;
+        let mut apriori: Option<(F4, F4)> = None;
+        let mut bounded = [false; LANES];
+        let mut bound = |i: usize, lo: &mut F4, hi: &mut F4| {
+            let (alo, ahi) = *apriori.get_or_insert_with(|| {
                 let big_b = pow_lanes(sp(c) * y.abs(), 1.0 / inv_p);
-                *lo = F4::from_fn(|i| lo.0[i].max(x.0[i] - x.0[i].max(big_b.0[i])));
-                *hi = F4::from_fn(|i| hi.0[i].min(x.0[i] - x.0[i].min(-big_b.0[i])));
+                (F4::from_fn(|i| x.0[i] - x.0[i].max(big_b.0[i])), F4::from_fn(|i| x.0[i] - x.0[i].min(-big_b.0[i])))
+            });
+            if !bounded[i] {
+                bounded[i] = true;
+                lo.0[i] = lo.0[i].max(alo.0[i]);
+                hi.0[i] = hi.0[i].min(ahi.0[i]);
             }
         };
-        // start from the previous sample's root, or from the explicit step (the root when h is
-        // small) where it is inside the bracket
-        let start = start.filter(|w0| w0.0.iter().all(|v| v.is_finite()));
-        let mut w = match start {
-            Some(w0) => w0,
-            None => {
-                bound(&mut lo, &mut hi);
-                let e = sp(hk) * sig_lanes(sig_lanes(x, inv_p) + sp(c) * y, q);
-                F4::from_fn(|i| if e.0[i] > lo.0[i] && e.0[i] < hi.0[i] { e.0[i] } else { 0.5 * (lo.0[i] + hi.0[i]) })
+        // start from the previous sample's root where it is finite, or from the explicit step
+        // (the root when h is small) where it is inside the bracket
+        let warm: [bool; LANES] = start.map_or([false; LANES], |w0| w0.0.map(f64::is_finite));
+        let mut w = start.unwrap_or(sp(0.0));
+        if warm.iter().any(|ok| !ok) {
+            let e = sp(hk) * sig_lanes(sig_lanes(x, inv_p) + sp(c) * y, q);
+            for i in (0..LANES).filter(|&i| !warm[i]) {
+                bound(i, &mut lo, &mut hi);
+                w.0[i] = if e.0[i] > lo.0[i] && e.0[i] < hi.0[i] { e.0[i] } else { 0.5 * (lo.0[i] + hi.0[i]) };
             }
-        };
+        }
         let mut done = [false; LANES];
         // each lane's last Newton step (NaN after a bisection)
         let mut last = [f64::NAN; LANES];
@@ -227,9 +265,9 @@ impl pulp::WithSimd for Implicit {
             // Newton steps on these powers: past four, the a-priori bracket, and its middle for a
             // lane outside it
             if it == 4 {
-                bound(&mut lo, &mut hi);
-                for i in 0..LANES {
-                    if !done[i] && !(w.0[i] > lo.0[i] && w.0[i] < hi.0[i]) {
+                for i in (0..LANES).filter(|&i| !done[i]) {
+                    bound(i, &mut lo, &mut hi);
+                    if !(w.0[i] > lo.0[i] && w.0[i] < hi.0[i]) {
                         (w.0[i], last[i]) = (0.5 * (lo.0[i] + hi.0[i]), f64::NAN);
                     }
                 }
@@ -259,7 +297,7 @@ impl pulp::WithSimd for Implicit {
                 }
                 let inside = newton > lo.0[i] && newton < hi.0[i];
                 if !inside && !(lo.0[i].is_finite() && hi.0[i].is_finite()) {
-                    bound(&mut lo, &mut hi);
+                    bound(i, &mut lo, &mut hi);
                 }
                 w.0[i] = if inside { newton } else { 0.5 * (lo.0[i] + hi.0[i]) };
                 // converging quadratically, the next step would be about (step / last^2) step^2:
@@ -342,10 +380,36 @@ mod tests {
             for start in 0..xs.len() {
                 let pick = |v: &[f64; 8]| F4::from_fn(|i| v[(start + 3 * i) % 8]);
                 let (x, y) = (pick(&xs), pick(&ys));
-                let together = fb.implicit_rates(x, y, m, h, None).0;
+                let together = fb.implicit_rates(x, y, F4::splat(m), h, None).0;
                 for i in 0..LANES {
                     let alone = fb.implicit_rate(x.0[i], y.0[i], m, h);
                     assert_eq!(together.0[i].to_bits(), alone.to_bits(), "lane {i}: x {} y {} m {m} h {h}", x.0[i], y.0[i]);
+                }
+            }
+        }
+    }
+
+    /// Warm-started, each lane also gives what it gives alone from its own start and with its
+    /// own `m` (four runs' axis in the lanes of one solve, as in a sweep's lanes), whatever the
+    /// other lanes' starts: finite or not, next to the root or far, a lane needing the a-priori
+    /// bracket beside ones that do not.
+    #[test]
+    fn each_lane_is_the_axis_alone_from_its_own_start() {
+        let fb = law(240.0, 10.4);
+        let xs = [0.0, 1e-9, -0.3, 5.0, 1e-300, 2.0, -1e-7, 1e6];
+        let ys = [0.0, -1e-7, 2.0, -5.0, 0.0, 1e-3, 0.4, -3.0];
+        let ms = [1.0, 0.4, 0.0, 0.7, 1.0, 0.2, 0.9, 0.5];
+        let starts = [f64::NAN, 0.0, 1e6, -1e-3, 2e-9, -5.0, 0.3, f64::INFINITY];
+        for &h in &[1e-3, 1e-2, 0.1] {
+            for k in 0..8 {
+                let pick = |v: &[f64; 8], o: usize| F4::from_fn(|i| v[(k + o * i) % 8]);
+                let (x, y, m, start) = (pick(&xs, 3), pick(&ys, 3), pick(&ms, 5), pick(&starts, 1));
+                let (rates, roots) = fb.implicit_rates(x, y, m, h, Some(start));
+                for i in 0..LANES {
+                    let one = |v: F4| F4::splat(v.0[i]);
+                    let (rate, root) = fb.implicit_rates(one(x), one(y), one(m), h, Some(one(start)));
+                    assert_eq!(rates.0[i].to_bits(), rate.0[0].to_bits(), "lane {i}: x {} y {} m {} from {}", x.0[i], y.0[i], m.0[i], start.0[i]);
+                    assert_eq!(roots.0[i].to_bits(), root.0[0].to_bits());
                 }
             }
         }
@@ -368,11 +432,11 @@ mod tests {
         let fb = law(240.0, 10.4);
         for &(x, y) in &[(1.0, 0.0), (-0.3, 2.0), (1e-9, -1e-7), (0.0, 1e-3), (5.0, -5.0), (1e-300, 0.0), (2e-4, 3e-5)] {
             for &(m, h) in &[(1.0, 1e-3), (0.4, 1e-2), (1.0, 0.1)] {
-                let (cold, root) = fb.implicit_rates(F4::splat(x), F4::splat(y), m, h, None);
+                let (cold, root) = fb.implicit_rates(F4::splat(x), F4::splat(y), F4::splat(m), h, None);
                 let (cold, root) = (cold.0[0], root.0[0]);
                 for s in [root * (1.0 + 1e-3), root * (1.0 - 1e-6), 0.0, -10.0 * x - 1.0, 1e6, -1e6, f64::NAN] {
                     let start = F4([s, root, s, -s]);
-                    let (warm, _) = fb.implicit_rates(F4::splat(x), F4::splat(y), m, h, Some(start));
+                    let (warm, _) = fb.implicit_rates(F4::splat(x), F4::splat(y), F4::splat(m), h, Some(start));
                     for i in 0..LANES {
                         let b = x + h * warm.0[i];
                         assert!(is_root(&fb, x, y, m, h, b), "x {x} y {y} m {m} h {h} from {}: x+ = {b} is not the root", start.0[i]);

@@ -22,22 +22,22 @@
 //! Frames: `r`, `r_d`, `z1`, `z2` inertial (NED); `v`, `w`, `tau` body. Units SI.
 
 //!
-//! Written once for any number type ([`Sig`]): the single run calls it with `f64`, the sweep's
+//! Written once for any number type ([`Solve3`]): the single run calls it with `f64`, the sweep's
 //! lanes with one run per lane ([`crate::sim::lanes`]); the implicit discretisation is the single
 //! run's.
 
 use nalgebra::{Matrix3, Vector3};
 
 use super::gains::FiniteTimeGains;
-use super::discrete::{Discretization, Feedback, WarmStart};
-use crate::base::math::{Quat, Sig};
+use super::discrete::{Discretization, Feedback, Solve3};
+use crate::base::math::Quat;
 use crate::base::real::{cross, mv, splat3};
 use crate::base::wrench::Wrench;
 use crate::gnc::reference::{Desired, RefSample, Target};
 use crate::model::vehicle::{ForceTerms, VehicleParams};
 
 /// `tau1` of (35)/(46), with exponents and `k1^(1/p1)` precomputed; generic over the number type
-/// ([`Sig`]: one run, or one per lane of a sweep with the nominal model in every lane).
+/// ([`Solve3`]: one run, or one per lane of a sweep with the nominal model in every lane).
 #[derive(Clone, Debug)]
 pub struct FtTranslational<T: nalgebra::Scalar = f64> {
     nominal: VehicleParams<T>,
@@ -65,41 +65,40 @@ impl FtTranslational {
         FtTranslational { nominal: nominal.clone(), inv_p1: 1.0 / p1, e1: 2.0 * p1 - 1.0, k1p: g.k1.powf(1.0 / p1), k2: g.k2 }
     }
 
+}
+
+impl<T: Solve3> FtTranslational<T> {
     /// `tau1` (35) at position (estimate) `r`, body velocity (estimate) `v`, measured `q`, `w`;
     /// with `implicit = (h, warm)`, its implicit discretisation over the sample period `h`
     /// ([`super::discrete`]), started from the previous sample's roots in `warm`.
     ///
-    /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]); `target`
-    /// the reference sample and the desired motion with `target.des.rot = R(q)`.
-    #[inline]
+    /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]); `des` the
+    /// desired motion derived from the reference sample `rs` with `des.rot = R(q)`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn eval(
         &self,
-        target: &Target,
-        r: &Vector3<f64>,
-        v: &Vector3<f64>,
-        w: &Vector3<f64>,
-        model: &ForceTerms,
-        implicit: Option<(f64, &mut WarmStart)>,
-    ) -> Vector3<f64> {
-        let e = self.errors(&target.rs, &target.des, r, v, w);
+        rs: &RefSample,
+        des: &Desired<T>,
+        r: &Vector3<T>,
+        v: &Vector3<T>,
+        w: &Vector3<T>,
+        model: &ForceTerms<T>,
+        implicit: Option<(f64, &mut T::Warm)>,
+    ) -> Vector3<T> {
+        let e = self.errors(rs, des, r, v, w);
         let feedback = match implicit {
             None => self.explicit(&e),
             // the backward-Euler step of d/dt beta2 = -k2 sig^(2p1-1)(phi), d/dt e_z1 = beta2
             Some((h, warm)) => {
-                let a = self.feedback().implicit_rate_v(&e.beta2, &e.e_z1, 1.0, h, warm);
-                self.nominal.m1.component_mul(&(e.rt * a))
+                let fb = Feedback { k: self.k2, q: self.e1, inv_p: self.inv_p1, c: self.k1p };
+                let a = T::implicit_rate_v(&fb, &e.beta2, &e.e_z1, T::splat(1.0), h, warm);
+                self.nominal.m1.component_mul(&mv(&e.rt, &a))
             }
         };
-        self.assemble(&feedback, &e, model, &target.des)
+        self.assemble(&feedback, &e, model, des)
     }
 
-    /// The feedback of (A.15) on one axis.
-    fn feedback(&self) -> Feedback {
-        Feedback { k: self.k2, q: self.e1, inv_p: self.inv_p1, c: self.k1p }
-    }
-}
-
-impl<T: Sig> FtTranslational<T> {
     /// `f` in every lane.
     pub fn in_lanes(f: &FtTranslational) -> Self {
         FtTranslational { nominal: VehicleParams::from_lanes(|_| f.nominal.clone()), inv_p1: f.inv_p1, e1: f.e1, k1p: f.k1p, k2: f.k2 }
@@ -154,36 +153,36 @@ impl FtRotational {
         let p2 = g.p2.value();
         FtRotational { nominal: nominal.clone(), inv_p2: 1.0 / p2, e2: 2.0 * p2 - 1.0, k3p: g.k3.powf(1.0 / p2), k4: g.k4 }
     }
+}
 
+impl<T: Solve3> FtRotational<T> {
     /// `tau2` (39) with `s = sgn(e_eta(0))`, measured `q`, `w`, and the velocity `v` used in
     /// `C1(v) v` (true `v` in (39), the estimate `v^` in (47)).
     /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]).
     /// With `implicit = (h, warm)`, its implicit discretisation ([`super::discrete`]).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn eval(
         &self,
-        des: &Desired,
-        s: f64,
-        v: &Vector3<f64>,
-        w: &Vector3<f64>,
-        model: &ForceTerms,
-        implicit: Option<(f64, &mut WarmStart)>,
-    ) -> Vector3<f64> {
+        des: &Desired<T>,
+        s: T,
+        v: &Vector3<T>,
+        w: &Vector3<T>,
+        model: &ForceTerms<T>,
+        implicit: Option<(f64, &mut T::Warm)>,
+    ) -> Vector3<T> {
         let (e_w, xi) = self.errors(des, s, w);
         let feedback = match implicit {
             None => self.explicit(&xi),
             // the backward-Euler step of (B.19) with d/dt (s e_eps) = (s e_eta / 2) e_w
             Some((h, warm)) => {
                 let fb = Feedback { k: self.k4, q: self.e2, inv_p: self.inv_p2, c: self.k3p };
-                let m = (0.5 * s * des.e_q.eta).max(0.0);
-                self.nominal.m2.component_mul(&fb.implicit_rate_v(&e_w, &Vector3::from_fn(|i, _| s * des.e_q.eps[i]), m, h, warm))
+                let m = (T::splat(0.5) * s * des.e_q.eta).max(T::zero());
+                self.nominal.m2.component_mul(&T::implicit_rate_v(&fb, &e_w, &(des.e_q.eps * s), m, h, warm))
             }
         };
         self.assemble(&feedback, des, v, w, model)
     }
-}
 
-impl<T: Sig> FtRotational<T> {
     /// `f` in every lane.
     pub fn in_lanes(f: &FtRotational) -> Self {
         FtRotational { nominal: VehicleParams::from_lanes(|_| f.nominal.clone()), inv_p2: f.inv_p2, e2: f.e2, k3p: f.k3p, k4: f.k4 }
@@ -220,12 +219,12 @@ impl<T: Sig> FtRotational<T> {
 /// Generic over the number type: `FtLaws<F4>` ([`FtLaws::in_lanes`]) is the same laws in every
 /// lane of a sweep, each lane with its own `s = sgn(e_eta(0))`.
 #[derive(Clone, Debug)]
-pub struct FtLaws<T: nalgebra::Scalar = f64> {
+pub struct FtLaws<T: Solve3 = f64> {
     nominal: VehicleParams<T>,
     pub(crate) tau1: FtTranslational<T>,
     pub(crate) tau2: FtRotational<T>,
     s: f64,
-    warm: [WarmStart; 2],
+    warm: [T::Warm; 2],
 }
 
 impl FtLaws {
@@ -233,28 +232,9 @@ impl FtLaws {
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         FtLaws { nominal: nominal.clone(), tau1: FtTranslational::new(g, nominal), tau2: FtRotational::new(g, nominal), s: 1.0, warm: Default::default() }
     }
-
-    #[inline]
-    fn wrench<O: crate::gnc::observer::Observer>(
-        &self,
-        y: &crate::gnc::sensing::OutputMeasurement,
-        seen: &crate::gnc::observer::Seen<'_, O>,
-        target: &crate::gnc::reference::Target,
-        implicit: Option<(f64, &mut [WarmStart; 2])>,
-    ) -> crate::base::wrench::Wrench {
-        let (r_hat, v_hat) = seen.estimate();
-        let (i1, i2) = match implicit {
-            Some((h, [w1, w2])) => (Some((h, w1)), Some((h, w2))),
-            None => return self.explicit_wrench(target, self.s, &y.q, &y.w, &r_hat, &v_hat),
-        };
-        let model = ForceTerms::at(&self.nominal, &y.q, &v_hat, &y.w);
-        let f = self.tau1.eval(target, &r_hat, &v_hat, &y.w, &model, i1);
-        let m = self.tau2.eval(&target.des, self.s, &v_hat, &y.w, &model, i2);
-        crate::base::wrench::Wrench::new(f, m)
-    }
 }
 
-impl<T: Sig> FtLaws<T> {
+impl<T: Solve3> FtLaws<T> {
     /// `laws` in every lane.
     pub fn in_lanes(laws: &FtLaws) -> Self {
         FtLaws {
@@ -275,21 +255,35 @@ impl<T: Sig> FtLaws<T> {
     /// sampled law commands) at the measured `q`, `w`, the estimate (or measurement) `r^`, `v^`,
     /// `target.des` derived at `q`, and `s = sgn(e_eta(0))` of each lane.
     #[inline(always)]
-    pub(crate) fn explicit_wrench(
-        &self,
+    pub(crate) fn explicit_wrench(&self, target: &Target<T>, s: T, q: &Quat<T>, w: &Vector3<T>, r_hat: &Vector3<T>, v_hat: &Vector3<T>) -> Wrench<T> {
+        let model = ForceTerms::at(&self.nominal, q, v_hat, w);
+        let f = self.tau1.eval(&target.rs, &target.des, r_hat, v_hat, w, &model, None);
+        let m = self.tau2.eval(&target.des, s, v_hat, w, &model, None);
+        Wrench::new(f, m)
+    }
+
+    /// [`FtLaws::explicit_wrench`] of the law sampled every `h` seconds with `discretization`:
+    /// the implicit one solves from the previous sample's roots, and keeps this sample's.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn sampled_wrench(
+        &mut self,
         target: &Target<T>,
         s: T,
         q: &Quat<T>,
         w: &Vector3<T>,
         r_hat: &Vector3<T>,
         v_hat: &Vector3<T>,
+        h: f64,
+        discretization: Discretization,
     ) -> Wrench<T> {
-        let des = &target.des;
+        if discretization == Discretization::Explicit {
+            return self.explicit_wrench(target, s, q, w, r_hat, v_hat);
+        }
         let model = ForceTerms::at(&self.nominal, q, v_hat, w);
-        let e1 = self.tau1.errors(&target.rs, des, r_hat, v_hat, w);
-        let f = self.tau1.assemble(&self.tau1.explicit(&e1), &e1, &model, des);
-        let (_, xi) = self.tau2.errors(des, s, w);
-        let m = self.tau2.assemble(&self.tau2.explicit(&xi), des, v_hat, w, &model);
+        let [w1, w2] = &mut self.warm;
+        let f = self.tau1.eval(&target.rs, &target.des, r_hat, v_hat, w, &model, Some((h, w1)));
+        let m = self.tau2.eval(&target.des, s, v_hat, w, &model, Some((h, w2)));
         Wrench::new(f, m)
     }
 }
@@ -310,7 +304,8 @@ impl super::controller::Controller for FtLaws {
         _: &(),
         target: &crate::gnc::reference::Target,
     ) -> crate::base::wrench::Wrench {
-        self.wrench(y, seen, target, None)
+        let (r_hat, v_hat) = seen.estimate();
+        self.explicit_wrench(target, self.s, &y.q, &y.w, &r_hat, &v_hat)
     }
 
     /// Implicit: the backward-Euler discretisation of the feedback ([`super::discrete`]).
@@ -324,10 +319,9 @@ impl super::controller::Controller for FtLaws {
         h: f64,
         d: Discretization,
     ) -> crate::base::wrench::Wrench {
-        let mut warm = self.warm;
-        let wrench = self.wrench(y, seen, target, (d == Discretization::Implicit).then_some((h, &mut warm)));
-        self.warm = warm;
-        wrench
+        let (r_hat, v_hat) = seen.estimate();
+        let s = self.s;
+        self.sampled_wrench(target, s, &y.q, &y.w, &r_hat, &v_hat, h, d)
     }
 
     #[inline]

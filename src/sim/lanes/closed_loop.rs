@@ -101,7 +101,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     assert!((1..=4).contains(&specs.len()), "1 to 4 runs in the lanes");
     let first = specs[0];
     let sc = &first.scenario;
-    let ControlTiming::Sampled { rate_hz, discretization: Discretization::Explicit } = sc.control else {
+    let ControlTiming::Sampled { rate_hz, discretization } = sc.control else {
         return vec![None; specs.len()];
     };
     let dt = sc.dt_s;
@@ -115,7 +115,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let laws = FtLaws::new(&sc.scheme.finite_time, &first.nominal);
     let g = &sc.scheme.finite_time;
     let observer = FtObserver::new(g.l1, g.l2, g.alpha1.value(), &first.nominal);
-    let scheme = FtOutput4 { laws: FtLaws::in_lanes(&laws), observer: FtObserver::in_lanes(&observer), saturation: sc.limits };
+    let mut scheme = FtOutput4 { laws: FtLaws::in_lanes(&laws), observer: FtObserver::in_lanes(&observer), saturation: sc.limits };
     let setups: Vec<Option<Setup>> = specs.iter().map(|s| setup(s, &*reference, &observer)).collect();
     // lanes without a run (fewer than 4, or a failed set-up) repeat a lane that has one
     let Some(filler) = setups.iter().position(Option::is_some) else {
@@ -145,7 +145,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         let mut target = None;
         let v_hat_logged;
         if k % every == 0 {
-            let (tg, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
+            let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (ts, discretization));
             xc_logged = xc;
             (cmd, app) = (c, a);
             let rate = scheme.observer.rate_with(&x.r, &x.q, &tg.des.rot, &xc, &app.force);
@@ -187,7 +187,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     }
     // the final instant, with the sampled law
     let t = clock.time();
-    let (tg, v_hat, c, a) = evaluate(&scheme, &*reference, s, t, &x, &xc);
+    let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (ts, discretization));
     record(&mut online, &*reference, &m1, Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
     (0..specs.len()).map(|i| alive[i].then(|| online.finish(i))).collect()
 }
@@ -196,11 +196,19 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
 /// (`LoopConfig::evaluate` of the single-run loop): the reference sample with the desired
 /// motion, the estimate `v^`, the commanded and the applied wrench.
 #[inline(always)]
-fn evaluate(scheme: &FtOutput4, reference: &dyn Reference, s: F4, t: f64, x: &X4, xc: &Z4) -> (Target4, V3, W4, W4) {
+fn evaluate(
+    scheme: &mut FtOutput4,
+    reference: &dyn Reference,
+    s: F4,
+    t: f64,
+    x: &X4,
+    xc: &Z4,
+    (h, discretization): (f64, Discretization),
+) -> (Target4, V3, W4, W4) {
     let m1 = &scheme.laws.nominal().m1;
     let target = Target4::new(reference, t, m1, &x.q, &x.w);
     let (r_hat, v_hat) = xc.estimate(m1, &target.des.rot);
-    let cmd = scheme.laws.explicit_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat);
+    let cmd = scheme.laws.sampled_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat, h, discretization);
     let app = scheme.saturation.apply(&cmd);
     (target, v_hat, cmd, app)
 }

@@ -14,7 +14,9 @@
 //! - [`closed_loop`]: the sampled loop of [`crate::sim::runner`].
 //!
 //! What runs in lanes ([`batch_key`]): `ft-output` on the analytic plant in still water, ideal
-//! sensors, the wrench at the CG (no thrusters), control sampled with the explicit law. Runs
+//! sensors, the wrench at the CG (no thrusters), control sampled with either law (the implicit
+//! one's backward-Euler solves take one axis of the four runs in their lanes, each lane with
+//! its own warm start: [`crate::gnc::control::discrete::Solve3`]). Runs
 //! batch together when their scenarios differ only in what a sweep draws (the plant's
 //! parameters, the initial state, the disturbance's amplitude and phase, the observer's start).
 //! Anything else runs one at a time, as does a run that fails (set-up or divergence), so that
@@ -46,7 +48,6 @@ pub(crate) type P4 = crate::model::vehicle::VehicleParams<F4>;
 pub(crate) type X4 = crate::base::state::PlantState<F4>;
 
 use crate::sim::scheme_name::SchemeName;
-use crate::gnc::control::Discretization;
 use crate::sim::experiment::{PlantKind, RunSpec};
 use crate::sim::scenario::{ControlTiming, Scenario};
 
@@ -66,7 +67,7 @@ pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
         && spec.thrusters.is_none()
         && sc.current.is_none()
         && sc.sensors.is_ideal()
-        && matches!(sc.control, ControlTiming::Sampled { discretization: Discretization::Explicit, .. });
+        && matches!(sc.control, ControlTiming::Sampled { .. });
     if !eligible {
         return None;
     }
