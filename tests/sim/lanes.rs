@@ -11,10 +11,14 @@ fn sweep(extra: &str, base: &str) -> Sweep {
 }
 
 fn sweep_of(extra: &str, base: &str, duration_s: f64) -> Sweep {
+    sweep_with(r#"["ft-output", "backstepping"]"#, extra, base, duration_s)
+}
+
+fn sweep_with(schemes: &str, extra: &str, base: &str, duration_s: f64) -> Sweep {
     let text = format!(
         r#"name = "lanes"
 scenario = "paper"
-schemes = ["ft-output", "backstepping"]
+schemes = {schemes}
 draws = 64
 seed = 7
 [base]
@@ -44,7 +48,12 @@ fn single(spec: &RunSpec) -> String {
 }
 
 fn check_equal(sw: &Sweep, draws: &[usize]) {
-    let specs: Vec<RunSpec> = draws.iter().map(|&i| sw.run_spec(i, 0)).collect();
+    check_equal_of(sw, draws, 0)
+}
+
+/// [`check_equal`] for the sweep's scheme `k`.
+fn check_equal_of(sw: &Sweep, draws: &[usize], k: usize) {
+    let specs: Vec<RunSpec> = draws.iter().map(|&i| sw.run_spec(i, k)).collect();
     let key = lanes::batch_key(&specs[0]).expect("ft-output, analytic, sampled: in lanes");
     for s in &specs {
         assert_eq!(lanes::batch_key(s).as_ref(), Some(&key), "the draws of one sweep batch together");
@@ -128,6 +137,26 @@ fn the_implicit_law_in_lanes_equals_the_single_runs_to_the_bit() {
     check_equal(&sw, &[0, 1, 2, 3]);
     let key = |d: &str| lanes::batch_key(&sweep("", &format!("control = 1000.0\ndiscretization = \"{d}\"")).run_spec(0, 0));
     assert_ne!(key("implicit"), key("explicit"), "the two laws do not share a batch");
+}
+
+/// `ft-state` (the laws (35), (39) fed by the measured `r`, `v`, no observer) in lanes, with
+/// both laws: every lane is the single run to the bit, and its row has no observer errors.
+#[test]
+fn ft_state_in_lanes_equals_the_single_runs_to_the_bit() {
+    for law in ["implicit", "explicit"] {
+        let sw = sweep_with(
+            r#"["ft-output", "ft-state"]"#,
+            "[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]",
+            &format!("control = 1000.0\ndiscretization = \"{law}\"\nlimit_force_n = 1000.0"),
+            12.0,
+        );
+        check_equal_of(&sw, &[0, 1, 2, 3], 1);
+        check_equal_of(&sw, &[9, 2, 33], 1);
+        let (a, b) = (lanes::batch_key(&sw.run_spec(0, 0)), lanes::batch_key(&sw.run_spec(0, 1)));
+        assert!(a.is_some() && b.is_some() && a != b, "both in lanes, never in one batch");
+        let m = closed_loop::run_metrics(&[&sw.run_spec(0, 1)]).remove(0).expect("runs");
+        assert!(m.tail20_mean.r_tilde.is_none() && m.settle_s.r_tilde_001.is_none(), "{m:?}");
+    }
 }
 
 #[test]

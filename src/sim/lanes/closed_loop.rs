@@ -15,6 +15,7 @@ use crate::base::integrate::OdeState;
 use crate::model::plant::rk4_step;
 use crate::gnc::control::{Discretization, FtLaws, Saturation};
 use crate::gnc::observer::ObserverState;
+use crate::sim::scheme_name::SchemeName;
 use crate::sim::experiment::RunSpec;
 use crate::base::math::sgn_nonzero;
 use crate::sim::metrics::Metrics;
@@ -30,10 +31,12 @@ type Z4 = ObserverState<F4>;
 /// The desired motion per lane.
 type Target4 = Target<F4>;
 
-/// The scheme in every lane: the single run's laws (46), (47), observer (42)-(44) and limits.
+/// The scheme in every lane: the single run's laws (46), (47) with observer (42)-(44)
+/// (`ft-output`), or (35), (39) fed by the measured `r`, `v` (`ft-state`, no observer), and the
+/// limits.
 struct FtOutput4 {
     laws: FtLaws<F4>,
-    observer: FtObserver<F4>,
+    observer: Option<FtObserver<F4>>,
     saturation: Saturation,
 }
 
@@ -115,7 +118,9 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let laws = FtLaws::new(&sc.scheme.finite_time, &first.nominal);
     let g = &sc.scheme.finite_time;
     let observer = FtObserver::new(g.l1, g.l2, g.alpha1.value(), &first.nominal);
-    let mut scheme = FtOutput4 { laws: FtLaws::in_lanes(&laws), observer: FtObserver::in_lanes(&observer), saturation: sc.limits };
+    let observed = first.scheme == SchemeName::FT_OUTPUT;
+    let mut scheme =
+        FtOutput4 { laws: FtLaws::in_lanes(&laws), observer: observed.then(|| FtObserver::in_lanes(&observer)), saturation: sc.limits };
     let setups: Vec<Option<Setup>> = specs.iter().map(|s| setup(s, &*reference, &observer)).collect();
     // lanes without a run (fewer than 4, or a failed set-up) repeat a lane that has one
     let Some(filler) = setups.iter().position(Option::is_some) else {
@@ -124,7 +129,10 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let pick = |i: usize| setups.get(i).and_then(Option::as_ref).unwrap_or_else(|| setups[filler].as_ref().expect("some"));
     let p = P4::from_lanes(|i| pick(i).params.clone());
     let mut x = X4::from_lanes(|i| pick(i).x0);
-    let mut xc = Z4::from_lanes(|i| pick(i).z0);
+    // without an observer nothing is logged as an estimate: NaN in the records (the lanes'
+    // accumulator reads a NaN `r^` as no estimate)
+    let none = V3::repeat(F4::splat(f64::NAN));
+    let mut xc = if observed { Z4::from_lanes(|i| pick(i).z0) } else { Z4 { z1: none, z2: none } };
     let s = F4::from_fn(|i| pick(i).s);
     let dist: [crate::model::disturbance::Disturbance; 4] = std::array::from_fn(|i| pick(i).disturbance);
     let disturbed = dist.iter().any(|d| d.enabled);
@@ -148,12 +156,18 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
             let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (ts, discretization));
             xc_logged = xc;
             (cmd, app) = (c, a);
-            let rate = scheme.observer.rate_with(&x.r, &x.q, &tg.des.rot, &xc, &app.force);
-            xc = xc.add_scaled(&rate, ts);
-            v_hat_logged = v_hat;
+            if let Some(observer) = &scheme.observer {
+                let rate = observer.rate_with(&x.r, &x.q, &tg.des.rot, &xc, &app.force);
+                xc = xc.add_scaled(&rate, ts);
+                v_hat_logged = v_hat;
+            } else {
+                v_hat_logged = none;
+            }
             target = Some(tg);
-        } else {
+        } else if scheme.observer.is_some() {
             v_hat_logged = xc_logged.v_hat(&m1, &x.q);
+        } else {
+            v_hat_logged = none;
         }
         let held = app;
         // the applied wrench held over the step, plus each lane's disturbance at the stage times
@@ -188,6 +202,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     // the final instant, with the sampled law
     let t = clock.time();
     let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (ts, discretization));
+    let v_hat = if observed { v_hat } else { none };
     record(&mut online, &*reference, &m1, Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
     (0..specs.len()).map(|i| alive[i].then(|| online.finish(i))).collect()
 }
@@ -207,7 +222,10 @@ fn evaluate(
 ) -> (Target4, V3, W4, W4) {
     let m1 = &scheme.laws.nominal().m1;
     let target = Target4::new(reference, t, m1, &x.q, &x.w);
-    let (r_hat, v_hat) = xc.estimate(m1, &target.des.rot);
+    let (r_hat, v_hat) = match scheme.observer {
+        Some(_) => xc.estimate(m1, &target.des.rot),
+        None => (x.r, x.v),
+    };
     let cmd = scheme.laws.sampled_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat, h, discretization);
     let app = scheme.saturation.apply(&cmd);
     (target, v_hat, cmd, app)

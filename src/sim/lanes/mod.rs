@@ -1,6 +1,6 @@
-//! Several runs of a sweep in the lanes of one computation: four draws of `ft-output` on the
-//! analytic plant stepped together, each lane a whole run (its own parameters, initial state,
-//! disturbance and observer), through the same formulas as the single-run loop in the same
+//! Several runs of a sweep in the lanes of one computation: four draws of `ft-output` (or
+//! `ft-state`) on the analytic plant stepped together, each lane a whole run (its own
+//! parameters, initial state, disturbance and observer), through the same formulas as the single-run loop in the same
 //! order, so that every lane's metrics equal the single run's to the bit (`tests/sim/lanes.rs`).
 //!
 //! - [`crate::base::simd`]: the lane type [`F4`] (four `f64`, lane-wise IEEE arithmetic; a scalar to
@@ -13,7 +13,8 @@
 //! - [`metrics`]: the runs' online metrics (`crate::sim::metrics::MetricsAcc` in lanes);
 //! - [`closed_loop`]: the sampled loop of [`crate::sim::runner`].
 //!
-//! What runs in lanes ([`batch_key`]): `ft-output` on the analytic plant in still water, ideal
+//! What runs in lanes ([`batch_key`]): `ft-output` and `ft-state` (the same laws fed by the
+//! measured `r`, `v`) on the analytic plant in still water, ideal
 //! sensors, the wrench at the CG (no thrusters), control sampled with either law (the implicit
 //! one's backward-Euler solves take one axis of the four runs in their lanes, each lane with
 //! its own warm start: [`crate::gnc::control::discrete::Solve3`]). Runs
@@ -55,6 +56,7 @@ use crate::sim::scenario::{ControlTiming, Scenario};
 /// nominal vehicle. `None` for a run that does not run in lanes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BatchKey {
+    scheme: SchemeName,
     scenario: Scenario,
     nominal: crate::model::vehicle::VehicleParams,
 }
@@ -63,7 +65,7 @@ pub struct BatchKey {
 pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
     let sc = &spec.scenario;
     let eligible = spec.plant.kind == PlantKind::Analytic
-        && spec.scheme == SchemeName::FT_OUTPUT
+        && (spec.scheme == SchemeName::FT_OUTPUT || spec.scheme == SchemeName::FT_STATE)
         && spec.thrusters.is_none()
         && sc.current.is_none()
         && sc.sensors.is_ideal()
@@ -77,5 +79,5 @@ pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
     s.initial = Scenario::paper().initial;
     s.observer = Scenario::paper().observer;
     s.disturbance = crate::model::disturbance::Disturbance::off();
-    Some(BatchKey { scenario: s, nominal: spec.nominal.clone() })
+    Some(BatchKey { scheme: spec.scheme.clone(), scenario: s, nominal: spec.nominal.clone() })
 }
