@@ -19,9 +19,10 @@ use crate::base::real::{Real, cross, dot, lane3, norm_squared, splat3};
 use crate::base::simd::F4;
 
 /// Skew-symmetric matrix `S(a)` of Sec. III-A: `S(a) b = a x b`, `S(a) = -S(a)^T`.
-#[inline]
-pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+#[inline(always)]
+pub fn skew<T: Real>(a: &Vector3<T>) -> Matrix3<T> {
+    let z = T::zero();
+    Matrix3::new(z, -a.z, a.y, a.z, z, -a.x, -a.y, a.x, z)
 }
 
 pub use crate::base::power::pow_pos;
@@ -227,6 +228,34 @@ impl<T: Real> Quat<T> {
         Vector3::new(two * (x * z - w * y), two * (y * z + w * x), one - two * (x * x + y * y))
     }
 
+    /// As a 4-vector `[eta, eps]` (paper order).
+    #[inline(always)]
+    pub fn as_vector4(&self) -> Vector4<T> {
+        Vector4::new(self.eta, self.eps.x, self.eps.y, self.eps.z)
+    }
+
+    /// `U(q) = [-eps^T; eta I + S(eps)]` (10), a 4x3 matrix.
+    #[inline(always)]
+    pub fn u_mat(&self) -> Matrix4x3<T> {
+        let s = Matrix3::identity() * self.eta + skew(&self.eps);
+        Matrix4x3::new(
+            -self.eps.x,
+            -self.eps.y,
+            -self.eps.z, //
+            s.m11,
+            s.m12,
+            s.m13, //
+            s.m21,
+            s.m22,
+            s.m23, //
+            s.m31,
+            s.m32,
+            s.m33,
+        )
+    }
+
+
+
     /// `q_dot = 1/2 U(q) omega` (10) with `omega` in the body frame.
     #[inline(always)]
     pub fn rate(&self, omega: &Vector3<T>) -> Self {
@@ -261,11 +290,6 @@ impl Quat {
         [self.eta, self.eps.x, self.eps.y, self.eps.z]
     }
 
-    /// As a 4-vector `[eta, eps]` (paper order).
-    pub fn as_vector4(&self) -> Vector4<f64> {
-        Vector4::new(self.eta, self.eps.x, self.eps.y, self.eps.z)
-    }
-
     /// From nalgebra's unit quaternion (stored `[i j k w]`).
     pub fn from_nalgebra(q: &UnitQuaternion<f64>) -> Self {
         Quat { eta: q.w, eps: Vector3::new(q.i, q.j, q.k) }
@@ -285,27 +309,6 @@ impl Quat {
 
 
 
-
-
-
-    /// `U(q) = [-eps^T; eta I + S(eps)]` (10), a 4x3 matrix.
-    pub fn u_mat(&self) -> Matrix4x3<f64> {
-        let s = Matrix3::identity() * self.eta + skew(&self.eps);
-        Matrix4x3::new(
-            -self.eps.x,
-            -self.eps.y,
-            -self.eps.z, //
-            s.m11,
-            s.m12,
-            s.m13, //
-            s.m21,
-            s.m22,
-            s.m23, //
-            s.m31,
-            s.m32,
-            s.m33,
-        )
-    }
 
 
 

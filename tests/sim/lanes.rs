@@ -159,10 +159,31 @@ fn ft_state_in_lanes_equals_the_single_runs_to_the_bit() {
     }
 }
 
+/// The backstepping baseline (48)-(50), the cross pairings and the PID baseline in lanes: the
+/// laws with their integral states (the PID's clamped), observer (50) or (42) or none, every
+/// lane the single run to the bit.
+#[test]
+fn backstepping_the_cross_pairings_and_pid_in_lanes_equal_the_single_runs_to_the_bit() {
+    let sw = sweep_with(
+        r#"["backstepping", "ft-observer-backstepping", "passive-observer-ft", "pid"]"#,
+        "[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]",
+        "control = 1000.0\nlimit_force_n = 1000.0",
+        12.0,
+    );
+    for k in 0..4 {
+        check_equal_of(&sw, &[0, 1, 2, 3], k);
+        check_equal_of(&sw, &[9, 2, 33], k);
+    }
+    // the paper's limits, which the baselines saturate (the PID's integral at its clamp), at 100 Hz
+    let sw = sweep_with(r#"["backstepping", "pid"]"#, "", "control = 100.0", 12.0);
+    check_equal_of(&sw, &[4, 5, 6, 7], 0);
+    check_equal_of(&sw, &[4, 5, 6, 7], 1);
+}
+
 #[test]
 fn what_the_lanes_do_not_take_is_left_to_the_single_run() {
-    let sw = sweep("", "control = 1000.0\ndiscretization = \"explicit\"");
-    assert!(lanes::batch_key(&sw.run_spec(0, 1)).is_none(), "backstepping runs alone");
+    let sw = sweep_with(r#"["ft-output", "ft-state-differentiated"]"#, "", "control = 1000.0", 12.0);
+    assert!(lanes::batch_key(&sw.run_spec(0, 1)).is_none(), "the differentiator runs alone");
     let sw = sweep("", "control = \"continuous\"");
     assert!(lanes::batch_key(&sw.run_spec(0, 0)).is_none(), "continuous control runs alone");
 }

@@ -36,6 +36,7 @@ use serde::{Deserialize, Serialize};
 use super::gains::GainError;
 use super::gains::check_positive;
 use crate::base::math::{Quat, skew};
+use crate::base::real::{Real, splat3};
 use crate::gnc::reference::RefSample;
 use crate::gnc::sensing::OutputMeasurement;
 use crate::model::vehicle::{VehicleParams, damping, restoring};
@@ -125,25 +126,26 @@ pub(crate) fn desired_quaternion_rates(rs: &RefSample) -> (Vector4<f64>, Vector4
     (qd_dot.as_vector4(), qd_ddot.as_vector4())
 }
 
-/// (48) and (49) with their constant gains and the nominal model.
+/// (48) and (49) with their constant gains and the nominal model; generic over the number type
+/// ([`Real`]: one run, or one per lane of a sweep with the same gains and nominal model).
 #[derive(Clone, Debug)]
-pub struct Backstepping {
-    nominal: VehicleParams,
-    k1: Vector3<f64>,
-    e1f1: Vector3<f64>,
-    e2f2: Vector3<f64>,
-    k2: Vector4<f64>,
-    e3: Vector4<f64>,
-    e4: Vector4<f64>,
+pub struct Backstepping<T: nalgebra::Scalar = f64> {
+    nominal: VehicleParams<T>,
+    k1: Vector3<T>,
+    e1f1: Vector3<T>,
+    e2f2: Vector3<T>,
+    k2: Vector4<T>,
+    e3: Vector4<T>,
+    e4: Vector4<T>,
 }
 
 /// The integral states the laws need.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Integrals {
+pub struct Integrals<T: nalgebra::Scalar = f64> {
     /// `int(z^1 - r_d)` (m s).
-    pub e: Vector3<f64>,
+    pub e: Vector3<T>,
     /// `int(q - q_d)` (s).
-    pub q: Vector4<f64>,
+    pub q: Vector4<T>,
 }
 
 impl Backstepping {
@@ -159,34 +161,64 @@ impl Backstepping {
             e4: v4(&g.e4),
         }
     }
+}
 
-    /// `tau1` of (48) from the measurement `y` (`rot = R(q)`), the observer's `z^1`, `z^2`, the
-    /// body-frame injection `M1^-1 R^T` of its `z^2_dot` (for (50): `M1^-1 R^T K4 z~1`) and the
-    /// integral of `e`. With another observer its own injection takes the place of (50)'s in
-    /// `Lambda1` (the derivative of the estimate the law differentiates).
+impl<T: Real> Integrals<T> {
+    /// Zero: where the integrals start.
+    pub fn zero() -> Self {
+        Integrals { e: Vector3::zeros(), q: Vector4::zeros() }
+    }
+
+    /// `d/dt int(z^1 - r_d) = z^1 - r_d`, `d/dt int(q - q_d) = q - q_d`.
+    #[inline(always)]
+    pub fn rate(rs: &RefSample, z1: &Vector3<T>, q: &Quat<T>) -> Self {
+        Integrals { e: z1 - splat3(&rs.r_d), q: q.as_vector4() - Quat::<T>::splat(&rs.q_d).as_vector4() }
+    }
+}
+
+impl<T: Real> Backstepping<T> {
+    /// `b` in every lane.
+    pub fn in_lanes(b: &Backstepping) -> Self {
+        let s4 = |v: &Vector4<f64>| v.map(T::splat);
+        Backstepping {
+            nominal: VehicleParams::from_lanes(|_| b.nominal.clone()),
+            k1: splat3(&b.k1),
+            e1f1: splat3(&b.e1f1),
+            e2f2: splat3(&b.e2f2),
+            k2: s4(&b.k2),
+            e3: s4(&b.e3),
+            e4: s4(&b.e4),
+        }
+    }
+
+    /// `tau1` of (48) from the measured `q`, `w` (`rot = R(q)`), the observer's `z^1`, `z^2`,
+    /// the body-frame injection `M1^-1 R^T` of its `z^2_dot` (for (50): `M1^-1 R^T K4 z~1`) and
+    /// the integral of `e`. With another observer its own injection takes the place of (50)'s
+    /// in `Lambda1` (the derivative of the estimate the law differentiates).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub fn tau1(
         &self,
         rs: &RefSample,
-        y: &OutputMeasurement,
-        rot: &Matrix3<f64>,
-        z1: &Vector3<f64>,
-        z2: &Vector3<f64>,
-        injection: &Vector3<f64>,
-        int_e: &Vector3<f64>,
-    ) -> Vector3<f64> {
-        let (q, w) = (&y.q, &y.w);
+        q: &Quat<T>,
+        w: &Vector3<T>,
+        rot: &Matrix3<T>,
+        z1: &Vector3<T>,
+        z2: &Vector3<T>,
+        injection: &Vector3<T>,
+        int_e: &Vector3<T>,
+    ) -> Vector3<T> {
         let p = &self.nominal;
         let m1 = &p.m1;
         let rot = *rot;
         let rt = rot.transpose();
-        let rmr = |a: &Vector3<f64>| rot * (rt * a).component_div(m1);
-        let e = z1 - rs.r_d;
+        let rmr = |a: &Vector3<T>| rot * (rt * a).component_div(m1);
+        let (r_d, r_d_dot, r_d_ddot) = (splat3::<T>(&rs.r_d), splat3::<T>(&rs.r_d_dot), splat3::<T>(&rs.r_d_ddot));
+        let e = z1 - r_d;
         let x2 = rmr(z2);
         let v_hat = (rt * z2).component_div(m1);
         let mu1 = e + self.k1.component_mul(int_e);
-        let mu2 = self.e1f1.component_mul(&mu1) - rs.r_d_dot + self.k1.component_mul(&e) + x2;
+        let mu2 = self.e1f1.component_mul(&mu1) - r_d_dot + self.k1.component_mul(&e) + x2;
         let sw = skew(w);
         let rtz2 = rt * z2;
         let force = -damping(p, &v_hat, &Vector3::zeros()).force - restoring(p, q).force + injection;
@@ -194,20 +226,21 @@ impl Backstepping {
             + rot * (sw.transpose() * rtz2).component_div(m1)
             + rot * force.component_div(m1)
             + self.e1f1.component_mul(&(mu2 - self.e1f1.component_mul(&mu1)))
-            - rs.r_d_ddot
-            + self.k1.component_mul(&(x2 - rs.r_d_dot));
+            - r_d_ddot
+            + self.k1.component_mul(&(x2 - r_d_dot));
         -m1.component_mul(&(rt * (lambda1 + self.e2f2.component_mul(&mu2) + mu1)))
     }
 
     /// `tau2` of (49) from the measured `q`, `w`, the estimate `v^` and the integral of `q - q_d`.
     #[inline]
-    pub fn tau2(&self, rs: &RefSample, q: &Quat, w: &Vector3<f64>, v_hat: &Vector3<f64>, int_q: &Vector4<f64>) -> Vector3<f64> {
+    pub fn tau2(&self, rs: &RefSample, q: &Quat<T>, w: &Vector3<T>, v_hat: &Vector3<T>, int_q: &Vector4<T>) -> Vector3<T> {
         let p = &self.nominal;
         let (qd_dot, qd_ddot) = desired_quaternion_rates(rs);
-        let dq = q.as_vector4() - rs.q_d.as_vector4();
-        let j: Matrix4x3<f64> = q.u_mat() * 0.5;
+        let (qd_dot, qd_ddot) = (qd_dot.map(T::splat), qd_ddot.map(T::splat));
+        let dq = q.as_vector4() - Quat::<T>::splat(&rs.q_d).as_vector4();
+        let j: Matrix4x3<T> = q.u_mat() * T::splat(0.5);
         let q_dot = q.rate(w);
-        let jdot_w = (q_dot.u_mat() * 0.5) * w;
+        let jdot_w = (q_dot.u_mat() * T::splat(0.5)) * w;
         let jw = j * w;
         let mu3 = dq + self.k2.component_mul(int_q);
         let mu4 = self.e3.component_mul(&mu3) + self.k2.component_mul(&dq) - qd_dot + jw;
@@ -215,15 +248,16 @@ impl Backstepping {
         let rot_terms = (m2w.cross(w) - damping(p, &Vector3::zeros(), w).moment - restoring(p, q).moment).component_div(&p.m2);
         let lambda2 = jdot_w + j * rot_terms + self.e3.component_mul(&(mu4 - self.e3.component_mul(&mu3))) - qd_ddot
             + self.k2.component_mul(&(jw - qd_dot));
-        let j_pinv = q.u_mat().transpose() * 2.0;
+        let j_pinv = q.u_mat().transpose() * T::splat(2.0);
         let m1v = p.m1.component_mul(v_hat);
         -p.m2.component_mul(&(j_pinv * (lambda2 + self.e4.component_mul(&mu4) + mu3))) - m1v.cross(v_hat)
     }
 }
 
-impl crate::base::integrate::OdeState for Integrals {
-    #[inline]
+impl<T: Real> crate::base::integrate::OdeState for Integrals<T> {
+    #[inline(always)]
     fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        let h = T::splat(h);
         Integrals { e: self.e + k.e * h, q: self.q + k.q * h }
     }
 }
@@ -233,7 +267,7 @@ impl super::controller::Controller for Backstepping {
 
     /// The integrals start at zero.
     fn init(&mut self, _: &crate::gnc::reference::Target) -> Integrals {
-        Integrals { e: Vector3::zeros(), q: Vector4::zeros() }
+        Integrals::zero()
     }
 
     #[inline]
@@ -245,7 +279,7 @@ impl super::controller::Controller for Backstepping {
         target: &crate::gnc::reference::Target,
     ) -> crate::base::wrench::Wrench {
         let (z1, v_hat) = seen.estimate();
-        let f = self.tau1(&target.rs, y, seen.rot, &z1, &seen.z2(), &seen.injection(), &xc.e);
+        let f = self.tau1(&target.rs, &y.q, &y.w, seen.rot, &z1, &seen.z2(), &seen.injection(), &xc.e);
         let m = self.tau2(&target.rs, &y.q, &y.w, &v_hat, &xc.q);
         crate::base::wrench::Wrench::new(f, m)
     }
@@ -260,6 +294,6 @@ impl super::controller::Controller for Backstepping {
         target: &crate::gnc::reference::Target,
     ) -> Integrals {
         let (z1, _) = seen.estimate();
-        Integrals { e: z1 - target.rs.r_d, q: y.q.as_vector4() - target.rs.q_d.as_vector4() }
+        Integrals::rate(&target.rs, &z1, &y.q)
     }
 }

@@ -29,7 +29,10 @@
 
 use nalgebra::Vector3;
 
+use crate::base::math::Quat;
+use crate::base::real::{Real, splat3};
 use crate::gnc::observer::{Observer, Seen};
+use crate::gnc::reference::RefSample;
 use crate::gnc::reference::Target;
 use crate::gnc::sensing::OutputMeasurement;
 use crate::model::vehicle::{VehicleParams, damping, restoring};
@@ -82,8 +85,8 @@ impl PidGains {
 
 /// The PID baseline with its gains and the nominal model.
 #[derive(Clone, Debug)]
-pub struct Pid {
-    nominal: VehicleParams,
+pub struct Pid<T: nalgebra::Scalar = f64> {
+    nominal: VehicleParams<T>,
     g: PidGains,
 }
 
@@ -91,6 +94,49 @@ impl Pid {
     /// From gains and the nominal parameters.
     pub fn new(g: PidGains, nominal: &VehicleParams) -> Self {
         Pid { nominal: nominal.clone(), g }
+    }
+}
+
+impl<T: Real> Pid<T> {
+    /// `p` in every lane.
+    pub fn in_lanes(p: &Pid) -> Self {
+        Pid { nominal: VehicleParams::from_lanes(|_| p.nominal.clone()), g: p.g }
+    }
+
+    /// `[tau1; tau2]` at the measured `q`, `w`, the estimate `r^`, `v^`, `target` derived at `q`
+    /// and the clamped integral `int_e` (one run, or one per lane).
+    #[inline(always)]
+    pub(crate) fn wrench(&self, target: &Target<T>, q: &Quat<T>, w: &Vector3<T>, r_hat: &Vector3<T>, v_hat: &Vector3<T>, int_e: &Vector3<T>) -> Wrench<T> {
+        let (p, g, rs, des) = (&self.nominal, &self.g, &target.rs, &target.des);
+        let rot = des.rot;
+        let e = r_hat - splat3(&rs.r_d);
+        let e_dot = rot * v_hat - splat3(&rs.r_d_dot);
+        let a = splat3::<T>(&rs.r_d_ddot) - e * T::splat(g.kp) - e_dot * T::splat(g.kd) - int_e * T::splat(g.ki);
+        let model = damping(p, v_hat, w) + restoring(p, q);
+        let tau1 = p.m1.component_mul(&(rot.transpose() * a)) + model.force;
+        let s = des.e_q.eta.select(|eta| eta < 0.0, T::splat(-1.0), T::splat(1.0));
+        let e_w = w - des.omega_d;
+        let m1v = p.m1.component_mul(v_hat);
+        let m2w = p.m2.component_mul(w);
+        let tau2 = p.m2.component_mul(&(des.omega_d_dot - des.e_q.eps * (s * T::splat(g.kq)) - e_w * T::splat(g.kw))) + model.moment
+            - m1v.cross(v_hat)
+            - m2w.cross(w);
+        Wrench::new(tau1, tau2)
+    }
+
+    /// `d/dt I = e = r^ - r_d`, component by component (lane by lane), except where `I` is at
+    /// its bound `i_max` and `e` would push it further out (then 0).
+    #[inline(always)]
+    pub(crate) fn integral_rate(&self, rs: &RefSample, r_hat: &Vector3<T>, int_e: &Vector3<T>) -> Vector3<T> {
+        let e = r_hat - splat3(&rs.r_d);
+        let i_max = self.g.i_max;
+        Vector3::from_fn(|i, _| {
+            T::from_lanes(|l| {
+                let (x, e) = (int_e[i].lane(l), e[i].lane(l));
+                let at_bound = x.abs() >= i_max && x.signum() == e.signum();
+                if at_bound { 0.0 } else { e }
+            })
+        })
     }
 }
 
@@ -103,32 +149,11 @@ impl Controller for Pid {
     }
 
     fn command<O: Observer>(&self, y: &OutputMeasurement, seen: &Seen<'_, O>, xc: &[f64; 3], target: &Target) -> Wrench {
-        let (p, g, rs, des) = (&self.nominal, &self.g, &target.rs, &target.des);
         let (r_hat, v_hat) = seen.estimate();
-        let rot = des.rot;
-        let e = r_hat - rs.r_d;
-        let e_dot = rot * v_hat - rs.r_d_dot;
-        let a = rs.r_d_ddot - e * g.kp - e_dot * g.kd - Vector3::from(*xc) * g.ki;
-        let model = damping(p, &v_hat, &y.w) + restoring(p, &y.q);
-        let tau1 = p.m1.component_mul(&(rot.transpose() * a)) + model.force;
-        let s = if des.e_q.eta < 0.0 { -1.0 } else { 1.0 };
-        let e_w = y.w - des.omega_d;
-        let m1v = p.m1.component_mul(&v_hat);
-        let m2w = p.m2.component_mul(&y.w);
-        let tau2 = p.m2.component_mul(&(des.omega_d_dot - des.e_q.eps * (s * g.kq) - e_w * g.kw)) + model.moment
-            - m1v.cross(&v_hat)
-            - m2w.cross(&y.w);
-        Wrench::new(tau1, tau2)
+        self.wrench(target, &y.q, &y.w, &r_hat, &v_hat, &Vector3::from(*xc))
     }
 
-    /// `d/dt I = e`, except outward at the clamp.
     fn rate<O: Observer>(&self, _: &OutputMeasurement, seen: &Seen<'_, O>, xc: &[f64; 3], target: &Target) -> [f64; 3] {
-        let e = seen.estimate().0 - target.rs.r_d;
-        let mut d = [0.0; 3];
-        for i in 0..3 {
-            let at_bound = xc[i].abs() >= self.g.i_max && xc[i].signum() == e[i].signum();
-            d[i] = if at_bound { 0.0 } else { e[i] };
-        }
-        d
+        self.integral_rate(&target.rs, &seen.estimate().0, &Vector3::from(*xc)).into()
     }
 }

@@ -22,13 +22,6 @@ use crate::base::math::{Quat, Sig, sum_abs_pow};
 use crate::gnc::sensing::OutputMeasurement;
 use crate::model::vehicle::VehicleParams;
 
-/// `(sig^a1(x), sig^a2(x))` with `a2 = 2 a1 - 1`, from one power per component
-/// ([`Sig::sig_pair3`]).
-#[inline]
-fn sig_pair(x: &Vector3<f64>, a1: f64) -> (Vector3<f64>, Vector3<f64>) {
-    f64::sig_pair3(x, a1)
-}
-
 /// The observer (42)-(44) with its gains and the nominal model.
 ///
 /// Generic over the number type ([`Real`](crate::base::real::Real)): `FtObserver<F4>` is the same
@@ -51,6 +44,13 @@ impl<T: Sig> FtObserver<T> {
     /// The nominal model.
     pub fn nominal(&self) -> &VehicleParams<T> {
         &self.nominal
+    }
+
+    /// `M1^-1 R^T l2 sig^alpha2(z~1)` (44) for the measured `r`.
+    #[inline(always)]
+    pub(crate) fn injection_with(&self, r: &Vector3<T>, rot: &Matrix3<T>, x: &ObserverState<T>) -> Vector3<T> {
+        let (_, s2) = T::sig_pair3(&(r - x.z1), self.a1);
+        (rot.transpose() * (s2 * T::splat(self.l2))).component_div(&self.nominal.m1)
     }
 
     /// `(z^1_dot, z^2_dot)` of (42) for measured `r`, `q` (`rot = R(q)`) and applied `tau1`
@@ -120,8 +120,7 @@ impl Observer for FtObserver {
     /// `M1^-1 R^T l2 sig^alpha2(z~1)` (44).
     #[inline]
     fn injection(&self, y: &OutputMeasurement, rot: &Matrix3<f64>, x: &ObserverState) -> Vector3<f64> {
-        let (_, s2) = sig_pair(&(y.r - x.z1), self.a1);
-        (rot.transpose() * (s2 * self.l2)).component_div(&self.nominal.m1)
+        self.injection_with(&y.r, rot, x)
     }
 
     fn logged(&self, y: &OutputMeasurement, x: &ObserverState) -> Option<Estimate> {

@@ -15,15 +15,17 @@ use super::estimator::Observer;
 use super::estimator::ObserverInit;
 use super::estimator::ObserverState;
 use super::estimator::ZModel;
+use crate::base::math::Quat;
+use crate::base::real::{Real, splat3};
 use crate::gnc::sensing::OutputMeasurement;
 use crate::model::vehicle::VehicleParams;
 
-/// The observer (50).
+/// The observer (50); generic over the number type ([`Real`]: one run, or one per lane).
 #[derive(Clone, Debug)]
-pub struct PassiveObserver {
-    nominal: VehicleParams,
-    k3: Vector3<f64>,
-    k4: Vector3<f64>,
+pub struct PassiveObserver<T: nalgebra::Scalar = f64> {
+    nominal: VehicleParams<T>,
+    k3: Vector3<T>,
+    k4: Vector3<T>,
 }
 
 impl PassiveObserver {
@@ -31,6 +33,28 @@ impl PassiveObserver {
     /// `BacksteppingGains::validate`) and the nominal parameters.
     pub fn new(k3: [f64; 3], k4: [f64; 3], nominal: &VehicleParams) -> Self {
         PassiveObserver { nominal: nominal.clone(), k3: Vector3::from(k3), k4: Vector3::from(k4) }
+    }
+}
+
+impl<T: Real> PassiveObserver<T> {
+    /// `o` in every lane.
+    pub fn in_lanes(o: &PassiveObserver) -> Self {
+        PassiveObserver { nominal: VehicleParams::from_lanes(|_| o.nominal.clone()), k3: splat3(&o.k3), k4: splat3(&o.k4) }
+    }
+
+    /// `(z^1_dot, z^2_dot)` of (50) for the measured `r`, `q` (`rot = R(q)`) and the applied
+    /// `tau1` (N, body).
+    #[inline(always)]
+    pub(crate) fn rate_with(&self, r: &Vector3<T>, q: &Quat<T>, rot: &Matrix3<T>, x: &ObserverState<T>, tau1: &Vector3<T>) -> ObserverState<T> {
+        let model = ZModel::with_rotation(&self.nominal, q, rot, x, tau1);
+        let z1t = r - x.z1;
+        ObserverState { z1: model.z1_dot + self.k3.component_mul(&z1t), z2: model.z2_dot + model.rmr(&self.k4.component_mul(&z1t)) }
+    }
+
+    /// `M1^-1 R^T K4 z~1` (50) for the measured `r`.
+    #[inline(always)]
+    pub(crate) fn injection_with(&self, r: &Vector3<T>, rot: &Matrix3<T>, x: &ObserverState<T>) -> Vector3<T> {
+        (rot.transpose() * self.k4.component_mul(&(r - x.z1))).component_div(&self.nominal.m1)
     }
 }
 
@@ -44,12 +68,7 @@ impl Observer for PassiveObserver {
 
     #[inline]
     fn rate(&self, y: &OutputMeasurement, rot: &Matrix3<f64>, x: &ObserverState, tau1: &Vector3<f64>) -> ObserverState {
-        let model = ZModel::with_rotation(&self.nominal, &y.q, rot, x, tau1);
-        let z1t = y.r - x.z1;
-        ObserverState {
-            z1: model.z1_dot + self.k3.component_mul(&z1t),
-            z2: model.z2_dot + model.rmr(&self.k4.component_mul(&z1t)),
-        }
+        self.rate_with(&y.r, &y.q, rot, x, tau1)
     }
 
     #[inline]
@@ -65,7 +84,7 @@ impl Observer for PassiveObserver {
     /// `M1^-1 R^T K4 z~1` (50).
     #[inline]
     fn injection(&self, y: &OutputMeasurement, rot: &Matrix3<f64>, x: &ObserverState) -> Vector3<f64> {
-        (rot.transpose() * self.k4.component_mul(&(y.r - x.z1))).component_div(&self.nominal.m1)
+        self.injection_with(&y.r, rot, x)
     }
 
     fn logged(&self, y: &OutputMeasurement, x: &ObserverState) -> Option<Estimate> {

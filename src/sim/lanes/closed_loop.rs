@@ -13,13 +13,15 @@ use super::metrics::{Metrics4, Sample4};
 use super::{P4, V3, W4, X4};
 use crate::base::integrate::OdeState;
 use crate::model::plant::rk4_step;
-use crate::gnc::control::{Discretization, FtLaws, Saturation};
+use crate::gnc::control::backstepping::Integrals;
+use crate::gnc::control::pid::Pid;
+use crate::gnc::control::{Backstepping, Discretization, FtLaws, Saturation};
 use crate::gnc::observer::ObserverState;
-use crate::sim::scheme_name::SchemeName;
+use crate::sim::scheme_name::{SchemeName, builtin};
 use crate::sim::experiment::RunSpec;
 use crate::base::math::sgn_nonzero;
 use crate::sim::metrics::Metrics;
-use crate::gnc::observer::FtObserver;
+use crate::gnc::observer::{FtObserver, PassiveObserver};
 use crate::model::plant::PlantState;
 use crate::gnc::reference::{Reference, Target};
 
@@ -31,14 +33,68 @@ type Z4 = ObserverState<F4>;
 /// The desired motion per lane.
 type Target4 = Target<F4>;
 
-/// The scheme in every lane: the single run's laws (46), (47) with observer (42)-(44)
-/// (`ft-output`), or (35), (39) fed by the measured `r`, `v` (`ft-state`, no observer), and the
-/// limits.
-struct FtOutput4 {
-    laws: FtLaws<F4>,
-    observer: Option<FtObserver<F4>>,
-    saturation: Saturation,
+/// An observer in every lane: (42)-(44) or (50).
+enum Observer4 {
+    Ft(FtObserver<F4>),
+    Passive(PassiveObserver<F4>),
 }
+
+impl Observer4 {
+    /// `(z^1_dot, z^2_dot)` for the measured `r`, `q` (`rot = R(q)`) and the applied `tau1`.
+    #[inline(always)]
+    fn rate(&self, r: &V3, q: &crate::base::math::Quat<F4>, rot: &nalgebra::Matrix3<F4>, x: &Z4, tau1: &V3) -> Z4 {
+        match self {
+            Observer4::Ft(o) => o.rate_with(r, q, rot, x, tau1),
+            Observer4::Passive(o) => o.rate_with(r, q, rot, x, tau1),
+        }
+    }
+
+    /// The body-frame injection `M1^-1 R^T` of its `z^2_dot` (what backstepping differentiates).
+    #[inline(always)]
+    fn injection(&self, r: &V3, rot: &nalgebra::Matrix3<F4>, x: &Z4) -> V3 {
+        match self {
+            Observer4::Ft(o) => o.injection_with(r, rot, x),
+            Observer4::Passive(o) => o.injection_with(r, rot, x),
+        }
+    }
+}
+
+/// Laws in every lane: the finite-time (35)/(46), (39)/(47), or backstepping (48), (49).
+enum Laws4 {
+    Ft(FtLaws<F4>),
+    Backstepping(Backstepping<F4>),
+    Pid(Pid<F4>),
+}
+
+/// The scheme in every lane, the single run's own parts: the laws, the observer (none: the
+/// measured `r`, `v`, as `ft-state`) and the limits.
+struct FtOutput4 {
+    laws: Laws4,
+    observer: Option<Observer4>,
+    saturation: Saturation,
+    m1: V3,
+}
+
+/// The scheme `name` in every lane, from the scenario's gains tables as the registry builds it
+/// (`crate::sim::builtins`); `None` for a scheme the lanes do not run.
+fn scheme_of(name: &SchemeName, sc: &crate::sim::scenario::Scenario, nominal: &crate::model::vehicle::VehicleParams) -> Option<FtOutput4> {
+    let (g, bs) = (&sc.scheme.finite_time, &sc.scheme.backstepping);
+    let ft_observer = || Observer4::Ft(FtObserver::in_lanes(&FtObserver::new(g.l1, g.l2, g.alpha1.value(), nominal)));
+    let passive = || Observer4::Passive(PassiveObserver::in_lanes(&PassiveObserver::new(bs.k3, bs.k4, nominal)));
+    let ft_laws = || Laws4::Ft(FtLaws::in_lanes(&FtLaws::new(g, nominal)));
+    let backstepping = || Laws4::Backstepping(Backstepping::in_lanes(&Backstepping::new(bs, nominal)));
+    let (laws, observer) = match name.name() {
+        builtin::FT_OUTPUT => (ft_laws(), Some(ft_observer())),
+        builtin::FT_STATE => (ft_laws(), None),
+        builtin::BACKSTEPPING => (backstepping(), Some(passive())),
+        builtin::FT_OBSERVER_BACKSTEPPING => (backstepping(), Some(ft_observer())),
+        builtin::PASSIVE_OBSERVER_FT => (ft_laws(), Some(passive())),
+        builtin::PID => (Laws4::Pid(Pid::in_lanes(&Pid::new(sc.scheme.pid, nominal))), None),
+        _ => return None,
+    };
+    Some(FtOutput4 { laws, observer, saturation: sc.limits, m1: crate::base::real::splat3(&nominal.m1) })
+}
+
 
 /// What one record of the four lanes holds.
 struct Rec<'a> {
@@ -62,15 +118,16 @@ struct Setup {
 
 /// `spec`'s true plant, initial state, observer start and `s = sgn(e_eta(0))`; `None` where the
 /// single-run path would fail before its first step (it then reports the error itself).
-fn setup(spec: &RunSpec, reference: &dyn Reference, observer: &FtObserver) -> Option<Setup> {
+fn setup(spec: &RunSpec, reference: &dyn Reference) -> Option<Setup> {
     let sc = &spec.scenario;
     let params = sc.uncertainty.apply(&spec.nominal).ok()?;
     params.validate().ok()?;
     let x0 = sc.initial_state();
     crate::model::plant::check_new_state(0.0, &x0).ok()?;
     let init = sc.observer_init();
-    // Composed::init: the observer's and the laws' (FtLaws::init)
-    let z0 = observer.initial(&x0.q, &init.r_hat, &init.v_hat);
+    // Composed::init: the observer's (both observers start at ObserverState::initial) and the
+    // laws' (FtLaws::init's s; the backstepping integrals start at zero)
+    let z0 = crate::gnc::observer::ObserverState::initial(&spec.nominal.m1, &x0.q, &init.r_hat, &init.v_hat);
     let target0 = Target::new(reference, 0.0, &spec.nominal.m1, &x0.q, &x0.w);
     Some(Setup { params, x0, z0, s: sgn_nonzero(target0.des.e_q.eta), disturbance: sc.disturbance })
 }
@@ -115,13 +172,11 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let every = m.round() as usize;
     let ts = every as f64 * dt;
     let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
-    let laws = FtLaws::new(&sc.scheme.finite_time, &first.nominal);
-    let g = &sc.scheme.finite_time;
-    let observer = FtObserver::new(g.l1, g.l2, g.alpha1.value(), &first.nominal);
-    let observed = first.scheme == SchemeName::FT_OUTPUT;
-    let mut scheme =
-        FtOutput4 { laws: FtLaws::in_lanes(&laws), observer: observed.then(|| FtObserver::in_lanes(&observer)), saturation: sc.limits };
-    let setups: Vec<Option<Setup>> = specs.iter().map(|s| setup(s, &*reference, &observer)).collect();
+    let Some(mut scheme) = scheme_of(&first.scheme, sc, &first.nominal) else {
+        return vec![None; specs.len()];
+    };
+    let observed = scheme.observer.is_some();
+    let setups: Vec<Option<Setup>> = specs.iter().map(|s| setup(s, &*reference)).collect();
     // lanes without a run (fewer than 4, or a failed set-up) repeat a lane that has one
     let Some(filler) = setups.iter().position(Option::is_some) else {
         return vec![None; specs.len()];
@@ -142,7 +197,9 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let end = steps as f64 * dt;
     let mut online = Metrics4::new(&sc.limits, sc.steps_per_sample(), end);
     let mut clock = crate::model::plant::Clock::new(0.0, dt);
-    let m1 = scheme.laws.nominal().m1;
+    let m1 = scheme.m1;
+    let mut ints = Integrals::<F4>::zero();
+    let mut pid_int = V3::zeros();
 
     let zero = W4::default();
     let (mut cmd, mut app) = (zero, zero);
@@ -153,11 +210,19 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         let mut target = None;
         let v_hat_logged;
         if k % every == 0 {
-            let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (ts, discretization));
+            let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (&ints, &pid_int), (ts, discretization));
             xc_logged = xc;
             (cmd, app) = (c, a);
+            // Composed::rate, one forward-Euler step of the sample period: the observer's, and
+            // the backstepping integrals' (of the estimate z^1 before the step)
+            match &scheme.laws {
+                Laws4::Backstepping(_) => ints = ints.add_scaled(&Integrals::rate(&tg.rs, &xc.z1, &x.q), ts),
+                // the measured r (pid has no observer); `[f64; 3]`'s x + h k
+                Laws4::Pid(pid) => pid_int += pid.integral_rate(&tg.rs, &x.r, &pid_int) * F4::splat(ts),
+                Laws4::Ft(_) => {}
+            }
             if let Some(observer) = &scheme.observer {
-                let rate = observer.rate_with(&x.r, &x.q, &tg.des.rot, &xc, &app.force);
+                let rate = observer.rate(&x.r, &x.q, &tg.des.rot, &xc, &app.force);
                 xc = xc.add_scaled(&rate, ts);
                 v_hat_logged = v_hat;
             } else {
@@ -201,7 +266,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     }
     // the final instant, with the sampled law
     let t = clock.time();
-    let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (ts, discretization));
+    let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (&ints, &pid_int), (ts, discretization));
     let v_hat = if observed { v_hat } else { none };
     record(&mut online, &*reference, &m1, Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
     (0..specs.len()).map(|i| alive[i].then(|| online.finish(i))).collect()
@@ -211,6 +276,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
 /// (`LoopConfig::evaluate` of the single-run loop): the reference sample with the desired
 /// motion, the estimate `v^`, the commanded and the applied wrench.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn evaluate(
     scheme: &mut FtOutput4,
     reference: &dyn Reference,
@@ -218,15 +284,26 @@ fn evaluate(
     t: f64,
     x: &X4,
     xc: &Z4,
+    (ints, pid_int): (&Integrals<F4>, &V3),
     (h, discretization): (f64, Discretization),
 ) -> (Target4, V3, W4, W4) {
-    let m1 = &scheme.laws.nominal().m1;
+    let m1 = &scheme.m1;
     let target = Target4::new(reference, t, m1, &x.q, &x.w);
+    let rot = &target.des.rot;
     let (r_hat, v_hat) = match scheme.observer {
-        Some(_) => xc.estimate(m1, &target.des.rot),
+        Some(_) => xc.estimate(m1, rot),
         None => (x.r, x.v),
     };
-    let cmd = scheme.laws.sampled_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat, h, discretization);
+    let cmd = match (&mut scheme.laws, &scheme.observer) {
+        (Laws4::Ft(laws), _) => laws.sampled_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat, h, discretization),
+        (Laws4::Backstepping(b), Some(observer)) => {
+            let injection = observer.injection(&x.r, rot, xc);
+            let f = b.tau1(&target.rs, &x.q, &x.w, rot, &r_hat, &xc.z2, &injection, &ints.e);
+            W4::new(f, b.tau2(&target.rs, &x.q, &x.w, &v_hat, &ints.q))
+        }
+        (Laws4::Backstepping(_), None) => unreachable!("backstepping always has an observer (scheme_of)"),
+        (Laws4::Pid(pid), _) => pid.wrench(&target, &x.q, &x.w, &r_hat, &v_hat, pid_int),
+    };
     let app = scheme.saturation.apply(&cmd);
     (target, v_hat, cmd, app)
 }

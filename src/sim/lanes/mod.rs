@@ -13,8 +13,8 @@
 //! - [`metrics`]: the runs' online metrics (`crate::sim::metrics::MetricsAcc` in lanes);
 //! - [`closed_loop`]: the sampled loop of [`crate::sim::runner`].
 //!
-//! What runs in lanes ([`batch_key`]): `ft-output` and `ft-state` (the same laws fed by the
-//! measured `r`, `v`) on the analytic plant in still water, ideal
+//! What runs in lanes ([`batch_key`]): every scheme of `SCHEMES` (all built-in ones but the
+//! differentiator's) on the analytic plant in still water, ideal
 //! sensors, the wrench at the CG (no thrusters), control sampled with either law (the implicit
 //! one's backward-Euler solves take one axis of the four runs in their lanes, each lane with
 //! its own warm start: [`crate::gnc::control::discrete::Solve3`]). Runs
@@ -50,7 +50,18 @@ pub(crate) type X4 = crate::base::state::PlantState<F4>;
 
 use crate::sim::scheme_name::SchemeName;
 use crate::sim::experiment::{PlantKind, RunSpec};
+use crate::sim::scheme_name::builtin;
 use crate::sim::scenario::{ControlTiming, Scenario};
+
+/// The schemes that run in lanes (`closed_loop` builds each from the scenario's gains tables).
+pub(crate) const SCHEMES: [&str; 6] = [
+    builtin::FT_OUTPUT,
+    builtin::FT_STATE,
+    builtin::BACKSTEPPING,
+    builtin::FT_OBSERVER_BACKSTEPPING,
+    builtin::PASSIVE_OBSERVER_FT,
+    builtin::PID,
+];
 
 /// What runs batched together must share: the scenario with the drawn parts cleared, and the
 /// nominal vehicle. `None` for a run that does not run in lanes.
@@ -65,7 +76,7 @@ pub struct BatchKey {
 pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
     let sc = &spec.scenario;
     let eligible = spec.plant.kind == PlantKind::Analytic
-        && (spec.scheme == SchemeName::FT_OUTPUT || spec.scheme == SchemeName::FT_STATE)
+        && SCHEMES.contains(&spec.scheme.name())
         && spec.thrusters.is_none()
         && sc.current.is_none()
         && sc.sensors.is_ideal()
