@@ -194,6 +194,12 @@ pub fn norm_squared<T: Real>(v: &Vector3<T>) -> T {
     T::zero() + dot(v, v)
 }
 
+/// `||v||_inf` as nalgebra's `amax` computes it: `max(max(|x|, |y|), |z|)` ([`f64::max`]).
+#[inline(always)]
+pub fn amax<T: Real>(v: &Vector3<T>) -> T {
+    v.x.abs().max(v.y.abs()).max(v.z.abs())
+}
+
 /// `|v|` componentwise.
 #[inline(always)]
 pub fn abs3<T: Real>(v: &Vector3<T>) -> Vector3<T> {

@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::base::choice::Choice;
-use crate::base::real::{Real, norm_squared};
+use crate::base::real::{Real, amax, norm_squared};
 use crate::base::wrench::Wrench;
 
 /// How a limit applies to a 3-vector.
@@ -124,13 +124,16 @@ fn clamp<T: Real>(c: T, l: f64) -> T {
     c.select(|c| c > l, T::splat(l), c)
 }
 
-#[inline]
-fn exceeds(x: &Vector3<f64>, l: Option<f64>, mode: SaturationMode) -> bool {
-    match (l, mode) {
-        (None, _) => false,
-        (Some(l), SaturationMode::PerAxis) => x.amax() > l,
-        (Some(l), SaturationMode::Norm) => x.norm() > l,
-    }
+/// 1 where `x` exceeds the limit `l` (per axis: `||x||_inf > l`; in norm: `||x|| > l`), else 0;
+/// per lane.
+#[inline(always)]
+fn exceeds<T: Real>(x: &Vector3<T>, l: Option<f64>, mode: SaturationMode) -> T {
+    let Some(l) = l else { return T::zero() };
+    let size = match mode {
+        SaturationMode::PerAxis => amax(x),
+        SaturationMode::Norm => norm_squared(x).sqrt(),
+    };
+    size.select(|s| s > l, T::one(), T::zero())
 }
 
 impl Saturation {
@@ -162,8 +165,10 @@ impl Saturation {
         Wrench { force: limit(&cmd.force, self.force_n, self.mode), moment: limit(&cmd.moment, self.moment_nm, self.mode) }
     }
 
-    /// `(force saturated, moment saturated)` for a commanded wrench.
-    pub(crate) fn is_active(&self, cmd: &Wrench) -> (bool, bool) {
+    /// `(force saturated, moment saturated)` for a commanded wrench: 1 where the limit is
+    /// exceeded, else 0 (per lane).
+    #[inline(always)]
+    pub(crate) fn active<T: Real>(&self, cmd: &Wrench<T>) -> (T, T) {
         (exceeds(&cmd.force, self.force_n, self.mode), exceeds(&cmd.moment, self.moment_nm, self.mode))
     }
 }
@@ -182,6 +187,6 @@ mod tests {
         assert!((n.force.norm() - 500.0).abs() < 1e-9);
         assert!((n.force.normalize() - w.force.normalize()).norm() < 1e-12);
         assert_eq!(Saturation::none().apply(&w), w);
-        assert_eq!(Saturation::paper().is_active(&w), (true, true));
+        assert_eq!(Saturation::paper().active(&w), (1.0, 1.0));
     }
 }

@@ -1,15 +1,18 @@
-//! The sampled closed loop of [`crate::sim::runner`] for four runs of `ft-output` at once: at every
-//! control instant sense -> reference -> (46), (47) -> saturate -> observer (42) by one
+//! The sampled closed loop of [`crate::sim::runner`] for four runs of one scheme at once: at every
+//! control instant sense -> reference -> the laws ((46), (47) with either discretisation, (48),
+//! (49), or the PID) -> saturate -> the observer ((42) or (50)) and the laws' integrals by one
 //! forward-Euler step of the sample period; between them the applied wrench is held; the plant
 //! (24)-(25) takes RK4 steps of `dt` with the disturbance at its stage times. The records go
-//! to the lanes' accumulator (`Metrics4`) with what the single-run loop hands its
+//! to the single run's accumulator with a lane per run (`MetricsAcc<F4>`) with what the
+//! single-run loop hands its
 //! `crate::sim::metrics::online::OnlineMetrics` (the same record, the same desired motion at
 //! control instants), so each lane's metrics are that run's to the bit.
 
 use std::sync::Arc;
 
 use super::F4;
-use super::metrics::{Metrics4, Sample4};
+use crate::base::real::splat3;
+use crate::sim::metrics::{MetricsAcc, Point};
 use super::{P4, V3, W4, X4};
 use crate::base::integrate::OdeState;
 use crate::model::plant::rk4_step;
@@ -68,7 +71,7 @@ enum Laws4 {
 
 /// The scheme in every lane, the single run's own parts: the laws, the observer (none: the
 /// measured `r`, `v`, as `ft-state`) and the limits.
-struct FtOutput4 {
+struct Scheme4 {
     laws: Laws4,
     observer: Option<Observer4>,
     saturation: Saturation,
@@ -77,7 +80,7 @@ struct FtOutput4 {
 
 /// The scheme `name` in every lane, from the scenario's gains tables as the registry builds it
 /// (`crate::sim::builtins`); `None` for a scheme the lanes do not run.
-fn scheme_of(name: &SchemeName, sc: &crate::sim::scenario::Scenario, nominal: &crate::model::vehicle::VehicleParams) -> Option<FtOutput4> {
+fn scheme_of(name: &SchemeName, sc: &crate::sim::scenario::Scenario, nominal: &crate::model::vehicle::VehicleParams) -> Option<Scheme4> {
     let (g, bs) = (&sc.scheme.finite_time, &sc.scheme.backstepping);
     let ft_observer = || Observer4::Ft(FtObserver::in_lanes(&FtObserver::new(g.l1, g.l2, g.alpha1.value(), nominal)));
     let passive = || Observer4::Passive(PassiveObserver::in_lanes(&PassiveObserver::new(bs.k3, bs.k4, nominal)));
@@ -92,7 +95,7 @@ fn scheme_of(name: &SchemeName, sc: &crate::sim::scenario::Scenario, nominal: &c
         builtin::PID => (Laws4::Pid(Pid::in_lanes(&Pid::new(sc.scheme.pid, nominal))), None),
         _ => return None,
     };
-    Some(FtOutput4 { laws, observer, saturation: sc.limits, m1: crate::base::real::splat3(&nominal.m1) })
+    Some(Scheme4 { laws, observer, saturation: sc.limits, m1: crate::base::real::splat3(&nominal.m1) })
 }
 
 
@@ -195,7 +198,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
 
     let steps = sc.steps();
     let end = steps as f64 * dt;
-    let mut online = Metrics4::new(&sc.limits, sc.steps_per_sample(), end);
+    let mut online = MetricsAcc::<F4>::new(&sc.limits, sc.steps_per_sample(), end);
     let mut clock = crate::model::plant::Clock::new(0.0, dt);
     let m1 = scheme.m1;
     let mut ints = Integrals::<F4>::zero();
@@ -269,7 +272,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (&ints, &pid_int), (ts, discretization));
     let v_hat = if observed { v_hat } else { none };
     record(&mut online, &*reference, &m1, Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
-    (0..specs.len()).map(|i| alive[i].then(|| online.finish(i))).collect()
+    (0..specs.len()).map(|i| alive[i].then(|| online.lane(i).finish())).collect()
 }
 
 /// sense -> target -> command -> saturate at `(t, x)` with the observer state `xc`
@@ -278,7 +281,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn evaluate(
-    scheme: &mut FtOutput4,
+    scheme: &mut Scheme4,
     reference: &dyn Reference,
     s: F4,
     t: f64,
@@ -327,7 +330,7 @@ fn disturbance(dist: &[crate::model::disturbance::Disturbance; 4], cached: &mut 
 /// at a control instant the one the scheme derived there (the single-run loop's `Target`), else
 /// derived here (`Sample::new`'s `Tracking::new`).
 #[inline(always)]
-fn record(online: &mut Metrics4, reference: &dyn Reference, m1: &V3, rec: Rec<'_>) {
+fn record(online: &mut MetricsAcc<F4>, reference: &dyn Reference, m1: &V3, rec: Rec<'_>) {
     let own;
     let Target { rs, des } = match rec.target {
         Some(target) => target,
@@ -336,16 +339,8 @@ fn record(online: &mut Metrics4, reference: &dyn Reference, m1: &V3, rec: Rec<'_
             &own
         }
     };
-    online.push(&Sample4 {
-        t: rec.t,
-        x: rec.x,
-        r_d: &rs.r_d,
-        e_q: &des.e_q,
-        v_d: &des.v_d,
-        omega_d: &des.omega_d,
-        r_hat: rec.z1,
-        v_hat: rec.v_hat,
-        cmd: rec.cmd,
-        app: rec.app,
-    });
+    // `Sample::with_tracking`'s errors (a NaN `r^` has no estimate: its errors are NaN)
+    let x = rec.x;
+    let errors = [x.r - splat3(&rs.r_d), x.v - des.v_d, des.e_q.eps, x.w - des.omega_d, x.r - rec.z1, x.v - rec.v_hat];
+    online.push_point(&Point { t: rec.t, errors, e_eta: des.e_q.eta, cmd: rec.cmd, app: rec.app });
 }

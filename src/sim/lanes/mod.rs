@@ -7,10 +7,12 @@
 //!   nalgebra);
 //! - the plant (9), (10), (24), (25), (19) and its RK4 step are the single run's own, generic
 //!   over the number type ([`crate::model::plant::rk4_step`] on a `PlantState<F4>`);
-//! - the scheme (26)-(32), (46), (47), the saturation and the observer (42)-(44) are the single
-//!   run's own, generic over the number type ([`crate::gnc::control::FtLaws`] and
-//!   [`crate::gnc::observer::FtObserver`] on [`F4`]);
-//! - [`metrics`]: the runs' online metrics (`crate::sim::metrics::MetricsAcc` in lanes);
+//! - the desired motion (26)-(32), the laws (35)-(39), (46)-(49) and the PID, the saturation and
+//!   the observers (42)-(44), (50) are the single run's own, generic over the number type
+//!   ([`crate::gnc::control::FtLaws`], [`crate::gnc::control::Backstepping`],
+//!   [`crate::gnc::observer::FtObserver`], ... on [`F4`]);
+//! - the online metrics are the single run's accumulator with a lane per run
+//!   (`crate::sim::metrics::MetricsAcc` on [`F4`]);
 //! - [`closed_loop`]: the sampled loop of [`crate::sim::runner`].
 //!
 //! What runs in lanes ([`batch_key`]): every scheme of `SCHEMES` (all built-in ones but the
@@ -28,19 +30,16 @@
 //! into the C library that cannot share an instruction (1,300 of a lane-run's 3,222
 //! instructions a step); they are now plain arithmetic ([`crate::base::power`]), the same code and
 //! the same bits in the lanes and in the single run: 2,294 instructions a lane-run step; with
-//! the metrics in lanes too ([`metrics`]), 1,702 (callgrind, `examples/sweep_run.rs`; the single
+//! the metrics in lanes too, 1,702 (callgrind, `examples/sweep_run.rs`; the single
 //! run: 5,939).
 
 pub mod closed_loop;
 
-pub mod metrics;
 
 pub use crate::base::simd::{F4, LANES};
 
 /// A 3-vector of lanes.
 pub(crate) type V3 = nalgebra::Vector3<F4>;
-/// A quaternion per lane.
-pub(crate) type Q4 = crate::base::math::Quat<F4>;
 /// A wrench per lane.
 pub(crate) type W4 = crate::base::wrench::Wrench<F4>;
 /// A vehicle per lane.

@@ -13,6 +13,10 @@
 
 use serde::Serialize;
 
+use nalgebra::Vector3;
+
+use crate::base::real::{Real, amax, norm_squared};
+use crate::base::wrench::Wrench;
 use crate::gnc::control::Saturation;
 use crate::sim::log::{Log, Sample};
 
@@ -120,10 +124,11 @@ pub fn settle_hold(horizon: f64) -> f64 {
 }
 
 /// The error norms of one sample: `||e_r||, ||e_v||, ||e_eps||, ||e_omega||, ||r~||, ||v~||`
-/// (observer errors NaN without observer).
-fn norms(s: &Sample) -> [f64; 6] {
-    let (rt, vt) = (s.r_tilde().map_or(f64::NAN, |v| v.norm()), s.v_tilde().map_or(f64::NAN, |v| v.norm()));
-    [s.e_r.norm(), s.e_v.norm(), s.e_q.eps.norm(), s.e_w.norm(), rt, vt]
+/// (`sqrt(|v|^2)`, nalgebra's `norm`), from the error vectors (the observer's NaN without an
+/// estimate, so their norms are NaN); one run, or one per lane.
+#[inline(always)]
+fn norms<T: Real>(errors: &[Vector3<T>; 6]) -> [T; 6] {
+    errors.each_ref().map(|e| norm_squared(e).sqrt())
 }
 
 /// The earliest time after which `values` stays below `threshold` to the end, if it has stayed
@@ -137,43 +142,54 @@ pub fn settle_time(t: &[f64], values: impl IntoIterator<Item = f64>, threshold: 
     s.time(t.last().copied().unwrap_or(f64::NAN), hold)
 }
 
-/// [`settle_time`] one sample at a time.
+/// [`settle_time`] one sample at a time; one run, or one per lane.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Settle {
+pub(crate) struct Settle<T: Real = f64> {
     threshold: f64,
     /// The time of the first sample after the last one not below the threshold, if the latest
-    /// sample is below it.
-    pub(crate) since: Option<f64>,
+    /// sample is below it; NaN if it is not.
+    since: T,
+}
+
+impl<T: Real> Settle<T> {
+    fn new(threshold: f64) -> Self {
+        Settle { threshold, since: T::splat(f64::NAN) }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, t: f64, v: T) {
+        let thr = self.threshold;
+        let since = self.since;
+        self.since = T::from_lanes(|l| {
+            if !(v.lane(l) < thr) {
+                f64::NAN
+            } else if since.lane(l).is_nan() {
+                t
+            } else {
+                since.lane(l)
+            }
+        });
+    }
+
+    fn lane(&self, i: usize) -> Settle {
+        Settle { threshold: self.threshold, since: self.since.lane(i) }
+    }
 }
 
 impl Settle {
-    fn new(threshold: f64) -> Self {
-        Settle { threshold, since: None }
-    }
-
-    #[inline]
-    fn push(&mut self, t: f64, v: f64) {
-        if !(v < self.threshold) {
-            self.since = None;
-        } else if self.since.is_none() {
-            self.since = Some(t);
-        }
-    }
-
     /// The settle time, for a run whose last sample is at `end`, with the hold `hold` (a
     /// nanosecond's slack for the sum of steps).
     fn time(&self, end: f64, hold: f64) -> Option<f64> {
-        self.since.filter(|s| end - s >= hold - 1e-9)
+        (!self.since.is_nan() && end - self.since >= hold - 1e-9).then_some(self.since)
     }
 }
 
-
 /// Sum, count and maximum of the six norms over the tail.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct TailAcc {
-    pub(crate) sum: [f64; 6],
-    pub(crate) max: [f64; 6],
-    pub(crate) n: usize,
+pub(crate) struct TailAcc<T: Real = f64> {
+    sum: [T; 6],
+    max: [T; 6],
+    n: usize,
 }
 
 impl TailAcc {
@@ -189,37 +205,52 @@ impl TailAcc {
     }
 }
 
+/// What the accumulator reads of one record (one run's, or one per lane): its time, the error
+/// vectors `e_r, e_v, e_eps, e_omega, r~, v~` (the last two NaN without an estimate), `e_eta`,
+/// and the commanded and applied wrenches.
+pub(crate) struct Point<'a, T: Real> {
+    pub(crate) t: f64,
+    pub(crate) errors: [Vector3<T>; 6],
+    pub(crate) e_eta: T,
+    pub(crate) cmd: &'a Wrench<T>,
+    pub(crate) app: &'a Wrench<T>,
+}
+
 /// The metrics of a run, one sample at a time: what [`Metrics::from_log`] computes from a whole
 /// log, and what [`online::OnlineMetrics`] computes while the run goes, without keeping it (one
-/// code path for both, so they agree to the bit). [`crate::sim::lanes::metrics::Metrics4`] holds the
-/// same sums for four runs in lanes and finishes each lane here (hence the crate-visible fields).
+/// code path for both, so they agree to the bit). Generic over the number type: the sweep's
+/// lanes push four runs' records at once into a `MetricsAcc<F4>` and finish each lane's
+/// ([`MetricsAcc::lane`]) here.
 #[derive(Clone, Debug)]
-pub(crate) struct MetricsAcc {
+pub(crate) struct MetricsAcc<T: Real = f64> {
     saturation: Saturation,
     every: usize,
     tail_from: f64,
     hold: f64,
-    pub(crate) last_t: f64,
-    pub(crate) count: usize,
-    pub(crate) has_est: Option<bool>,
-    pub(crate) settle: [Settle; 4],
-    pub(crate) tail: TailAcc,
-    pub(crate) sat: (usize, usize),
-    pub(crate) peak_cmd: Peak,
-    pub(crate) peak_app: Peak,
-    pub(crate) final_e_eta: f64,
-    pub(crate) rough: crate::sim::metrics::roughness::RoughnessAcc,
+    last_t: f64,
+    count: usize,
+    /// Per lane (bit `i`), whether the first record had an estimate.
+    has_est: Option<u64>,
+    settle: [Settle<T>; 4],
+    tail: TailAcc<T>,
+    /// Counts of the records whose command exceeds the force (moment) limit.
+    sat: (T, T),
+    /// `max_t ||tau||_inf` of the commanded and applied force and moment.
+    peak_cmd: (T, T),
+    peak_app: (T, T),
+    final_e_eta: T,
+    rough: crate::sim::metrics::roughness::RoughnessAcc<T>,
     /// The latest record's applied wrench if it was not a control instant (the final record is
     /// one whatever its index).
-    pending_rough: Option<(f64, crate::base::wrench::Wrench)>,
+    pending_rough: Option<(f64, Wrench<T>)>,
     thrusters: Option<crate::sim::metrics::thruster_usage::UsageAcc>,
 }
 
-impl MetricsAcc {
+impl<T: Real> MetricsAcc<T> {
     /// For a run that ends at `end` (s), under `saturation`, with `control_every` plant steps per
     /// control sample.
     pub fn new(saturation: &Saturation, control_every: usize, end: f64) -> Self {
-        let zero = Peak { force_n: 0.0, moment_nm: 0.0 };
+        let zero = (T::zero(), T::zero());
         MetricsAcc {
             saturation: *saturation,
             every: control_every.max(1),
@@ -229,17 +260,76 @@ impl MetricsAcc {
             count: 0,
             has_est: None,
             settle: [Settle::new(0.05), Settle::new(0.01), Settle::new(0.01), Settle::new(0.01)],
-            tail: TailAcc { sum: [0.0; 6], max: [f64::NEG_INFINITY; 6], n: 0 },
-            sat: (0, 0),
-            peak_cmd: zero.clone(),
+            tail: TailAcc { sum: [T::zero(); 6], max: [T::splat(f64::NEG_INFINITY); 6], n: 0 },
+            sat: zero,
+            peak_cmd: zero,
             peak_app: zero,
-            final_e_eta: f64::NAN,
+            final_e_eta: T::splat(f64::NAN),
             rough: crate::sim::metrics::roughness::RoughnessAcc::new(end),
             pending_rough: None,
             thrusters: None,
         }
     }
 
+    /// The next record, in time order.
+    #[inline(always)]
+    pub(crate) fn push_point(&mut self, x: &Point<'_, T>) {
+        let k = self.count;
+        self.count += 1;
+        if self.has_est.is_none() {
+            self.has_est = Some(crate::base::real::mask(x.errors[4].x, |v| !v.is_nan()));
+        }
+        let n = norms(&x.errors);
+        self.last_t = x.t;
+        for (s, j) in self.settle.iter_mut().zip([0, 0, 4, 5]) {
+            s.push(x.t, n[j]);
+        }
+        if x.t >= self.tail_from {
+            for (j, v) in n.iter().enumerate() {
+                self.tail.sum[j] += *v;
+                self.tail.max[j] = self.tail.max[j].max(*v);
+            }
+            self.tail.n += 1;
+        }
+        let (f, m) = self.saturation.active(x.cmd);
+        self.sat.0 += f;
+        self.sat.1 += m;
+        self.peak_cmd = (self.peak_cmd.0.max(amax(&x.cmd.force)), self.peak_cmd.1.max(amax(&x.cmd.moment)));
+        self.peak_app = (self.peak_app.0.max(amax(&x.app.force)), self.peak_app.1.max(amax(&x.app.moment)));
+        self.final_e_eta = x.e_eta;
+        if k.is_multiple_of(self.every) {
+            self.rough.push(x.t, *x.app);
+            self.pending_rough = None;
+        } else {
+            self.pending_rough = Some((x.t, *x.app));
+        }
+    }
+
+    /// Lane `i`'s accumulator (what a single run of it would hold).
+    pub(crate) fn lane(&self, i: usize) -> MetricsAcc {
+        let l = |v: &T| v.lane(i);
+        MetricsAcc {
+            saturation: self.saturation,
+            every: self.every,
+            tail_from: self.tail_from,
+            hold: self.hold,
+            last_t: self.last_t,
+            count: self.count,
+            has_est: self.has_est.map(|m| m >> i & 1),
+            settle: self.settle.each_ref().map(|s| s.lane(i)),
+            tail: TailAcc { sum: self.tail.sum.each_ref().map(l), max: self.tail.max.each_ref().map(l), n: self.tail.n },
+            sat: (l(&self.sat.0), l(&self.sat.1)),
+            peak_cmd: (l(&self.peak_cmd.0), l(&self.peak_cmd.1)),
+            peak_app: (l(&self.peak_app.0), l(&self.peak_app.1)),
+            final_e_eta: l(&self.final_e_eta),
+            rough: self.rough.lane(i),
+            pending_rough: self.pending_rough.map(|(t, w)| (t, w.lane(i))),
+            thrusters: None,
+        }
+    }
+}
+
+impl MetricsAcc {
     /// The run has thrusters (their names, limits and power coefficients).
     pub(crate) fn with_thrusters(&mut self, layout: &crate::gnc::actuation::ThrusterLayout) {
         self.thrusters = Some(crate::sim::metrics::thruster_usage::UsageAcc::new(layout));
@@ -256,37 +346,9 @@ impl MetricsAcc {
     /// The next sample, in time order.
     #[inline]
     pub fn push(&mut self, x: &Sample) {
-        let k = self.count;
-        self.count += 1;
-        if self.has_est.is_none() {
-            self.has_est = Some(x.est.is_some());
-        }
-        let n = norms(x);
-        self.last_t = x.t;
-        for (s, j) in self.settle.iter_mut().zip([0, 0, 4, 5]) {
-            s.push(x.t, n[j]);
-        }
-        if x.t >= self.tail_from {
-            for (j, v) in n.iter().enumerate() {
-                self.tail.sum[j] += v;
-                self.tail.max[j] = self.tail.max[j].max(*v);
-            }
-            self.tail.n += 1;
-        }
-        let (f, m) = self.saturation.is_active(&x.tau_cmd);
-        self.sat.0 += f as usize;
-        self.sat.1 += m as usize;
-        self.peak_cmd.force_n = self.peak_cmd.force_n.max(x.tau_cmd.force.amax());
-        self.peak_cmd.moment_nm = self.peak_cmd.moment_nm.max(x.tau_cmd.moment.amax());
-        self.peak_app.force_n = self.peak_app.force_n.max(x.tau_app.force.amax());
-        self.peak_app.moment_nm = self.peak_app.moment_nm.max(x.tau_app.moment.amax());
-        self.final_e_eta = x.e_q.eta;
-        if k.is_multiple_of(self.every) {
-            self.rough.push(x.t, x.tau_app);
-            self.pending_rough = None;
-        } else {
-            self.pending_rough = Some((x.t, x.tau_app));
-        }
+        let nan = Vector3::repeat(f64::NAN);
+        let errors = [x.e_r, x.e_v, x.e_q.eps, x.e_w, x.r_tilde().unwrap_or(nan), x.v_tilde().unwrap_or(nan)];
+        self.push_point(&Point { t: x.t, errors, e_eta: x.e_q.eta, cmd: &x.tau_cmd, app: &x.tau_app });
         if let Some(u) = &mut self.thrusters {
             let sat = self.saturation.apply(&x.tau_cmd);
             u.record(x.t, &sat, &x.tau_app);
@@ -298,7 +360,7 @@ impl MetricsAcc {
         if let Some((t, w)) = self.pending_rough.take() {
             self.rough.push(t, w);
         }
-        let has_est = self.has_est.unwrap_or(false);
+        let has_est = self.has_est.is_some_and(|m| m & 1 == 1);
         let tail = self.tail;
         let n = self.count.max(1) as f64;
         Metrics {
@@ -311,9 +373,9 @@ impl MetricsAcc {
             settle_hold_s: self.hold,
             tail20_mean: tail.stats(has_est, |j| if tail.n == 0 { f64::NAN } else { tail.sum[j] / tail.n as f64 }),
             tail20_max: tail.stats(has_est, |j| tail.max[j]),
-            peak_commanded: self.peak_cmd,
-            peak_applied: self.peak_app,
-            saturated_fraction: SaturatedFraction { force: self.sat.0 as f64 / n, moment: self.sat.1 as f64 / n },
+            peak_commanded: Peak { force_n: self.peak_cmd.0, moment_nm: self.peak_cmd.1 },
+            peak_applied: Peak { force_n: self.peak_app.0, moment_nm: self.peak_app.1 },
+            saturated_fraction: SaturatedFraction { force: self.sat.0 / n, moment: self.sat.1 / n },
             final_e_eta: self.final_e_eta,
             roughness: self.rough.finish(),
             thrusters: self.thrusters.map(|u| u.finish(self.count)),

@@ -18,6 +18,9 @@
 
 use serde::Serialize;
 
+use nalgebra::Vector3;
+
+use crate::base::real::{Real, amax};
 use crate::base::wrench::Wrench;
 
 /// The roughness of one 3-vector signal.
@@ -46,21 +49,34 @@ pub struct Roughness {
     pub moment: SignalRoughness,
 }
 
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Sums {
-    pub(crate) tv: f64,
-    pub(crate) flips: usize,
+/// The sums of one 3-vector signal (one run, or one per lane: [`Real`]); `flips` counts in the
+/// number type (exact to 2^53).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sums<T: Real = f64> {
+    pub(crate) tv: T,
+    pub(crate) flips: T,
     pub(crate) steps: usize,
-    pub(crate) max_step: f64,
+    pub(crate) max_step: T,
 }
 
-impl Sums {
-    fn add(&mut self, a: &nalgebra::Vector3<f64>, b: &nalgebra::Vector3<f64>) {
+impl<T: Real> Sums<T> {
+    const ZERO: fn() -> Self = || Sums { tv: T::zero(), flips: T::zero(), steps: 0, max_step: T::zero() };
+
+    /// From `a` to `b`: `|b - a|_1` (nalgebra's sum, `0 + |d_x| + |d_y| + |d_z|`), the largest
+    /// component step, and a sign flip where some axis has `a_i b_i < 0`; per lane.
+    #[inline(always)]
+    fn add(&mut self, a: &Vector3<T>, b: &Vector3<T>) {
         let d = b - a;
-        self.tv += d.abs().sum();
-        self.max_step = self.max_step.max(d.amax());
-        self.flips += (0..3).any(|i| a[i] * b[i] < 0.0) as usize;
+        self.tv += T::zero() + d.x.abs() + d.y.abs() + d.z.abs();
+        self.max_step = self.max_step.max(amax(&d));
+        let (x, y, z) = (a.x * b.x, a.y * b.y, a.z * b.z);
+        self.flips += T::from_lanes(|l| if x.lane(l) < 0.0 || y.lane(l) < 0.0 || z.lane(l) < 0.0 { 1.0 } else { 0.0 });
         self.steps += 1;
+    }
+
+    /// Lane `i`.
+    fn lane(&self, i: usize) -> Sums {
+        Sums { tv: self.tv.lane(i), flips: self.flips.lane(i), steps: self.steps, max_step: self.max_step.lane(i) }
     }
 }
 
@@ -91,19 +107,19 @@ impl Roughness {
 }
 
 /// [`Roughness::of`] one control instant at a time, for a signal that ends at a known time
-/// (the tail is its last 20 s).
+/// (the tail is its last 20 s); one run, or one per lane (the instants are shared).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct RoughnessAcc {
+pub(crate) struct RoughnessAcc<T: Real = f64> {
     tail_from: f64,
     pub(crate) first: Option<f64>,
-    pub(crate) prev: Option<(f64, Wrench)>,
+    pub(crate) prev: Option<(f64, Wrench<T>)>,
     /// The time of the first sample in the tail.
     pub(crate) tail_t: Option<f64>,
     /// Force, moment, force over the tail, moment over the tail.
-    pub(crate) sums: [Sums; 4],
+    pub(crate) sums: [Sums<T>; 4],
 }
 
-impl RoughnessAcc {
+impl<T: Real> RoughnessAcc<T> {
     /// For a signal whose last sample is at `end` (s).
     pub fn new(end: f64) -> Self {
         RoughnessAcc {
@@ -111,13 +127,13 @@ impl RoughnessAcc {
             first: None,
             prev: None,
             tail_t: None,
-            sums: [Sums::default(); 4],
+            sums: [Sums::<T>::ZERO(); 4],
         }
     }
 
     /// The next control instant.
-    #[inline]
-    pub fn push(&mut self, t: f64, w: Wrench) {
+    #[inline(always)]
+    pub fn push(&mut self, t: f64, w: Wrench<T>) {
         if self.first.is_none() {
             self.first = Some(t);
         }
@@ -136,6 +152,19 @@ impl RoughnessAcc {
         self.prev = Some((t, w));
     }
 
+    /// Lane `i`'s accumulator.
+    pub(crate) fn lane(&self, i: usize) -> RoughnessAcc {
+        RoughnessAcc {
+            tail_from: self.tail_from,
+            first: self.first,
+            prev: self.prev.map(|(t, w)| (t, w.lane(i))),
+            tail_t: self.tail_t,
+            sums: self.sums.each_ref().map(|s| s.lane(i)),
+        }
+    }
+}
+
+impl RoughnessAcc {
     /// The roughness of the instants pushed.
     pub fn finish(&self) -> Roughness {
         let (Some(t0), Some((t_end, _))) = (self.first, self.prev) else { return Roughness::default() };
@@ -144,8 +173,8 @@ impl RoughnessAcc {
         let signal = |all: Sums, tail: Sums| SignalRoughness {
             tv_per_s: per_s(all.tv, t_end - t0),
             tv_per_s_tail: per_s(tail.tv, t_end - t_tail),
-            sign_change_share: share(all.flips, all.steps),
-            sign_change_share_tail: share(tail.flips, tail.steps),
+            sign_change_share: share(all.flips as usize, all.steps),
+            sign_change_share_tail: share(tail.flips as usize, tail.steps),
             max_step: all.max_step,
             max_step_tail: tail.max_step,
         };
@@ -155,8 +184,6 @@ impl RoughnessAcc {
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::Vector3;
-
     use super::*;
 
     fn w(f: f64) -> Wrench {
