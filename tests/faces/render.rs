@@ -238,10 +238,17 @@ fn an_interrupted_render_ends_at_once_and_leaves_no_result() {
         ["render", "--run", r, "--out", &o, "--size", "160x90", "--fps", "10", "--speed", "1", "--frames", "--format", format]
             .map(String::from)
     };
-    // how long a whole render takes here: the moments are spread over it
-    let t0 = Instant::now();
-    assert!(ftauv(&args("gif").iter().map(String::as_str).collect::<Vec<_>>()).status.success());
-    let whole = t0.elapsed().as_secs_f64();
+    // how long a whole render takes here: the moments are spread over it. The fastest of two
+    // (the first pays for cold caches), and after that the fastest render a trial saw finish:
+    // on a loaded machine (CI runs the Python tests beside these) a render's time varies by 2x,
+    // and moments spread over a slow one would mostly come after a fast one has finished
+    let mut whole = f64::INFINITY;
+    for _ in 0..2 {
+        let _ = std::fs::remove_dir_all(&out);
+        let t0 = Instant::now();
+        assert!(ftauv(&args("gif").iter().map(String::as_str).collect::<Vec<_>>()).status.success());
+        whole = whole.min(t0.elapsed().as_secs_f64());
+    }
     let trials: usize = std::env::var("FTAUV_RENDER_TRIALS").ok().and_then(|v| v.parse().ok()).unwrap_or(20);
     let (mut interrupted, mut finished, mut early) = (0, 0, 0);
     for i in 0..trials {
@@ -256,7 +263,8 @@ fn an_interrupted_render_ends_at_once_and_leaves_no_result() {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(Duration::from_secs_f64(whole * 1.1 * i as f64 / trials as f64));
+        let spawned = Instant::now();
+        std::thread::sleep(Duration::from_secs_f64(whole * 0.9 * i as f64 / trials as f64));
         let _ = Command::new("kill").args([format!("-{signal}"), child.id().to_string()]).status();
         let sent = Instant::now();
         let status = loop {
@@ -271,6 +279,7 @@ fn an_interrupted_render_ends_at_once_and_leaves_no_result() {
         };
         if status.code() == Some(0) {
             finished += 1;
+            whole = whole.min(spawned.elapsed().as_secs_f64());
             ftauv::io::output::verify(&out).unwrap();
             continue;
         }
