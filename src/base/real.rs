@@ -84,12 +84,6 @@ pub fn mask<T: Real>(x: T, f: impl Fn(f64) -> bool) -> u64 {
     (0..T::LANES).fold(0, |m, i| m | (u64::from(f(x.lane(i))) << i))
 }
 
-/// Every lane of `LANES` set.
-#[inline(always)]
-pub fn all_lanes<T: Real>() -> u64 {
-    if T::LANES >= 64 { u64::MAX } else { (1u64 << T::LANES) - 1 }
-}
-
 impl Real for f64 {
     type Bits = u64;
     const LANES: usize = 1;

@@ -181,7 +181,7 @@ impl<T: Real> Backstepping<T> {
     pub fn in_lanes(b: &Backstepping) -> Self {
         let s4 = |v: &Vector4<f64>| v.map(T::splat);
         Backstepping {
-            nominal: VehicleParams::from_lanes(|_| b.nominal.clone()),
+            nominal: VehicleParams::splat(&b.nominal),
             k1: splat3(&b.k1),
             e1f1: splat3(&b.e1f1),
             e2f2: splat3(&b.e2f2),

@@ -101,7 +101,7 @@ impl<T: Solve3> FtTranslational<T> {
 
     /// `f` in every lane.
     pub fn in_lanes(f: &FtTranslational) -> Self {
-        FtTranslational { nominal: VehicleParams::from_lanes(|_| f.nominal.clone()), inv_p1: f.inv_p1, e1: f.e1, k1p: f.k1p, k2: f.k2 }
+        FtTranslational { nominal: VehicleParams::splat(&f.nominal), inv_p1: f.inv_p1, e1: f.e1, k1p: f.k1p, k2: f.k2 }
     }
 
     /// The errors of (35)-(36) at the position (estimate) `r`, velocity (estimate) `v` and the
@@ -185,7 +185,7 @@ impl<T: Solve3> FtRotational<T> {
 
     /// `f` in every lane.
     pub fn in_lanes(f: &FtRotational) -> Self {
-        FtRotational { nominal: VehicleParams::from_lanes(|_| f.nominal.clone()), inv_p2: f.inv_p2, e2: f.e2, k3p: f.k3p, k4: f.k4 }
+        FtRotational { nominal: VehicleParams::splat(&f.nominal), inv_p2: f.inv_p2, e2: f.e2, k3p: f.k3p, k4: f.k4 }
     }
 
     /// `(e_w, xi)`: `e_w = w - omega_d` and `xi = sig^(1/p2)(e_w) + s k3^(1/p2) e_eps`.
@@ -238,7 +238,7 @@ impl<T: Solve3> FtLaws<T> {
     /// `laws` in every lane.
     pub fn in_lanes(laws: &FtLaws) -> Self {
         FtLaws {
-            nominal: VehicleParams::from_lanes(|_| laws.nominal.clone()),
+            nominal: VehicleParams::splat(&laws.nominal),
             tau1: FtTranslational::in_lanes(&laws.tau1),
             tau2: FtRotational::in_lanes(&laws.tau2),
             s: laws.s,
@@ -246,20 +246,13 @@ impl<T: Solve3> FtLaws<T> {
         }
     }
 
-    /// The nominal model.
-    pub fn nominal(&self) -> &VehicleParams<T> {
-        &self.nominal
-    }
 
     /// `[tau1; tau2]` of (46), (47) with the continuous law's feedback (what the explicit
     /// sampled law commands) at the measured `q`, `w`, the estimate (or measurement) `r^`, `v^`,
     /// `target.des` derived at `q`, and `s = sgn(e_eta(0))` of each lane.
     #[inline(always)]
     pub(crate) fn explicit_wrench(&self, target: &Target<T>, s: T, q: &Quat<T>, w: &Vector3<T>, r_hat: &Vector3<T>, v_hat: &Vector3<T>) -> Wrench<T> {
-        let model = ForceTerms::at(&self.nominal, q, v_hat, w);
-        let f = self.tau1.eval(&target.rs, &target.des, r_hat, v_hat, w, &model, None);
-        let m = self.tau2.eval(&target.des, s, v_hat, w, &model, None);
-        Wrench::new(f, m)
+        self.wrench(target, s, q, w, r_hat, v_hat, None)
     }
 
     /// [`FtLaws::explicit_wrench`] of the law sampled every `h` seconds with `discretization`:
@@ -280,10 +273,32 @@ impl<T: Solve3> FtLaws<T> {
         if discretization == Discretization::Explicit {
             return self.explicit_wrench(target, s, q, w, r_hat, v_hat);
         }
+        let mut warm = self.warm;
+        let out = self.wrench(target, s, q, w, r_hat, v_hat, Some((h, &mut warm)));
+        self.warm = warm;
+        out
+    }
+
+    /// (46), (47) with the explicit feedback, or with `implicit = (h, warm)` the implicit one.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn wrench(
+        &self,
+        target: &Target<T>,
+        s: T,
+        q: &Quat<T>,
+        w: &Vector3<T>,
+        r_hat: &Vector3<T>,
+        v_hat: &Vector3<T>,
+        implicit: Option<(f64, &mut [T::Warm; 2])>,
+    ) -> Wrench<T> {
         let model = ForceTerms::at(&self.nominal, q, v_hat, w);
-        let [w1, w2] = &mut self.warm;
-        let f = self.tau1.eval(&target.rs, &target.des, r_hat, v_hat, w, &model, Some((h, w1)));
-        let m = self.tau2.eval(&target.des, s, v_hat, w, &model, Some((h, w2)));
+        let (i1, i2) = match implicit {
+            Some((h, [w1, w2])) => (Some((h, w1)), Some((h, w2))),
+            None => (None, None),
+        };
+        let f = self.tau1.eval(&target.rs, &target.des, r_hat, v_hat, w, &model, i1);
+        let m = self.tau2.eval(&target.des, s, v_hat, w, &model, i2);
         Wrench::new(f, m)
     }
 }

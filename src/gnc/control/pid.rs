@@ -100,7 +100,7 @@ impl Pid {
 impl<T: Real> Pid<T> {
     /// `p` in every lane.
     pub fn in_lanes(p: &Pid) -> Self {
-        Pid { nominal: VehicleParams::from_lanes(|_| p.nominal.clone()), g: p.g }
+        Pid { nominal: VehicleParams::splat(&p.nominal), g: p.g }
     }
 
     /// `[tau1; tau2]` at the measured `q`, `w`, the estimate `r^`, `v^`, `target` derived at `q`

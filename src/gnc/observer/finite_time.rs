@@ -38,13 +38,9 @@ pub struct FtObserver<T: nalgebra::Scalar = f64> {
 impl<T: Sig> FtObserver<T> {
     /// `o` in every lane.
     pub fn in_lanes(o: &FtObserver) -> Self {
-        FtObserver { nominal: VehicleParams::from_lanes(|_| o.nominal.clone()), l1: o.l1, l2: o.l2, a1: o.a1, a2: o.a2 }
+        FtObserver { nominal: VehicleParams::splat(&o.nominal), l1: o.l1, l2: o.l2, a1: o.a1, a2: o.a2 }
     }
 
-    /// The nominal model.
-    pub fn nominal(&self) -> &VehicleParams<T> {
-        &self.nominal
-    }
 
     /// `M1^-1 R^T l2 sig^alpha2(z~1)` (44) for the measured `r`.
     #[inline(always)]

@@ -39,7 +39,7 @@ impl PassiveObserver {
 impl<T: Real> PassiveObserver<T> {
     /// `o` in every lane.
     pub fn in_lanes(o: &PassiveObserver) -> Self {
-        PassiveObserver { nominal: VehicleParams::from_lanes(|_| o.nominal.clone()), k3: splat3(&o.k3), k4: splat3(&o.k4) }
+        PassiveObserver { nominal: VehicleParams::splat(&o.nominal), k3: splat3(&o.k3), k4: splat3(&o.k4) }
     }
 
     /// `(z^1_dot, z^2_dot)` of (50) for the measured `r`, `q` (`rot = R(q)`) and the applied

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::base::real::{Real, from_lanes3};
+use crate::base::real::{Real, from_lanes3, splat3};
 
 /// Parameters of the 6-DOF model (24)-(25). All vectors are diagonals or B-frame points.
 ///
@@ -87,6 +87,22 @@ pub enum ParamError {
 }
 
 impl<T: Real> VehicleParams<T> {
+    /// `p` in every lane.
+    pub fn splat(p: &VehicleParams) -> Self {
+        VehicleParams {
+            m1: splat3(&p.m1),
+            m2: splat3(&p.m2),
+            d1_lin: splat3(&p.d1_lin),
+            d1_quad: splat3(&p.d1_quad),
+            d2_lin: splat3(&p.d2_lin),
+            d2_quad: splat3(&p.d2_quad),
+            weight: T::splat(p.weight),
+            buoyancy: T::splat(p.buoyancy),
+            r_g: splat3(&p.r_g),
+            r_b: splat3(&p.r_b),
+        }
+    }
+
     /// `f(i)`'s parameters in lane `i`.
     pub fn from_lanes(f: impl Fn(usize) -> VehicleParams) -> Self {
         let v = |g: fn(&VehicleParams) -> Vector3<f64>| from_lanes3(|i| g(&f(i)));

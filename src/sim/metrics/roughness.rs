@@ -60,7 +60,9 @@ pub(crate) struct Sums<T: Real = f64> {
 }
 
 impl<T: Real> Sums<T> {
-    const ZERO: fn() -> Self = || Sums { tv: T::zero(), flips: T::zero(), steps: 0, max_step: T::zero() };
+    fn zero() -> Self {
+        Sums { tv: T::zero(), flips: T::zero(), steps: 0, max_step: T::zero() }
+    }
 
     /// From `a` to `b`: `|b - a|_1` (nalgebra's sum, `0 + |d_x| + |d_y| + |d_z|`), the largest
     /// component step, and a sign flip where some axis has `a_i b_i < 0`; per lane.
@@ -127,7 +129,7 @@ impl<T: Real> RoughnessAcc<T> {
             first: None,
             prev: None,
             tail_t: None,
-            sums: [Sums::<T>::ZERO(); 4],
+            sums: [Sums::zero(); 4],
         }
     }
 
