@@ -39,7 +39,7 @@ const CASES: [(&str, &[&str]); 7] = [
 /// A sweep case: a name, the scheme, its control rate (Hz; `None`: continuous) and, for a
 /// sampled finite-time law, the discretisation.
 const SWEEPS: [(&str, &str, Option<f64>, Option<Discretization>); 7] = [
-    ("sweep: ft-output, 1 kHz, explicit (lanes)", "ft-output", Some(1000.0), Some(Discretization::Explicit)),
+    ("sweep: ft-output, 1 kHz, explicit", "ft-output", Some(1000.0), Some(Discretization::Explicit)),
     ("sweep: ft-output, 1 kHz, implicit", "ft-output", Some(1000.0), Some(Discretization::Implicit)),
     ("sweep: ft-output, continuous", "ft-output", None, None),
     ("sweep: ft-state, 1 kHz, implicit", "ft-state", Some(1000.0), Some(Discretization::Implicit)),

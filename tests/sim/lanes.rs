@@ -184,8 +184,26 @@ fn backstepping_the_cross_pairings_and_pid_in_lanes_equal_the_single_runs_to_the
 fn what_the_lanes_do_not_take_is_left_to_the_single_run() {
     let sw = sweep_with(r#"["ft-output", "ft-state-differentiated"]"#, "", "control = 1000.0", 12.0);
     assert!(lanes::batch_key(&sw.run_spec(0, 1)).is_none(), "the differentiator runs alone");
-    let sw = sweep("", "control = \"continuous\"");
-    assert!(lanes::batch_key(&sw.run_spec(0, 0)).is_none(), "continuous control runs alone");
+}
+
+/// Continuous control in lanes (the single run's co-integration): at each of RK4's four stages
+/// every lane's whole control system at its stage state, the observer (42) or (50) and the
+/// laws' integrals stepped with the same stages; every scheme, the disturbance drawn per lane,
+/// the paper's limits and 1000 N; each lane the single run to the bit.
+#[test]
+fn continuous_control_in_lanes_equals_the_single_runs_to_the_bit() {
+    let all = r#"["ft-output", "ft-state", "backstepping", "ft-observer-backstepping", "passive-observer-ft", "pid"]"#;
+    let disturbed = "[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]";
+    let sw = sweep_with(all, disturbed, "control = \"continuous\"\nlimit_force_n = 1000.0", 8.0);
+    for k in 0..6 {
+        check_equal_of(&sw, &[0, 1, 2, 3], k);
+        check_equal_of(&sw, &[9, 2, 33], k);
+    }
+    let sw = sweep_with(r#"["ft-output", "backstepping"]"#, "", "control = \"continuous\"", 8.0);
+    check_equal_of(&sw, &[4, 5, 6, 7], 0);
+    check_equal_of(&sw, &[4, 5, 6, 7], 1);
+    let key = |c: &str| lanes::batch_key(&sweep("", &format!("control = {c}")).run_spec(0, 0));
+    assert_ne!(key("\"continuous\""), key("1000.0"), "continuous and sampled control do not share a batch");
 }
 
 #[test]

@@ -53,19 +53,29 @@ pub fn state_rate<T: Real>(p: &VehicleParams<T>, x: &PlantState<T>, tau_total: &
 }
 
 /// One classical RK4 step of `dt` from `x` at `t` in still water, the quaternion renormalised
-/// after it: `tau(stage, stage time, stage state)` is the total wrench `tau + tau_d` there. The
-/// analytic plant's step, and the sweep's lanes' (one vehicle per lane).
+/// after it: `tau.at(stage, stage time, stage state)` is the total wrench `tau + tau_d` there.
+/// The analytic plant's step, and the sweep's lanes' (one vehicle per lane).
 #[inline(always)]
-pub fn rk4_step<T: Real>(
-    p: &VehicleParams<T>,
-    t: f64,
-    x: &PlantState<T>,
-    dt: f64,
-    tau: impl FnMut(usize, f64, &PlantState<T>) -> Wrench<T>,
-) -> PlantState<T> {
+pub fn rk4_step<T: Real>(p: &VehicleParams<T>, t: f64, x: &PlantState<T>, dt: f64, tau: impl StageWrench<T>) -> PlantState<T> {
     let mut x = integrate::step_with(&RK4, t, x, dt, StillWater { p, tau });
     x.q = x.q.normalized();
     x
+}
+
+/// The total wrench `tau + tau_d` (B frame) at an integrator stage: `at(stage, t, x)` at stage
+/// time `t` and stage state `x`. A closure is one; a type whose `at` is `#[inline(always)]` is
+/// inlined into the step for certain (see [`integrate::Rate`]: the sweep's lanes evaluate
+/// their whole control system at each stage under continuous control).
+pub trait StageWrench<T: nalgebra::Scalar> {
+    /// The wrench at stage `stage`, time `t`, state `x`.
+    fn at(&mut self, stage: usize, t: f64, x: &PlantState<T>) -> Wrench<T>;
+}
+
+impl<T: nalgebra::Scalar, F: FnMut(usize, f64, &PlantState<T>) -> Wrench<T>> StageWrench<T> for F {
+    #[inline(always)]
+    fn at(&mut self, stage: usize, t: f64, x: &PlantState<T>) -> Wrench<T> {
+        self(stage, t, x)
+    }
 }
 
 /// [`state_rate`] for the wrench `tau(stage, t, x)`, as the step's [`integrate::Rate`]
@@ -75,10 +85,10 @@ struct StillWater<'a, T: nalgebra::Scalar, F> {
     tau: F,
 }
 
-impl<T: Real, F: FnMut(usize, f64, &PlantState<T>) -> Wrench<T>> integrate::Rate<PlantState<T>> for StillWater<'_, T, F> {
+impl<T: Real, F: StageWrench<T>> integrate::Rate<PlantState<T>> for StillWater<'_, T, F> {
     #[inline(always)]
     fn rate(&mut self, stage: usize, t: f64, x: &PlantState<T>) -> PlantState<T> {
-        let tau = (self.tau)(stage, t, x);
+        let tau = self.tau.at(stage, t, x);
         state_rate(self.p, x, &tau)
     }
 }
@@ -147,7 +157,7 @@ impl Plant for AnalyticPlant {
     fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
         let p = &self.params;
         let x = match &self.current {
-            None => rk4_step(p, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
+            None => rk4_step(p, self.clock.time(), &self.x, self.dt, |stage, t, xs: &PlantState| {
                 let f = input.forces(stage, t, xs);
                 f.control + f.disturbance
             }),

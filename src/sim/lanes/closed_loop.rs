@@ -1,12 +1,18 @@
-//! The sampled closed loop of [`crate::sim::runner`] for four runs of one scheme at once: at every
-//! control instant sense -> reference -> the laws ((46), (47) with either discretisation, (48),
-//! (49), or the PID) -> saturate -> the observer ((42) or (50)) and the laws' integrals by one
-//! forward-Euler step of the sample period; between them the applied wrench is held; the plant
-//! (24)-(25) takes RK4 steps of `dt` with the disturbance at its stage times. The records go
-//! to the single run's accumulator with a lane per run (`MetricsAcc<F4>`) with what the
-//! single-run loop hands its
-//! `crate::sim::metrics::online::OnlineMetrics` (the same record, the same desired motion at
-//! control instants), so each lane's metrics are that run's to the bit.
+//! The closed loops of [`crate::sim::runner`] for four runs of one scheme at once.
+//!
+//! - **Sampled**: at every control instant sense -> reference -> the laws ((46), (47) with
+//!   either discretisation, (48), (49), or the PID) -> saturate -> the observer ((42) or (50))
+//!   and the laws' integrals by one forward-Euler step of the sample period; between them the
+//!   applied wrench is held.
+//! - **Continuous** (the runner's `CoIntegrated`): the same evaluation at each of RK4's four
+//!   stages, at the stage time and state, with the continuous law; the scheme's own state
+//!   (observer, integrals) is stepped with the same stages (`StageCombiner`), so plant and
+//!   scheme are one ODE.
+//!
+//! The plant (24)-(25) takes RK4 steps of `dt` with the disturbance at its stage times. The
+//! records go to the single run's accumulator with a lane per run (`MetricsAcc<F4>`) with what
+//! the single-run loop hands its `crate::sim::metrics::online::OnlineMetrics` (the same record,
+//! the same desired motion), so each lane's metrics are that run's to the bit.
 
 use std::sync::Arc;
 
@@ -14,7 +20,7 @@ use super::F4;
 use crate::base::real::splat3;
 use crate::sim::metrics::{MetricsAcc, Point};
 use super::{P4, V3, W4, X4};
-use crate::base::integrate::OdeState;
+use crate::base::integrate::{OdeState, RK4, StageCombiner};
 use crate::model::plant::rk4_step;
 use crate::gnc::control::backstepping::Integrals;
 use crate::gnc::control::pid::Pid;
@@ -164,16 +170,18 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     assert!((1..=4).contains(&specs.len()), "1 to 4 runs in the lanes");
     let first = specs[0];
     let sc = &first.scenario;
-    let ControlTiming::Sampled { rate_hz, discretization } = sc.control else {
-        return vec![None; specs.len()];
-    };
     let dt = sc.dt_s;
-    let m = 1.0 / (rate_hz * dt);
-    if m < 1.0 - 1e-9 || (m - m.round()).abs() > 1e-6 {
-        return vec![None; specs.len()];
-    }
-    let every = m.round() as usize;
-    let ts = every as f64 * dt;
+    // the sampled law's period and discretisation, or `None`: continuous control
+    let sampled = match sc.control {
+        ControlTiming::Sampled { rate_hz, discretization } => {
+            let m = 1.0 / (rate_hz * dt);
+            if m < 1.0 - 1e-9 || (m - m.round()).abs() > 1e-6 {
+                return vec![None; specs.len()];
+            }
+            Some((m.round() as usize, discretization))
+        }
+        ControlTiming::Continuous => None,
+    };
     let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
     let Some(mut scheme) = scheme_of(&first.scheme, sc, &first.nominal) else {
         return vec![None; specs.len()];
@@ -190,10 +198,11 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     // without an observer nothing is logged as an estimate: NaN in the records (the lanes'
     // accumulator reads a NaN `r^` as no estimate)
     let none = V3::repeat(F4::splat(f64::NAN));
-    let mut xc = if observed { Z4::from_lanes(|i| pick(i).z0) } else { Z4 { z1: none, z2: none } };
+    let z = if observed { Z4::from_lanes(|i| pick(i).z0) } else { Z4 { z1: none, z2: none } };
+    let mut xc = Ctrl4 { z, ints: Integrals::zero(), pid: V3::zeros() };
     let s = F4::from_fn(|i| pick(i).s);
     let dist: [crate::model::disturbance::Disturbance; 4] = std::array::from_fn(|i| pick(i).disturbance);
-    let disturbed = dist.iter().any(|d| d.enabled);
+    let mut env = Env { reference: &*reference, s, dist, disturbed: dist.iter().any(|d| d.enabled), cached: None };
     let mut alive: [bool; 4] = std::array::from_fn(|i| setups.get(i).is_some_and(Option::is_some));
 
     let steps = sc.steps();
@@ -201,52 +210,60 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let mut online = MetricsAcc::<F4>::new(&sc.limits, sc.steps_per_sample(), end);
     let mut clock = crate::model::plant::Clock::new(0.0, dt);
     let m1 = scheme.m1;
-    let mut ints = Integrals::<F4>::zero();
-    let mut pid_int = V3::zeros();
 
     let zero = W4::default();
     let (mut cmd, mut app) = (zero, zero);
-    let mut xc_logged = xc;
-    let mut cached: Option<(f64, W4)> = None;
+    let mut xc_logged = xc.z;
+    // the law of every evaluation: the sampled one (period, discretisation), or the continuous
+    // one (which the explicit discretisation evaluates, whatever the period)
+    let law = match sampled {
+        Some((every, d)) => (every as f64 * dt, d),
+        None => (dt, Discretization::Explicit),
+    };
     for k in 0..steps {
         let t = clock.time();
-        let mut target = None;
-        let v_hat_logged;
-        if k % every == 0 {
-            let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (&ints, &pid_int), (ts, discretization));
-            xc_logged = xc;
-            (cmd, app) = (c, a);
-            // Composed::rate, one forward-Euler step of the sample period: the observer's, and
-            // the backstepping integrals' (of the estimate z^1 before the step)
-            match &scheme.laws {
-                Laws4::Backstepping(_) => ints = ints.add_scaled(&Integrals::rate(&tg.rs, &xc.z1, &x.q), ts),
-                // the measured r (pid has no observer); `[f64; 3]`'s x + h k
-                Laws4::Pid(pid) => pid_int += pid.integral_rate(&tg.rs, &x.r, &pid_int) * F4::splat(ts),
-                Laws4::Ft(_) => {}
+        let (next, rec_z1, v_hat_logged, target) = match sampled {
+            Some((every, _)) => {
+                let mut target = None;
+                let v_hat_logged;
+                if k % every == 0 {
+                    let (tg, v_hat, c, a) = evaluate(&mut scheme, env.reference, s, t, &x, &xc, law);
+                    xc_logged = xc.z;
+                    (cmd, app) = (c, a);
+                    // Composed::rate, one forward-Euler step of the sample period (the
+                    // observer's, the integrals' of the estimate z^1 before the step)
+                    xc = xc.add_scaled(&scheme.rate(&x, &xc, &tg, &app), law.0);
+                    v_hat_logged = if observed { v_hat } else { none };
+                    target = Some(tg);
+                } else if observed {
+                    v_hat_logged = xc_logged.v_hat(&m1, &x.q);
+                } else {
+                    v_hat_logged = none;
+                }
+                // the applied wrench held over the step, plus each lane's disturbance at the
+                // stage times
+                let held = app;
+                let next = rk4_step(&p, t, &x, dt, |_, ts: f64, _: &X4| env.total(held, ts));
+                (next, xc_logged.z1, v_hat_logged, target)
             }
-            if let Some(observer) = &scheme.observer {
-                let rate = observer.rate(&x.r, &x.q, &tg.des.rot, &xc, &app.force);
-                xc = xc.add_scaled(&rate, ts);
-                v_hat_logged = v_hat;
-            } else {
-                v_hat_logged = none;
+            None => {
+                // CoIntegrated: the scheme at every stage's state, its own state integrated
+                // with the same stages
+                let mut stages = Stages { scheme: &mut scheme, env: &mut env, law, comb: StageCombiner::new(&RK4, xc, dt), first: None };
+                let next = rk4_step(&p, t, &x, dt, &mut stages);
+                let Stages { comb, first, .. } = stages;
+                let (tg, v_hat, c, a) = first.expect("RK4 evaluates its first stage");
+                (cmd, app) = (c, a);
+                let z1 = xc.z.z1;
+                xc = comb.finish();
+                (next, z1, if observed { v_hat } else { none }, Some(tg))
             }
-            target = Some(tg);
-        } else if scheme.observer.is_some() {
-            v_hat_logged = xc_logged.v_hat(&m1, &x.q);
-        } else {
-            v_hat_logged = none;
-        }
-        let held = app;
-        // the applied wrench held over the step, plus each lane's disturbance at the stage times
-        let tau = |_, ts: f64, _: &X4| if disturbed { held + disturbance(&dist, &mut cached, ts) } else { held + zero };
-        let next = rk4_step(&p, t, &x, dt, tau);
-        let target = target.as_ref();
+        };
         record(
             &mut online,
-            &*reference,
+            env.reference,
             &m1,
-            Rec { t, x: &x, z1: &xc_logged.z1, v_hat: &v_hat_logged, cmd: &cmd, app: &app, target },
+            Rec { t, x: &x, z1: &rec_z1, v_hat: &v_hat_logged, cmd: &cmd, app: &app, target: target.as_ref() },
         );
         let plausible = next.plausible();
         let ok: [bool; 4] = std::array::from_fn(|i| plausible >> i & 1 == 1);
@@ -261,18 +278,100 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         x = next;
         if ok.iter().any(|o| !o) {
             let live = (0..4).find(|&i| alive[i]).expect("one is alive");
-            let (xs, zs) = (x.lane(live), xc.lane(live));
+            let (xs, zs) = (x.lane(live), xc.z.lane(live));
             x = X4::from_lanes(|i| if ok[i] { x.lane(i) } else { xs });
-            xc = Z4::from_lanes(|i| if ok[i] { xc.lane(i) } else { zs });
+            xc.z = Z4::from_lanes(|i| if ok[i] { xc.z.lane(i) } else { zs });
         }
         clock.advance();
     }
-    // the final instant, with the sampled law
+    // the final instant, with the run's law
     let t = clock.time();
-    let (tg, v_hat, c, a) = evaluate(&mut scheme, &*reference, s, t, &x, &xc, (&ints, &pid_int), (ts, discretization));
+    let (tg, v_hat, c, a) = evaluate(&mut scheme, env.reference, s, t, &x, &xc, law);
     let v_hat = if observed { v_hat } else { none };
-    record(&mut online, &*reference, &m1, Rec { t, x: &x, z1: &xc.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
+    record(&mut online, env.reference, &m1, Rec { t, x: &x, z1: &xc.z.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
     (0..specs.len()).map(|i| alive[i].then(|| online.lane(i).finish())).collect()
+}
+
+/// The scheme's own state in every lane (the single run's `(O::State, C::State)`): the
+/// observer's `z` (NaN without one), the backstepping integrals (48), (49) and the PID's
+/// integral (zero where the laws have none).
+#[derive(Clone, Copy)]
+struct Ctrl4 {
+    z: Z4,
+    ints: Integrals<F4>,
+    pid: V3,
+}
+
+impl OdeState for Ctrl4 {
+    /// Each part's own `x + h k` (the PID's: `[f64; 3]`'s).
+    #[inline(always)]
+    fn add_scaled(&self, k: &Self, h: f64) -> Self {
+        Ctrl4 { z: self.z.add_scaled(&k.z, h), ints: self.ints.add_scaled(&k.ints, h), pid: self.pid + k.pid * F4::splat(h) }
+    }
+}
+
+/// What every evaluation reads besides the scheme: the desired motion, `s = sgn(e_eta(0))` of
+/// each lane, and each lane's disturbance (with the last stage time's value).
+struct Env<'a> {
+    reference: &'a dyn Reference,
+    s: F4,
+    dist: [crate::model::disturbance::Disturbance; 4],
+    disturbed: bool,
+    cached: Option<(f64, W4)>,
+}
+
+impl Env<'_> {
+    /// `control` plus each lane's disturbance at the stage time `ts` (the plant's
+    /// `f.control + f.disturbance`; without a disturbance, `+ 0` as there).
+    #[inline(always)]
+    fn total(&mut self, control: W4, ts: f64) -> W4 {
+        if self.disturbed { control + disturbance(&self.dist, &mut self.cached, ts) } else { control + W4::default() }
+    }
+}
+
+/// Continuous control over one RK4 step (the single run's `CoIntegrated`): at every stage the
+/// whole control system at the stage state, the scheme's state at the same stage, and the
+/// first stage's evaluation kept for the record.
+struct Stages<'a, 'e> {
+    scheme: &'a mut Scheme4,
+    env: &'a mut Env<'e>,
+    law: (f64, Discretization),
+    comb: StageCombiner<Ctrl4>,
+    first: Option<(Target4, V3, W4, W4)>,
+}
+
+impl crate::model::plant::StageWrench<F4> for &mut Stages<'_, '_> {
+    #[inline(always)]
+    fn at(&mut self, stage: usize, t: f64, x: &X4) -> W4 {
+        let xc = self.comb.stage_state();
+        let (tg, v_hat, cmd, app) = evaluate(self.scheme, self.env.reference, self.env.s, t, x, &xc, self.law);
+        self.comb.push(self.scheme.rate(x, &xc, &tg, &app));
+        let total = self.env.total(app, t);
+        if stage == 0 {
+            self.first = Some((tg, v_hat, cmd, app));
+        }
+        total
+    }
+}
+
+impl Scheme4 {
+    /// `Composed::rate`: the observer's (42) or (50) with the applied force, the backstepping
+    /// integrals' of the estimate `z^1`, the PID integral's of the measured `r` (each zero where
+    /// the scheme has none).
+    #[inline(always)]
+    fn rate(&self, x: &X4, xc: &Ctrl4, tg: &Target4, app: &W4) -> Ctrl4 {
+        let zero = V3::zeros();
+        let z = match &self.observer {
+            Some(observer) => observer.rate(&x.r, &x.q, &tg.des.rot, &xc.z, &app.force),
+            None => Z4 { z1: zero, z2: zero },
+        };
+        let (ints, pid) = match &self.laws {
+            Laws4::Backstepping(_) => (Integrals::rate(&tg.rs, &xc.z.z1, &x.q), zero),
+            Laws4::Pid(pid) => (Integrals::zero(), pid.integral_rate(&tg.rs, &x.r, &xc.pid)),
+            Laws4::Ft(_) => (Integrals::zero(), zero),
+        };
+        Ctrl4 { z, ints, pid }
+    }
 }
 
 /// sense -> target -> command -> saturate at `(t, x)` with the observer state `xc`
@@ -286,10 +385,10 @@ fn evaluate(
     s: F4,
     t: f64,
     x: &X4,
-    xc: &Z4,
-    (ints, pid_int): (&Integrals<F4>, &V3),
+    ctrl: &Ctrl4,
     (h, discretization): (f64, Discretization),
 ) -> (Target4, V3, W4, W4) {
+    let (xc, ints, pid_int) = (&ctrl.z, &ctrl.ints, &ctrl.pid);
     let m1 = &scheme.m1;
     let target = Target4::new(reference, t, m1, &x.q, &x.w);
     let rot = &target.des.rot;

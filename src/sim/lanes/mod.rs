@@ -13,13 +13,14 @@
 //!   [`crate::gnc::observer::FtObserver`], ... on [`F4`]);
 //! - the online metrics are the single run's accumulator with a lane per run
 //!   (`crate::sim::metrics::MetricsAcc` on [`F4`]);
-//! - [`closed_loop`]: the sampled loop of [`crate::sim::runner`].
+//! - [`closed_loop`]: the sampled and the continuous loop of [`crate::sim::runner`].
 //!
 //! What runs in lanes ([`batch_key`]): every scheme of `SCHEMES` (all built-in ones but the
 //! differentiator's) on the analytic plant in still water, ideal
 //! sensors, the wrench at the CG (no thrusters), control sampled with either law (the implicit
 //! one's backward-Euler solves take one axis of the four runs in their lanes, each lane with
-//! its own warm start: [`crate::gnc::control::discrete::Solve3`]). Runs
+//! its own warm start: [`crate::gnc::control::discrete::Solve3`]) or continuous (the laws at
+//! every RK4 stage, the scheme's state co-integrated with the plant's stages). Runs
 //! batch together when their scenarios differ only in what a sweep draws (the plant's
 //! parameters, the initial state, the disturbance's amplitude and phase, the observer's start).
 //! Anything else runs one at a time, as does a run that fails (set-up or divergence), so that
@@ -50,7 +51,7 @@ pub(crate) type X4 = crate::base::state::PlantState<F4>;
 use crate::sim::scheme_name::SchemeName;
 use crate::sim::experiment::{PlantKind, RunSpec};
 use crate::sim::scheme_name::builtin;
-use crate::sim::scenario::{ControlTiming, Scenario};
+use crate::sim::scenario::Scenario;
 
 /// The schemes that run in lanes (`closed_loop` builds each from the scenario's gains tables).
 pub(crate) const SCHEMES: [&str; 6] = [
@@ -78,8 +79,7 @@ pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
         && SCHEMES.contains(&spec.scheme.name())
         && spec.thrusters.is_none()
         && sc.current.is_none()
-        && sc.sensors.is_ideal()
-        && matches!(sc.control, ControlTiming::Sampled { .. });
+        && sc.sensors.is_ideal();
     if !eligible {
         return None;
     }
