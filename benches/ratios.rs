@@ -14,8 +14,8 @@
 //! wall time; more draws amortise it.
 //!
 //! `cargo bench --bench ratios` (`FTAUV_RATIO_PAIRS`, default 5) prints the table, with runs a
-//! minute on this machine beside each ratio, and writes it to `target/ratios.json` with what
-//! produced it.
+//! minute on this machine beside each ratio, and writes it to `target/ratios.json`
+//! (`$CARGO_TARGET_DIR/ratios.json` where that is set) with what produced it.
 
 use std::path::{Path, PathBuf};
 
@@ -183,7 +183,15 @@ fn main() {
         "command": std::env::args().collect::<Vec<_>>(),
         "cases": rows,
     });
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/ratios.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&report).unwrap() + "\n").unwrap();
+    // the build's target folder: `CARGO_TARGET_DIR` where the caller set it (cargo passes it
+    // on), else this package's `target/`
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let path = target.join("ratios.json");
+    if let Err(e) = std::fs::write(&path, serde_json::to_string_pretty(&report).unwrap() + "\n") {
+        eprintln!("error: writing {}: {e}", path.display());
+        std::process::exit(1);
+    }
     println!("wrote {}", path.display());
 }
