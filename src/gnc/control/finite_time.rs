@@ -246,7 +246,6 @@ impl<T: Solve3> FtLaws<T> {
         }
     }
 
-
     /// `[tau1; tau2]` of (46), (47) with the continuous law's feedback (what the explicit
     /// sampled law commands) at the measured `q`, `w`, the estimate (or measurement) `r^`, `v^`,
     /// `target.des` derived at `q`, and `s = sgn(e_eta(0))` of each lane.

@@ -41,7 +41,6 @@ impl<T: Sig> FtObserver<T> {
         FtObserver { nominal: VehicleParams::splat(&o.nominal), l1: o.l1, l2: o.l2, a1: o.a1, a2: o.a2 }
     }
 
-
     /// `M1^-1 R^T l2 sig^alpha2(z~1)` (44) for the measured `r`.
     #[inline(always)]
     pub(crate) fn injection_with(&self, r: &Vector3<T>, rot: &Matrix3<T>, x: &ObserverState<T>) -> Vector3<T> {
