@@ -58,7 +58,8 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     super::shared::warn_gains(&spec, a.overrides.strict_gains)?;
     // locked, and cleared of an earlier run's files, before the run starts
     let dir = OutDir::open(&out).map_err(super::shared::output_failure)?;
-    match experiment::run(&spec) {
+    // only timeseries.csv's rows are written: the run keeps those and its metrics
+    match experiment::run_for_files(&spec) {
         Ok(outcome) => {
             report::write_run(&outcome, &dir, Path::new("")).map_err(Failure::runtime)?;
             dir.finish().map_err(Failure::runtime)?;

@@ -476,7 +476,7 @@ fn run_failed(spec: &RunSpec, source: RunError, log: Option<Box<Log>>) -> Experi
     }
 }
 
-/// Run a specification end to end.
+/// Run a specification end to end, keeping its whole log (one record a plant step).
 pub fn run(spec: &RunSpec) -> Result<Outcome, ExperimentError> {
     let sc = &spec.scenario;
     let true_params = sc.uncertainty.apply(&spec.nominal)?;
@@ -485,10 +485,39 @@ pub fn run(spec: &RunSpec) -> Result<Outcome, ExperimentError> {
         return Err(run_failed(spec, source, Some(Box::new(log))));
     }
     let metrics = Metrics::from_log(&log, &sc.limits, sc.steps_per_sample());
+    Ok(outcome(spec, true_params, log, metrics))
+}
+
+/// Run a specification end to end keeping of its log only the rows of its `timeseries.csv`
+/// (every `output.decimation`-th record and the last: [`Log::thinned`]), with its metrics
+/// computed as it runs ([`crate::sim::metrics::online`]): what `ftauv run` writes, in
+/// `1 / decimation` of [`run`]'s memory (256 bytes a record) and without its second pass over
+/// the log. The files are the same as from [`run`]'s outcome, to the byte (tested); the log is
+/// too thin for the figures, which read every record.
+pub fn run_for_files(spec: &RunSpec) -> Result<Outcome, ExperimentError> {
+    let sc = &spec.scenario;
+    let true_params = sc.uncertainty.apply(&spec.nominal)?;
+    let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
+    let mut log = Log::thinned(sc.output.decimation, sc.steps() + 1, reference.clone(), sc.disturbance);
+    let (metrics, result) = spec.plant.with(&true_params, sc.dt_s, 0.0, &sc.initial_state(), |p| {
+        let end = p.time() + sc.steps() as f64 * sc.dt_s;
+        let mut online = crate::sim::metrics::online::OnlineMetrics::new(reference.clone(), &sc.limits, sc.steps_per_sample(), end);
+        let r = run_into(p, spec, &reference, &mut crate::sim::log::Tee(&mut log, &mut online));
+        (online.finish(), r)
+    })?;
+    if let Err(source) = result {
+        return Err(run_failed(spec, source, Some(Box::new(log))));
+    }
+    Ok(outcome(spec, true_params, log, metrics))
+}
+
+/// A finished run's outcome: its log and metrics, with the limits' feasibility and what produced it.
+fn outcome(spec: &RunSpec, true_params: VehicleParams, log: Log, metrics: Metrics) -> Outcome {
+    let sc = &spec.scenario;
     let reference = sc.reference.clone();
     let feasibility = feasibility::assess(&spec.nominal, &reference, sc.duration_s, 0.01, &sc.limits);
     let provenance = Provenance::new(spec, sc.uncertainty.seed());
-    Ok(Outcome { spec: spec.clone(), true_params, log, metrics, feasibility, provenance })
+    Outcome { spec: spec.clone(), true_params, log, metrics, feasibility, provenance }
 }
 
 /// Whether two paths name the same file (compared as canonical paths where both exist).

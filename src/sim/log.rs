@@ -21,7 +21,8 @@ use crate::gnc::scheme::Estimate;
 use crate::base::wrench::Wrench;
 
 
-/// Where the loop's records go, in time order: a [`Log`] keeps every one; a
+/// Where the loop's records go, in time order: a [`Log`] keeps every one (or, [`Log::thinned`],
+/// every `k`-th and the last); a
 /// `crate::sim::metrics::online::OnlineMetrics` reduces them to the run's metrics as they come
 /// (what a sweep uses: nothing of the run is kept).
 ///
@@ -235,6 +236,13 @@ impl ThrusterLog {
         self.thrust.extend_from_slice(&thrust[..n]);
     }
 
+    /// Remove the last record's values.
+    fn pop(&mut self) {
+        let n = self.n();
+        self.set.truncate(self.set.len().saturating_sub(n));
+        self.thrust.truncate(self.thrust.len().saturating_sub(n));
+    }
+
     /// Thrusts of record `k`.
     pub(crate) fn thrust_at(&self, k: usize) -> &[f64] {
         let n = self.n();
@@ -251,7 +259,8 @@ impl ThrusterLog {
 /// Every record of a run, in time order, with what is needed to derive the samples.
 #[derive(Clone)]
 pub struct Log {
-    /// Records at `t_0, t_0 + dt, ..., t_end`.
+    /// Records at `t_0, t_0 + dt, ..., t_end` (at `t_0, t_0 + k dt, ...` and `t_end` when the
+    /// log keeps every `k`-th: [`Log::thinned`]).
     pub records: Vec<Record>,
     /// What the schemes saw at each record (position fused from the fix and the depth, attitude,
     /// velocity, rate: [`crate::gnc::sensors`]); empty when every sensor is ideal (it is the true
@@ -261,6 +270,14 @@ pub struct Log {
     pub thrusters: Option<ThrusterLog>,
     reference: Arc<dyn Reference>,
     disturbance: Disturbance,
+    /// Every how many of the run's records one is kept: 1 keeps them all; the last one handed
+    /// over is always kept too.
+    stride: usize,
+    /// How many records the run has handed over, kept or not.
+    seen: usize,
+    /// Whether the last kept record is only there as the last one so far (its index is not a
+    /// multiple of `stride`): the next record replaces it.
+    tail: bool,
 }
 
 impl std::fmt::Debug for Log {
@@ -272,7 +289,32 @@ impl std::fmt::Debug for Log {
 impl Log {
     /// An empty log with room for `n` records, for a run with this reference and disturbance.
     pub fn new(n: usize, reference: Arc<dyn Reference>, disturbance: Disturbance) -> Self {
-        Log { records: Vec::with_capacity(n), measured: vec![], thrusters: None, reference, disturbance }
+        Log::thinned(1, n, reference, disturbance)
+    }
+
+    /// An empty log that keeps the records `0, k, 2k, ...` of a run of `n` records and its last
+    /// one (`timeseries.csv`'s rows at decimation `k`: what a run that writes only that file
+    /// needs, in `n / k` records' memory instead of `n`). `k = 0` is taken as 1.
+    pub fn thinned(k: usize, n: usize, reference: Arc<dyn Reference>, disturbance: Disturbance) -> Self {
+        let stride = k.max(1);
+        let room = n.div_ceil(stride) + 1;
+        Log { records: Vec::with_capacity(room), measured: vec![], thrusters: None, reference, disturbance, stride, seen: 0, tail: false }
+    }
+
+    /// Every how many of the run's records one is kept (1: all of them; the last is always kept).
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+
+    /// How many records the run produced, kept or not (equal to [`Log::len`] when the stride is 1).
+    pub fn seen(&self) -> usize {
+        self.seen
+    }
+
+    /// The index in the run of kept record `i`: `i * stride`, except for a last record kept only
+    /// as the last.
+    pub fn run_index(&self, i: usize) -> usize {
+        if self.tail && i + 1 == self.records.len() { self.seen - 1 } else { i * self.stride }
     }
 
     /// Number of records.
@@ -311,25 +353,64 @@ impl Log {
     }
 }
 
-/// The log keeps every record.
+/// The log keeps every record (stride 1), or every `stride`-th and the last: a record whose
+/// index is not a multiple of the stride is kept only until the next one comes, which replaces
+/// it, with its measurement and its thrusters' values.
 impl Recorder for Log {
     fn thrusters(&mut self, layout: &crate::gnc::actuation::ThrusterLayout, records: usize) {
-        self.thrusters = Some(ThrusterLog::new(layout, records));
+        self.thrusters = Some(ThrusterLog::new(layout, records.div_ceil(self.stride) + 1));
     }
 
     #[inline]
     fn thrust(&mut self, set: &crate::gnc::actuation::Thrusts, thrust: &crate::gnc::actuation::Thrusts) {
         if let Some(tl) = &mut self.thrusters {
+            // the loop hands an instant's thrusts before its record: the kept tail's go with it
+            if self.tail && tl.set.len() > self.records.len().saturating_sub(1) * tl.n() {
+                tl.pop();
+            }
             tl.push(set, thrust);
         }
     }
 
     #[inline]
     fn record(&mut self, rec: Record, seen: &PlantState, ideal: bool, _: Option<&crate::gnc::reference::Target>) {
+        if self.tail {
+            self.records.pop();
+            self.measured.truncate(self.records.len());
+        }
         self.records.push(rec);
         if !ideal {
             self.measured.push(*seen);
         }
+        self.tail = self.seen % self.stride != 0;
+        self.seen += 1;
+    }
+}
+
+/// Two recorders fed the same records: e.g. a thinned [`Log`] for the files and a run's online
+/// metrics beside it.
+pub struct Tee<'a, A: ?Sized, B: ?Sized>(pub &'a mut A, pub &'a mut B);
+
+impl<A: Recorder + ?Sized, B: Recorder + ?Sized> Recorder for Tee<'_, A, B> {
+    fn thrusters(&mut self, layout: &crate::gnc::actuation::ThrusterLayout, records: usize) {
+        self.0.thrusters(layout, records);
+        self.1.thrusters(layout, records);
+    }
+
+    fn uses_target(&self) -> bool {
+        self.0.uses_target() || self.1.uses_target()
+    }
+
+    #[inline]
+    fn thrust(&mut self, set: &Thrusts, thrust: &Thrusts) {
+        self.0.thrust(set, thrust);
+        self.1.thrust(set, thrust);
+    }
+
+    #[inline]
+    fn record(&mut self, rec: Record, seen: &PlantState, ideal: bool, target: Option<&Target>) {
+        self.0.record(rec, seen, ideal, target);
+        self.1.record(rec, seen, ideal, target);
     }
 }
 

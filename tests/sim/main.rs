@@ -10,4 +10,5 @@ mod closed_loop;
 mod digital;
 mod lanes;
 mod scenario;
+mod thinned_log;
 mod custom_scheme;

@@ -46,7 +46,7 @@ pub fn write_failed_run(spec: &RunSpec, log: Option<&Log>, out: &OutDir, sub: &P
         "scheme": spec.scheme.name(),
         "scenario": spec.scenario.name,
         "last_sample_t_s": log.and_then(|l| l.records.last()).map(|r| r.t),
-        "samples_kept": log.map_or(0, |l| l.len()),
+        "samples_kept": log.map_or(0, |l| l.seen()),
         "provenance": Provenance::new(spec, spec.scenario.uncertainty.seed()),
     }))
 }

@@ -45,12 +45,16 @@ pub fn columns(log: &Log) -> Vec<String> {
     header
 }
 
-/// The rows of `log`'s time series, one per [`columns`]: every `decimation`-th record and the
-/// last one (`timeseries.csv`'s rows, as numbers).
+/// The rows of `log`'s time series, one per [`columns`]: every `decimation`-th record of the run
+/// and the last one (`timeseries.csv`'s rows, as numbers). A thinned log ([`Log::thinned`]) keeps
+/// the run's records `0, k, 2k, ...` and its last; a `decimation` that is a multiple of `k`
+/// gives the same rows as from the whole log.
 pub fn rows(log: &Log, decimation: usize) -> impl Iterator<Item = Vec<f64>> + '_ {
     let n = log.len();
     let measured = !log.measured.is_empty();
-    log.records.iter().enumerate().filter(move |(i, _)| i % decimation.max(1) == 0 || i + 1 == n).map(move |(i, rec)| {
+    let decimation = decimation.max(1);
+    assert!(decimation % log.stride() == 0, "a log thinned to every {}-th record has no rows at decimation {decimation}", log.stride());
+    log.records.iter().enumerate().filter(move |(i, _)| log.run_index(*i) % decimation == 0 || i + 1 == n).map(move |(i, rec)| {
         let mut v = log.derive(rec).values();
         if let Some(m) = log.measured.get(i).filter(|_| measured) {
             v.extend(m.r.iter());
