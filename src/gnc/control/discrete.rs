@@ -102,9 +102,9 @@ impl Feedback {
     /// `F` is continuous and strictly increasing, so the root is unique; it lies between `x`
     /// and the zero of the argument of `sig^q`, and is found by Newton's method safeguarded by
     /// bisection on that bracket, to `1e-13 max(|x|, |x - x+|)`: stopped at a Newton step below
-    /// that, or at a step whose successor, at the rate the last two steps converged, would be
-    /// below a tenth of it (quadratic convergence: the step just taken is the root to the
-    /// tolerance); at most 100 iterations.
+    /// that, or at a step whose error is bounded below a tenth of it by Taylor's theorem (the
+    /// bound below, from the powers the step already computed: no further evaluation); at most
+    /// 100 iterations.
     ///
     /// The lanes iterate together: the powers of every lane in one [`pow_lanes`] of four (the
     /// dear part: two per iteration), the bracket, the start and the stopping test lane by lane,
@@ -113,8 +113,8 @@ impl Feedback {
     /// same bits as solving the axes one at a time, so the lanes may be the three axes of one run
     /// or one axis of four runs (each with its own `m`).
     ///
-    /// Newton starts from `start` where it is given and finite in that lane (each lane's root at
-    /// the previous sample: [`WarmStart`]), else from the explicit step where it is inside the
+    /// Newton starts from `start` where it is given and finite in that lane (each lane's root
+    /// extrapolated from the previous samples: [`WarmStart`]), else from the explicit step where it is inside the
     /// bracket. A warm start needs the a-priori bracket (one more power, for all lanes at once)
     /// only where a step leaves the bracket of the signs seen or after four iterations; a lane
     /// takes it only where it needs it. The root is the same to the tolerance from any
@@ -127,8 +127,8 @@ impl Feedback {
     /// third, as in [`crate::base::math::sig_v`]), started from the previous sample's roots in
     /// `warm` (none at the first sample), which then holds this sample's.
     pub(crate) fn implicit_rate_v(&self, x: &Vector3<f64>, y: &Vector3<f64>, m: f64, h: f64, warm: &mut WarmStart) -> Vector3<f64> {
-        let (r, w) = self.implicit_rates(F4([x.x, x.y, x.z, x.z]), F4([y.x, y.y, y.z, y.z]), F4::splat(m), h, warm.0);
-        warm.0 = Some(w);
+        let (r, w) = self.implicit_rates(F4([x.x, x.y, x.z, x.z]), F4([y.x, y.y, y.z, y.z]), F4::splat(m), h, warm.start());
+        warm.push(w);
         Vector3::new(r.0[0], r.0[1], r.0[2])
     }
 
@@ -163,22 +163,48 @@ impl Solve3 for F4 {
     #[inline]
     fn implicit_rate_v(fb: &Feedback, x: &Vector3<F4>, y: &Vector3<F4>, m: F4, h: f64, warm: &mut [WarmStart; 3]) -> Vector3<F4> {
         Vector3::from_fn(|i, _| {
-            let (rate, root) = fb.implicit_rates(x[i], y[i], m, h, warm[i].0);
-            warm[i].0 = Some(root);
+            let (rate, root) = fb.implicit_rates(x[i], y[i], m, h, warm[i].start());
+            warm[i].push(root);
             rate
         })
     }
 }
 
 /// Where a sampled finite-time law's next backward-Euler solves start: the roots `w = x - x+` of
-/// its three axes at the previous sample (none before the first). The error moves little
-/// between samples, so Newton starts next to the root and, with the stopping test on its
-/// quadratic convergence, takes about 2.1 iterations a solve (three axes in lanes) on the paper's
-/// run at 1 kHz and 2.6 on `paper-disturbed`, against 7.0 from the explicit step with one
-/// iteration to confirm. A law keeps one per solve, and starts again without one at
-/// [`crate::gnc::control::Controller::init`].
+/// its three axes at the last two samples, extrapolated linearly to this one (`2 w_1 - w_2`;
+/// the last root alone after the first sample, none before it). The error moves smoothly
+/// between samples, so Newton starts next to the root, and one step, with the error bound of
+/// [`Feedback::implicit_rates`], is usually the root: about 1.07 iterations a solve on the
+/// paper's run at 1 kHz (2.0 from the last root alone with the earlier, heuristic stopping
+/// test; 7.0 from the explicit step), 1.05 for `ft-state`, 1.4 at 100 Hz, 2.0 on
+/// `paper-disturbed`; with noisy sensors (`paper-realistic`, 100 Hz) the error is not smooth
+/// and it stays at 3.6. Where it starts changes only the root's last bits (tested). A law keeps
+/// one per solve, and starts again without one at [`crate::gnc::control::Controller::init`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct WarmStart(Option<F4>);
+pub struct WarmStart {
+    /// The last sample's roots.
+    last: Option<F4>,
+    /// The sample's before.
+    before: Option<F4>,
+}
+
+impl WarmStart {
+    /// The start of this sample's solve: `2 w_1 - w_2` where both roots are known (in a lane
+    /// where that is not finite, the solve starts cold), else the last root.
+    #[inline]
+    fn start(&self) -> Option<F4> {
+        match (self.last, self.before) {
+            (Some(w1), Some(w2)) => Some(w1 + w1 - w2),
+            (w1, _) => w1,
+        }
+    }
+
+    /// This sample's roots.
+    #[inline]
+    fn push(&mut self, w: F4) {
+        (self.before, self.last) = (self.last, Some(w));
+    }
+}
 
 /// One call of [`Feedback::implicit_rates`], as pulp's unit of dispatch: compiled for the CPU's
 /// SIMD level, with the powers inline.
@@ -207,6 +233,20 @@ impl pulp::WithSimd for Implicit {
         // Newton on F converge only linearly.
         let hk = h * k;
         let inv_q = 1.0 / q;
+        // The error bound of a Newton step s from w (G(w) + G'(w) s = 0): by Taylor's theorem
+        // G(w + s) = G''(xi) s^2 / 2 for some xi between, and the root is within |G(w + s)| / mu
+        // of w + s, mu a lower bound of |G'| around it. On I = [w - 2|s|, w + 2|s|], kept at least
+        // half its distance from the two points where G'' is singular (|s| <= min(|x - w|, |w|)/4:
+        // d = x - w and w keep at least half their size), with G'' = (1/p - 1) |d|^(1/p - 2) sgn(d)
+        // - (1/q - 1) |b|^(1/q - 2) sgn(w) / (h k)^2 (b = w / (h k)):
+        //   |G''| <= M = |1/p - 1| f_p da / a + |1/q - 1| f_q db / (b h k),   f_r = max(2^(2-r), 1.5^(r-2)),
+        //   |G'| >= mu = c h m + g_p da + g_q db,                                g_r = min(2^(1-r), 1.5^(r-1)),
+        // (da, db the terms of G'(w) below), so the step's error is at most M s^2 / (2 mu) while
+        // that is below |s| (the root is then inside I).
+        let f = |r: f64| (2f64.powf(2.0 - r)).max(1.5f64.powf(r - 2.0));
+        let g = |r: f64| (2f64.powf(1.0 - r)).min(1.5f64.powf(r - 1.0));
+        let (mp, mq) = ((inv_p - 1.0).abs() * f(inv_p), (inv_q - 1.0).abs() * f(inv_q) / hk);
+        let (gp, gq) = (g(inv_p), g(inv_q));
         // G(w) and G'(w) = -(|x - w|^(1/p - 1)/p + c h m) - |w/(h k)|^(1/q - 1) / (q h k), from
         // one power per term (|a|^(r-1) = |a|^r / |a|; a power of 0 is taken as 0), and the
         // Newton step from w (NaN where G' is not negative): every lane's divisions and powers
@@ -222,7 +262,10 @@ impl pulp::WithSimd for Implicit {
             let db = positive(b, sp(inv_q) * pb / b / sp(hk));
             let slope = -(da + sp(c * h) * m) - db;
             let step = w - g / slope;
-            (g, slope.select(|s| s < 0.0, step, sp(f64::NAN)))
+            // the step's error per s^2 (M / (2 mu)), and how far the step may go for it to hold
+            let per_s2 = sp(0.5) * (sp(mp) * da / a + sp(mq) * db / b) / (sp(c * h) * m + sp(gp) * da + sp(gq) * db);
+            let reach = sp(0.25) * F4::from_fn(|i| a.0[i].min(w.0[i].abs()));
+            (g, slope.select(|s| s < 0.0, step, sp(f64::NAN)), per_s2, reach)
         };
         // The root x+ lies between x and the zero b0 of arg, and |b0| <= (c |y|)^p (the term
         // c h m b only brings b0 nearer 0): x+ in [min(x, -B), max(x, B)], B = (c |y|)^p, so
@@ -246,7 +289,7 @@ impl pulp::WithSimd for Implicit {
                 hi.0[i] = hi.0[i].min(ahi.0[i]);
             }
         };
-        // start from the previous sample's root where it is finite, or from the explicit step
+        // start from the warm start where it is finite, or from the explicit step
         // (the root when h is small) where it is inside the bracket
         let warm: [bool; LANES] = start.map_or([false; LANES], |w0| w0.0.map(f64::is_finite));
         let mut w = start.unwrap_or(sp(0.0));
@@ -258,8 +301,6 @@ impl pulp::WithSimd for Implicit {
             }
         }
         let mut done = [false; LANES];
-        // each lane's last Newton step (NaN after a bisection)
-        let mut last = [f64::NAN; LANES];
         for it in 0..100 {
             // a warm start far from the root (after a jump of the reference, say) can take many
             // Newton steps on these powers: past four, the a-priori bracket, and its middle for a
@@ -268,11 +309,11 @@ impl pulp::WithSimd for Implicit {
                 for i in (0..LANES).filter(|&i| !done[i]) {
                     bound(i, &mut lo, &mut hi);
                     if !(w.0[i] > lo.0[i] && w.0[i] < hi.0[i]) {
-                        (w.0[i], last[i]) = (0.5 * (lo.0[i] + hi.0[i]), f64::NAN);
+                        w.0[i] = 0.5 * (lo.0[i] + hi.0[i]);
                     }
                 }
             }
-            let (g, newton) = newton_step(w);
+            let (g, newton, per_s2, reach) = newton_step(w);
             for i in 0..LANES {
                 if done[i] {
                     continue;
@@ -300,13 +341,11 @@ impl pulp::WithSimd for Implicit {
                     bound(i, &mut lo, &mut hi);
                 }
                 w.0[i] = if inside { newton } else { 0.5 * (lo.0[i] + hi.0[i]) };
-                // converging quadratically, the next step would be about (step / last^2) step^2:
-                // a tenth of the tolerance or less, and this Newton step is the root to it
-                if inside && step * step * step <= 0.1 * tol * last[i] * last[i] {
+                // the Newton step's error bounded by a tenth of the tolerance: it is the root
+                if inside && step <= reach.0[i] && per_s2.0[i] * step * step <= 0.1 * tol {
                     done[i] = true;
                     continue;
                 }
-                last[i] = if inside { step } else { f64::NAN };
                 if hi.0[i] - lo.0[i] <= 4.0 * f64::EPSILON * wi.abs().max(f64::MIN_POSITIVE) {
                     done[i] = true;
                 }
