@@ -83,9 +83,21 @@ pub struct Feedback {
     pub inv_p: f64,
     /// `c`.
     pub c: f64,
+    /// The factors of the Newton step's error bound ([`Feedback::implicit_rates`]):
+    /// `|1/p - 1| f(1/p)`, `|1/q - 1| f(1/q)`, `g(1/p)`, `g(1/q)`.
+    bound: [f64; 4],
 }
 
 impl Feedback {
+    /// `x_dot = -k sig^q(sig^(1/p)(x) + c y)` with `q` and `1/p` given.
+    pub fn new(k: f64, q: f64, inv_p: f64, c: f64) -> Self {
+        // over [r/2, 3r/2]: f bounds |.|^(r-2) from above, g |.|^(r-1) from below (relative to r)
+        let f = |r: f64| (2f64.powf(2.0 - r)).max(1.5f64.powf(r - 2.0));
+        let g = |r: f64| (2f64.powf(1.0 - r)).min(1.5f64.powf(r - 1.0));
+        let inv_q = 1.0 / q;
+        let bound = [(inv_p - 1.0).abs() * f(inv_p), (inv_q - 1.0).abs() * f(inv_q), g(inv_p), g(inv_q)];
+        Feedback { k, q, inv_p, c, bound }
+    }
 
     /// The explicit feedback `-k sig^q(sig^(1/p)(x) + c y)` (the tests' reference for the
     /// implicit step's limit).
@@ -223,7 +235,7 @@ impl pulp::WithSimd for Implicit {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> (F4, F4) {
-        let Implicit { fb: Feedback { k, q, inv_p, c }, x, y, m, h, start } = self;
+        let Implicit { fb: Feedback { k, q, inv_p, c, bound: [mp, mq, gp, gq] }, x, y, m, h, start } = self;
         let sp = F4::splat;
         // Solved for w = x - x+ = h k sig^q(arg(x+)) rather than x+: with arg(b) =
         // sig^(1/p)(b) + c (y + h m b), the root is the zero of
@@ -241,12 +253,9 @@ impl pulp::WithSimd for Implicit {
         // - (1/q - 1) |b|^(1/q - 2) sgn(w) / (h k)^2 (b = w / (h k)):
         //   |G''| <= M = |1/p - 1| f_p da / a + |1/q - 1| f_q db / (b h k),   f_r = max(2^(2-r), 1.5^(r-2)),
         //   |G'| >= mu = c h m + g_p da + g_q db,                                g_r = min(2^(1-r), 1.5^(r-1)),
-        // (da, db the terms of G'(w) below), so the step's error is at most M s^2 / (2 mu) while
-        // that is below |s| (the root is then inside I).
-        let f = |r: f64| (2f64.powf(2.0 - r)).max(1.5f64.powf(r - 2.0));
-        let g = |r: f64| (2f64.powf(1.0 - r)).min(1.5f64.powf(r - 1.0));
-        let (mp, mq) = ((inv_p - 1.0).abs() * f(inv_p), (inv_q - 1.0).abs() * f(inv_q) / hk);
-        let (gp, gq) = (g(inv_p), g(inv_q));
+        // (da, db the terms of G'(w) below; the factors from `Feedback::new`), so the step's
+        // error is at most M s^2 / (2 mu) while that is below |s| (the root is then inside I).
+        let mq = mq / hk;
         // G(w) and G'(w) = -(|x - w|^(1/p - 1)/p + c h m) - |w/(h k)|^(1/q - 1) / (q h k), from
         // one power per term (|a|^(r-1) = |a|^r / |a|; a power of 0 is taken as 0), and the
         // Newton step from w (NaN where G' is not negative): every lane's divisions and powers
@@ -365,7 +374,7 @@ mod tests {
     const P: f64 = 15.0 / 17.0;
 
     fn law(k: f64, c: f64) -> Feedback {
-        Feedback { k, q: 2.0 * P - 1.0, inv_p: 1.0 / P, c }
+        Feedback::new(k, 2.0 * P - 1.0, 1.0 / P, c)
     }
 
     /// `x+` is the root of `F`: `F` changes sign within `1e-12 max(|x+|, |x - x+|)` of it (the

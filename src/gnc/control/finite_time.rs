@@ -45,6 +45,8 @@ pub struct FtTranslational<T: nalgebra::Scalar = f64> {
     e1: f64,
     k1p: f64,
     k2: f64,
+    /// (A.15) per axis, for the implicit law.
+    fb: Feedback,
 }
 
 /// What (35) reads of the errors at one instant: `R^T`, `e_z1`, `beta2` (36),
@@ -62,7 +64,8 @@ impl FtTranslational {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         let p1 = g.p1.value();
-        FtTranslational { nominal: nominal.clone(), inv_p1: 1.0 / p1, e1: 2.0 * p1 - 1.0, k1p: g.k1.powf(1.0 / p1), k2: g.k2 }
+        let (inv_p1, e1, k1p) = (1.0 / p1, 2.0 * p1 - 1.0, g.k1.powf(1.0 / p1));
+        FtTranslational { nominal: nominal.clone(), inv_p1, e1, k1p, k2: g.k2, fb: Feedback::new(g.k2, e1, inv_p1, k1p) }
     }
 
 }
@@ -91,8 +94,7 @@ impl<T: Solve3> FtTranslational<T> {
             None => self.explicit(&e),
             // the backward-Euler step of d/dt beta2 = -k2 sig^(2p1-1)(phi), d/dt e_z1 = beta2
             Some((h, warm)) => {
-                let fb = Feedback { k: self.k2, q: self.e1, inv_p: self.inv_p1, c: self.k1p };
-                let a = T::implicit_rate_v(&fb, &e.beta2, &e.e_z1, T::splat(1.0), h, warm);
+                let a = T::implicit_rate_v(&self.fb, &e.beta2, &e.e_z1, T::splat(1.0), h, warm);
                 self.nominal.m1.component_mul(&mv(&e.rt, &a))
             }
         };
@@ -101,7 +103,7 @@ impl<T: Solve3> FtTranslational<T> {
 
     /// `f` in every lane.
     pub fn in_lanes(f: &FtTranslational) -> Self {
-        FtTranslational { nominal: VehicleParams::splat(&f.nominal), inv_p1: f.inv_p1, e1: f.e1, k1p: f.k1p, k2: f.k2 }
+        FtTranslational { nominal: VehicleParams::splat(&f.nominal), inv_p1: f.inv_p1, e1: f.e1, k1p: f.k1p, k2: f.k2, fb: f.fb }
     }
 
     /// The errors of (35)-(36) at the position (estimate) `r`, velocity (estimate) `v` and the
@@ -145,13 +147,16 @@ pub struct FtRotational<T: nalgebra::Scalar = f64> {
     e2: f64,
     k3p: f64,
     k4: f64,
+    /// (B.19) per axis, for the implicit law.
+    fb: Feedback,
 }
 
 impl FtRotational {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         let p2 = g.p2.value();
-        FtRotational { nominal: nominal.clone(), inv_p2: 1.0 / p2, e2: 2.0 * p2 - 1.0, k3p: g.k3.powf(1.0 / p2), k4: g.k4 }
+        let (inv_p2, e2, k3p) = (1.0 / p2, 2.0 * p2 - 1.0, g.k3.powf(1.0 / p2));
+        FtRotational { nominal: nominal.clone(), inv_p2, e2, k3p, k4: g.k4, fb: Feedback::new(g.k4, e2, inv_p2, k3p) }
     }
 }
 
@@ -175,9 +180,8 @@ impl<T: Solve3> FtRotational<T> {
             None => self.explicit(&xi),
             // the backward-Euler step of (B.19) with d/dt (s e_eps) = (s e_eta / 2) e_w
             Some((h, warm)) => {
-                let fb = Feedback { k: self.k4, q: self.e2, inv_p: self.inv_p2, c: self.k3p };
                 let m = (T::splat(0.5) * s * des.e_q.eta).max(T::zero());
-                self.nominal.m2.component_mul(&T::implicit_rate_v(&fb, &e_w, &(des.e_q.eps * s), m, h, warm))
+                self.nominal.m2.component_mul(&T::implicit_rate_v(&self.fb, &e_w, &(des.e_q.eps * s), m, h, warm))
             }
         };
         self.assemble(&feedback, des, v, w, model)
@@ -185,7 +189,7 @@ impl<T: Solve3> FtRotational<T> {
 
     /// `f` in every lane.
     pub fn in_lanes(f: &FtRotational) -> Self {
-        FtRotational { nominal: VehicleParams::splat(&f.nominal), inv_p2: f.inv_p2, e2: f.e2, k3p: f.k3p, k4: f.k4 }
+        FtRotational { nominal: VehicleParams::splat(&f.nominal), inv_p2: f.inv_p2, e2: f.e2, k3p: f.k3p, k4: f.k4, fb: f.fb }
     }
 
     /// `(e_w, xi)`: `e_w = w - omega_d` and `xi = sig^(1/p2)(e_w) + s k3^(1/p2) e_eps`.
