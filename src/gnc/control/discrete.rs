@@ -126,7 +126,7 @@ impl Feedback {
     /// or one axis of four runs (each with its own `m`).
     ///
     /// Newton starts from `start` where it is given and finite in that lane (each lane's root
-    /// extrapolated from the previous samples: [`WarmStart`]), else from the explicit step where it is inside the
+    /// extrapolated from the previous samples': [`WarmStart`]), else from the explicit step where it is inside the
     /// bracket. A warm start needs the a-priori bracket (one more power, for all lanes at once)
     /// only where a step leaves the bracket of the signs seen or after four iterations; a lane
     /// takes it only where it needs it. The root is the same to the tolerance from any
@@ -183,38 +183,48 @@ impl Solve3 for F4 {
 }
 
 /// Where a sampled finite-time law's next backward-Euler solves start: the roots `w = x - x+` of
-/// its three axes at the last two samples, extrapolated linearly to this one (`2 w_1 - w_2`;
-/// the last root alone after the first sample, none before it). The error moves smoothly
-/// between samples, so Newton starts next to the root, and one step, with the error bound of
-/// [`Feedback::implicit_rates`], is usually the root: about 1.07 iterations a solve on the
-/// paper's run at 1 kHz (2.0 from the last root alone with the earlier, heuristic stopping
-/// test; 7.0 from the explicit step), 1.05 for `ft-state`, 1.4 at 100 Hz, 2.0 on
-/// `paper-disturbed`; with noisy sensors (`paper-realistic`, 100 Hz) the error is not smooth
-/// and it stays at 3.6. Where it starts changes only the root's last bits (tested). A law keeps
-/// one per solve, and starts again without one at [`crate::gnc::control::Controller::init`].
+/// its three axes at the last three samples, extrapolated to this one by the parabola through
+/// them (`3 (w_1 - w_2) + w_3`; the line `2 w_1 - w_2` after two samples, the last root after
+/// one, none before). The error moves smoothly between samples, so Newton starts next to the
+/// root, and one step, with the error bound of [`Feedback::implicit_rates`], is usually the
+/// root. Lane-iterations a solve, measured (the paper's scenario at 1000 N, 100 s):
+///
+/// | run | from the last root | the line | the parabola |
+/// |---|---|---|---|
+/// | `ft-output`, 1 kHz | 1.91 | 1.08 | **1.01** |
+/// | `ft-state`, 1 kHz | 1.94 | 1.05 | **1.01** |
+/// | `ft-output`, 100 Hz | 2.04 | 1.44 | **1.09** |
+/// | `ft-output`, 20 Hz | 2.26 | 1.78 | **1.44** |
+/// | `paper-disturbed`, 1 kHz | 2.60 | 1.95 | **1.22** |
+/// | `paper-realistic` (noisy sensors), 100 Hz | 3.53 | 3.54 | **3.66** |
+///
+/// (from the last root with the error bound; the earlier heuristic stopping test took 2.0 on the
+/// first row, the explicit step as start 7.0). With noisy sensors the error is not smooth, and
+/// no extrapolation helps. Where it starts changes only the root's last bits (tested). A law
+/// keeps one per solve, and starts again without one at
+/// [`crate::gnc::control::Controller::init`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WarmStart {
-    /// The last sample's roots.
-    last: Option<F4>,
-    /// The sample's before.
-    before: Option<F4>,
+    /// The roots of the last three samples, the latest first.
+    roots: [Option<F4>; 3],
 }
 
 impl WarmStart {
-    /// The start of this sample's solve: `2 w_1 - w_2` where both roots are known (in a lane
-    /// where that is not finite, the solve starts cold), else the last root.
+    /// The start of this sample's solve (in a lane where it is not finite, the solve starts
+    /// cold).
     #[inline]
     fn start(&self) -> Option<F4> {
-        match (self.last, self.before) {
-            (Some(w1), Some(w2)) => Some(w1 + w1 - w2),
-            (w1, _) => w1,
+        match self.roots {
+            [Some(w1), Some(w2), Some(w3)] => Some(F4::splat(3.0) * (w1 - w2) + w3),
+            [Some(w1), Some(w2), None] => Some(w1 + w1 - w2),
+            [w1, ..] => w1,
         }
     }
 
     /// This sample's roots.
     #[inline]
     fn push(&mut self, w: F4) {
-        (self.before, self.last) = (self.last, Some(w));
+        self.roots = [Some(w), self.roots[0], self.roots[1]];
     }
 }
 
@@ -494,6 +504,23 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The start is the last root, then the line through the last two, then the parabola through
+    /// the last three: exact on a sequence of roots that is one.
+    #[test]
+    fn the_warm_start_extrapolates_the_roots() {
+        let w = |k: f64| F4([1.0 + 2.0 * k - 0.5 * k * k, -3.0 * k, 0.25, 4.0 + k * k]);
+        let mut warm = WarmStart::default();
+        assert_eq!(warm.start(), None);
+        warm.push(w(0.0));
+        assert_eq!(warm.start(), Some(w(0.0)));
+        warm.push(w(1.0));
+        assert_eq!(warm.start().unwrap().0[1], w(2.0).0[1]);
+        warm.push(w(2.0));
+        assert_eq!(warm.start(), Some(w(3.0)));
+        warm.push(w(3.0));
+        assert_eq!(warm.start(), Some(w(4.0)));
     }
 
     /// Along a decaying, turning error (what a sampled loop feeds it), each solve started from
