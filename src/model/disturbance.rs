@@ -10,6 +10,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::base::real::Real;
 use crate::base::wrench::Wrench;
 
 /// Whether and how strongly the Sec. V-B disturbance acts.
@@ -57,13 +58,20 @@ impl Disturbance {
         if !self.enabled {
             return Wrench::zero();
         }
-        let s = self.scale;
-        let h = Harmonics::of(t + self.phase_s);
-        let cos_2t_plus_1 = h.c[2] * COS_1 - h.s[2] * SIN_1;
-        Wrench::new(
-            Vector3::new(50.0 * h.s[6], 60.0 * h.s[5], 30.0 * h.s[4] + 18.0 * h.c[2]) * s,
-            Vector3::new(11.0 * cos_2t_plus_1, 3.0 * h.s[3] + 5.0 * h.c[3], 6.0 * h.s[1]) * s,
-        )
+        Harmonics::of(t + self.phase_s).wrench(self.scale)
+    }
+
+    /// `tau_d(t)` of one run per lane (`d[i]` in lane `i`, each with its scale and phase): each
+    /// lane's [`Disturbance::at`], to the bit, with the harmonics' arithmetic in the lanes
+    /// (only the `sin`/`cos` pair is a library call per lane).
+    #[inline(always)]
+    pub fn at_lanes<T: Real>(d: &[Disturbance], t: f64) -> Wrench<T> {
+        let w = Harmonics::of(T::from_lanes(|i| t + d[i].phase_s)).wrench(T::from_lanes(|i| d[i].scale));
+        if (0..T::LANES).all(|i| d[i].enabled) {
+            return w;
+        }
+        let on = |v: &Vector3<T>| v.map(|x| T::from_lanes(|i| if d[i].enabled { x.lane(i) } else { 0.0 }));
+        Wrench::new(on(&w.force), on(&w.moment))
     }
 }
 
@@ -71,23 +79,35 @@ impl Disturbance {
 const COS_1: f64 = 0.540_302_305_868_139_8;
 const SIN_1: f64 = 0.841_470_984_807_896_5;
 
-/// `sin k t` and `cos k t` for `k = 0..=6`.
-struct Harmonics {
-    s: [f64; 7],
-    c: [f64; 7],
+/// `sin k t` and `cos k t` for `k = 0..=6`, in each lane of `T`.
+struct Harmonics<T> {
+    s: [T; 7],
+    c: [T; 7],
 }
 
-impl Harmonics {
-    #[inline]
-    fn of(t: f64) -> Self {
-        let (s1, c1) = t.sin_cos();
-        let (mut s, mut c) = ([0.0; 7], [0.0; 7]);
-        (s[1], c[0], c[1]) = (s1, 1.0, c1);
+impl<T: Real> Harmonics<T> {
+    #[inline(always)]
+    fn of(t: T) -> Self {
+        let pairs: [(f64, f64); 8] = std::array::from_fn(|i| if i < T::LANES { t.lane(i).sin_cos() } else { (0.0, 0.0) });
+        let (s1, c1) = (T::from_lanes(|i| pairs[i].0), T::from_lanes(|i| pairs[i].1));
+        let (mut s, mut c) = ([T::splat(0.0); 7], [T::splat(0.0); 7]);
+        (s[1], c[0], c[1]) = (s1, T::splat(1.0), c1);
         for k in 2..7 {
             s[k] = s[k - 1] * c1 + c[k - 1] * s1;
             c[k] = c[k - 1] * c1 - s[k - 1] * s1;
         }
         Harmonics { s, c }
+    }
+
+    /// The wrench (15) of Sec. V-B from these harmonics, times `scale`.
+    #[inline(always)]
+    fn wrench(&self, scale: T) -> Wrench<T> {
+        let (s, c, k) = (&self.s, &self.c, T::splat);
+        let cos_2t_plus_1 = c[2] * k(COS_1) - s[2] * k(SIN_1);
+        Wrench::new(
+            Vector3::new(k(50.0) * s[6], k(60.0) * s[5], k(30.0) * s[4] + k(18.0) * c[2]) * scale,
+            Vector3::new(k(11.0) * cos_2t_plus_1, k(3.0) * s[3] + k(5.0) * c[3], k(6.0) * s[1]) * scale,
+        )
     }
 }
 
@@ -116,7 +136,7 @@ mod tests {
     fn worst(times: impl Iterator<Item = f64>) -> f64 {
         let mut worst: f64 = 0.0;
         for t in times {
-            let h = Harmonics::of(t);
+            let h = Harmonics::<f64>::of(t);
             for k in 0..7 {
                 let (s, c) = reference(k as f64, t, 0.0);
                 worst = worst.max((h.s[k] - s).abs()).max((h.c[k] - c).abs());
@@ -141,6 +161,31 @@ mod tests {
         eprintln!("worst harmonic error: paper runs {paper:e}, [-1e6, 1e6] {wide:e}, near k pi/2 {pis:e}");
         assert!(paper < 2e-15, "paper runs: {paper:e}");
         assert!(wide < 2e-15 && pis < 2e-15, "{wide:e} {pis:e}");
+    }
+
+    /// In lanes, each lane is its own run's disturbance to the bit, on or off, whatever its
+    /// scale and phase.
+    #[test]
+    fn each_lane_is_its_runs_disturbance() {
+        use crate::base::simd::F4;
+        let runs = [
+            Disturbance::paper(),
+            Disturbance { scale: 0.37, phase_s: 2.5, ..Disturbance::paper() },
+            Disturbance { scale: 3.0, phase_s: 6.1, ..Disturbance::off() },
+            Disturbance { scale: 100.0, phase_s: 1e-9, ..Disturbance::paper() },
+        ];
+        for t in [0.0, 0.3, 1.0, 7.25, 42.0, 99.999, -3.0, 1e6] {
+            for d in [&runs[..], &[runs[0], runs[1], runs[3], runs[1]]] {
+                let w = Disturbance::at_lanes::<F4>(d, t);
+                for (i, run) in d.iter().enumerate() {
+                    let one = run.at(t);
+                    for k in 0..3 {
+                        assert_eq!(w.force[k].0[i].to_bits(), one.force[k].to_bits(), "force {k} of lane {i} at {t}");
+                        assert_eq!(w.moment[k].0[i].to_bits(), one.moment[k].to_bits(), "moment {k} of lane {i} at {t}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -35,7 +35,6 @@ use crate::model::plant::PlantState;
 use crate::gnc::reference::{Reference, Target};
 
 use crate::sim::scenario::ControlTiming;
-use crate::base::wrench::Wrench;
 
 /// The observer state per lane.
 type Z4 = ObserverState<F4>;
@@ -416,8 +415,7 @@ fn disturbance(dist: &[crate::model::disturbance::Disturbance; 4], cached: &mut 
     match *cached {
         Some((t0, w)) if t0 == ts => w,
         _ => {
-            let w: [Wrench; 4] = std::array::from_fn(|i| dist[i].at(ts));
-            let d = W4::from_lanes(|i| w[i]);
+            let d = crate::model::disturbance::Disturbance::at_lanes(dist, ts);
             *cached = Some((ts, d));
             d
         }
