@@ -186,7 +186,7 @@ impl Solve3 for F4 {
 /// its three axes at the last three samples, extrapolated to this one by the parabola through
 /// them (`3 (w_1 - w_2) + w_3`; the line `2 w_1 - w_2` after two samples, the last root after
 /// one, none before). The error moves smoothly between samples, so Newton starts next to the
-/// root, and one step, with the error bound of [`Feedback::implicit_rates`], is usually the
+/// root, and one step, with the error bound of `Feedback::implicit_rates`, is usually the
 /// root. Lane-iterations a solve, measured (the paper's scenario at 1000 N, 100 s):
 ///
 /// | run | from the last root | the line | the parabola |
