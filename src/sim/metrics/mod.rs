@@ -387,6 +387,8 @@ impl Metrics {
     /// Compute from a log, the limits that were in force, and the number of plant steps per
     /// control sample (1 for continuous control; the roughness is read at the control instants).
     pub fn from_log(log: &Log, saturation: &Saturation, control_every: usize) -> Self {
+        // a thinned log (`Log::thinned`) has lost the records the metrics read
+        assert_eq!(log.stride(), 1, "the metrics of a log that keeps every {}-th record", log.stride());
         let end = log.records.last().map_or(0.0, |r| r.t);
         let mut acc = MetricsAcc::new(saturation, control_every, end);
         let tl = log.thrusters.as_ref();
