@@ -136,8 +136,8 @@ impl Feedback {
     }
 
     /// [`Feedback::implicit_rates`] of the three axes of a vector (the fourth lane repeats the
-    /// third, as in [`crate::base::math::sig_v`]), started from the previous sample's roots in
-    /// `warm` (none at the first sample), which then holds this sample's.
+    /// third, as in [`crate::base::math::sig_v`]), started from the earlier samples' roots in
+    /// `warm` (extrapolated; none at the first sample), which then holds this sample's too.
     pub(crate) fn implicit_rate_v(&self, x: &Vector3<f64>, y: &Vector3<f64>, m: f64, h: f64, warm: &mut WarmStart) -> Vector3<f64> {
         let (r, w) = self.implicit_rates(F4([x.x, x.y, x.z, x.z]), F4([y.x, y.y, y.z, y.z]), F4::splat(m), h, warm.start());
         warm.push(w);
@@ -156,7 +156,7 @@ impl Feedback {
 /// lanes), each lane with its own warm start; the same bits either way (each lane of a solve is
 /// what it would be alone).
 pub trait Solve3: Sig {
-    /// The previous sample's roots of the three axes.
+    /// The earlier samples' roots of the three axes ([`WarmStart`]).
     type Warm: Copy + Default + std::fmt::Debug + PartialEq + Send + Sync;
     /// The three axes' rates (`Feedback::implicit_rate_v` for this number type), with `m` per run.
     fn implicit_rate_v(fb: &Feedback, x: &Vector3<Self>, y: &Vector3<Self>, m: Self, h: f64, warm: &mut Self::Warm) -> Vector3<Self>;

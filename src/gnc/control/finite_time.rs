@@ -73,7 +73,7 @@ impl FtTranslational {
 impl<T: Solve3> FtTranslational<T> {
     /// `tau1` (35) at position (estimate) `r`, body velocity (estimate) `v`, measured `q`, `w`;
     /// with `implicit = (h, warm)`, its implicit discretisation over the sample period `h`
-    /// ([`super::discrete`]), started from the previous sample's roots in `warm`.
+    /// ([`super::discrete`]), started from the earlier samples' roots in `warm` (extrapolated).
     ///
     /// `model` holds the nominal model's terms at `(q, v, w)` ([`ForceTerms::at`]); `des` the
     /// desired motion derived from the reference sample `rs` with `des.rot = R(q)`.
@@ -218,7 +218,7 @@ impl<T: Solve3> FtRotational<T> {
 /// The finite-time laws as one controller: (46), (47) fed by an observer's `r^`, `v^`, or (35),
 /// (39) fed by the measured `r`, `v` ([`crate::gnc::observer::Measured`]). Its only state is
 /// `s = sgn(e_eta(0))`, frozen at `t0`; sampled with the implicit discretisation, also the
-/// previous sample's roots of its two backward-Euler solves, where the next ones start.
+/// last samples' roots of its two backward-Euler solves, from which the next ones start.
 ///
 /// Generic over the number type: `FtLaws<F4>` ([`FtLaws::in_lanes`]) is the same laws in every
 /// lane of a sweep, each lane with its own `s = sgn(e_eta(0))`.
@@ -259,7 +259,7 @@ impl<T: Solve3> FtLaws<T> {
     }
 
     /// [`FtLaws::explicit_wrench`] of the law sampled every `h` seconds with `discretization`:
-    /// the implicit one solves from the previous sample's roots, and keeps this sample's.
+    /// the implicit one solves from the earlier samples' roots (extrapolated), and keeps this sample's.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn sampled_wrench(
