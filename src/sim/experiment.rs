@@ -457,12 +457,18 @@ pub fn run_metrics(spec: &RunSpec) -> Result<Metrics, ExperimentError> {
     let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
     let x0 = sc.initial_state();
     let mut plant = spec.plant.build(&true_params, sc.dt_s, 0.0, &x0)?;
-    let end = plant.time() + sc.steps() as f64 * sc.dt_s;
-    let mut online = crate::sim::metrics::online::OnlineMetrics::new(reference.clone(), &sc.limits, sc.steps_per_sample(), end);
+    let mut online = online_metrics(sc, &reference, plant.time());
     match run_into(plant.as_mut(), spec, &reference, &mut online) {
         Ok(()) => Ok(online.finish()),
         Err(source) => Err(run_failed(spec, source, None)),
     }
+}
+
+/// The metrics of a run of `sc` from `t0`, accumulated as it goes (its tail window placed from
+/// its planned end).
+fn online_metrics(sc: &Scenario, reference: &Arc<dyn Reference>, t0: f64) -> crate::sim::metrics::online::OnlineMetrics {
+    let end = t0 + sc.steps() as f64 * sc.dt_s;
+    crate::sim::metrics::online::OnlineMetrics::new(reference.clone(), &sc.limits, sc.steps_per_sample(), end)
 }
 
 /// A run of `spec` that failed with `source`, with its log up to the failure if kept.
@@ -500,8 +506,7 @@ pub fn run_for_files(spec: &RunSpec) -> Result<Outcome, ExperimentError> {
     let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
     let mut log = Log::thinned(sc.output.decimation, sc.steps() + 1, reference.clone(), sc.disturbance);
     let (metrics, result) = spec.plant.with(&true_params, sc.dt_s, 0.0, &sc.initial_state(), |p| {
-        let end = p.time() + sc.steps() as f64 * sc.dt_s;
-        let mut online = crate::sim::metrics::online::OnlineMetrics::new(reference.clone(), &sc.limits, sc.steps_per_sample(), end);
+        let mut online = online_metrics(sc, &reference, p.time());
         let r = run_into(p, spec, &reference, &mut crate::sim::log::Tee(&mut log, &mut online));
         (online.finish(), r)
     })?;

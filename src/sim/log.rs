@@ -364,8 +364,9 @@ impl Recorder for Log {
     #[inline]
     fn thrust(&mut self, set: &crate::gnc::actuation::Thrusts, thrust: &crate::gnc::actuation::Thrusts) {
         if let Some(tl) = &mut self.thrusters {
-            // the loop hands an instant's thrusts before its record: the kept tail's go with it
-            if self.tail && tl.set.len() > self.records.len().saturating_sub(1) * tl.n() {
+            // the loop hands an instant's thrusts before its record (`Recorder`): the record this
+            // one replaces takes its thrusts with it
+            if self.tail {
                 tl.pop();
             }
             tl.push(set, thrust);

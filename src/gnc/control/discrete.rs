@@ -125,9 +125,9 @@ impl Feedback {
     /// same bits as solving the axes one at a time, so the lanes may be the three axes of one run
     /// or one axis of four runs (each with its own `m`).
     ///
-    /// Newton starts from `start` where it is given and finite in that lane (each lane's root
-    /// extrapolated from the previous samples': [`WarmStart`]), else from the explicit step where it is inside the
-    /// bracket. A warm start needs the a-priori bracket (one more power, for all lanes at once)
+    /// Newton starts from `start` where it is given and finite in that lane (each lane's roots of
+    /// the earlier samples, extrapolated: [`WarmStart`]), else from the explicit step where it is
+    /// inside the bracket. A warm start needs the a-priori bracket (one more power, for all lanes at once)
     /// only where a step leaves the bracket of the signs seen or after four iterations; a lane
     /// takes it only where it needs it. The root is the same to the tolerance from any
     /// start (tested); its last bits depend on where Newton started.

@@ -41,11 +41,8 @@ use crate::model::vehicle::{ForceTerms, VehicleParams};
 #[derive(Clone, Debug)]
 pub struct FtTranslational<T: nalgebra::Scalar = f64> {
     nominal: VehicleParams<T>,
-    inv_p1: f64,
-    e1: f64,
-    k1p: f64,
-    k2: f64,
-    /// (A.15) per axis, for the implicit law.
+    /// The feedback per axis, (A.15): `k = k2`, `q = 2p1 - 1`, `1/p = 1/p1`, `c = k1^(1/p1)`,
+    /// for both laws.
     fb: Feedback,
 }
 
@@ -64,8 +61,7 @@ impl FtTranslational {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         let p1 = g.p1.value();
-        let (inv_p1, e1, k1p) = (1.0 / p1, 2.0 * p1 - 1.0, g.k1.powf(1.0 / p1));
-        FtTranslational { nominal: nominal.clone(), inv_p1, e1, k1p, k2: g.k2, fb: Feedback::new(g.k2, e1, inv_p1, k1p) }
+        FtTranslational { nominal: nominal.clone(), fb: Feedback::new(g.k2, 2.0 * p1 - 1.0, 1.0 / p1, g.k1.powf(1.0 / p1)) }
     }
 
 }
@@ -103,7 +99,7 @@ impl<T: Solve3> FtTranslational<T> {
 
     /// `f` in every lane.
     pub fn in_lanes(f: &FtTranslational) -> Self {
-        FtTranslational { nominal: VehicleParams::splat(&f.nominal), inv_p1: f.inv_p1, e1: f.e1, k1p: f.k1p, k2: f.k2, fb: f.fb }
+        FtTranslational { nominal: VehicleParams::splat(&f.nominal), fb: f.fb }
     }
 
     /// The errors of (35)-(36) at the position (estimate) `r`, velocity (estimate) `v` and the
@@ -118,7 +114,7 @@ impl<T: Solve3> FtTranslational<T> {
         let e_z2 = z2 - des.z2d;
         let rt_ez2 = mv(&rt, &e_z2);
         let beta2 = mv(&rot, &rt_ez2.component_div(m1));
-        let phi = T::sig3(&beta2, self.inv_p1) + e_z1 * T::splat(self.k1p);
+        let phi = T::sig3(&beta2, self.fb.inv_p) + e_z1 * T::splat(self.fb.c);
         // M1 [S(w) M1^-1 R^T - M1^-1 S(w) R^T] e_z2 = M1 (w x M1^-1 R^T e_z2) - w x R^T e_z2
         let coupling = m1.component_mul(&cross(w, &rt_ez2.component_div(m1))) - cross(w, &rt_ez2);
         Tau1Errors { rt, e_z1, beta2, phi, coupling }
@@ -128,7 +124,7 @@ impl<T: Solve3> FtTranslational<T> {
     /// law commands).
     #[inline(always)]
     pub(crate) fn explicit(&self, e: &Tau1Errors<T>) -> Vector3<T> {
-        self.nominal.m1.component_mul(&mv(&e.rt, &T::sig3(&e.phi, self.e1))) * T::splat(-self.k2)
+        self.nominal.m1.component_mul(&mv(&e.rt, &T::sig3(&e.phi, self.fb.q))) * T::splat(-self.fb.k)
     }
 
     /// `tau1` of (35) for the feedback term `feedback`.
@@ -143,11 +139,8 @@ impl<T: Solve3> FtTranslational<T> {
 #[derive(Clone, Debug)]
 pub struct FtRotational<T: nalgebra::Scalar = f64> {
     nominal: VehicleParams<T>,
-    inv_p2: f64,
-    e2: f64,
-    k3p: f64,
-    k4: f64,
-    /// (B.19) per axis, for the implicit law.
+    /// The feedback per axis, (B.19): `k = k4`, `q = 2p2 - 1`, `1/p = 1/p2`, `c = k3^(1/p2)`,
+    /// for both laws.
     fb: Feedback,
 }
 
@@ -155,8 +148,7 @@ impl FtRotational {
     /// From validated gains and the nominal parameters.
     pub fn new(g: &FiniteTimeGains, nominal: &VehicleParams) -> Self {
         let p2 = g.p2.value();
-        let (inv_p2, e2, k3p) = (1.0 / p2, 2.0 * p2 - 1.0, g.k3.powf(1.0 / p2));
-        FtRotational { nominal: nominal.clone(), inv_p2, e2, k3p, k4: g.k4, fb: Feedback::new(g.k4, e2, inv_p2, k3p) }
+        FtRotational { nominal: nominal.clone(), fb: Feedback::new(g.k4, 2.0 * p2 - 1.0, 1.0 / p2, g.k3.powf(1.0 / p2)) }
     }
 }
 
@@ -189,20 +181,20 @@ impl<T: Solve3> FtRotational<T> {
 
     /// `f` in every lane.
     pub fn in_lanes(f: &FtRotational) -> Self {
-        FtRotational { nominal: VehicleParams::splat(&f.nominal), inv_p2: f.inv_p2, e2: f.e2, k3p: f.k3p, k4: f.k4, fb: f.fb }
+        FtRotational { nominal: VehicleParams::splat(&f.nominal), fb: f.fb }
     }
 
     /// `(e_w, xi)`: `e_w = w - omega_d` and `xi = sig^(1/p2)(e_w) + s k3^(1/p2) e_eps`.
     #[inline(always)]
     pub(crate) fn errors(&self, des: &Desired<T>, s: T, w: &Vector3<T>) -> (Vector3<T>, Vector3<T>) {
         let e_w = w - des.omega_d;
-        (e_w, T::sig3(&e_w, self.inv_p2) + des.e_q.eps * (s * T::splat(self.k3p)))
+        (e_w, T::sig3(&e_w, self.fb.inv_p) + des.e_q.eps * (s * T::splat(self.fb.c)))
     }
 
     /// The continuous law's feedback `-k4 M2 sig^(2p2-1)(xi)`.
     #[inline(always)]
     pub(crate) fn explicit(&self, xi: &Vector3<T>) -> Vector3<T> {
-        self.nominal.m2.component_mul(&T::sig3(xi, self.e2)) * T::splat(-self.k4)
+        self.nominal.m2.component_mul(&T::sig3(xi, self.fb.q)) * T::splat(-self.fb.k)
     }
 
     /// `tau2` of (39) for the feedback term `feedback`, with the velocity `v` of `C1(v) v`.
