@@ -16,7 +16,7 @@
 use nalgebra::{Matrix3, Matrix4x3, Quaternion, UnitQuaternion, Vector3, Vector4};
 
 use crate::base::real::{Real, cross, dot, lane3, norm_squared, splat3};
-use crate::base::simd::F4;
+use crate::base::simd::{F4, F8, Lanes};
 
 /// Skew-symmetric matrix `S(a)` of Sec. III-A: `S(a) b = a x b`, `S(a) = -S(a)^T`.
 #[inline(always)]
@@ -39,9 +39,9 @@ pub fn sig(x: f64, a: f64) -> f64 {
 /// same bits as [`sig`] of each lane. Inline code for a caller already compiled for its SIMD
 /// level (a `pulp` dispatch: the sweep's lanes, the implicit law's solve).
 #[inline(always)]
-pub(crate) fn sig_lanes(x: F4, a: f64) -> F4 {
+pub(crate) fn sig_lanes<L: Lanes>(x: L, a: f64) -> L {
     let p = x.signum() * crate::base::power::pow_lanes(x.abs(), a);
-    x.select(|x| x == 0.0, F4::splat(0.0), p)
+    x.select(|x| x == 0.0, L::splat(0.0), p)
 }
 
 /// Elementwise [`sig`] of a vector: the three powers in the lanes of one `crate::base::power::pow4`
@@ -56,7 +56,7 @@ pub fn sig_v(x: &Vector3<f64>, a: f64) -> Vector3<f64> {
 }
 
 /// The fractional powers of a [`Real`]: `sig^a` for one value (`f64`) or for each lane
-/// ([`F4`]), the same bits either way ([`crate::base::power`]).
+/// ([`F4`], [`F8`]), the same bits either way ([`crate::base::power`]).
 pub trait Sig: Real {
     /// `sig^a(x) = sgn(x) |x|^a`, 0 at 0 ([`sig`]'s bits in each lane).
     fn sig(self, a: f64) -> Self;
@@ -95,31 +95,39 @@ impl Sig for f64 {
     }
 }
 
-/// Inline code for a caller compiled for its SIMD level (a `pulp` dispatch: the sweep's lanes).
-impl Sig for F4 {
-    #[inline(always)]
-    fn sig(self, a: f64) -> F4 {
-        sig_lanes(self, a)
-    }
-    #[inline(always)]
-    fn sig3(x: &Vector3<F4>, a: f64) -> Vector3<F4> {
-        Vector3::new(sig_lanes(x.x, a), sig_lanes(x.y, a), sig_lanes(x.z, a))
-    }
-    #[inline(always)]
-    fn sig_pair3(x: &Vector3<F4>, a1: f64) -> (Vector3<F4>, Vector3<F4>) {
-        let (a, b, c) = (sig_pair_lanes(x.x, a1), sig_pair_lanes(x.y, a1), sig_pair_lanes(x.z, a1));
-        (Vector3::new(a.0, b.0, c.0), Vector3::new(a.1, b.1, c.1))
-    }
+/// Inline code for a caller compiled for its SIMD level (a `pulp` dispatch: the sweep's lanes),
+/// the same for every lane type.
+macro_rules! sig_in_lanes {
+    ($l:ty) => {
+        impl Sig for $l {
+            #[inline(always)]
+            fn sig(self, a: f64) -> $l {
+                sig_lanes(self, a)
+            }
+            #[inline(always)]
+            fn sig3(x: &Vector3<$l>, a: f64) -> Vector3<$l> {
+                Vector3::new(sig_lanes(x.x, a), sig_lanes(x.y, a), sig_lanes(x.z, a))
+            }
+            #[inline(always)]
+            fn sig_pair3(x: &Vector3<$l>, a1: f64) -> (Vector3<$l>, Vector3<$l>) {
+                let (a, b, c) = (sig_pair_lanes(x.x, a1), sig_pair_lanes(x.y, a1), sig_pair_lanes(x.z, a1));
+                (Vector3::new(a.0, b.0, c.0), Vector3::new(a.1, b.1, c.1))
+            }
+        }
+    };
 }
+
+sig_in_lanes!(F4);
+sig_in_lanes!(F8);
 
 /// [`Sig::sig_pair3`] of one component in lanes (a function, not a closure: always inlined into
 /// the caller's SIMD level).
 #[inline(always)]
-fn sig_pair_lanes(c: F4, a1: f64) -> (F4, F4) {
+fn sig_pair_lanes<L: Lanes>(c: L, a1: f64) -> (L, L) {
     let a = c.abs();
     let p = crate::base::power::pow_lanes(a, a1);
     let (s1, s2) = (c.signum() * p, c.signum() * (p * p / a));
-    let zero = F4::splat(0.0);
+    let zero = L::splat(0.0);
     (a.select(|a| a > 0.0, s1, zero), a.select(|a| a > 0.0, s2, zero))
 }
 

@@ -1,11 +1,19 @@
-//! [`F4`]: four `f64`, one per lane, with the arithmetic of `f64` applied lane by lane.
+//! The lane types: [`F4`] (four `f64`) and [`F8`] (eight), one `f64` per lane, with the
+//! arithmetic of `f64` applied lane by lane.
 //!
 //! Every operation is the IEEE operation of each lane (`+ - * /`, `sqrt`, comparisons), so lane
 //! `i` of any computation equals the same computation on `f64` to the bit. nalgebra's generic
-//! code takes it as a scalar (`Vector3<F4>`, `Matrix3<F4>`), so a formula written once in
-//! nalgebra's terms does the same operations in the same order for one run or four. The
-//! compiler turns the lane loops into SIMD instructions (two SSE2 instructions per operation on
-//! the baseline x86-64 target, one with AVX).
+//! code takes them as scalars (`Vector3<F4>`, `Matrix3<F8>`), so a formula written once in
+//! nalgebra's terms does the same operations in the same order for one run, four or eight. The
+//! compiler turns the lane loops into SIMD instructions: for [`F4`] two SSE2 instructions per
+//! operation on the baseline x86-64 target, one with AVX2; for [`F8`] one with AVX-512 (the
+//! sweep's lanes use it only where the CPU has AVX-512: [`width`]; elsewhere it is still correct,
+//! four SSE2 instructions per operation, which the unit tests use).
+//!
+//! Both types are written by one macro over their lane indices (each operation an array built in
+//! one expression, lane by lane): a const-generic lane type (`Lanes<const N>`) was tried and made
+//! the crate's release build 3.5 times longer before any eight-lane code was compiled
+//! (`CHANGELOG.md`, 2026-12-22).
 
 use std::fmt;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -13,238 +21,344 @@ use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssi
 use crate::base::real::Real;
 
 /// The CPU's SIMD level, detected once (`pulp`): code run through its `dispatch` is compiled
-/// for that level (AVX2 and FMA where the CPU has them), with the same bits at every level.
+/// for that level (AVX2 and FMA where the CPU has them, AVX-512 where it has that), with the
+/// same bits at every level.
 pub(crate) fn arch() -> pulp::Arch {
     static ARCH: std::sync::OnceLock<pulp::Arch> = std::sync::OnceLock::new();
     *ARCH.get_or_init(pulp::Arch::new)
 }
 
-/// The number of lanes.
+/// The number of lanes of [`F4`].
 pub const LANES: usize = 4;
 
-/// Four `f64` lanes.
-#[derive(Clone, Copy, PartialEq)]
-#[repr(C, align(32))]
-pub struct F4(pub [f64; LANES]);
-
-impl fmt::Debug for F4 {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_list().entries(self.0.iter()).finish()
-    }
-}
-
-impl F4 {
-    /// The same value in every lane.
-    #[inline(always)]
-    pub(crate) fn splat(x: f64) -> Self {
-        F4([x; LANES])
-    }
-
-    /// Lane `i`.
-    #[inline(always)]
-    pub fn lane(&self, i: usize) -> f64 {
-        self.0[i]
-    }
-
-    /// `f` of each lane's index.
-    #[inline(always)]
-    pub fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
-        F4([f(0), f(1), f(2), f(3)])
-    }
-
-    /// `f` of each lane (written out lane by lane: straight-line code, which the compiler
-    /// turns into SIMD instructions where `f` allows).
-    #[inline(always)]
-    pub fn map(self, f: impl Fn(f64) -> f64) -> Self {
-        let x = self.0;
-        F4([f(x[0]), f(x[1]), f(x[2]), f(x[3])])
-    }
-
-    /// `|x|`.
-    #[inline(always)]
-    pub fn abs(self) -> Self {
-        self.map(f64::abs)
-    }
-
-    /// `sqrt(x)`.
-    #[inline(always)]
-    pub fn sqrt(self) -> Self {
-        self.map(f64::sqrt)
-    }
-
-    /// `f64::signum` of each lane (`+-1`, NaN for NaN).
-    #[inline(always)]
-    pub fn signum(self) -> Self {
-        self.map(f64::signum)
-    }
-
-    /// Per lane: `yes` where `mask(self)`, else `no`.
-    #[inline(always)]
-    pub(crate) fn select(self, mask: impl Fn(f64) -> bool, yes: F4, no: F4) -> Self {
-        F4::from_fn(|i| if mask(self.0[i]) { yes.0[i] } else { no.0[i] })
-    }
-}
-
-macro_rules! binop {
-    ($tr:ident, $f:ident, $atr:ident, $af:ident, $op:tt) => {
-        impl $tr for F4 {
-            type Output = F4;
-            #[inline(always)]
-            fn $f(self, b: F4) -> F4 {
-                let (x, y) = (self.0, b.0);
-                F4([x[0] $op y[0], x[1] $op y[1], x[2] $op y[2], x[3] $op y[3]])
+/// The lanes a sweep's runs take together on this CPU: 8 ([`F8`]) where it has AVX-512 (pulp's
+/// `x86-v4` level: AVX-512F, BW, CD, DQ, VL), else 4 ([`F4`]); the environment variable
+/// `FTAUV_LANES=4` or `8` sets it (8 on a CPU without AVX-512 runs each batch as two of four;
+/// the command line refuses any other value: [`lanes_override`]). Read once. The
+/// width changes no bit of any run (`tests/sim/lanes.rs`).
+pub fn width() -> usize {
+    static WIDTH: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *WIDTH.get_or_init(|| match lanes_override() {
+        Ok(Some(n)) => n,
+        _ => {
+            if has_avx512() {
+                8
+            } else {
+                4
             }
         }
-        impl $atr for F4 {
+    })
+}
+
+/// The width `FTAUV_LANES` asks for: `None` where it is not set, an error naming the value
+/// where it is neither `4` nor `8`.
+pub fn lanes_override() -> Result<Option<usize>, String> {
+    match std::env::var("FTAUV_LANES") {
+        Err(std::env::VarError::NotPresent) => Ok(None),
+        Ok(v) if v == "4" => Ok(Some(4)),
+        Ok(v) if v == "8" => Ok(Some(8)),
+        Ok(v) => Err(format!("FTAUV_LANES={v:?}: the sweep's lane width must be 4 or 8 (or unset: 8 with AVX-512, else 4)")),
+        Err(std::env::VarError::NotUnicode(v)) => Err(format!("FTAUV_LANES={v:?}: the sweep's lane width must be 4 or 8")),
+    }
+}
+
+/// Whether the CPU has pulp's `x86-v4` level (AVX-512).
+pub fn has_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        pulp::x86::V4::try_new().is_some()
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// A lane type ([`F4`], [`F8`]): [`Real`] with its lanes as an array, to read and write one
+/// lane at a time (the per-lane bookkeeping of a solve, a lane that failed).
+pub trait Lanes: Real + std::ops::Index<usize, Output = f64> + std::ops::IndexMut<usize> + Send + Sync {
+    /// The lanes as an array (`[f64; LANES]`).
+    type Array: Copy + AsRef<[f64]> + AsMut<[f64]> + std::fmt::Debug;
+    /// The array of lanes.
+    fn to_array(self) -> Self::Array;
+    /// The lanes of an array.
+    fn from_array(a: Self::Array) -> Self;
+}
+
+/// The operator `$op` of the lane type `$f` and its assignment form, lane by lane.
+macro_rules! lane_binop {
+    ($f:ident, $tr:ident, $m:ident, $atr:ident, $am:ident, $op:tt, [$($i:literal),*]) => {
+        impl $tr for $f {
+            type Output = $f;
             #[inline(always)]
-            fn $af(&mut self, b: F4) {
+            fn $m(self, b: $f) -> $f {
+                let (x, y) = (self.0, b.0);
+                $f([$(x[$i] $op y[$i]),*])
+            }
+        }
+        impl $atr for $f {
+            #[inline(always)]
+            fn $am(&mut self, b: $f) {
                 *self = *self $op b;
             }
         }
     };
 }
 
-binop!(Add, add, AddAssign, add_assign, +);
-binop!(Sub, sub, SubAssign, sub_assign, -);
-binop!(Mul, mul, MulAssign, mul_assign, *);
-binop!(Div, div, DivAssign, div_assign, /);
+/// One lane type: `$f` of `$n` `f64` lanes (aligned to `$align` bytes), its bits `$u`, its lane
+/// indices `$i` written out (straight-line code, which the compiler turns into SIMD
+/// instructions).
+macro_rules! lanes {
+    ($f:ident, $u:ident, $n:literal, $align:literal, [$($i:literal),*]) => {
+        #[doc = concat!(stringify!($n), " `f64` lanes.")]
+        #[derive(Clone, Copy, PartialEq)]
+        #[repr(C, align($align))]
+        pub struct $f(pub [f64; $n]);
 
-impl Neg for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn neg(self) -> F4 {
-        self.map(|x| -x)
-    }
-}
+        impl fmt::Debug for $f {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.debug_list().entries(self.0.iter()).finish()
+            }
+        }
 
-/// The bits of four lanes, `u64` each (for [`crate::base::power`]: wrapping arithmetic, masks,
-/// shifts).
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(32))]
-pub struct U4(pub [u64; LANES]);
-
-macro_rules! bitop {
-    ($tr:ident, $f:ident, $e:expr) => {
-        impl std::ops::$tr for U4 {
-            type Output = U4;
+        impl $f {
+            /// The same value in every lane.
             #[inline(always)]
-            fn $f(self, b: U4) -> U4 {
+            pub(crate) fn splat(x: f64) -> Self {
+                $f([x; $n])
+            }
+
+            /// Lane `i`.
+            #[inline(always)]
+            pub fn lane(&self, i: usize) -> f64 {
+                self.0[i]
+            }
+
+            /// `f` of each lane's index.
+            #[inline(always)]
+            pub fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+                $f([$(f($i)),*])
+            }
+
+            /// `f` of each lane (written out lane by lane: straight-line code, which the
+            /// compiler turns into SIMD instructions where `f` allows).
+            #[inline(always)]
+            pub fn map(self, f: impl Fn(f64) -> f64) -> Self {
+                let x = self.0;
+                $f([$(f(x[$i])),*])
+            }
+
+            /// `|x|`.
+            #[inline(always)]
+            pub fn abs(self) -> Self {
+                self.map(f64::abs)
+            }
+
+            /// `sqrt(x)`.
+            #[inline(always)]
+            pub fn sqrt(self) -> Self {
+                self.map(f64::sqrt)
+            }
+
+            /// `f64::signum` of each lane (`+-1`, NaN for NaN).
+            #[inline(always)]
+            pub fn signum(self) -> Self {
+                self.map(f64::signum)
+            }
+
+            /// Per lane: `yes` where `mask(self)`, else `no`.
+            #[inline(always)]
+            pub(crate) fn select(self, mask: impl Fn(f64) -> bool, yes: $f, no: $f) -> Self {
+                $f::from_fn(|i| if mask(self.0[i]) { yes.0[i] } else { no.0[i] })
+            }
+        }
+
+        impl std::ops::Index<usize> for $f {
+            type Output = f64;
+            #[inline(always)]
+            fn index(&self, i: usize) -> &f64 {
+                &self.0[i]
+            }
+        }
+
+        impl std::ops::IndexMut<usize> for $f {
+            #[inline(always)]
+            fn index_mut(&mut self, i: usize) -> &mut f64 {
+                &mut self.0[i]
+            }
+        }
+
+        impl Lanes for $f {
+            type Array = [f64; $n];
+            #[inline(always)]
+            fn to_array(self) -> [f64; $n] {
+                self.0
+            }
+            #[inline(always)]
+            fn from_array(a: [f64; $n]) -> Self {
+                $f(a)
+            }
+        }
+
+        lane_binop!($f, Add, add, AddAssign, add_assign, +, [$($i),*]);
+        lane_binop!($f, Sub, sub, SubAssign, sub_assign, -, [$($i),*]);
+        lane_binop!($f, Mul, mul, MulAssign, mul_assign, *, [$($i),*]);
+        lane_binop!($f, Div, div, DivAssign, div_assign, /, [$($i),*]);
+
+        impl Neg for $f {
+            type Output = $f;
+            #[inline(always)]
+            fn neg(self) -> $f {
+                self.map(|x| -x)
+            }
+        }
+
+        #[doc = concat!("The bits of ", stringify!($n), " lanes, `u64` each (for [`crate::base::power`]: wrapping arithmetic, masks, shifts).")]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[repr(C, align($align))]
+        pub struct $u(pub [u64; $n]);
+
+        impl std::ops::Add for $u {
+            type Output = $u;
+            #[inline(always)]
+            fn add(self, b: $u) -> $u {
                 let (x, y) = (self.0, b.0);
-                let f = $e;
-                U4([f(x[0], y[0]), f(x[1], y[1]), f(x[2], y[2]), f(x[3], y[3])])
+                $u([$(x[$i].wrapping_add(y[$i])),*])
+            }
+        }
+        impl std::ops::Sub for $u {
+            type Output = $u;
+            #[inline(always)]
+            fn sub(self, b: $u) -> $u {
+                let (x, y) = (self.0, b.0);
+                $u([$(x[$i].wrapping_sub(y[$i])),*])
+            }
+        }
+        impl std::ops::BitAnd for $u {
+            type Output = $u;
+            #[inline(always)]
+            fn bitand(self, b: $u) -> $u {
+                let (x, y) = (self.0, b.0);
+                $u([$(x[$i] & y[$i]),*])
+            }
+        }
+        impl std::ops::BitOr for $u {
+            type Output = $u;
+            #[inline(always)]
+            fn bitor(self, b: $u) -> $u {
+                let (x, y) = (self.0, b.0);
+                $u([$(x[$i] | y[$i]),*])
+            }
+        }
+
+        impl std::ops::Shr<u32> for $u {
+            type Output = $u;
+            #[inline(always)]
+            fn shr(self, k: u32) -> $u {
+                let x = self.0;
+                $u([$(x[$i] >> k),*])
+            }
+        }
+
+        impl std::ops::Shl<u32> for $u {
+            type Output = $u;
+            #[inline(always)]
+            fn shl(self, k: u32) -> $u {
+                let x = self.0;
+                $u([$(x[$i] << k),*])
+            }
+        }
+
+        impl Real for $f {
+            type Bits = $u;
+            const LANES: usize = $n;
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                $f::splat(x)
+            }
+            #[inline(always)]
+            fn splat_bits(b: u64) -> $u {
+                $u([b; $n])
+            }
+            #[inline(always)]
+            fn to_bits(self) -> $u {
+                let x = self.0;
+                $u([$(x[$i].to_bits()),*])
+            }
+            #[inline(always)]
+            fn from_bits(b: $u) -> Self {
+                let x = b.0;
+                $f([$(f64::from_bits(x[$i])),*])
+            }
+            #[inline(always)]
+            fn lane(self, i: usize) -> f64 {
+                self.0[i]
+            }
+            #[inline(always)]
+            fn from_lanes(f: impl FnMut(usize) -> f64) -> Self {
+                $f::from_fn(f)
+            }
+            #[inline(always)]
+            fn mul_add(self, b: $f, c: $f) -> $f {
+                $f::from_fn(|i| self.0[i].mul_add(b.0[i], c.0[i]))
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                $f::abs(self)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                $f::sqrt(self)
+            }
+            #[inline(always)]
+            fn signum(self) -> Self {
+                $f::signum(self)
+            }
+            #[inline(always)]
+            fn max(self, b: $f) -> $f {
+                $f::from_fn(|i| self.0[i].max(b.0[i]))
+            }
+            #[inline(always)]
+            fn select(self, mask: impl Fn(f64) -> bool, yes: $f, no: $f) -> $f {
+                $f::select(self, mask, yes, no)
+            }
+            #[inline(always)]
+            fn select_lt(a: $f, b: $f, yes: $f, no: $f) -> $f {
+                $f::from_fn(|i| if a.0[i] < b.0[i] { yes.0[i] } else { no.0[i] })
+            }
+            #[inline(always)]
+            fn gather(table: &[f64], i: $u) -> $f {
+                $f::from_fn(|k| table[(i.0[k] as usize).min(table.len() - 1)])
+            }
+            #[inline(always)]
+            fn select_lt_bits(a: $f, b: $f, yes: $u, no: $u) -> $u {
+                let f = |i: usize| if a.0[i] < b.0[i] { yes.0[i] } else { no.0[i] };
+                $u([$(f($i)),*])
+            }
+        }
+
+        impl num_traits::Zero for $f {
+            #[inline(always)]
+            fn zero() -> Self {
+                $f::splat(0.0)
+            }
+
+            fn is_zero(&self) -> bool {
+                self.0.iter().all(|x| *x == 0.0)
+            }
+        }
+
+        impl num_traits::One for $f {
+            #[inline(always)]
+            fn one() -> Self {
+                $f::splat(1.0)
             }
         }
     };
 }
 
-bitop!(Add, add, |a: u64, b: u64| a.wrapping_add(b));
-bitop!(Sub, sub, |a: u64, b: u64| a.wrapping_sub(b));
-bitop!(BitAnd, bitand, |a: u64, b: u64| a & b);
-bitop!(BitOr, bitor, |a: u64, b: u64| a | b);
-
-impl std::ops::Shr<u32> for U4 {
-    type Output = U4;
-    #[inline(always)]
-    fn shr(self, k: u32) -> U4 {
-        let x = self.0;
-        U4([x[0] >> k, x[1] >> k, x[2] >> k, x[3] >> k])
-    }
-}
-
-impl std::ops::Shl<u32> for U4 {
-    type Output = U4;
-    #[inline(always)]
-    fn shl(self, k: u32) -> U4 {
-        let x = self.0;
-        U4([x[0] << k, x[1] << k, x[2] << k, x[3] << k])
-    }
-}
-
-impl Real for F4 {
-    type Bits = U4;
-    const LANES: usize = LANES;
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        F4::splat(x)
-    }
-    #[inline(always)]
-    fn splat_bits(b: u64) -> U4 {
-        U4([b; LANES])
-    }
-    #[inline(always)]
-    fn to_bits(self) -> U4 {
-        let x = self.0;
-        U4([x[0].to_bits(), x[1].to_bits(), x[2].to_bits(), x[3].to_bits()])
-    }
-    #[inline(always)]
-    fn from_bits(b: U4) -> Self {
-        let x = b.0;
-        F4([f64::from_bits(x[0]), f64::from_bits(x[1]), f64::from_bits(x[2]), f64::from_bits(x[3])])
-    }
-    #[inline(always)]
-    fn lane(self, i: usize) -> f64 {
-        self.0[i]
-    }
-    #[inline(always)]
-    fn from_lanes(f: impl FnMut(usize) -> f64) -> Self {
-        F4::from_fn(f)
-    }
-    #[inline(always)]
-    fn mul_add(self, b: F4, c: F4) -> F4 {
-        F4::from_fn(|i| self.0[i].mul_add(b.0[i], c.0[i]))
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        F4::abs(self)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        F4::sqrt(self)
-    }
-    #[inline(always)]
-    fn signum(self) -> Self {
-        F4::signum(self)
-    }
-    #[inline(always)]
-    fn max(self, b: F4) -> F4 {
-        F4::from_fn(|i| self.0[i].max(b.0[i]))
-    }
-    #[inline(always)]
-    fn select(self, mask: impl Fn(f64) -> bool, yes: F4, no: F4) -> F4 {
-        F4::select(self, mask, yes, no)
-    }
-    #[inline(always)]
-    fn select_lt(a: F4, b: F4, yes: F4, no: F4) -> F4 {
-        F4::from_fn(|i| if a.0[i] < b.0[i] { yes.0[i] } else { no.0[i] })
-    }
-    #[inline(always)]
-    fn gather(table: &[f64], i: U4) -> F4 {
-        F4::from_fn(|k| table[(i.0[k] as usize).min(table.len() - 1)])
-    }
-    #[inline(always)]
-    fn select_lt_bits(a: F4, b: F4, yes: U4, no: U4) -> U4 {
-        let f = |i: usize| if a.0[i] < b.0[i] { yes.0[i] } else { no.0[i] };
-        U4([f(0), f(1), f(2), f(3)])
-    }
-}
-
-impl num_traits::Zero for F4 {
-    #[inline(always)]
-    fn zero() -> Self {
-        F4::splat(0.0)
-    }
-
-    fn is_zero(&self) -> bool {
-        self.0.iter().all(|x| *x == 0.0)
-    }
-}
-
-impl num_traits::One for F4 {
-    #[inline(always)]
-    fn one() -> Self {
-        F4::splat(1.0)
-    }
-}
+lanes!(F4, U4, 4, 32, [0, 1, 2, 3]);
+lanes!(F8, U8, 8, 64, [0, 1, 2, 3, 4, 5, 6, 7]);
 
 #[cfg(test)]
 mod tests {
