@@ -40,7 +40,7 @@ use crate::base::math::{Sig, sig_lanes};
 #[cfg(test)]
 use crate::base::math::sig;
 use crate::base::power::pow_lanes;
-use crate::base::simd::{F4, LANES, arch};
+use crate::base::simd::{F4, F8, Lanes, arch};
 
 /// How a sampled controller computes its finite-time feedback.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -131,7 +131,7 @@ impl Feedback {
     /// only where a step leaves the bracket of the signs seen or after four iterations; a lane
     /// takes it only where it needs it. The root is the same to the tolerance from any
     /// start (tested); its last bits depend on where Newton started.
-    pub(crate) fn implicit_rates(&self, x: F4, y: F4, m: F4, h: f64, start: Option<F4>) -> (F4, F4) {
+    pub(crate) fn implicit_rates<L: Lanes>(&self, x: L, y: L, m: L, h: f64, start: Option<L>) -> (L, L) {
         arch().dispatch(Implicit { fb: *self, x, y, m, h, start })
     }
 
@@ -152,8 +152,8 @@ impl Feedback {
 }
 
 /// The backward-Euler solves of a law's three axes, for one run (`f64`: the three axes in the
-/// lanes of one solve) or for one run per lane (`F4`: one solve per axis, four runs in its
-/// lanes), each lane with its own warm start; the same bits either way (each lane of a solve is
+/// lanes of one solve) or for one run per lane (`F4`, `F8`: one solve per axis, four or eight
+/// runs in its lanes), each lane with its own warm start; the same bits either way (each lane of a solve is
 /// what it would be alone).
 pub trait Solve3: Sig {
     /// The earlier samples' roots of the three axes ([`WarmStart`]).
@@ -170,17 +170,25 @@ impl Solve3 for f64 {
     }
 }
 
-impl Solve3 for F4 {
-    type Warm = [WarmStart; 3];
-    #[inline]
-    fn implicit_rate_v(fb: &Feedback, x: &Vector3<F4>, y: &Vector3<F4>, m: F4, h: f64, warm: &mut [WarmStart; 3]) -> Vector3<F4> {
-        Vector3::from_fn(|i, _| {
-            let (rate, root) = fb.implicit_rates(x[i], y[i], m, h, warm[i].start());
-            warm[i].push(root);
-            rate
-        })
-    }
+/// One solve per axis, the runs in its lanes (the same for every lane type).
+macro_rules! solve_in_lanes {
+    ($l:ty) => {
+        impl Solve3 for $l {
+            type Warm = [WarmStart<$l>; 3];
+            #[inline]
+            fn implicit_rate_v(fb: &Feedback, x: &Vector3<$l>, y: &Vector3<$l>, m: $l, h: f64, warm: &mut [WarmStart<$l>; 3]) -> Vector3<$l> {
+                Vector3::from_fn(|i, _| {
+                    let (rate, root) = fb.implicit_rates(x[i], y[i], m, h, warm[i].start());
+                    warm[i].push(root);
+                    rate
+                })
+            }
+        }
+    };
 }
+
+solve_in_lanes!(F4);
+solve_in_lanes!(F8);
 
 /// Where a sampled finite-time law's next backward-Euler solves start: the roots `w = x - x+` of
 /// its three axes at the last three samples, extrapolated to this one by the parabola through
@@ -203,19 +211,28 @@ impl Solve3 for F4 {
 /// no extrapolation helps. Where it starts changes only the root's last bits (tested). A law
 /// keeps one per solve, and starts again without one at
 /// [`crate::gnc::control::Controller::init`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct WarmStart {
+///
+/// `L` is the lanes of one solve: the three axes of one run ([`F4`]), or one axis of four or
+/// eight runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WarmStart<L = F4> {
     /// The roots of the last three samples, the latest first.
-    roots: [Option<F4>; 3],
+    roots: [Option<L>; 3],
 }
 
-impl WarmStart {
+impl<L> Default for WarmStart<L> {
+    fn default() -> Self {
+        WarmStart { roots: [None, None, None] }
+    }
+}
+
+impl<L: Lanes> WarmStart<L> {
     /// The start of this sample's solve (in a lane where it is not finite, the solve starts
     /// cold).
     #[inline]
-    fn start(&self) -> Option<F4> {
+    fn start(&self) -> Option<L> {
         match self.roots {
-            [Some(w1), Some(w2), Some(w3)] => Some(F4::splat(3.0) * (w1 - w2) + w3),
+            [Some(w1), Some(w2), Some(w3)] => Some(L::splat(3.0) * (w1 - w2) + w3),
             [Some(w1), Some(w2), None] => Some(w1 + w1 - w2),
             [w1, ..] => w1,
         }
@@ -223,30 +240,31 @@ impl WarmStart {
 
     /// This sample's roots.
     #[inline]
-    fn push(&mut self, w: F4) {
+    fn push(&mut self, w: L) {
         self.roots = [Some(w), self.roots[0], self.roots[1]];
     }
 }
 
 /// One call of [`Feedback::implicit_rates`], as pulp's unit of dispatch: compiled for the CPU's
 /// SIMD level, with the powers inline.
-struct Implicit {
+struct Implicit<L> {
     fb: Feedback,
-    x: F4,
-    y: F4,
-    m: F4,
+    x: L,
+    y: L,
+    m: L,
     h: f64,
-    start: Option<F4>,
+    start: Option<L>,
 }
 
-impl pulp::WithSimd for Implicit {
+impl<L: Lanes> pulp::WithSimd for Implicit<L> {
     /// The rates and the roots `w`.
-    type Output = (F4, F4);
+    type Output = (L, L);
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> (F4, F4) {
+    fn with_simd<S: pulp::Simd>(self, _: S) -> (L, L) {
         let Implicit { fb: Feedback { k, q, inv_p, c, bound: [mp, mq, gp, gq] }, x, y, m, h, start } = self;
-        let sp = F4::splat;
+        let sp = L::splat;
+        let lanes = 0..L::LANES;
         // Solved for w = x - x+ = h k sig^q(arg(x+)) rather than x+: with arg(b) =
         // sig^(1/p)(b) + c (y + h m b), the root is the zero of
         //   G(w) = arg(x - w) - sig^(1/q)(w / (h k)),
@@ -270,8 +288,8 @@ impl pulp::WithSimd for Implicit {
         // one power per term (|a|^(r-1) = |a|^r / |a|; a power of 0 is taken as 0), and the
         // Newton step from w (NaN where G' is not negative): every lane's divisions and powers
         // computed, then the lanes' values chosen without a branch
-        let positive = |v: F4, t: F4| v.select(|a| a > 0.0, t, sp(0.0));
-        let newton_step = |w: F4| {
+        let positive = |v: L, t: L| v.select(|a| a > 0.0, t, sp(0.0));
+        let newton_step = |w: L| {
             let d = x - w;
             let (a, b) = (d.abs(), (w / sp(hk)).abs());
             let pa = positive(a, pow_lanes(a, inv_p));
@@ -283,7 +301,7 @@ impl pulp::WithSimd for Implicit {
             let step = w - g / slope;
             // the step's error per s^2 (M / (2 mu)), and how far the step may go for it to hold
             let per_s2 = sp(0.5) * (sp(mp) * da / a + sp(mq) * db / b) / (sp(c * h) * m + sp(gp) * da + sp(gq) * db);
-            let reach = sp(0.25) * F4::from_fn(|i| a.0[i].min(w.0[i].abs()));
+            let reach = sp(0.25) * L::from_lanes(|i| a[i].min(w[i].abs()));
             (g, slope.select(|s| s < 0.0, step, sp(f64::NAN)), per_s2, reach)
         };
         // The root x+ lies between x and the zero b0 of arg, and |b0| <= (c |y|)^p (the term
@@ -295,81 +313,83 @@ impl pulp::WithSimd for Implicit {
         // power for all lanes, once). Where the two brackets' intersection is empty (rounding
         // of G's sign at the a-priori ends), the bisection's test below ends the solve.
         let (mut lo, mut hi) = (sp(f64::NEG_INFINITY), sp(f64::INFINITY));
-        let mut apriori: Option<(F4, F4)> = None;
-        let mut bounded = [false; LANES];
-        let mut bound = |i: usize, lo: &mut F4, hi: &mut F4| {
+        let mut apriori: Option<(L, L)> = None;
+        let mut bounded: u32 = 0;
+        let mut bound = |i: usize, lo: &mut L, hi: &mut L| {
             let (alo, ahi) = *apriori.get_or_insert_with(|| {
                 let big_b = pow_lanes(sp(c) * y.abs(), 1.0 / inv_p);
-                (F4::from_fn(|i| x.0[i] - x.0[i].max(big_b.0[i])), F4::from_fn(|i| x.0[i] - x.0[i].min(-big_b.0[i])))
+                (L::from_lanes(|i| x[i] - x[i].max(big_b[i])), L::from_lanes(|i| x[i] - x[i].min(-big_b[i])))
             });
-            if !bounded[i] {
-                bounded[i] = true;
-                lo.0[i] = lo.0[i].max(alo.0[i]);
-                hi.0[i] = hi.0[i].min(ahi.0[i]);
+            if bounded >> i & 1 == 0 {
+                bounded |= 1 << i;
+                lo[i] = lo[i].max(alo[i]);
+                hi[i] = hi[i].min(ahi[i]);
             }
         };
         // start from the warm start where it is finite, or from the explicit step
         // (the root when h is small) where it is inside the bracket
-        let warm: [bool; LANES] = start.map_or([false; LANES], |w0| w0.0.map(f64::is_finite));
+        // the lanes with a finite start, a bit each
+        let warm = start.map_or(0, |w0| crate::base::real::mask(w0, f64::is_finite));
         let mut w = start.unwrap_or(sp(0.0));
-        if warm.iter().any(|ok| !ok) {
+        if warm != (1 << L::LANES) - 1 {
             let e = sp(hk) * sig_lanes(sig_lanes(x, inv_p) + sp(c) * y, q);
-            for i in (0..LANES).filter(|&i| !warm[i]) {
+            for i in lanes.clone().filter(|&i| warm >> i & 1 == 0) {
                 bound(i, &mut lo, &mut hi);
-                w.0[i] = if e.0[i] > lo.0[i] && e.0[i] < hi.0[i] { e.0[i] } else { 0.5 * (lo.0[i] + hi.0[i]) };
+                w[i] = if e[i] > lo[i] && e[i] < hi[i] { e[i] } else { 0.5 * (lo[i] + hi[i]) };
             }
         }
-        let mut done = [false; LANES];
+        // which lanes have stopped, a bit each (the bits past L's lanes set from the start)
+        let mut done: u32 = !((1u32 << L::LANES) - 1);
         for it in 0..100 {
             // a warm start far from the root (after a jump of the reference, say) can take many
             // Newton steps on these powers: past four, the a-priori bracket, and its middle for a
             // lane outside it
             if it == 4 {
-                for i in (0..LANES).filter(|&i| !done[i]) {
+                for i in lanes.clone().filter(|&i| done >> i & 1 == 0) {
                     bound(i, &mut lo, &mut hi);
-                    if !(w.0[i] > lo.0[i] && w.0[i] < hi.0[i]) {
-                        w.0[i] = 0.5 * (lo.0[i] + hi.0[i]);
+                    if !(w[i] > lo[i] && w[i] < hi[i]) {
+                        w[i] = 0.5 * (lo[i] + hi[i]);
                     }
                 }
             }
             let (g, newton, per_s2, reach) = newton_step(w);
-            for i in 0..LANES {
-                if done[i] {
+            for i in lanes.clone() {
+                if done >> i & 1 == 1 {
                     continue;
                 }
-                let (wi, gw, newton) = (w.0[i], g.0[i], newton.0[i]);
+                let (wi, gw, newton) = (w[i], g[i], newton[i]);
                 if gw == 0.0 {
-                    done[i] = true;
+                    done |= 1 << i;
                     continue;
                 }
                 if gw > 0.0 {
-                    lo.0[i] = wi;
+                    lo[i] = wi;
                 } else {
-                    hi.0[i] = wi;
+                    hi[i] = wi;
                 }
                 // converged: a Newton step below 1e-13 max(|w|, |x|), the accuracy x+ = x - w can
                 // have (G is evaluated to rounding of its terms, which may be much larger than G
                 // near the root; such a step may also land on the bracket's end w itself)
-                let (step, tol) = ((newton - wi).abs(), 1e-13 * wi.abs().max(x.0[i].abs()));
+                let (step, tol) = ((newton - wi).abs(), 1e-13 * wi.abs().max(x[i].abs()));
                 if step <= tol {
-                    done[i] = true;
+                    done |= 1 << i;
                     continue;
                 }
-                let inside = newton > lo.0[i] && newton < hi.0[i];
-                if !inside && !(lo.0[i].is_finite() && hi.0[i].is_finite()) {
+                let inside = newton > lo[i] && newton < hi[i];
+                if !inside && !(lo[i].is_finite() && hi[i].is_finite()) {
                     bound(i, &mut lo, &mut hi);
                 }
-                w.0[i] = if inside { newton } else { 0.5 * (lo.0[i] + hi.0[i]) };
+                w[i] = if inside { newton } else { 0.5 * (lo[i] + hi[i]) };
                 // the Newton step's error bounded by a tenth of the tolerance: it is the root
-                if inside && step <= reach.0[i] && per_s2.0[i] * step * step <= 0.1 * tol {
-                    done[i] = true;
+                if inside && step <= reach[i] && per_s2[i] * step * step <= 0.1 * tol {
+                    done |= 1 << i;
                     continue;
                 }
-                if hi.0[i] - lo.0[i] <= 4.0 * f64::EPSILON * wi.abs().max(f64::MIN_POSITIVE) {
-                    done[i] = true;
+                if hi[i] - lo[i] <= 4.0 * f64::EPSILON * wi.abs().max(f64::MIN_POSITIVE) {
+                    done |= 1 << i;
                 }
             }
-            if done.iter().all(|d| *d) {
+            if done == u32::MAX {
                 break;
             }
         }
@@ -380,6 +400,7 @@ impl pulp::WithSimd for Implicit {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::base::simd::LANES;
 
     const P: f64 = 15.0 / 17.0;
 
@@ -447,12 +468,11 @@ mod tests {
         }
     }
 
-    /// Warm-started, each lane also gives what it gives alone from its own start and with its
-    /// own `m` (four runs' axis in the lanes of one solve, as in a sweep's lanes), whatever the
-    /// other lanes' starts: finite or not, next to the root or far, a lane needing the a-priori
-    /// bracket beside ones that do not.
-    #[test]
-    fn each_lane_is_the_axis_alone_from_its_own_start() {
+    /// Warm-started or cold, each lane also gives what it gives alone from its own start and with
+    /// its own `m` (one axis of a sweep's runs in the lanes of one solve), whatever the other
+    /// lanes' starts: finite or not, next to the root or far, a lane needing the a-priori bracket
+    /// beside ones that do not; in four lanes and in eight (`F8`, a sweep's width on AVX-512).
+    fn each_lane_is_the_axis_alone_in<L: Lanes + std::fmt::Debug>(strides: [usize; 4]) {
         let fb = law(240.0, 10.4);
         let xs = [0.0, 1e-9, -0.3, 5.0, 1e-300, 2.0, -1e-7, 1e6];
         let ys = [0.0, -1e-7, 2.0, -5.0, 0.0, 1e-3, 0.4, -3.0];
@@ -460,17 +480,30 @@ mod tests {
         let starts = [f64::NAN, 0.0, 1e6, -1e-3, 2e-9, -5.0, 0.3, f64::INFINITY];
         for &h in &[1e-3, 1e-2, 0.1] {
             for k in 0..8 {
-                let pick = |v: &[f64; 8], o: usize| F4::from_fn(|i| v[(k + o * i) % 8]);
-                let (x, y, m, start) = (pick(&xs, 3), pick(&ys, 3), pick(&ms, 5), pick(&starts, 1));
-                let (rates, roots) = fb.implicit_rates(x, y, m, h, Some(start));
-                for i in 0..LANES {
-                    let one = |v: F4| F4::splat(v.0[i]);
-                    let (rate, root) = fb.implicit_rates(one(x), one(y), one(m), h, Some(one(start)));
-                    assert_eq!(rates.0[i].to_bits(), rate.0[0].to_bits(), "lane {i}: x {} y {} m {} from {}", x.0[i], y.0[i], m.0[i], start.0[i]);
-                    assert_eq!(roots.0[i].to_bits(), root.0[0].to_bits());
+                let pick = |v: &[f64; 8], o: usize| L::from_lanes(|i| v[(k + o * i) % 8]);
+                let [sx, sy, sm, ss] = strides;
+                let (x, y, m, start) = (pick(&xs, sx), pick(&ys, sy), pick(&ms, sm), pick(&starts, ss));
+                for warm in [None, Some(start)] {
+                    let (rates, roots) = fb.implicit_rates(x, y, m, h, warm);
+                    for i in 0..L::LANES {
+                        let one = |v: L| F4::splat(v[i]);
+                        let (rate, root) = fb.implicit_rates(one(x), one(y), one(m), h, warm.map(one));
+                        assert_eq!(rates[i].to_bits(), rate.0[0].to_bits(), "lane {i}: x {} y {} m {} from {warm:?}", x[i], y[i], m[i]);
+                        assert_eq!(roots[i].to_bits(), root.0[0].to_bits());
+                    }
                 }
             }
         }
+    }
+
+    #[test]
+    fn each_lane_is_the_axis_alone_from_its_own_start() {
+        each_lane_is_the_axis_alone_in::<F4>([3, 3, 5, 1]);
+    }
+
+    #[test]
+    fn each_of_eight_lanes_is_the_axis_alone() {
+        each_lane_is_the_axis_alone_in::<F8>([3, 5, 1, 7]);
     }
 
     /// `b` solves the backward-Euler equation of `(x, y, m, h)` to `1e-12 max(|b|, |x - b|)`:
