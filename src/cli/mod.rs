@@ -142,6 +142,11 @@ pub fn main() -> ExitCode {
     if std::env::var_os("FTAUV_PARSE_ONLY").is_some() {
         return ExitCode::SUCCESS;
     }
+    // FTAUV_LANES: the sweep's lane width, 4 or 8 (a bad value is refused, not ignored)
+    if let Err(e) = ftauv::base::simd::lanes_override() {
+        ftauv::errln!("error: {e}");
+        return ExitCode::from(2);
+    }
     if let Err(e) = ftauv::io::output::signals::install() {
         ftauv::errln!("warning: cannot handle interrupts ({e}): an interrupted run leaves temporary files");
     }

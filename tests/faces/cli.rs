@@ -147,6 +147,22 @@ fn bad_arguments_exit_2_with_a_message() {
     }
 }
 
+/// `FTAUV_LANES` (the sweep's lane width) takes 4 or 8; anything else is refused before anything
+/// runs, not ignored.
+#[test]
+fn a_bad_lane_width_exits_2_with_a_message() {
+    for bad in ["16", "four", ""] {
+        let o = Command::new(env!("CARGO_BIN_EXE_ftauv")).args(["schemes"]).env("FTAUV_LANES", bad).output().unwrap();
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(2), "FTAUV_LANES={bad:?}: {err}");
+        assert!(err.contains("FTAUV_LANES") && err.contains("4 or 8"), "{err}");
+    }
+    for good in ["4", "8"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_ftauv")).args(["schemes"]).env("FTAUV_LANES", good).output().unwrap();
+        assert!(o.status.success(), "FTAUV_LANES={good}: {}", text(&o).1);
+    }
+}
+
 #[test]
 fn a_diverging_run_fails_cleanly() {
     let dir = tempfile::tempdir().unwrap();

@@ -1,6 +1,7 @@
-//! The lanes (`src/lanes`) against the single-run loop: four draws of a sweep stepped together
-//! give each draw's metrics to the bit, whatever shares its batch; a run the lanes cannot take
-//! is left to the single-run path.
+//! The lanes (`src/sim/lanes`) against the single-run loop: four or eight draws of a sweep
+//! stepped together give each draw's metrics to the bit, whatever shares its batch and at
+//! either width (four lanes, and eight: AVX-512 where the CPU has it, else the baseline's
+//! instructions); a run the lanes cannot take is left to the single-run path.
 
 use ftauv::sim::experiment::{self, RunSpec};
 use ftauv::sim::lanes::{self, closed_loop};
@@ -59,10 +60,13 @@ fn check_equal_of(sw: &Sweep, draws: &[usize], k: usize) {
         assert_eq!(lanes::batch_key(s).as_ref(), Some(&key), "the draws of one sweep batch together");
     }
     let refs: Vec<&RunSpec> = specs.iter().collect();
-    let got = closed_loop::run_metrics(&refs);
-    for (k, (s, g)) in specs.iter().zip(&got).enumerate() {
-        let g = g.as_ref().unwrap_or_else(|| panic!("draw {} failed in lanes", draws[k]));
-        assert_eq!(bits(g), single(s), "draw {}: lanes and single run differ", draws[k]);
+    let want: Vec<String> = specs.iter().map(single).collect();
+    for width in [4, 8] {
+        let got: Vec<_> = refs.chunks(width).flat_map(|batch| closed_loop::run_metrics_in(width, batch)).collect();
+        for (k, g) in got.iter().enumerate() {
+            let g = g.as_ref().unwrap_or_else(|| panic!("draw {} failed in {width} lanes", draws[k]));
+            assert_eq!(bits(g), want[k], "draw {}: {width} lanes and the single run differ", draws[k]);
+        }
     }
 }
 
@@ -76,9 +80,11 @@ fn four_draws_in_lanes_equal_four_single_runs_to_the_bit() {
     check_equal(&sw, &[0, 1, 2, 3]);
     // the same draw in another batch, with other neighbours and another lane: the same bits
     check_equal(&sw, &[9, 2, 33, 17]);
-    // fewer than four
+    // fewer than four; eight, and between
     check_equal(&sw, &[5]);
     check_equal(&sw, &[6, 8, 40]);
+    check_equal(&sw, &[0, 1, 2, 3, 4, 5, 6, 7]);
+    check_equal(&sw, &[9, 2, 33, 17, 61, 0]);
     // a run longer than the 20 s tail: records before and in the tail, settle clocks that
     // start, stop and hold
     let sw = sweep_of("", "control = 1000.0\ndiscretization = \"explicit\"\nlimit_force_n = 1000.0", 30.0);
@@ -133,8 +139,10 @@ fn the_implicit_law_in_lanes_equals_the_single_runs_to_the_bit() {
     check_equal(&sw, &[0, 1, 2, 3]);
     check_equal(&sw, &[9, 2, 33, 17]);
     check_equal(&sw, &[6, 8, 40]);
+    check_equal(&sw, &[10, 11, 12, 13, 14, 15, 16, 17]);
+    check_equal(&sw, &[9, 2, 33, 17, 6]);
     let sw = sweep("", "control = 100.0\ndiscretization = \"implicit\"");
-    check_equal(&sw, &[0, 1, 2, 3]);
+    check_equal(&sw, &[0, 1, 2, 3, 4, 5, 6, 7]);
     let key = |d: &str| lanes::batch_key(&sweep("", &format!("control = 1000.0\ndiscretization = \"{d}\"")).run_spec(0, 0));
     assert_ne!(key("implicit"), key("explicit"), "the two laws do not share a batch");
 }
@@ -171,7 +179,7 @@ fn backstepping_the_cross_pairings_and_pid_in_lanes_equal_the_single_runs_to_the
         12.0,
     );
     for k in 0..4 {
-        check_equal_of(&sw, &[0, 1, 2, 3], k);
+        check_equal_of(&sw, &[0, 1, 2, 3, 4, 5, 6, 7], k);
         check_equal_of(&sw, &[9, 2, 33], k);
     }
     // the paper's limits, which the baselines saturate (the PID's integral at its clamp), at 100 Hz
@@ -196,7 +204,7 @@ fn continuous_control_in_lanes_equals_the_single_runs_to_the_bit() {
     let disturbed = "[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]";
     let sw = sweep_with(all, disturbed, "control = \"continuous\"\nlimit_force_n = 1000.0", 8.0);
     for k in 0..6 {
-        check_equal_of(&sw, &[0, 1, 2, 3], k);
+        check_equal_of(&sw, &[0, 1, 2, 3, 4, 5, 6, 7], k);
         check_equal_of(&sw, &[9, 2, 33], k);
     }
     let sw = sweep_with(r#"["ft-output", "backstepping"]"#, "", "control = \"continuous\"", 8.0);
@@ -218,9 +226,28 @@ fn a_lane_that_diverges_is_left_to_the_single_run_and_the_others_are_unchanged()
     let e = format!("{:#}", anyhow::Error::from(e));
     assert!(e.contains("diverged"), "{e}");
     let batch = [&specs[0], &specs[1], &broken, &specs[3]];
-    let got = closed_loop::run_metrics(&batch);
-    assert!(got[2].is_none(), "the diverging lane is reported as failed");
-    for k in [0, 1, 3] {
-        assert_eq!(bits(got[k].as_ref().unwrap()), single(batch[k]), "lane {k}");
+    for width in [4, 8] {
+        let got = closed_loop::run_metrics_in(width, &batch);
+        assert!(got[2].is_none(), "the diverging lane is reported as failed ({width} lanes)");
+        for k in [0, 1, 3] {
+            assert_eq!(bits(got[k].as_ref().unwrap()), single(batch[k]), "lane {k} of {width}");
+        }
     }
+    // the first lane diverges (the others go on from a copy of a later live lane's state)
+    let specs8: Vec<RunSpec> = (4..11).map(|i| sw.run_spec(i, 0)).collect();
+    let mut batch: Vec<&RunSpec> = vec![&broken];
+    batch.extend(specs8.iter());
+    let got = closed_loop::run_metrics_in(8, &batch);
+    assert!(got[0].is_none(), "the diverging lane is reported as failed");
+    for k in 1..8 {
+        assert_eq!(bits(got[k].as_ref().unwrap()), single(batch[k]), "lane {k} of 8");
+    }
+}
+
+/// The width a sweep batches by: 8 where the CPU has AVX-512, else 4.
+#[test]
+fn the_width_follows_the_cpu() {
+    let want = if std::env::var("FTAUV_LANES").is_ok() { lanes::width() } else if ftauv::base::simd::has_avx512() { 8 } else { 4 };
+    assert_eq!(lanes::width(), want);
+    assert!(lanes::width() == 4 || lanes::width() == 8);
 }

@@ -1,4 +1,5 @@
-//! The closed loops of [`crate::sim::runner`] for four runs of one scheme at once.
+//! The closed loops of [`crate::sim::runner`] for four or eight runs of one scheme at once (a
+//! lane type `L`: [`F4`], [`F8`]; the same code for both, compiled for the CPU's SIMD level).
 //!
 //! - **Sampled**: at every control instant sense -> reference -> the laws ((46), (47) with
 //!   either discretisation, (48), (49), or the PID) -> saturate -> the observer ((42) or (50))
@@ -10,16 +11,16 @@
 //!   scheme are one ODE.
 //!
 //! The plant (24)-(25) takes RK4 steps of `dt` with the disturbance at its stage times. The
-//! records go to the single run's accumulator with a lane per run (`MetricsAcc<F4>`) with what
+//! records go to the single run's accumulator with a lane per run (`MetricsAcc<L>`) with what
 //! the single-run loop hands its `crate::sim::metrics::online::OnlineMetrics` (the same record,
 //! the same desired motion), so each lane's metrics are that run's to the bit.
 
 use std::sync::Arc;
 
-use super::F4;
 use crate::base::real::splat3;
+use crate::base::simd::{F4, F8, Lanes};
+use crate::gnc::control::discrete::Solve3;
 use crate::sim::metrics::{MetricsAcc, Point};
-use super::{P4, V3, W4, X4};
 use crate::base::integrate::{OdeState, RK4, StageCombiner};
 use crate::model::plant::rk4_step;
 use crate::gnc::control::backstepping::Integrals;
@@ -36,83 +37,95 @@ use crate::gnc::reference::{Reference, Target};
 
 use crate::sim::scenario::ControlTiming;
 
+/// A 3-vector of lanes.
+type V3<L> = nalgebra::Vector3<L>;
+/// A wrench per lane.
+type W<L> = crate::base::wrench::Wrench<L>;
+/// A vehicle per lane.
+type P<L> = crate::model::vehicle::VehicleParams<L>;
+/// A plant state per lane.
+type X<L> = crate::base::state::PlantState<L>;
 /// The observer state per lane.
-type Z4 = ObserverState<F4>;
-/// The desired motion per lane.
-type Target4 = Target<F4>;
+type Z<L> = ObserverState<L>;
+
+/// What the loop asks of its lane type: lanes ([`Lanes`]) with the sampled law's solves
+/// ([`Solve3`]).
+pub(crate) trait LaneType: Lanes + Solve3 {}
+
+impl<L: Lanes + Solve3> LaneType for L {}
 
 /// An observer in every lane: (42)-(44) or (50).
-enum Observer4 {
-    Ft(FtObserver<F4>),
-    Passive(PassiveObserver<F4>),
+enum LaneObserver<L: LaneType> {
+    Ft(FtObserver<L>),
+    Passive(PassiveObserver<L>),
 }
 
-impl Observer4 {
+impl<L: LaneType> LaneObserver<L> {
     /// `(z^1_dot, z^2_dot)` for the measured `r`, `q` (`rot = R(q)`) and the applied `tau1`.
     #[inline(always)]
-    fn rate(&self, r: &V3, q: &crate::base::math::Quat<F4>, rot: &nalgebra::Matrix3<F4>, x: &Z4, tau1: &V3) -> Z4 {
+    fn rate(&self, r: &V3<L>, q: &crate::base::math::Quat<L>, rot: &nalgebra::Matrix3<L>, x: &Z<L>, tau1: &V3<L>) -> Z<L> {
         match self {
-            Observer4::Ft(o) => o.rate_with(r, q, rot, x, tau1),
-            Observer4::Passive(o) => o.rate_with(r, q, rot, x, tau1),
+            LaneObserver::Ft(o) => o.rate_with(r, q, rot, x, tau1),
+            LaneObserver::Passive(o) => o.rate_with(r, q, rot, x, tau1),
         }
     }
 
     /// The body-frame injection `M1^-1 R^T` of its `z^2_dot` (what backstepping differentiates).
     #[inline(always)]
-    fn injection(&self, r: &V3, rot: &nalgebra::Matrix3<F4>, x: &Z4) -> V3 {
+    fn injection(&self, r: &V3<L>, rot: &nalgebra::Matrix3<L>, x: &Z<L>) -> V3<L> {
         match self {
-            Observer4::Ft(o) => o.injection_with(r, rot, x),
-            Observer4::Passive(o) => o.injection_with(r, rot, x),
+            LaneObserver::Ft(o) => o.injection_with(r, rot, x),
+            LaneObserver::Passive(o) => o.injection_with(r, rot, x),
         }
     }
 }
 
 /// Laws in every lane: the finite-time (35)/(46), (39)/(47), or backstepping (48), (49).
-enum Laws4 {
-    Ft(FtLaws<F4>),
-    Backstepping(Backstepping<F4>),
-    Pid(Pid<F4>),
+enum LaneLaws<L: LaneType> {
+    Ft(FtLaws<L>),
+    Backstepping(Backstepping<L>),
+    Pid(Pid<L>),
 }
 
 /// The scheme in every lane, the single run's own parts: the laws, the observer (none: the
 /// measured `r`, `v`, as `ft-state`) and the limits.
-struct Scheme4 {
-    laws: Laws4,
-    observer: Option<Observer4>,
+struct LaneScheme<L: LaneType> {
+    laws: LaneLaws<L>,
+    observer: Option<LaneObserver<L>>,
     saturation: Saturation,
-    m1: V3,
+    m1: V3<L>,
 }
 
 /// The scheme `name` in every lane, from the scenario's gains tables as the registry builds it
 /// (`crate::sim::builtins`); `None` for a scheme the lanes do not run.
-fn scheme_of(name: &SchemeName, sc: &crate::sim::scenario::Scenario, nominal: &crate::model::vehicle::VehicleParams) -> Option<Scheme4> {
+fn scheme_of<L: LaneType>(name: &SchemeName, sc: &crate::sim::scenario::Scenario, nominal: &crate::model::vehicle::VehicleParams) -> Option<LaneScheme<L>> {
     let (g, bs) = (&sc.scheme.finite_time, &sc.scheme.backstepping);
-    let ft_observer = || Observer4::Ft(FtObserver::in_lanes(&FtObserver::new(g.l1, g.l2, g.alpha1.value(), nominal)));
-    let passive = || Observer4::Passive(PassiveObserver::in_lanes(&PassiveObserver::new(bs.k3, bs.k4, nominal)));
-    let ft_laws = || Laws4::Ft(FtLaws::in_lanes(&FtLaws::new(g, nominal)));
-    let backstepping = || Laws4::Backstepping(Backstepping::in_lanes(&Backstepping::new(bs, nominal)));
+    let ft_observer = || LaneObserver::Ft(FtObserver::in_lanes(&FtObserver::new(g.l1, g.l2, g.alpha1.value(), nominal)));
+    let passive = || LaneObserver::Passive(PassiveObserver::in_lanes(&PassiveObserver::new(bs.k3, bs.k4, nominal)));
+    let ft_laws = || LaneLaws::Ft(FtLaws::in_lanes(&FtLaws::new(g, nominal)));
+    let backstepping = || LaneLaws::Backstepping(Backstepping::in_lanes(&Backstepping::new(bs, nominal)));
     let (laws, observer) = match name.name() {
         builtin::FT_OUTPUT => (ft_laws(), Some(ft_observer())),
         builtin::FT_STATE => (ft_laws(), None),
         builtin::BACKSTEPPING => (backstepping(), Some(passive())),
         builtin::FT_OBSERVER_BACKSTEPPING => (backstepping(), Some(ft_observer())),
         builtin::PASSIVE_OBSERVER_FT => (ft_laws(), Some(passive())),
-        builtin::PID => (Laws4::Pid(Pid::in_lanes(&Pid::new(sc.scheme.pid, nominal))), None),
+        builtin::PID => (LaneLaws::Pid(Pid::in_lanes(&Pid::new(sc.scheme.pid, nominal))), None),
         _ => return None,
     };
-    Some(Scheme4 { laws, observer, saturation: sc.limits, m1: crate::base::real::splat3(&nominal.m1) })
+    Some(LaneScheme { laws, observer, saturation: sc.limits, m1: crate::base::real::splat3(&nominal.m1) })
 }
 
 
-/// What one record of the four lanes holds.
-struct Rec<'a> {
+/// What one record of the lanes holds.
+struct Rec<'a, L: LaneType> {
     t: f64,
-    x: &'a X4,
-    z1: &'a V3,
-    v_hat: &'a V3,
-    cmd: &'a W4,
-    app: &'a W4,
-    target: Option<&'a Target4>,
+    x: &'a X<L>,
+    z1: &'a V3<L>,
+    v_hat: &'a V3<L>,
+    cmd: &'a W<L>,
+    app: &'a W<L>,
+    target: Option<&'a Target<L>>,
 }
 
 /// One lane's run, set up as `experiment::run_metrics` sets it up.
@@ -140,33 +153,62 @@ fn setup(spec: &RunSpec, reference: &dyn Reference) -> Option<Setup> {
     Some(Setup { params, x0, z0, s: sgn_nonzero(target0.des.e_q.eta), disturbance: sc.disturbance })
 }
 
-/// Run `specs` (1 to 4, batchable together: [`super::batch_key`] equal) and return each one's
-/// metrics, or `None` for a run that failed (set-up or divergence), which the caller runs on
-/// its own to report the failure as the single-run path does.
+/// Run `specs` (1 to [`crate::base::simd::width`], batchable together: [`super::batch_key`]
+/// equal) in the lanes of this CPU's width and return each one's metrics, or `None` for a run
+/// that failed (set-up or divergence), which the caller runs on its own to report the failure as
+/// the single-run path does.
 pub fn run_metrics(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
-    // the loop compiled for the widest SIMD the CPU has (AVX2: one instruction per lane
-    // operation; SSE2: two): the same IEEE operations, so the same bits, at any width
-    pulp::Arch::new().dispatch(Batch(specs))
+    run_metrics_in(crate::base::simd::width(), specs)
 }
 
-/// The loop as pulp's unit of dispatch: `with_simd` is instantiated once per SIMD level, each
-/// compiled with that level's instructions, and the loop (all `inline(always)`) is inlined
-/// into it (a closure would not be: the compiler keeps a body this large out of line, compiled
-/// for the baseline).
-struct Batch<'a>(&'a [&'a RunSpec]);
+/// [`run_metrics`] in `lanes` lanes (4 or 8; `specs.len() <= lanes`), whatever the CPU: each
+/// lane's metrics are the same to the bit at either width (`tests/sim/lanes.rs`).
+pub fn run_metrics_in(lanes: usize, specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
+    assert!(lanes == 4 || lanes == 8, "4 or 8 lanes");
+    assert!((1..=lanes).contains(&specs.len()), "1 to {lanes} runs in {lanes} lanes");
+    // the loop compiled for one SIMD level per width, the same IEEE operations, so the same bits
+    // at any level: eight lanes for AVX-512 only, four for AVX2 (one instruction per lane
+    // operation) or the baseline (SSE2: two). AVX-512 with four lanes was measured no faster
+    // than AVX2 (CHANGELOG, 2026-12-22), and every instance of the loop costs the build about
+    // 50 s; eight lanes asked for on a CPU without AVX-512 run as two batches of four (the same
+    // bits).
+    use pulp::Simd;
+    #[cfg(target_arch = "x86_64")]
+    {
+        if lanes == 8 {
+            if let Some(v4) = pulp::x86::V4::try_new() {
+                return Simd::vectorize(v4, Batch::<F8>(specs, std::marker::PhantomData));
+            }
+            return specs.chunks(4).flat_map(|half| run_metrics_in(4, half)).collect();
+        } else if let Some(v3) = pulp::x86::V3::try_new() {
+            return Simd::vectorize(v3, Batch::<F4>(specs, std::marker::PhantomData));
+        }
+    }
+    if lanes == 8 {
+        return specs.chunks(4).flat_map(|half| run_metrics_in(4, half)).collect();
+    }
+    pulp::Scalar::new().vectorize(Batch::<F4>(specs, std::marker::PhantomData))
+}
 
-impl pulp::WithSimd for Batch<'_> {
+/// The loop as pulp's unit of dispatch: `with_simd` is instantiated once per SIMD level it is
+/// run at, each compiled with that level's instructions, and the loop (all `inline(always)`) is
+/// inlined into it (a closure would not be: the compiler keeps a body this large out of line,
+/// compiled for the baseline).
+struct Batch<'a, L>(&'a [&'a RunSpec], std::marker::PhantomData<L>);
+
+impl<L: LaneType> pulp::WithSimd for Batch<'_, L> {
     type Output = Vec<Option<Metrics>>;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        run_lanes(self.0)
+        run_lanes::<L>(self.0)
     }
 }
 
 #[inline(always)]
-fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
-    assert!((1..=4).contains(&specs.len()), "1 to 4 runs in the lanes");
+fn run_lanes<L: LaneType>(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
+    let n = L::LANES;
+    assert!((1..=n).contains(&specs.len()), "1 to {n} runs in the lanes");
     let first = specs[0];
     let sc = &first.scenario;
     let dt = sc.dt_s;
@@ -182,35 +224,37 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         ControlTiming::Continuous => None,
     };
     let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
-    let Some(mut scheme) = scheme_of(&first.scheme, sc, &first.nominal) else {
+    let Some(mut scheme) = scheme_of::<L>(&first.scheme, sc, &first.nominal) else {
         return vec![None; specs.len()];
     };
     let observed = scheme.observer.is_some();
     let setups: Vec<Option<Setup>> = specs.iter().map(|s| setup(s, &*reference)).collect();
-    // lanes without a run (fewer than 4, or a failed set-up) repeat a lane that has one
+    // lanes without a run (fewer than the width, or a failed set-up) repeat a lane that has one
     let Some(filler) = setups.iter().position(Option::is_some) else {
         return vec![None; specs.len()];
     };
     let pick = |i: usize| setups.get(i).and_then(Option::as_ref).unwrap_or_else(|| setups[filler].as_ref().expect("some"));
-    let p = P4::from_lanes(|i| pick(i).params.clone());
-    let mut x = X4::from_lanes(|i| pick(i).x0);
+    let p = P::<L>::from_lanes(|i| pick(i).params.clone());
+    let mut x = X::<L>::from_lanes(|i| pick(i).x0);
     // without an observer nothing is logged as an estimate: NaN in the records (the lanes'
     // accumulator reads a NaN `r^` as no estimate)
-    let none = V3::repeat(F4::splat(f64::NAN));
-    let z = if observed { Z4::from_lanes(|i| pick(i).z0) } else { Z4 { z1: none, z2: none } };
-    let mut xc = Ctrl4 { z, ints: Integrals::zero(), pid: V3::zeros() };
-    let s = F4::from_fn(|i| pick(i).s);
-    let dist: [crate::model::disturbance::Disturbance; 4] = std::array::from_fn(|i| pick(i).disturbance);
-    let mut env = Env { reference: &*reference, s, dist, disturbed: dist.iter().any(|d| d.enabled), cached: None };
-    let mut alive: [bool; 4] = std::array::from_fn(|i| setups.get(i).is_some_and(Option::is_some));
+    let none = V3::repeat(L::splat(f64::NAN));
+    let z = if observed { Z::<L>::from_lanes(|i| pick(i).z0) } else { Z { z1: none, z2: none } };
+    let mut xc = Ctrl { z, ints: Integrals::zero(), pid: V3::zeros() };
+    let s = L::from_lanes(|i| pick(i).s);
+    let dist: Vec<crate::model::disturbance::Disturbance> = (0..n).map(|i| pick(i).disturbance).collect();
+    let disturbed = dist.iter().any(|d| d.enabled);
+    let mut env = Env { reference: &*reference, s, dist: &dist, disturbed, cached: None };
+    // which lanes hold a live run, a bit each
+    let mut alive: u64 = (0..n).filter(|&i| setups.get(i).is_some_and(Option::is_some)).fold(0, |m, i| m | 1 << i);
 
     let steps = sc.steps();
     let end = steps as f64 * dt;
-    let mut online = MetricsAcc::<F4>::new(&sc.limits, sc.steps_per_sample(), end);
+    let mut online = MetricsAcc::<L>::new(&sc.limits, sc.steps_per_sample(), end);
     let mut clock = crate::model::plant::Clock::new(0.0, dt);
     let m1 = scheme.m1;
 
-    let zero = W4::default();
+    let zero = W::<L>::default();
     let (mut cmd, mut app) = (zero, zero);
     let mut xc_logged = xc.z;
     // the law of every evaluation: the sampled one (period, discretisation), or the continuous
@@ -241,8 +285,7 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
                 }
                 // the applied wrench held over the step, plus each lane's disturbance at the
                 // stage times
-                let held = app;
-                let next = rk4_step(&p, t, &x, dt, |_, ts: f64, _: &X4| env.total(held, ts));
+                let next = rk4_step(&p, t, &x, dt, Held { env: &mut env, control: app });
                 (next, xc_logged.z1, v_hat_logged, target)
             }
             None => {
@@ -264,22 +307,21 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
             &m1,
             Rec { t, x: &x, z1: &rec_z1, v_hat: &v_hat_logged, cmd: &cmd, app: &app, target: target.as_ref() },
         );
-        let plausible = next.plausible();
-        let ok: [bool; 4] = std::array::from_fn(|i| plausible >> i & 1 == 1);
-        for i in 0..4 {
-            alive[i] &= ok[i];
-        }
-        if !alive.iter().any(|a| *a) {
+        let ok = next.plausible();
+        alive &= ok;
+        if alive == 0 {
             return vec![None; specs.len()];
         }
         // a lane that failed goes on with a copy of a live one's state (no NaN or overflow in
         // its arithmetic); nothing of it is recorded
         x = next;
-        if ok.iter().any(|o| !o) {
-            let live = (0..4).find(|&i| alive[i]).expect("one is alive");
+        let all = (1u64 << n) - 1;
+        if ok & all != all {
+            let live = alive.trailing_zeros() as usize;
             let (xs, zs) = (x.lane(live), xc.z.lane(live));
-            x = X4::from_lanes(|i| if ok[i] { x.lane(i) } else { xs });
-            xc.z = Z4::from_lanes(|i| if ok[i] { xc.z.lane(i) } else { zs });
+            let ok = |i: usize| ok >> i & 1 == 1;
+            x = X::<L>::from_lanes(|i| if ok(i) { x.lane(i) } else { xs });
+            xc.z = Z::<L>::from_lanes(|i| if ok(i) { xc.z.lane(i) } else { zs });
         }
         clock.advance();
     }
@@ -288,60 +330,74 @@ fn run_lanes(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     let (tg, v_hat, c, a) = evaluate(&mut scheme, env.reference, s, t, &x, &xc, law);
     let v_hat = if observed { v_hat } else { none };
     record(&mut online, env.reference, &m1, Rec { t, x: &x, z1: &xc.z.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
-    (0..specs.len()).map(|i| alive[i].then(|| online.lane(i).finish())).collect()
+    (0..specs.len()).map(|i| (alive >> i & 1 == 1).then(|| online.lane(i).finish())).collect()
 }
 
 /// The scheme's own state in every lane (the single run's `(O::State, C::State)`): the
 /// observer's `z` (NaN without one), the backstepping integrals (48), (49) and the PID's
 /// integral (zero where the laws have none).
 #[derive(Clone, Copy)]
-struct Ctrl4 {
-    z: Z4,
-    ints: Integrals<F4>,
-    pid: V3,
+struct Ctrl<L: LaneType> {
+    z: Z<L>,
+    ints: Integrals<L>,
+    pid: V3<L>,
 }
 
-impl OdeState for Ctrl4 {
+impl<L: LaneType> OdeState for Ctrl<L> {
     /// Each part's own `x + h k` (the PID's: `[f64; 3]`'s).
     #[inline(always)]
     fn add_scaled(&self, k: &Self, h: f64) -> Self {
-        Ctrl4 { z: self.z.add_scaled(&k.z, h), ints: self.ints.add_scaled(&k.ints, h), pid: self.pid + k.pid * F4::splat(h) }
+        Ctrl { z: self.z.add_scaled(&k.z, h), ints: self.ints.add_scaled(&k.ints, h), pid: self.pid + k.pid * L::splat(h) }
     }
 }
 
 /// What every evaluation reads besides the scheme: the desired motion, `s = sgn(e_eta(0))` of
 /// each lane, and each lane's disturbance (with the last stage time's value).
-struct Env<'a> {
+struct Env<'a, L: LaneType> {
     reference: &'a dyn Reference,
-    s: F4,
-    dist: [crate::model::disturbance::Disturbance; 4],
+    s: L,
+    dist: &'a [crate::model::disturbance::Disturbance],
     disturbed: bool,
-    cached: Option<(f64, W4)>,
+    cached: Option<(f64, W<L>)>,
 }
 
-impl Env<'_> {
+impl<L: LaneType> Env<'_, L> {
     /// `control` plus each lane's disturbance at the stage time `ts` (the plant's
     /// `f.control + f.disturbance`; without a disturbance, `+ 0` as there).
     #[inline(always)]
-    fn total(&mut self, control: W4, ts: f64) -> W4 {
-        if self.disturbed { control + disturbance(&self.dist, &mut self.cached, ts) } else { control + W4::default() }
+    fn total(&mut self, control: W<L>, ts: f64) -> W<L> {
+        if self.disturbed { control + disturbance(self.dist, &mut self.cached, ts) } else { control + W::default() }
+    }
+}
+
+/// The applied wrench held over a step, plus each lane's disturbance at the stage times (the
+/// single run's `Held`; a type, not a closure, so that it is inlined into the loop's SIMD level).
+struct Held<'a, 'e, L: LaneType> {
+    env: &'a mut Env<'e, L>,
+    control: W<L>,
+}
+
+impl<L: LaneType> crate::model::plant::StageWrench<L> for Held<'_, '_, L> {
+    #[inline(always)]
+    fn at(&mut self, _: usize, t: f64, _: &X<L>) -> W<L> {
+        self.env.total(self.control, t)
     }
 }
 
 /// Continuous control over one RK4 step (the single run's `CoIntegrated`): at every stage the
 /// whole control system at the stage state, the scheme's state at the same stage, and the
 /// first stage's evaluation kept for the record.
-struct Stages<'a, 'e> {
-    scheme: &'a mut Scheme4,
-    env: &'a mut Env<'e>,
+struct Stages<'a, 'e, L: LaneType> {
+    scheme: &'a mut LaneScheme<L>,
+    env: &'a mut Env<'e, L>,
     law: (f64, Discretization),
-    comb: StageCombiner<Ctrl4>,
-    first: Option<(Target4, V3, W4, W4)>,
+    comb: StageCombiner<Ctrl<L>>,
+    first: Option<(Target<L>, V3<L>, W<L>, W<L>)>,
 }
 
-impl crate::model::plant::StageWrench<F4> for &mut Stages<'_, '_> {
+impl<L: LaneType> crate::model::plant::StageWrench<L> for &mut Stages<'_, '_, L> {
     #[inline(always)]
-    fn at(&mut self, stage: usize, t: f64, x: &X4) -> W4 {
+    fn at(&mut self, stage: usize, t: f64, x: &X<L>) -> W<L> {
         let xc = self.comb.stage_state();
         let (tg, v_hat, cmd, app) = evaluate(self.scheme, self.env.reference, self.env.s, t, x, &xc, self.law);
         self.comb.push(self.scheme.rate(x, &xc, &tg, &app));
@@ -353,23 +409,23 @@ impl crate::model::plant::StageWrench<F4> for &mut Stages<'_, '_> {
     }
 }
 
-impl Scheme4 {
+impl<L: LaneType> LaneScheme<L> {
     /// `Composed::rate`: the observer's (42) or (50) with the applied force, the backstepping
     /// integrals' of the estimate `z^1`, the PID integral's of the measured `r` (each zero where
     /// the scheme has none).
     #[inline(always)]
-    fn rate(&self, x: &X4, xc: &Ctrl4, tg: &Target4, app: &W4) -> Ctrl4 {
+    fn rate(&self, x: &X<L>, xc: &Ctrl<L>, tg: &Target<L>, app: &W<L>) -> Ctrl<L> {
         let zero = V3::zeros();
         let z = match &self.observer {
             Some(observer) => observer.rate(&x.r, &x.q, &tg.des.rot, &xc.z, &app.force),
-            None => Z4 { z1: zero, z2: zero },
+            None => Z { z1: zero, z2: zero },
         };
         let (ints, pid) = match &self.laws {
-            Laws4::Backstepping(_) => (Integrals::rate(&tg.rs, &xc.z.z1, &x.q), zero),
-            Laws4::Pid(pid) => (Integrals::zero(), pid.integral_rate(&tg.rs, &x.r, &xc.pid)),
-            Laws4::Ft(_) => (Integrals::zero(), zero),
+            LaneLaws::Backstepping(_) => (Integrals::rate(&tg.rs, &xc.z.z1, &x.q), zero),
+            LaneLaws::Pid(pid) => (Integrals::zero(), pid.integral_rate(&tg.rs, &x.r, &xc.pid)),
+            LaneLaws::Ft(_) => (Integrals::zero(), zero),
         };
-        Ctrl4 { z, ints, pid }
+        Ctrl { z, ints, pid }
     }
 }
 
@@ -378,32 +434,32 @@ impl Scheme4 {
 /// motion, the estimate `v^`, the commanded and the applied wrench.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn evaluate(
-    scheme: &mut Scheme4,
+fn evaluate<L: LaneType>(
+    scheme: &mut LaneScheme<L>,
     reference: &dyn Reference,
-    s: F4,
+    s: L,
     t: f64,
-    x: &X4,
-    ctrl: &Ctrl4,
+    x: &X<L>,
+    ctrl: &Ctrl<L>,
     (h, discretization): (f64, Discretization),
-) -> (Target4, V3, W4, W4) {
+) -> (Target<L>, V3<L>, W<L>, W<L>) {
     let (xc, ints, pid_int) = (&ctrl.z, &ctrl.ints, &ctrl.pid);
     let m1 = &scheme.m1;
-    let target = Target4::new(reference, t, m1, &x.q, &x.w);
+    let target = Target::<L>::new(reference, t, m1, &x.q, &x.w);
     let rot = &target.des.rot;
     let (r_hat, v_hat) = match scheme.observer {
         Some(_) => xc.estimate(m1, rot),
         None => (x.r, x.v),
     };
     let cmd = match (&mut scheme.laws, &scheme.observer) {
-        (Laws4::Ft(laws), _) => laws.sampled_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat, h, discretization),
-        (Laws4::Backstepping(b), Some(observer)) => {
+        (LaneLaws::Ft(laws), _) => laws.sampled_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat, h, discretization),
+        (LaneLaws::Backstepping(b), Some(observer)) => {
             let injection = observer.injection(&x.r, rot, xc);
             let f = b.tau1(&target.rs, &x.q, &x.w, rot, &r_hat, &xc.z2, &injection, &ints.e);
-            W4::new(f, b.tau2(&target.rs, &x.q, &x.w, &v_hat, &ints.q))
+            W::new(f, b.tau2(&target.rs, &x.q, &x.w, &v_hat, &ints.q))
         }
-        (Laws4::Backstepping(_), None) => unreachable!("backstepping always has an observer (scheme_of)"),
-        (Laws4::Pid(pid), _) => pid.wrench(&target, &x.q, &x.w, &r_hat, &v_hat, pid_int),
+        (LaneLaws::Backstepping(_), None) => unreachable!("backstepping always has an observer (scheme_of)"),
+        (LaneLaws::Pid(pid), _) => pid.wrench(&target, &x.q, &x.w, &r_hat, &v_hat, pid_int),
     };
     let app = scheme.saturation.apply(&cmd);
     (target, v_hat, cmd, app)
@@ -411,7 +467,8 @@ fn evaluate(
 
 /// The disturbance of each lane at the stage time `ts`, computed once per distinct time
 /// (the single-run loop's `DisturbanceCache`: RK4's middle stages share `t + dt/2`).
-fn disturbance(dist: &[crate::model::disturbance::Disturbance; 4], cached: &mut Option<(f64, W4)>, ts: f64) -> W4 {
+#[inline(always)]
+fn disturbance<L: LaneType>(dist: &[crate::model::disturbance::Disturbance], cached: &mut Option<(f64, W<L>)>, ts: f64) -> W<L> {
     match *cached {
         Some((t0, w)) if t0 == ts => w,
         _ => {
@@ -427,12 +484,12 @@ fn disturbance(dist: &[crate::model::disturbance::Disturbance; 4], cached: &mut 
 /// at a control instant the one the scheme derived there (the single-run loop's `Target`), else
 /// derived here (`Sample::new`'s `Tracking::new`).
 #[inline(always)]
-fn record(online: &mut MetricsAcc<F4>, reference: &dyn Reference, m1: &V3, rec: Rec<'_>) {
+fn record<L: LaneType>(online: &mut MetricsAcc<L>, reference: &dyn Reference, m1: &V3<L>, rec: Rec<'_, L>) {
     let own;
     let Target { rs, des } = match rec.target {
         Some(target) => target,
         None => {
-            own = Target4::new(reference, rec.t, m1, &rec.x.q, &rec.x.w);
+            own = Target::<L>::new(reference, rec.t, m1, &rec.x.q, &rec.x.w);
             &own
         }
     };

@@ -1,24 +1,24 @@
-//! Several runs of a sweep in the lanes of one computation: four draws of `ft-output` (or
-//! `ft-state`) on the analytic plant stepped together, each lane a whole run (its own
+//! Several runs of a sweep in the lanes of one computation: four draws of a scheme on the
+//! analytic plant stepped together (eight where the CPU has AVX-512: [`width`]), each lane a whole run (its own
 //! parameters, initial state, disturbance and observer), through the same formulas as the single-run loop in the same
 //! order, so that every lane's metrics equal the single run's to the bit (`tests/sim/lanes.rs`).
 //!
-//! - [`crate::base::simd`]: the lane type [`F4`] (four `f64`, lane-wise IEEE arithmetic; a scalar to
-//!   nalgebra);
+//! - [`crate::base::simd`]: the lane types [`F4`] and [`F8`] (four or eight `f64`, lane-wise IEEE
+//!   arithmetic; a scalar to nalgebra); every part below is generic over them;
 //! - the plant (9), (10), (24), (25), (19) and its RK4 step are the single run's own, generic
 //!   over the number type ([`crate::model::plant::rk4_step`] on a `PlantState<F4>`);
 //! - the desired motion (26)-(32), the laws (35)-(39), (46)-(49) and the PID, the saturation and
 //!   the observers (42)-(44), (50) are the single run's own, generic over the number type
 //!   ([`crate::gnc::control::FtLaws`], [`crate::gnc::control::Backstepping`],
-//!   [`crate::gnc::observer::FtObserver`], ... on [`F4`]);
+//!   [`crate::gnc::observer::FtObserver`], ... on [`F4`] or [`F8`]);
 //! - the online metrics are the single run's accumulator with a lane per run
-//!   (`crate::sim::metrics::MetricsAcc` on [`F4`]);
+//!   (`crate::sim::metrics::MetricsAcc` on [`F4`] or [`F8`]);
 //! - [`closed_loop`]: the sampled and the continuous loop of [`crate::sim::runner`].
 //!
 //! What runs in lanes ([`batch_key`]): every scheme of `SCHEMES` (all built-in ones but the
 //! differentiator's) on the analytic plant in still water, ideal
 //! sensors, the wrench at the CG (no thrusters), control sampled with either law (the implicit
-//! one's backward-Euler solves take one axis of the four runs in their lanes, each lane with
+//! one's backward-Euler solves take one axis of the batch's runs in their lanes, each lane with
 //! its own warm start: [`crate::gnc::control::discrete::Solve3`]) or continuous (the laws at
 //! every RK4 stage, the scheme's state co-integrated with the plant's stages). Runs
 //! batch together when their scenarios differ only in what a sweep draws (the plant's
@@ -27,7 +27,8 @@
 //! its row reports the failure the single-run path reports.
 //!
 //! Why: a sweep's runs are the same arithmetic on different numbers. Four of them in the lanes
-//! of SIMD instructions cost little more than one. The fractional powers, 15 a step, were calls
+//! of SIMD instructions cost little more than one (eight on AVX-512 about what four do on a CPU
+//! whose 512-bit operations take two passes: `docs/src/performance.md`). The fractional powers, 15 a step, were calls
 //! into the C library that cannot share an instruction (1,300 of a lane-run's 3,222
 //! instructions a step); they are now plain arithmetic ([`crate::base::power`]), the same code and
 //! the same bits in the lanes and in the single run: 2,294 instructions a lane-run step; with
@@ -36,17 +37,7 @@
 
 pub mod closed_loop;
 
-
-pub use crate::base::simd::{F4, LANES};
-
-/// A 3-vector of lanes.
-pub(crate) type V3 = nalgebra::Vector3<F4>;
-/// A wrench per lane.
-pub(crate) type W4 = crate::base::wrench::Wrench<F4>;
-/// A vehicle per lane.
-pub(crate) type P4 = crate::model::vehicle::VehicleParams<F4>;
-/// A plant state per lane.
-pub(crate) type X4 = crate::base::state::PlantState<F4>;
+pub use crate::base::simd::{F4, F8, LANES, width};
 
 use crate::sim::scheme_name::SchemeName;
 use crate::sim::experiment::{PlantKind, RunSpec};

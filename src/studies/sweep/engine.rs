@@ -305,7 +305,7 @@ impl Sweep {
     }
 
     /// The units `units` (indices into the draws `ids` times the schemes) as tasks: batches of
-    /// up to [`crate::sim::lanes::LANES`] consecutive units of one scheme that run in lanes
+    /// up to [`crate::sim::lanes::width`] consecutive units of one scheme that run in lanes
     /// ([`crate::sim::lanes::batch_key`]; none whose log is kept), each with the draw and the run it
     /// was keyed by, and every other unit alone. The grouping changes no byte of any row: a
     /// unit's row is the same alone or in lanes.
@@ -333,7 +333,7 @@ impl Sweep {
                     *slot = Some((key, vec![(u, draw, spec)]));
                 }
             }
-            if open[k].as_ref().is_some_and(|(_, b)| b.len() == crate::sim::lanes::LANES) {
+            if open[k].as_ref().is_some_and(|(_, b)| b.len() == crate::sim::lanes::width()) {
                 tasks.push(Task::Lanes(open[k].take().expect("full").1));
             }
         }
@@ -442,7 +442,7 @@ pub fn run(
     let s = sweep.templates.len();
     let total = ids.len() * s;
     // enough units that every thread has a few batches of lanes
-    let block = (8 * crate::sim::lanes::LANES * rayon::current_num_threads()).max(32);
+    let block = (8 * crate::sim::lanes::width() * rayon::current_num_threads()).max(32);
     let mut next = from;
     while next < total {
         if stop.load(Ordering::SeqCst) {
