@@ -7,11 +7,16 @@
 //! while a ratio measured in one sitting does not.
 //!
 //! The sweep cases time whole `ftauv sweep` processes of one scheme over `FTAUV_RATIO_DRAWS`
-//! draws (default 40) of the default sweep's distributions (`sweeps/paper-robustness.toml`: 3 %
+//! draws (default 64: whole batches of eight lanes on each of the two threads, so that neither
+//! width leaves a thread idle at the end; 40, the default before, put three batches of eight on
+//! one thread and two on the other) of the default sweep's distributions (`sweeps/paper-robustness.toml`: 3 %
 //! parameters, the initial offsets, the disturbance's scale and phase) on 2 threads, and report
 //! the cost of one run per core, `wall x 2 / draws`, over the C reference's 1e5 steps (the first
 //! target of issue 27). The sweep's fixed cost (its aggregate, bootstrap and report) is in the
 //! wall time; more draws amortise it.
+//!
+//! The sweeps run in the lanes of this CPU's width (8 with AVX-512, else 4; `FTAUV_LANES=4` or
+//! `8` sets it, for the bench and the processes it times alike).
 //!
 //! `cargo bench --bench ratios` (`FTAUV_RATIO_PAIRS`, default 5) prints the table, with runs a
 //! minute on this machine beside each ratio, and writes it to `target/ratios.json`
@@ -116,12 +121,13 @@ fn main() {
     // `cargo bench` passes `--bench`; a filter argument picks cases by substring
     let filter: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
     let pairs: usize = std::env::var("FTAUV_RATIO_PAIRS").ok().and_then(|s| s.parse().ok()).unwrap_or(5).max(1);
-    let draws: usize = std::env::var("FTAUV_RATIO_DRAWS").ok().and_then(|s| s.parse().ok()).unwrap_or(40).max(1);
+    let draws: usize = std::env::var("FTAUV_RATIO_DRAWS").ok().and_then(|s| s.parse().ok()).unwrap_or(64).max(1);
     let tmp = tempfile::tempdir().expect("a temporary directory");
     let tmp = tmp.path();
     let exe = c_reference(tmp);
     println!(
-        "whole `ftauv run`, or one run per core of a {draws}-draw `ftauv sweep` on {SWEEP_THREADS} threads, / C plant-only reference, same 1e5 steps, median of {pairs} alternated pairs ({})",
+        "whole `ftauv run`, or one run per core of a {draws}-draw `ftauv sweep` on {SWEEP_THREADS} threads in {} lanes, / C plant-only reference, same 1e5 steps, median of {pairs} alternated pairs ({})",
+        ftauv::sim::lanes::width(),
         cpu()
     );
     println!("{:<46} {:>8} {:>17} {:>10} {:>10}", "case", "ratio", "range", "run (ms)", "runs/min/core");
@@ -179,6 +185,7 @@ fn main() {
         "pairs": pairs,
         "sweep_draws": draws,
         "cpu": cpu(),
+        "sweep_lanes": ftauv::sim::lanes::width(),
         "ftauv_version": env!("CARGO_PKG_VERSION"),
         "command": std::env::args().collect::<Vec<_>>(),
         "cases": rows,
