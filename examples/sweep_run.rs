@@ -2,7 +2,7 @@
 //! wall-clock time on a shared machine): the paper scenario with the sweep's settings (1 kHz,
 //! explicit law, 1000 N), `ft-output` on the analytic plant, for `SECONDS` of simulated time,
 //! either one run (`single`: `experiment::run_metrics`) or four or eight in the lanes (`lanes`:
-//! `lanes::closed_loop::run_metrics`, as many as the CPU's lane width, `FTAUV_LANES`). Instructions per run-step = (count - count of a 0 s
+//! `lanes::closed_loop::run_metrics`, as many as a sweep's batch, `FTAUV_LANES`). Instructions per run-step = (count - count of a 0 s
 //! run) / (runs x steps):
 //!
 //! ```sh
@@ -47,8 +47,8 @@ fn main() {
             println!("1 run of {seconds} s: tail e_r {:e}", m.tail20_mean.e_r);
         }
         "lanes" => {
-            // as many runs as the lanes of this CPU's width (`FTAUV_LANES` sets it)
-            let n = ftauv::sim::lanes::width();
+            // as many runs as a sweep's batch of them takes on this CPU (`FTAUV_LANES` sets it)
+            let n = ftauv::sim::lanes::batch_key(&spec).expect("in lanes").width();
             let m = ftauv::sim::lanes::closed_loop::run_metrics(&vec![&spec; n]);
             let m = m[0].as_ref().expect("the paper scenario runs");
             println!("{n} runs of {seconds} s in lanes: tail e_r {:e}", m.tail20_mean.e_r);

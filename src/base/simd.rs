@@ -31,7 +31,8 @@ pub(crate) fn arch() -> pulp::Arch {
 /// The number of lanes of [`F4`].
 pub const LANES: usize = 4;
 
-/// The lanes a sweep's runs take together on this CPU: 8 ([`F8`]) where it has AVX-512 (pulp's
+/// The widest lanes a sweep's runs take together on this CPU (a batch's own width is
+/// `crate::sim::lanes::BatchKey::width`): 8 ([`F8`]) where it has AVX-512 (pulp's
 /// `x86-v4` level: AVX-512F, BW, CD, DQ, VL), else 4 ([`F4`]); the environment variable
 /// `FTAUV_LANES=4` or `8` sets it (8 on a CPU without AVX-512 runs each batch as two of four;
 /// the command line refuses any other value: [`lanes_override`]). Read once. The

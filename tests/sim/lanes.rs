@@ -244,10 +244,28 @@ fn a_lane_that_diverges_is_left_to_the_single_run_and_the_others_are_unchanged()
     }
 }
 
-/// The width a sweep batches by: 8 where the CPU has AVX-512, else 4.
+/// The widths: the CPU's (8 where it has AVX-512, else 4), and a batch's: 8 for the implicit
+/// law's solves where the CPU has AVX-512, else 4 (unless `FTAUV_LANES` sets it).
 #[test]
-fn the_width_follows_the_cpu() {
-    let want = if std::env::var("FTAUV_LANES").is_ok() { lanes::width() } else if ftauv::base::simd::has_avx512() { 8 } else { 4 };
+fn the_width_follows_the_cpu_and_the_law() {
+    let set = std::env::var("FTAUV_LANES").is_ok();
+    let want = if set { lanes::width() } else if ftauv::base::simd::has_avx512() { 8 } else { 4 };
     assert_eq!(lanes::width(), want);
     assert!(lanes::width() == 4 || lanes::width() == 8);
+    let key = |schemes: &str, base: &str, k: usize| lanes::batch_key(&sweep_with(schemes, "", base, 2.0).run_spec(0, k)).unwrap();
+    let implicit = key(r#"["ft-output", "backstepping"]"#, "control = 1000.0\ndiscretization = \"implicit\"", 0);
+    let explicit = key(r#"["ft-output"]"#, "control = 1000.0\ndiscretization = \"explicit\"", 0);
+    let baseline = key(r#"["ft-output", "backstepping"]"#, "control = 1000.0\ndiscretization = \"implicit\"", 1);
+    let continuous = key(r#"["ft-state"]"#, "control = \"continuous\"", 0);
+    assert_eq!(implicit.width(), lanes::width());
+    for other in [&explicit, &baseline, &continuous] {
+        assert_eq!(other.width(), if set { lanes::width() } else { 4 });
+    }
+    // run_metrics takes any number of one key's runs, in batches of its width
+    let sw = sweep_with(r#"["ft-output"]"#, "", "control = 1000.0\ndiscretization = \"implicit\"", 2.0);
+    let specs: Vec<RunSpec> = (0..11).map(|i| sw.run_spec(i, 0)).collect();
+    let refs: Vec<&RunSpec> = specs.iter().collect();
+    for (s, g) in specs.iter().zip(closed_loop::run_metrics(&refs)) {
+        assert_eq!(bits(&g.unwrap()), single(s));
+    }
 }

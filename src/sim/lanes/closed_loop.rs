@@ -153,12 +153,16 @@ fn setup(spec: &RunSpec, reference: &dyn Reference) -> Option<Setup> {
     Some(Setup { params, x0, z0, s: sgn_nonzero(target0.des.e_q.eta), disturbance: sc.disturbance })
 }
 
-/// Run `specs` (1 to [`crate::base::simd::width`], batchable together: [`super::batch_key`]
-/// equal) in the lanes of this CPU's width and return each one's metrics, or `None` for a run
-/// that failed (set-up or divergence), which the caller runs on its own to report the failure as
-/// the single-run path does.
+/// Run `specs` (batchable together: [`super::batch_key`] equal) in batches of their key's width
+/// ([`super::BatchKey::width`]) and return each one's metrics, or `None` for a run that failed
+/// (set-up or divergence), which the caller runs on its own to report the failure as the
+/// single-run path does.
 pub fn run_metrics(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
-    run_metrics_in(crate::base::simd::width(), specs)
+    let Some(first) = specs.first() else {
+        return vec![];
+    };
+    let width = super::batch_key(first).map_or(4, |k| k.width());
+    specs.chunks(width).flat_map(|batch| run_metrics_in(width, batch)).collect()
 }
 
 /// [`run_metrics`] in `lanes` lanes (4 or 8; `specs.len() <= lanes`), whatever the CPU: each

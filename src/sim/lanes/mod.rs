@@ -63,6 +63,31 @@ pub struct BatchKey {
     nominal: crate::model::vehicle::VehicleParams,
 }
 
+impl BatchKey {
+    /// The lanes a batch of this key takes: `FTAUV_LANES` where it is set; else 8 where the CPU
+    /// has AVX-512 ([`width`]) and the batch's laws solve the implicit (backward-Euler) law at
+    /// each sample, else 4. Measured on an AMD EPYC with AVX-512 (512-bit operations in two
+    /// 256-bit passes), per run of a 64-draw sweep: eight lanes faster with the implicit solve
+    /// (`ft-output` 2.47x against 3.00x the C reference, `ft-state` 2.29x against 2.62x: the
+    /// solve's per-lane bookkeeping is shared by more runs), slower without it (explicit
+    /// `ft-output` 2.15x against 1.88x, backstepping 1.58x against 1.38x, continuous `ft-output`
+    /// 7.27x against 5.88x: the wider working set spills); `CHANGELOG.md`, 2026-12-24. The width
+    /// changes no bit of any row.
+    pub fn width(&self) -> usize {
+        if let Ok(Some(n)) = crate::base::simd::lanes_override() {
+            return n;
+        }
+        let implicit = matches!(
+            self.scenario.control,
+            crate::sim::scenario::ControlTiming::Sampled { discretization: crate::gnc::control::Discretization::Implicit, .. }
+        ) && FINITE_TIME.contains(&self.scheme.name());
+        if implicit && width() == 8 { 8 } else { 4 }
+    }
+}
+
+/// The lane schemes whose laws are the finite-time ones (35), (39): the implicit law's solves.
+const FINITE_TIME: [&str; 3] = [builtin::FT_OUTPUT, builtin::FT_STATE, builtin::PASSIVE_OBSERVER_FT];
+
 /// The key of `spec`, if it runs in lanes.
 pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
     let sc = &spec.scenario;

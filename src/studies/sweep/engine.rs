@@ -305,7 +305,7 @@ impl Sweep {
     }
 
     /// The units `units` (indices into the draws `ids` times the schemes) as tasks: batches of
-    /// up to [`crate::sim::lanes::width`] consecutive units of one scheme that run in lanes
+    /// up to [`crate::sim::lanes::BatchKey::width`] consecutive units of one scheme that run in lanes
     /// ([`crate::sim::lanes::batch_key`]; none whose log is kept), each with the draw and the run it
     /// was keyed by, and every other unit alone. The grouping changes no byte of any row: a
     /// unit's row is the same alone or in lanes.
@@ -333,7 +333,7 @@ impl Sweep {
                     *slot = Some((key, vec![(u, draw, spec)]));
                 }
             }
-            if open[k].as_ref().is_some_and(|(_, b)| b.len() == crate::sim::lanes::width()) {
+            if open[k].as_ref().is_some_and(|(key, b)| b.len() == key.width()) {
                 tasks.push(Task::Lanes(open[k].take().expect("full").1));
             }
         }
