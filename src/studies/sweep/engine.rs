@@ -441,8 +441,9 @@ pub fn run(
 ) -> std::io::Result<Ended> {
     let s = sweep.templates.len();
     let total = ids.len() * s;
-    // enough units that every thread has a few batches of lanes
-    let block = (8 * crate::sim::lanes::width() * rayon::current_num_threads()).max(32);
+    // enough units that every thread has a few batches of lanes (four of eight, eight of four),
+    // and few enough that an interrupt, seen between blocks, ends the sweep soon
+    let block = (8 * crate::sim::lanes::LANES * rayon::current_num_threads()).max(32);
     let mut next = from;
     while next < total {
         if stop.load(Ordering::SeqCst) {
