@@ -39,16 +39,14 @@ pub const LANES: usize = 4;
 /// width changes no bit of any run (`tests/sim/lanes.rs`).
 pub fn width() -> usize {
     static WIDTH: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-    *WIDTH.get_or_init(|| match lanes_override() {
-        Ok(Some(n)) => n,
-        _ => {
-            if has_avx512() {
-                8
-            } else {
-                4
-            }
-        }
-    })
+    *WIDTH.get_or_init(|| forced_width().unwrap_or(if has_avx512() { 8 } else { 4 }))
+}
+
+/// The width `FTAUV_LANES` sets, read once (`None`: not set, or a value [`lanes_override`]
+/// refuses).
+pub fn forced_width() -> Option<usize> {
+    static FORCED: std::sync::OnceLock<Option<usize>> = std::sync::OnceLock::new();
+    *FORCED.get_or_init(|| lanes_override().ok().flatten())
 }
 
 /// The width `FTAUV_LANES` asks for: `None` where it is not set, an error naming the value
@@ -75,16 +73,9 @@ pub fn has_avx512() -> bool {
     }
 }
 
-/// A lane type ([`F4`], [`F8`]): [`Real`] with its lanes as an array, to read and write one
-/// lane at a time (the per-lane bookkeeping of a solve, a lane that failed).
-pub trait Lanes: Real + std::ops::Index<usize, Output = f64> + std::ops::IndexMut<usize> + Send + Sync {
-    /// The lanes as an array (`[f64; LANES]`).
-    type Array: Copy + AsRef<[f64]> + AsMut<[f64]> + std::fmt::Debug;
-    /// The array of lanes.
-    fn to_array(self) -> Self::Array;
-    /// The lanes of an array.
-    fn from_array(a: Self::Array) -> Self;
-}
+/// A lane type ([`F4`], [`F8`]): [`Real`] with each lane readable and writable by index (the
+/// per-lane bookkeeping of a solve).
+pub trait Lanes: Real + std::ops::Index<usize, Output = f64> + std::ops::IndexMut<usize> + Send + Sync {}
 
 /// The operator `$op` of the lane type `$f` and its assignment form, lane by lane.
 macro_rules! lane_binop {
@@ -101,6 +92,20 @@ macro_rules! lane_binop {
             #[inline(always)]
             fn $am(&mut self, b: $f) {
                 *self = *self $op b;
+            }
+        }
+    };
+}
+
+/// The operation `$op` of the bits type `$u`, lane by lane.
+macro_rules! lane_bitop {
+    ($u:ident, $tr:ident, $m:ident, $op:expr, [$($i:literal),*]) => {
+        impl std::ops::$tr for $u {
+            type Output = $u;
+            #[inline(always)]
+            fn $m(self, b: $u) -> $u {
+                let (x, y) = (self.0, b.0);
+                $u([$(($op)(x[$i], y[$i])),*])
             }
         }
     };
@@ -189,17 +194,7 @@ macro_rules! lanes {
             }
         }
 
-        impl Lanes for $f {
-            type Array = [f64; $n];
-            #[inline(always)]
-            fn to_array(self) -> [f64; $n] {
-                self.0
-            }
-            #[inline(always)]
-            fn from_array(a: [f64; $n]) -> Self {
-                $f(a)
-            }
-        }
+        impl Lanes for $f {}
 
         lane_binop!($f, Add, add, AddAssign, add_assign, +, [$($i),*]);
         lane_binop!($f, Sub, sub, SubAssign, sub_assign, -, [$($i),*]);
@@ -219,38 +214,10 @@ macro_rules! lanes {
         #[repr(C, align($align))]
         pub struct $u(pub [u64; $n]);
 
-        impl std::ops::Add for $u {
-            type Output = $u;
-            #[inline(always)]
-            fn add(self, b: $u) -> $u {
-                let (x, y) = (self.0, b.0);
-                $u([$(x[$i].wrapping_add(y[$i])),*])
-            }
-        }
-        impl std::ops::Sub for $u {
-            type Output = $u;
-            #[inline(always)]
-            fn sub(self, b: $u) -> $u {
-                let (x, y) = (self.0, b.0);
-                $u([$(x[$i].wrapping_sub(y[$i])),*])
-            }
-        }
-        impl std::ops::BitAnd for $u {
-            type Output = $u;
-            #[inline(always)]
-            fn bitand(self, b: $u) -> $u {
-                let (x, y) = (self.0, b.0);
-                $u([$(x[$i] & y[$i]),*])
-            }
-        }
-        impl std::ops::BitOr for $u {
-            type Output = $u;
-            #[inline(always)]
-            fn bitor(self, b: $u) -> $u {
-                let (x, y) = (self.0, b.0);
-                $u([$(x[$i] | y[$i]),*])
-            }
-        }
+        lane_bitop!($u, Add, add, u64::wrapping_add, [$($i),*]);
+        lane_bitop!($u, Sub, sub, u64::wrapping_sub, [$($i),*]);
+        lane_bitop!($u, BitAnd, bitand, <u64 as std::ops::BitAnd>::bitand, [$($i),*]);
+        lane_bitop!($u, BitOr, bitor, <u64 as std::ops::BitOr>::bitor, [$($i),*]);
 
         impl std::ops::Shr<u32> for $u {
             type Output = $u;

@@ -176,20 +176,19 @@ pub fn run_metrics_in(lanes: usize, specs: &[&RunSpec]) -> Vec<Option<Metrics>> 
     // than AVX2 (CHANGELOG, 2026-12-22), and every instance of the loop costs the build about
     // 50 s; eight lanes asked for on a CPU without AVX-512 run as two batches of four (the same
     // bits).
+    if lanes == 8 && !crate::base::simd::has_avx512() {
+        return specs.chunks(4).flat_map(|half| run_metrics_in(4, half)).collect();
+    }
     use pulp::Simd;
     #[cfg(target_arch = "x86_64")]
     {
         if lanes == 8 {
-            if let Some(v4) = pulp::x86::V4::try_new() {
-                return Simd::vectorize(v4, Batch::<F8>(specs, std::marker::PhantomData));
-            }
-            return specs.chunks(4).flat_map(|half| run_metrics_in(4, half)).collect();
-        } else if let Some(v3) = pulp::x86::V3::try_new() {
+            let v4 = pulp::x86::V4::try_new().expect("AVX-512, checked above");
+            return Simd::vectorize(v4, Batch::<F8>(specs, std::marker::PhantomData));
+        }
+        if let Some(v3) = pulp::x86::V3::try_new() {
             return Simd::vectorize(v3, Batch::<F4>(specs, std::marker::PhantomData));
         }
-    }
-    if lanes == 8 {
-        return specs.chunks(4).flat_map(|half| run_metrics_in(4, half)).collect();
     }
     pulp::Scalar::new().vectorize(Batch::<F4>(specs, std::marker::PhantomData))
 }
@@ -319,8 +318,7 @@ fn run_lanes<L: LaneType>(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
         // a lane that failed goes on with a copy of a live one's state (no NaN or overflow in
         // its arithmetic); nothing of it is recorded
         x = next;
-        let all = (1u64 << n) - 1;
-        if ok & all != all {
+        if ok != (1u64 << n) - 1 {
             let live = alive.trailing_zeros() as usize;
             let (xs, zs) = (x.lane(live), xc.z.lane(live));
             let ok = |i: usize| ok >> i & 1 == 1;

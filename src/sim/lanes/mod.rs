@@ -74,7 +74,7 @@ impl BatchKey {
     /// 7.27x against 5.88x: the wider working set spills); `CHANGELOG.md`, 2026-12-24. The width
     /// changes no bit of any row.
     pub fn width(&self) -> usize {
-        if let Ok(Some(n)) = crate::base::simd::lanes_override() {
+        if let Some(n) = crate::base::simd::forced_width() {
             return n;
         }
         let implicit = matches!(

@@ -327,29 +327,30 @@ impl Sweep {
             match &mut open[k] {
                 Some((kk, batch)) if *kk == key => batch.push((u, draw, spec)),
                 slot => {
-                    if let Some((_, batch)) = slot.take() {
-                        tasks.push(Task::Lanes(batch));
+                    if let Some((old, batch)) = slot.take() {
+                        tasks.push(Task::Lanes(old.width(), batch));
                     }
                     *slot = Some((key, vec![(u, draw, spec)]));
                 }
             }
             if open[k].as_ref().is_some_and(|(key, b)| b.len() == key.width()) {
-                tasks.push(Task::Lanes(open[k].take().expect("full").1));
+                let (key, batch) = open[k].take().expect("full");
+                tasks.push(Task::Lanes(key.width(), batch));
             }
         }
-        tasks.extend(open.into_iter().flatten().map(|(_, b)| Task::Lanes(b)));
+        tasks.extend(open.into_iter().flatten().map(|(key, b)| Task::Lanes(key.width(), b)));
         tasks
     }
 
     /// The rows of one task of [`Sweep::tasks`], with their units.
     fn run_task(&self, ids: &[usize], task: &Task, logs: Option<&Logs<'_>>) -> std::io::Result<Vec<(usize, Vec<u8>)>> {
         let s = self.templates.len();
-        let batch = match task {
+        let (width, batch) = match task {
             Task::Alone(u) => return Ok(vec![(*u, self.unit(ids[u / s], u % s, logs)?)]),
-            Task::Lanes(batch) => batch,
+            Task::Lanes(width, batch) => (*width, batch),
         };
         let refs: Vec<&RunSpec> = batch.iter().map(|(_, _, spec)| spec).collect();
-        let metrics = crate::sim::lanes::closed_loop::run_metrics(&refs);
+        let metrics = crate::sim::lanes::closed_loop::run_metrics_in(width, &refs);
         let mut rows = vec![];
         for ((u, draw, spec), m) in batch.iter().zip(metrics) {
             let row = match m {
@@ -477,7 +478,8 @@ type LaneUnit = (usize, Draw, RunSpec);
 /// What one thread runs at a time: one unit alone, or up to four in lanes.
 enum Task {
     Alone(usize),
-    Lanes(Vec<LaneUnit>),
+    /// A batch of one key's units, with the key's lane width.
+    Lanes(usize, Vec<LaneUnit>),
 }
 
 /// A sweep's inputs as text: the spec file's text, the base scenario file's text (when the
