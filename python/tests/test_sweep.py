@@ -120,7 +120,9 @@ def test_ctrl_c_keeps_the_finished_rows_and_resume_completes_them(tmp_path):
     # rows kept, no manifest; resume=True completes it into what an uninterrupted sweep writes
     from conftest import SPEC
 
-    spec = write_spec(tmp_path, draws=40, text=SPEC.replace("duration_s = 5.0", "duration_s = 20.0"))
+    # runs long enough that the block after the first (16 units) outlasts the 50 ms in which the
+    # interrupt is seen, at any lane width (eight-lane batches made 20 s runs finish within it)
+    spec = write_spec(tmp_path, draws=40, text=SPEC.replace("duration_s = 5.0", "duration_s = 100.0"))
     out = tmp_path / "out"
     seen = []
 
