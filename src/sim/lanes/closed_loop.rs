@@ -173,9 +173,8 @@ pub fn run_metrics_in(lanes: usize, specs: &[&RunSpec]) -> Vec<Option<Metrics>> 
     // the loop compiled for one SIMD level per width, the same IEEE operations, so the same bits
     // at any level: eight lanes for AVX-512 only, four for AVX2 (one instruction per lane
     // operation) or the baseline (SSE2: two). AVX-512 with four lanes was measured no faster
-    // than AVX2 (CHANGELOG, 2026-12-22), and every instance of the loop costs the build about
-    // 50 s; eight lanes asked for on a CPU without AVX-512 run as two batches of four (the same
-    // bits).
+    // than AVX2 (CHANGELOG, 2026-12-22); eight lanes asked for on a CPU without AVX-512 run as
+    // two batches of four (the same bits).
     if lanes == 8 && !crate::base::simd::has_avx512() {
         return specs.chunks(4).flat_map(|half| run_metrics_in(4, half)).collect();
     }
@@ -203,13 +202,13 @@ impl<L: LaneType> pulp::WithSimd for Batch<'_, L> {
     type Output = Vec<Option<Metrics>>;
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        run_lanes::<L>(self.0)
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+        run_lanes::<L, S>(self.0, simd)
     }
 }
 
 #[inline(always)]
-fn run_lanes<L: LaneType>(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
+fn run_lanes<L: LaneType, S: pulp::Simd>(specs: &[&RunSpec], simd: S) -> Vec<Option<Metrics>> {
     let n = L::LANES;
     assert!((1..=n).contains(&specs.len()), "1 to {n} runs in the lanes");
     let first = specs[0];
@@ -273,7 +272,7 @@ fn run_lanes<L: LaneType>(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
                 let mut target = None;
                 let v_hat_logged;
                 if k % every == 0 {
-                    let (tg, v_hat, c, a) = evaluate(&mut scheme, env.reference, s, t, &x, &xc, law);
+                    let (tg, v_hat, c, a) = evaluate_in(simd, &mut scheme, env.reference, s, t, &x, &xc, law);
                     xc_logged = xc.z;
                     (cmd, app) = (c, a);
                     // Composed::rate, one forward-Euler step of the sample period (the
@@ -294,7 +293,7 @@ fn run_lanes<L: LaneType>(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
             None => {
                 // CoIntegrated: the scheme at every stage's state, its own state integrated
                 // with the same stages
-                let mut stages = Stages { scheme: &mut scheme, env: &mut env, law, comb: StageCombiner::new(&RK4, xc, dt), first: None };
+                let mut stages = Stages { simd, scheme: &mut scheme, env: &mut env, law, comb: StageCombiner::new(&RK4, xc, dt), first: None };
                 let next = rk4_step(&p, t, &x, dt, &mut stages);
                 let Stages { comb, first, .. } = stages;
                 let (tg, v_hat, c, a) = first.expect("RK4 evaluates its first stage");
@@ -329,7 +328,7 @@ fn run_lanes<L: LaneType>(specs: &[&RunSpec]) -> Vec<Option<Metrics>> {
     }
     // the final instant, with the run's law
     let t = clock.time();
-    let (tg, v_hat, c, a) = evaluate(&mut scheme, env.reference, s, t, &x, &xc, law);
+    let (tg, v_hat, c, a) = evaluate_in(simd, &mut scheme, env.reference, s, t, &x, &xc, law);
     let v_hat = if observed { v_hat } else { none };
     record(&mut online, env.reference, &m1, Rec { t, x: &x, z1: &xc.z.z1, v_hat: &v_hat, cmd: &c, app: &a, target: Some(&tg) });
     (0..specs.len()).map(|i| (alive >> i & 1 == 1).then(|| online.lane(i).finish())).collect()
@@ -389,7 +388,8 @@ impl<L: LaneType> crate::model::plant::StageWrench<L> for Held<'_, '_, L> {
 /// Continuous control over one RK4 step (the single run's `CoIntegrated`): at every stage the
 /// whole control system at the stage state, the scheme's state at the same stage, and the
 /// first stage's evaluation kept for the record.
-struct Stages<'a, 'e, L: LaneType> {
+struct Stages<'a, 'e, L: LaneType, S> {
+    simd: S,
     scheme: &'a mut LaneScheme<L>,
     env: &'a mut Env<'e, L>,
     law: (f64, Discretization),
@@ -397,11 +397,11 @@ struct Stages<'a, 'e, L: LaneType> {
     first: Option<(Target<L>, V3<L>, W<L>, W<L>)>,
 }
 
-impl<L: LaneType> crate::model::plant::StageWrench<L> for &mut Stages<'_, '_, L> {
+impl<L: LaneType, S: pulp::Simd> crate::model::plant::StageWrench<L> for &mut Stages<'_, '_, L, S> {
     #[inline(always)]
     fn at(&mut self, stage: usize, t: f64, x: &X<L>) -> W<L> {
         let xc = self.comb.stage_state();
-        let (tg, v_hat, cmd, app) = evaluate(self.scheme, self.env.reference, self.env.s, t, x, &xc, self.law);
+        let (tg, v_hat, cmd, app) = evaluate_in(self.simd, self.scheme, self.env.reference, self.env.s, t, x, &xc, self.law);
         self.comb.push(self.scheme.rate(x, &xc, &tg, &app));
         let total = self.env.total(app, t);
         if stage == 0 {
@@ -434,37 +434,65 @@ impl<L: LaneType> LaneScheme<L> {
 /// sense -> target -> command -> saturate at `(t, x)` with the observer state `xc`
 /// (`LoopConfig::evaluate` of the single-run loop): the reference sample with the desired
 /// motion, the estimate `v^`, the commanded and the applied wrench.
+///
+/// A function of its own ([`Evaluate`]), compiled at the loop's SIMD level (`simd`'s) and
+/// called from the loop rather than inlined at each of its six places (the sampled law's, the
+/// four RK4 stages' of continuous control, the final instant's): one copy of the control system
+/// in the loop's code, which keeps the optimiser's work on the loop short (the library's build 2.5
+/// times shorter, and the loop no slower: `CHANGELOG.md`, 2026-12-25).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn evaluate<L: LaneType>(
+fn evaluate_in<L: LaneType, S: pulp::Simd>(
+    simd: S,
     scheme: &mut LaneScheme<L>,
     reference: &dyn Reference,
     s: L,
     t: f64,
     x: &X<L>,
     ctrl: &Ctrl<L>,
-    (h, discretization): (f64, Discretization),
+    law: (f64, Discretization),
 ) -> (Target<L>, V3<L>, W<L>, W<L>) {
-    let (xc, ints, pid_int) = (&ctrl.z, &ctrl.ints, &ctrl.pid);
-    let m1 = &scheme.m1;
-    let target = Target::<L>::new(reference, t, m1, &x.q, &x.w);
-    let rot = &target.des.rot;
-    let (r_hat, v_hat) = match scheme.observer {
-        Some(_) => xc.estimate(m1, rot),
-        None => (x.r, x.v),
-    };
-    let cmd = match (&mut scheme.laws, &scheme.observer) {
-        (LaneLaws::Ft(laws), _) => laws.sampled_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat, h, discretization),
-        (LaneLaws::Backstepping(b), Some(observer)) => {
-            let injection = observer.injection(&x.r, rot, xc);
-            let f = b.tau1(&target.rs, &x.q, &x.w, rot, &r_hat, &xc.z2, &injection, &ints.e);
-            W::new(f, b.tau2(&target.rs, &x.q, &x.w, &v_hat, &ints.q))
-        }
-        (LaneLaws::Backstepping(_), None) => unreachable!("backstepping always has an observer (scheme_of)"),
-        (LaneLaws::Pid(pid), _) => pid.wrench(&target, &x.q, &x.w, &r_hat, &v_hat, pid_int),
-    };
-    let app = scheme.saturation.apply(&cmd);
-    (target, v_hat, cmd, app)
+    simd.vectorize(Evaluate { scheme, reference, s, t, x, ctrl, law })
+}
+
+/// [`evaluate_in`]'s arguments, as pulp's unit of dispatch.
+struct Evaluate<'a, L: LaneType> {
+    scheme: &'a mut LaneScheme<L>,
+    reference: &'a dyn Reference,
+    s: L,
+    t: f64,
+    x: &'a X<L>,
+    ctrl: &'a Ctrl<L>,
+    law: (f64, Discretization),
+}
+
+impl<L: LaneType> pulp::WithSimd for Evaluate<'_, L> {
+    type Output = (Target<L>, V3<L>, W<L>, W<L>);
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        let Evaluate { scheme, reference, s, t, x, ctrl, law: (h, discretization) } = self;
+        let (xc, ints, pid_int) = (&ctrl.z, &ctrl.ints, &ctrl.pid);
+        let m1 = &scheme.m1;
+        let target = Target::<L>::new(reference, t, m1, &x.q, &x.w);
+        let rot = &target.des.rot;
+        let (r_hat, v_hat) = match scheme.observer {
+            Some(_) => xc.estimate(m1, rot),
+            None => (x.r, x.v),
+        };
+        let cmd = match (&mut scheme.laws, &scheme.observer) {
+            (LaneLaws::Ft(laws), _) => laws.sampled_wrench(&target, s, &x.q, &x.w, &r_hat, &v_hat, h, discretization),
+            (LaneLaws::Backstepping(b), Some(observer)) => {
+                let injection = observer.injection(&x.r, rot, xc);
+                let f = b.tau1(&target.rs, &x.q, &x.w, rot, &r_hat, &xc.z2, &injection, &ints.e);
+                W::new(f, b.tau2(&target.rs, &x.q, &x.w, &v_hat, &ints.q))
+            }
+            (LaneLaws::Backstepping(_), None) => unreachable!("backstepping always has an observer (scheme_of)"),
+            (LaneLaws::Pid(pid), _) => pid.wrench(&target, &x.q, &x.w, &r_hat, &v_hat, pid_int),
+        };
+        let app = scheme.saturation.apply(&cmd);
+        (target, v_hat, cmd, app)
+    }
 }
 
 /// The disturbance of each lane at the stage time `ts`, computed once per distinct time
