@@ -43,6 +43,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::io::input::num;
 use crate::base::math::Quat;
+use crate::base::real::{Real, from_lanes3, mtv};
 
 /// The slow variation of the current (`[current.variation]`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -148,21 +149,60 @@ pub struct Current {
     knots: Vec<Vector3<f64>>,
 }
 
-/// The flow seen by the vehicle at one instant, body frame.
+/// The flow seen by the vehicle at one instant, body frame (of one vehicle, or of each lane's:
+/// [`crate::base::real::Real`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Flow {
+pub struct Flow<T: nalgebra::Scalar = f64> {
     /// `v_c = R^T v_c^n` (m/s).
-    pub v_c: Vector3<f64>,
+    pub v_c: Vector3<T>,
     /// `R^T a_c^n` (m/s^2).
-    pub a_c: Vector3<f64>,
+    pub a_c: Vector3<T>,
+}
+
+impl<T: Real> Flow<T> {
+    /// The body-frame flow at attitude `q` of the inertial (NED) velocity `v_n` and acceleration
+    /// `a_n`: `v_c = R(q)^T v_n`, `R(q)^T a_n`.
+    #[inline(always)]
+    pub fn in_body(q: &Quat<T>, v_n: &Vector3<T>, a_n: &Vector3<T>) -> Self {
+        let rot = q.rot();
+        Flow { v_c: mtv(&rot, v_n), a_c: mtv(&rot, a_n) }
+    }
+
+    /// `v_c_dot = v_c x omega + R^T a_c^n`: the rate of the body-frame current (m/s^2).
+    #[inline(always)]
+    pub fn rate(&self, w: &Vector3<T>) -> Vector3<T> {
+        self.v_c.cross(w) + self.a_c
+    }
+}
+
+/// The flow a plant's step asks for at each stage: one vehicle's [`Current`], or a slice of
+/// them, one per lane of a sweep's batch ([`crate::base::real::Real::LANES`] of them).
+pub trait FlowAt<T: nalgebra::Scalar> {
+    /// The flow in the body frame of attitude `q` at `t` (s).
+    fn flow_at(&self, t: f64, q: &Quat<T>) -> Flow<T>;
+}
+
+impl FlowAt<f64> for Current {
+    #[inline(always)]
+    fn flow_at(&self, t: f64, q: &Quat) -> Flow {
+        self.flow(t, q)
+    }
+}
+
+impl<T: Real> FlowAt<T> for [Current] {
+    /// Each lane's current at `t` (lane `i`: `self[i]`, the same numbers as its single run).
+    #[inline(always)]
+    fn flow_at(&self, t: f64, q: &Quat<T>) -> Flow<T> {
+        let mut v = [Vector3::zeros(); 8];
+        let mut a = [Vector3::zeros(); 8];
+        for i in 0..T::LANES {
+            (v[i], a[i]) = (self[i].velocity(t), self[i].acceleration(t));
+        }
+        Flow::in_body(q, &from_lanes3(|i| v[i]), &from_lanes3(|i| a[i]))
+    }
 }
 
 impl Flow {
-    /// `v_c_dot = v_c x omega + R^T a_c^n`: the rate of the body-frame current (m/s^2).
-    #[inline]
-    pub fn rate(&self, w: &Vector3<f64>) -> Vector3<f64> {
-        self.v_c.cross(w) + self.a_c
-    }
 
     /// The force the MuJoCo plugin adds for the current (N, body frame), with `M_A11` in MuJoCo's
     /// mass matrix and the rigid body moving with `nu`: `M_A11 (v_c x omega) + M1 R^T a_c^n`.
@@ -233,8 +273,7 @@ impl Current {
     /// The flow in the body frame of attitude `q` at `t`.
     #[inline]
     pub fn flow(&self, t: f64, q: &Quat) -> Flow {
-        let rt = q.rot().transpose();
-        Flow { v_c: rt * self.velocity(t), a_c: rt * self.acceleration(t) }
+        Flow::in_body(q, &self.velocity(t), &self.acceleration(t))
     }
 }
 

@@ -55,8 +55,14 @@ fn check_equal(sw: &Sweep, draws: &[usize]) {
 /// [`check_equal`] for the sweep's scheme `k`.
 fn check_equal_of(sw: &Sweep, draws: &[usize], k: usize) {
     let specs: Vec<RunSpec> = draws.iter().map(|&i| sw.run_spec(i, k)).collect();
+    check_specs_equal(&specs, draws);
+}
+
+/// The runs `specs` (labelled `draws`) batch together, and in four and in eight lanes each gives
+/// its single run's metrics to the bit.
+fn check_specs_equal(specs: &[RunSpec], draws: &[usize]) {
     let key = lanes::batch_key(&specs[0]).expect("ft-output, analytic, sampled: in lanes");
-    for s in &specs {
+    for s in specs {
         assert_eq!(lanes::batch_key(s).as_ref(), Some(&key), "the draws of one sweep batch together");
     }
     let refs: Vec<&RunSpec> = specs.iter().collect();
@@ -212,6 +218,53 @@ fn continuous_control_in_lanes_equals_the_single_runs_to_the_bit() {
     check_equal_of(&sw, &[4, 5, 6, 7], 1);
     let key = |c: &str| lanes::batch_key(&sweep("", &format!("control = {c}")).run_spec(0, 0));
     assert_ne!(key("\"continuous\""), key("1000.0"), "continuous and sampled control do not share a batch");
+}
+
+/// Runs in an ocean current, each lane its own (a constant current, or a Gauss-Markov one with its
+/// own stream, mean speed and set, as a sweep's `[current]` draws them), with the disturbance,
+/// under the implicit law at 1 kHz and under continuous control, every scheme: each lane the
+/// single run (the analytic plant's step in a current) to the bit. A batch is of runs that all
+/// have a current or none.
+#[test]
+fn runs_in_a_current_in_lanes_equal_the_single_runs_to_the_bit() {
+    use ftauv::model::current::{CurrentConfig, Variation};
+    let varying = |seed: u64, speed_mps: f64, set_deg: f64| CurrentConfig {
+        speed_mps,
+        set_deg,
+        dip_deg: 5.0,
+        variation: Some(Variation {
+            speed_sigma_mps: 0.1,
+            speed_tau_s: 20.0,
+            speed_range_mps: [0.0, 1.5],
+            set_sigma_deg: 20.0,
+            set_tau_s: 30.0,
+            knot_s: 0.5,
+            seed,
+        }),
+    };
+    let current = |i: usize| {
+        if i % 3 == 0 { CurrentConfig::constant(0.3 + 0.05 * i as f64, 40.0 * i as f64) } else { varying(i as u64, 0.4 + 0.1 * i as f64, 30.0 * i as f64) }
+    };
+    let all = r#"["ft-output", "ft-state", "backstepping", "ft-observer-backstepping", "passive-observer-ft", "pid"]"#;
+    let disturbed = "[disturbance]\nscale = [0.0, 1.0]\nphase_s = [0.0, 6.283185307179586]";
+    let draws: Vec<usize> = (0..8).collect();
+    for base in ["control = 1000.0\ndiscretization = \"implicit\"\nlimit_force_n = 1000.0", "control = \"continuous\"\nlimit_force_n = 1000.0"] {
+        let sw = sweep_with(all, disturbed, base, 6.0);
+        for k in 0..6 {
+            let specs: Vec<RunSpec> = draws
+                .iter()
+                .map(|&i| {
+                    let mut spec = sw.run_spec(i, k);
+                    spec.scenario.current = Some(current(i));
+                    spec
+                })
+                .collect();
+            check_specs_equal(&specs, &draws);
+            // the current is felt: the metrics are not still water's
+            assert_ne!(single(&specs[1]), single(&sw.run_spec(1, k)), "scheme {k}: the current changes the run");
+            assert_ne!(lanes::batch_key(&specs[0]), lanes::batch_key(&sw.run_spec(0, k)), "a current and still water do not share a batch");
+        }
+    }
 }
 
 #[test]

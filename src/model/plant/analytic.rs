@@ -12,7 +12,7 @@
 //! `v_r = v - R^T v_c^n` and `v_dot = v_r_dot + v_c x omega + R^T a_c^n`; the state keeps the
 //! ground-relative `v`. Without one the step is the one above, unchanged.
 
-use crate::model::current::Current;
+use crate::model::current::{Current, Flow, FlowAt};
 use crate::base::integrate::{self, RK4, Tableau};
 use crate::model::vehicle::{VehicleParams, accelerations};
 use crate::base::real::{Real, mv};
@@ -29,9 +29,7 @@ use super::interface::check_state;
 /// `x_dot` with the current `c` at time `t` (the relative-velocity form of [`crate::model::current`]).
 #[inline]
 pub fn state_rate_in_current(p: &VehicleParams, c: &Current, t: f64, x: &PlantState, tau_total: &Wrench) -> PlantState {
-    let flow = c.flow(t, &x.q);
-    let (vr_dot, w_dot) = accelerations(p, &x.q, &(x.v - flow.v_c), &x.w, tau_total);
-    PlantState { r: x.q.rot() * x.v, q: x.q.rate(&x.w), v: vr_dot + flow.rate(&x.w), w: w_dot }
+    state_rate_in(p, Some(&c.flow(t, &x.q)), x, tau_total)
 }
 
 /// Pure-Rust RK4 integration of (24)-(25).
@@ -48,7 +46,23 @@ pub struct AnalyticPlant {
 /// one vehicle or one per lane ([`Real`]).
 #[inline(always)]
 pub fn state_rate<T: Real>(p: &VehicleParams<T>, x: &PlantState<T>, tau_total: &Wrench<T>) -> PlantState<T> {
-    let (v_dot, w_dot) = accelerations(p, &x.q, &x.v, &x.w, tau_total);
+    state_rate_in(p, None, x, tau_total)
+}
+
+/// [`state_rate`] in still water (`flow` `None`) or in the body-frame flow `flow` of a current
+/// (the relative-velocity form of [`crate::model::current`]: (24)-(25) in `v_r = v - v_c`, and
+/// `v_dot = v_r_dot + v_c x omega + R^T a_c^n`), for one vehicle or one per lane.
+#[inline(always)]
+pub fn state_rate_in<T: Real>(p: &VehicleParams<T>, flow: Option<&Flow<T>>, x: &PlantState<T>, tau_total: &Wrench<T>) -> PlantState<T> {
+    let v_r = match flow {
+        Some(f) => x.v - f.v_c,
+        None => x.v,
+    };
+    let (a, w_dot) = accelerations(p, &x.q, &v_r, &x.w, tau_total);
+    let v_dot = match flow {
+        Some(f) => a + f.rate(&x.w),
+        None => a,
+    };
     PlantState { r: mv(&x.q.rot(), &x.v), q: x.q.rate(&x.w), v: v_dot, w: w_dot }
 }
 
@@ -57,7 +71,22 @@ pub fn state_rate<T: Real>(p: &VehicleParams<T>, x: &PlantState<T>, tau_total: &
 /// The analytic plant's step, and the sweep's lanes' (one vehicle per lane).
 #[inline(always)]
 pub fn rk4_step<T: Real>(p: &VehicleParams<T>, t: f64, x: &PlantState<T>, dt: f64, tau: impl StageWrench<T>) -> PlantState<T> {
-    let mut x = integrate::step_with(&RK4, t, x, dt, StillWater { p, tau });
+    rk4_step_in(p, None::<&[Current]>, t, x, dt, tau)
+}
+
+/// [`rk4_step`] in the current `current` (`None`: still water): at each stage the flow there
+/// ([`FlowAt`]: one vehicle's [`Current`], or one per lane) and [`state_rate_in`]. The analytic
+/// plant's step, and the sweep's lanes'.
+#[inline(always)]
+pub fn rk4_step_in<T: Real, C: FlowAt<T> + ?Sized>(
+    p: &VehicleParams<T>,
+    current: Option<&C>,
+    t: f64,
+    x: &PlantState<T>,
+    dt: f64,
+    tau: impl StageWrench<T>,
+) -> PlantState<T> {
+    let mut x = integrate::step_with(&RK4, t, x, dt, Water { p, current, tau });
     x.q = x.q.normalized();
     x
 }
@@ -78,18 +107,20 @@ impl<T: nalgebra::Scalar, F: FnMut(usize, f64, &PlantState<T>) -> Wrench<T>> Sta
     }
 }
 
-/// [`state_rate`] for the wrench `tau(stage, t, x)`, as the step's [`integrate::Rate`]
-/// (always inlined into the step).
-struct StillWater<'a, T: nalgebra::Scalar, F> {
+/// [`state_rate_in`] for the wrench `tau(stage, t, x)` and the flow of `current` there, as the
+/// step's [`integrate::Rate`] (always inlined into the step).
+struct Water<'a, T: nalgebra::Scalar, C: ?Sized, F> {
     p: &'a VehicleParams<T>,
+    current: Option<&'a C>,
     tau: F,
 }
 
-impl<T: Real, F: StageWrench<T>> integrate::Rate<PlantState<T>> for StillWater<'_, T, F> {
+impl<T: Real, C: FlowAt<T> + ?Sized, F: StageWrench<T>> integrate::Rate<PlantState<T>> for Water<'_, T, C, F> {
     #[inline(always)]
     fn rate(&mut self, stage: usize, t: f64, x: &PlantState<T>) -> PlantState<T> {
         let tau = self.tau.at(stage, t, x);
-        state_rate(self.p, x, &tau)
+        let flow = self.current.map(|c| c.flow_at(t, &x.q));
+        state_rate_in(self.p, flow.as_ref(), x, &tau)
     }
 }
 
@@ -156,20 +187,10 @@ impl Plant for AnalyticPlant {
     #[inline]
     fn step(&mut self, input: &mut dyn StageInput) -> Result<(), PlantError> {
         let p = &self.params;
-        let x = match &self.current {
-            None => rk4_step(p, self.clock.time(), &self.x, self.dt, |stage, t, xs: &PlantState| {
-                let f = input.forces(stage, t, xs);
-                f.control + f.disturbance
-            }),
-            Some(c) => {
-                let mut x = integrate::step(&RK4, self.clock.time(), &self.x, self.dt, |stage, t, xs| {
-                    let f = input.forces(stage, t, xs);
-                    state_rate_in_current(p, c, t, xs, &(f.control + f.disturbance))
-                });
-                x.q = x.q.normalized();
-                x
-            }
-        };
+        let x = rk4_step_in(p, self.current.as_ref(), self.clock.time(), &self.x, self.dt, |stage, t, xs: &PlantState| {
+            let f = input.forces(stage, t, xs);
+            f.control + f.disturbance
+        });
         check_state(self.clock.next(), &x)?;
         self.clock.advance();
         self.x = x;

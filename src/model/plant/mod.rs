@@ -21,7 +21,7 @@ mod mujoco;
 mod terms;
 mod interface;
 
-pub use analytic::{AnalyticPlant, StageWrench, rk4_step, state_rate, state_rate_in_current};
+pub use analytic::{AnalyticPlant, StageWrench, rk4_step, rk4_step_in, state_rate, state_rate_in, state_rate_in_current};
 pub use clock::Clock;
 #[cfg(feature = "mujoco")]
 pub use mujoco::{MujocoPlant, xfrc_unsupported};

@@ -22,7 +22,7 @@ use crate::base::simd::{F4, F8, Lanes};
 use crate::gnc::control::discrete::Solve3;
 use crate::sim::metrics::{MetricsAcc, Point};
 use crate::base::integrate::{OdeState, RK4, StageCombiner};
-use crate::model::plant::rk4_step;
+use crate::model::plant::rk4_step_in;
 use crate::gnc::control::backstepping::Integrals;
 use crate::gnc::control::pid::Pid;
 use crate::gnc::control::{Backstepping, Discretization, FtLaws, Saturation};
@@ -135,6 +135,8 @@ struct Setup {
     z0: crate::gnc::observer::ObserverState,
     s: f64,
     disturbance: crate::model::disturbance::Disturbance,
+    /// The run's ocean current (`experiment::run_metrics`' `Scenario::current_from` at `t = 0`).
+    current: Option<crate::model::current::Current>,
 }
 
 /// `spec`'s true plant, initial state, observer start and `s = sgn(e_eta(0))`; `None` where the
@@ -150,7 +152,8 @@ fn setup(spec: &RunSpec, reference: &dyn Reference) -> Option<Setup> {
     // laws' (FtLaws::init's s; the backstepping integrals start at zero)
     let z0 = crate::gnc::observer::ObserverState::initial(&spec.nominal.m1, &x0.q, &init.r_hat, &init.v_hat);
     let target0 = Target::new(reference, 0.0, &spec.nominal.m1, &x0.q, &x0.w);
-    Some(Setup { params, x0, z0, s: sgn_nonzero(target0.des.e_q.eta), disturbance: sc.disturbance })
+    let current = sc.current_from(0.0).ok()?;
+    Some(Setup { params, x0, z0, s: sgn_nonzero(target0.des.e_q.eta), disturbance: sc.disturbance, current })
 }
 
 /// Run `specs` (batchable together: [`super::batch_key`] equal) in batches of their key's width
@@ -246,6 +249,9 @@ fn run_lanes<L: LaneType, S: pulp::Simd>(specs: &[&RunSpec], simd: S) -> Vec<Opt
     let s = L::from_lanes(|i| pick(i).s);
     let dist: Vec<crate::model::disturbance::Disturbance> = (0..n).map(|i| pick(i).disturbance).collect();
     let disturbed = dist.iter().any(|d| d.enabled);
+    // each lane's current, where the batch has one (its key: every run of it or none)
+    let currents: Option<Vec<crate::model::current::Current>> = (0..n).map(|i| pick(i).current.clone()).collect();
+    let currents = currents.as_deref();
     let mut env = Env { reference: &*reference, s, dist: &dist, disturbed, cached: None };
     // which lanes hold a live run, a bit each
     let mut alive: u64 = (0..n).filter(|&i| setups.get(i).is_some_and(Option::is_some)).fold(0, |m, i| m | 1 << i);
@@ -287,14 +293,14 @@ fn run_lanes<L: LaneType, S: pulp::Simd>(specs: &[&RunSpec], simd: S) -> Vec<Opt
                 }
                 // the applied wrench held over the step, plus each lane's disturbance at the
                 // stage times
-                let next = rk4_step(&p, t, &x, dt, Held { env: &mut env, control: app });
+                let next = rk4_step_in(&p, currents, t, &x, dt, Held { env: &mut env, control: app });
                 (next, xc_logged.z1, v_hat_logged, target)
             }
             None => {
                 // CoIntegrated: the scheme at every stage's state, its own state integrated
                 // with the same stages
                 let mut stages = Stages { simd, scheme: &mut scheme, env: &mut env, law, comb: StageCombiner::new(&RK4, xc, dt), first: None };
-                let next = rk4_step(&p, t, &x, dt, &mut stages);
+                let next = rk4_step_in(&p, currents, t, &x, dt, &mut stages);
                 let Stages { comb, first, .. } = stages;
                 let (tg, v_hat, c, a) = first.expect("RK4 evaluates its first stage");
                 (cmd, app) = (c, a);

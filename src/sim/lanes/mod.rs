@@ -16,13 +16,15 @@
 //! - [`closed_loop`]: the sampled and the continuous loop of [`crate::sim::runner`].
 //!
 //! What runs in lanes ([`batch_key`]): every scheme of `SCHEMES` (all built-in ones but the
-//! differentiator's) on the analytic plant in still water, ideal
+//! differentiator's) on the analytic plant, in still water or in a current (each lane its own:
+//! [`crate::model::current::FlowAt`]), ideal
 //! sensors, the wrench at the CG (no thrusters), control sampled with either law (the implicit
 //! one's backward-Euler solves take one axis of the batch's runs in their lanes, each lane with
 //! its own warm start: [`crate::gnc::control::discrete::Solve3`]) or continuous (the laws at
 //! every RK4 stage, the scheme's state co-integrated with the plant's stages). Runs
 //! batch together when their scenarios differ only in what a sweep draws (the plant's
-//! parameters, the initial state, the disturbance's amplitude and phase, the observer's start).
+//! parameters, the initial state, the disturbance's amplitude and phase, the observer's start,
+//! the current's speed, set and stream).
 //! Anything else runs one at a time, as does a run that fails (set-up or divergence), so that
 //! its row reports the failure the single-run path reports.
 //!
@@ -94,7 +96,6 @@ pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
     let eligible = spec.plant.kind == PlantKind::Analytic
         && SCHEMES.contains(&spec.scheme.name())
         && spec.thrusters.is_none()
-        && sc.current.is_none()
         && sc.sensors.is_ideal();
     if !eligible {
         return None;
@@ -105,5 +106,8 @@ pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
     s.initial = Scenario::paper().initial;
     s.observer = Scenario::paper().observer;
     s.disturbance = crate::model::disturbance::Disturbance::off();
+    // each lane has its own current (a sweep draws its speed, set and stream); a batch is of runs
+    // that all have one or none
+    s.current = s.current.map(|_| crate::model::current::CurrentConfig::constant(0.0, 0.0));
     Some(BatchKey { scheme: spec.scheme.clone(), scenario: s, nominal: spec.nominal.clone() })
 }
