@@ -195,7 +195,9 @@ impl<T: Real> Backstepping<T> {
     /// the body-frame injection `M1^-1 R^T` of its `z^2_dot` (for (50): `M1^-1 R^T K4 z~1`) and
     /// the integral of `e`. With another observer its own injection takes the place of (50)'s
     /// in `Lambda1` (the derivative of the estimate the law differentiates).
-    #[inline]
+    // always inlined: out of line, the lanes' copy would be compiled for the baseline, not for
+    // the SIMD level of the loop that calls it
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn tau1(
         &self,
@@ -232,7 +234,7 @@ impl<T: Real> Backstepping<T> {
     }
 
     /// `tau2` of (49) from the measured `q`, `w`, the estimate `v^` and the integral of `q - q_d`.
-    #[inline]
+    #[inline(always)] // as `tau1`
     pub fn tau2(&self, rs: &RefSample, q: &Quat<T>, w: &Vector3<T>, v_hat: &Vector3<T>, int_q: &Vector4<T>) -> Vector3<T> {
         let p = &self.nominal;
         let (qd_dot, qd_ddot) = desired_quaternion_rates(rs);

@@ -128,7 +128,13 @@ pub fn settle_hold(horizon: f64) -> f64 {
 /// estimate, so their norms are NaN); one run, or one per lane.
 #[inline(always)]
 fn norms<T: Real>(errors: &[Vector3<T>; 6]) -> [T; 6] {
-    errors.each_ref().map(|e| norm_squared(e).sqrt())
+    // a loop, not `array::map`: std's map is not always inlined, and out of line it would be
+    // compiled for the baseline rather than the lanes' SIMD level
+    let mut n = [T::zero(); 6];
+    for (n, e) in n.iter_mut().zip(errors) {
+        *n = norm_squared(e).sqrt();
+    }
+    n
 }
 
 /// The earliest time after which `values` stays below `threshold` to the end, if it has stayed
