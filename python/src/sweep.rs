@@ -34,6 +34,12 @@ fn job_err(e: JobError) -> PyErr {
     }
 }
 
+/// `FTAUV_LANES` refused as the command line refuses it (a width other than 4 or 8 is an error,
+/// not ignored).
+fn lane_width_checked() -> PyResult<()> {
+    ftauv::base::simd::lanes_override().map(|_| ()).map_err(value_error)
+}
+
 fn open(spec: &Path) -> PyResult<Sweep> {
     Sweep::open(spec).map_err(|e| value_error(ftauv::io::error_chain::chain(&e)))
 }
@@ -68,6 +74,7 @@ pub fn sweep_local<'py>(
     log_draws: Vec<usize>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    lane_width_checked()?;
     let shard = shard.map(shard_of).transpose()?;
     let sw = py.detach(|| open(&spec))?;
     let opts = Options { shard, resume, log_draws: log_draws.into_iter().collect(), ..Options::default() };
@@ -151,6 +158,7 @@ pub fn sweep_shard<'py>(
     n: usize,
     threads: Option<usize>,
 ) -> PyResult<(String, Bound<'py, PyBytes>)> {
+    lane_width_checked()?;
     let shard = shard_of((k, n))?;
     let source: Source = serde_json::from_str(source).map_err(|e| value_error(format!("sweep source: {e}")))?;
     let never = AtomicBool::new(false);

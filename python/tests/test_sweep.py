@@ -40,6 +40,16 @@ def test_logs_of_chosen_draws_and_the_same_rows(tmp_path, cli_sweep):
         ftauv.sweep(cli_sweep["spec"], out=tmp_path / "bad", log_draws=[99])
 
 
+def test_a_bad_lane_width_is_refused(tmp_path, cli_sweep, monkeypatch):
+    # as the command line refuses it (exit 2): FTAUV_LANES is 4, 8 or unset, never ignored
+    monkeypatch.setenv("FTAUV_LANES", "5")
+    with pytest.raises(ValueError, match='FTAUV_LANES="5"'):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "bad")
+    assert not (tmp_path / "bad").exists()
+    with ThreadPoolExecutor(1) as ex, pytest.raises(ValueError, match="lane width must be 4 or 8"):
+        ftauv.sweep(cli_sweep["spec"], out=tmp_path / "bad-shards", executor=ex, shards=2)
+
+
 def test_a_process_pool_gives_the_command_lines_bytes(tmp_path, cli_sweep):
     with ProcessPoolExecutor(2) as ex:
         done = []
