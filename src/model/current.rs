@@ -203,7 +203,6 @@ impl<T: Real> FlowAt<T> for [Current] {
 }
 
 impl Flow {
-
     /// The force the MuJoCo plugin adds for the current (N, body frame), with `M_A11` in MuJoCo's
     /// mass matrix and the rigid body moving with `nu`: `M_A11 (v_c x omega) + M1 R^T a_c^n`.
     #[inline]

@@ -119,7 +119,12 @@ impl<T: Real, C: FlowAt<T> + ?Sized, F: StageWrench<T>> integrate::Rate<PlantSta
     #[inline(always)]
     fn rate(&mut self, stage: usize, t: f64, x: &PlantState<T>) -> PlantState<T> {
         let tau = self.tau.at(stage, t, x);
-        let flow = self.current.map(|c| c.flow_at(t, &x.q));
+        // a match, not `Option::map`: in the lanes nothing here may be left out of line (it would
+        // be compiled for the baseline, not for the loop's SIMD level)
+        let flow = match self.current {
+            Some(c) => Some(c.flow_at(t, &x.q)),
+            None => None,
+        };
         state_rate_in(self.p, flow.as_ref(), x, &tau)
     }
 }
