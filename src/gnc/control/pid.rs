@@ -30,7 +30,7 @@
 use nalgebra::Vector3;
 
 use crate::base::math::Quat;
-use crate::base::real::{Real, splat3};
+use crate::base::real::{Real, mtv, mv, splat3};
 use crate::gnc::observer::{Observer, Seen};
 use crate::gnc::reference::RefSample;
 use crate::gnc::reference::Target;
@@ -110,10 +110,12 @@ impl<T: Real> Pid<T> {
         let (p, g, rs, des) = (&self.nominal, &self.g, &target.rs, &target.des);
         let rot = des.rot;
         let e = r_hat - splat3(&rs.r_d);
-        let e_dot = rot * v_hat - splat3(&rs.r_d_dot);
+        // mv, mtv: nalgebra's products written out, so that the lanes' copy is inlined at their
+        // SIMD level (nalgebra's own may be left out of line, compiled for the baseline)
+        let e_dot = mv(&rot, v_hat) - splat3(&rs.r_d_dot);
         let a = splat3::<T>(&rs.r_d_ddot) - e * T::splat(g.kp) - e_dot * T::splat(g.kd) - int_e * T::splat(g.ki);
         let model = damping(p, v_hat, w) + restoring(p, q);
-        let tau1 = p.m1.component_mul(&(rot.transpose() * a)) + model.force;
+        let tau1 = p.m1.component_mul(&mtv(&rot, &a)) + model.force;
         let s = des.e_q.eta.select(|eta| eta < 0.0, T::splat(-1.0), T::splat(1.0));
         let e_w = w - des.omega_d;
         let m1v = p.m1.component_mul(v_hat);
