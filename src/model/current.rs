@@ -196,7 +196,7 @@ impl<T: Real> FlowAt<T> for [Current] {
         let mut v = [Vector3::zeros(); 8];
         let mut a = [Vector3::zeros(); 8];
         for i in 0..T::LANES {
-            (v[i], a[i]) = (self[i].velocity(t), self[i].acceleration(t));
+            (v[i], a[i]) = self[i].inertial(t);
         }
         Flow::in_body(q, &from_lanes3(|i| v[i]), &from_lanes3(|i| a[i]))
     }
@@ -250,29 +250,35 @@ impl Current {
     /// `v_c^n(t)` (m/s, NED).
     #[inline]
     pub fn velocity(&self, t: f64) -> Vector3<f64> {
-        if self.knots.len() == 1 {
-            return self.knots[0];
-        }
-        let (k, f) = self.piece(t);
-        self.knots[k] * (1.0 - f) + self.knots[k + 1] * f
+        self.inertial(t).0
     }
 
     /// `a_c^n(t) = d v_c^n / dt` (m/s^2, NED; the slope of the piece, right-continuous; zero
     /// before the first knot and after the last, where the velocity is held).
     #[inline]
     pub fn acceleration(&self, t: f64) -> Vector3<f64> {
-        let s = (t - self.t0) / self.h;
-        if self.knots.len() == 1 || s < 0.0 || s >= (self.knots.len() - 1) as f64 {
-            return Vector3::zeros();
+        self.inertial(t).1
+    }
+
+    /// [`Current::velocity`] and [`Current::acceleration`] at `t`, from one look-up of the
+    /// piece (the plants ask for both at every stage).
+    #[inline]
+    pub fn inertial(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+        if self.knots.len() == 1 {
+            return (self.knots[0], Vector3::zeros());
         }
-        let (k, _) = self.piece(t);
-        (self.knots[k + 1] - self.knots[k]) / self.h
+        let (k, f) = self.piece(t);
+        let v = self.knots[k] * (1.0 - f) + self.knots[k + 1] * f;
+        let s = (t - self.t0) / self.h;
+        let a = if s < 0.0 || s >= (self.knots.len() - 1) as f64 { Vector3::zeros() } else { (self.knots[k + 1] - self.knots[k]) / self.h };
+        (v, a)
     }
 
     /// The flow in the body frame of attitude `q` at `t`.
     #[inline]
     pub fn flow(&self, t: f64, q: &Quat) -> Flow {
-        Flow::in_body(q, &self.velocity(t), &self.acceleration(t))
+        let (v, a) = self.inertial(t);
+        Flow::in_body(q, &v, &a)
     }
 }
 

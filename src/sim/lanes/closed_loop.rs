@@ -27,7 +27,8 @@ use crate::gnc::control::backstepping::Integrals;
 use crate::gnc::control::pid::Pid;
 use crate::gnc::control::{Backstepping, Discretization, FtLaws, Saturation};
 use crate::gnc::observer::ObserverState;
-use crate::sim::scheme_name::{SchemeName, builtin};
+use crate::sim::scheme_name::SchemeName;
+use super::{LawKind, ObserverKind};
 use crate::sim::experiment::RunSpec;
 use crate::base::math::sgn_nonzero;
 use crate::sim::metrics::Metrics;
@@ -104,15 +105,16 @@ fn scheme_of<L: LaneType>(name: &SchemeName, sc: &crate::sim::scenario::Scenario
     let passive = || LaneObserver::Passive(PassiveObserver::in_lanes(&PassiveObserver::new(bs.k3, bs.k4, nominal)));
     let ft_laws = || LaneLaws::Ft(FtLaws::in_lanes(&FtLaws::new(g, nominal)));
     let backstepping = || LaneLaws::Backstepping(Backstepping::in_lanes(&Backstepping::new(bs, nominal)));
-    let (laws, observer) = match name.name() {
-        builtin::FT_OUTPUT => (ft_laws(), Some(ft_observer())),
-        builtin::FT_STATE => (ft_laws(), None),
-        builtin::BACKSTEPPING => (backstepping(), Some(passive())),
-        builtin::FT_OBSERVER_BACKSTEPPING => (backstepping(), Some(ft_observer())),
-        builtin::PASSIVE_OBSERVER_FT => (ft_laws(), Some(passive())),
-        builtin::PID => (LaneLaws::Pid(Pid::in_lanes(&Pid::new(sc.scheme.pid, nominal))), None),
-        _ => return None,
+    let (laws, observer) = super::parts(name)?;
+    let laws = match laws {
+        LawKind::FiniteTime => ft_laws(),
+        LawKind::Backstepping => backstepping(),
+        LawKind::Pid => LaneLaws::Pid(Pid::in_lanes(&Pid::new(sc.scheme.pid, nominal))),
     };
+    let observer = observer.map(|o| match o {
+        ObserverKind::FiniteTime => ft_observer(),
+        ObserverKind::Passive => passive(),
+    });
     Some(LaneScheme { laws, observer, saturation: sc.limits, m1: crate::base::real::splat3(&nominal.m1) })
 }
 

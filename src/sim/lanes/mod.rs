@@ -46,15 +46,42 @@ use crate::sim::experiment::{PlantKind, RunSpec};
 use crate::sim::scheme_name::builtin;
 use crate::sim::scenario::Scenario;
 
-/// The schemes that run in lanes (`closed_loop` builds each from the scenario's gains tables).
-pub(crate) const SCHEMES: [&str; 6] = [
-    builtin::FT_OUTPUT,
-    builtin::FT_STATE,
-    builtin::BACKSTEPPING,
-    builtin::FT_OBSERVER_BACKSTEPPING,
-    builtin::PASSIVE_OBSERVER_FT,
-    builtin::PID,
+/// The laws of a lane scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum LawKind {
+    /// The finite-time laws (35), (39): at a sample, the implicit law's backward-Euler solves.
+    FiniteTime,
+    /// The backstepping laws (48), (49).
+    Backstepping,
+    /// The PID.
+    Pid,
+}
+
+/// The observer of a lane scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum ObserverKind {
+    /// The finite-time observer (42)-(44).
+    FiniteTime,
+    /// The passive observer (50).
+    Passive,
+}
+
+/// The schemes that run in lanes, each as its laws and observer (`closed_loop` builds them from
+/// the scenario's gains tables); the one table [`batch_key`], [`BatchKey::width`] and the
+/// loop read.
+pub(crate) const SCHEMES: [(&str, LawKind, Option<ObserverKind>); 6] = [
+    (builtin::FT_OUTPUT, LawKind::FiniteTime, Some(ObserverKind::FiniteTime)),
+    (builtin::FT_STATE, LawKind::FiniteTime, None),
+    (builtin::BACKSTEPPING, LawKind::Backstepping, Some(ObserverKind::Passive)),
+    (builtin::FT_OBSERVER_BACKSTEPPING, LawKind::Backstepping, Some(ObserverKind::FiniteTime)),
+    (builtin::PASSIVE_OBSERVER_FT, LawKind::FiniteTime, Some(ObserverKind::Passive)),
+    (builtin::PID, LawKind::Pid, None),
 ];
+
+/// `name`'s laws and observer in lanes; `None` for a scheme the lanes do not run.
+pub(crate) fn parts(name: &SchemeName) -> Option<(LawKind, Option<ObserverKind>)> {
+    SCHEMES.iter().find(|(n, ..)| *n == name.name()).map(|&(_, laws, observer)| (laws, observer))
+}
 
 /// What runs batched together must share: the scenario with the drawn parts cleared, and the
 /// nominal vehicle. `None` for a run that does not run in lanes.
@@ -82,19 +109,16 @@ impl BatchKey {
         let implicit = matches!(
             self.scenario.control,
             crate::sim::scenario::ControlTiming::Sampled { discretization: crate::gnc::control::Discretization::Implicit, .. }
-        ) && FINITE_TIME.contains(&self.scheme.name());
+        ) && parts(&self.scheme).is_some_and(|(laws, _)| laws == LawKind::FiniteTime);
         if implicit && width() == 8 { 8 } else { 4 }
     }
 }
-
-/// The lane schemes whose laws are the finite-time ones (35), (39): the implicit law's solves.
-const FINITE_TIME: [&str; 3] = [builtin::FT_OUTPUT, builtin::FT_STATE, builtin::PASSIVE_OBSERVER_FT];
 
 /// The key of `spec`, if it runs in lanes.
 pub fn batch_key(spec: &RunSpec) -> Option<BatchKey> {
     let sc = &spec.scenario;
     let eligible = spec.plant.kind == PlantKind::Analytic
-        && SCHEMES.contains(&spec.scheme.name())
+        && parts(&spec.scheme).is_some()
         && spec.thrusters.is_none()
         && sc.sensors.is_ideal();
     if !eligible {
