@@ -74,7 +74,8 @@ class SweepResult:
 
 def sweep_info(spec: PathLike) -> Dict[str, Any]:
     """The sweep of ``spec``, checked and set up: ``name``, ``draws``, ``schemes``, ``plant``,
-    ``config_sha256``.  ``ValueError`` names a bad field."""
+    ``config_sha256`` and ``base_scenario`` (the TOML of the scenario every draw starts from: the
+    spec's scenario with its ``[base]`` changes).  ``ValueError`` names a bad field."""
     d = dict(_native.sweep_info(os.fspath(spec)))
     d.pop("source", None)
     return d

@@ -44,8 +44,9 @@ fn open(spec: &Path) -> PyResult<Sweep> {
     Sweep::open(spec).map_err(|e| value_error(ftauv::io::error_chain::chain(&e)))
 }
 
-/// The sweep of the spec file `spec`, set up: `name`, `draws`, `schemes`, `plant` and
-/// `source` (JSON of the spec's and scenario's text, for workers).
+/// The sweep of the spec file `spec`, set up: `name`, `draws`, `schemes`, `plant`,
+/// `base_scenario` (the TOML of the scenario every draw starts from: the spec's scenario with its
+/// `[base]` changes) and `source` (JSON of the spec's and scenario's text, for workers).
 #[pyfunction]
 pub fn sweep_info<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, PyDict>> {
     let source = Source::read(&spec).map_err(|e| value_error(ftauv::io::error_chain::chain(&e)))?;
@@ -56,6 +57,7 @@ pub fn sweep_info<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, Py
     d.set_item("schemes", sw.schemes().collect::<Vec<_>>())?;
     d.set_item("plant", sw.plant.name())?;
     d.set_item("config_sha256", &sw.config_sha256)?;
+    d.set_item("base_scenario", sw.base.to_toml())?;
     d.set_item("source", serde_json::to_string(&source).map_err(value_error)?)?;
     Ok(d)
 }
