@@ -36,12 +36,15 @@ held-out draws and a seed (field by field: ``docs/src/guides/tuning.md``).
 
 Outputs: ``tune.json`` (every trial: gains, objective, its terms, state; the best; the held-out
 comparison; what produced it), ``best.toml`` (the scenario with the tuned gains: ``ftauv run
---scenario best.toml``), ``trials.csv``, ``report.md`` and ``convergence.png`` (with matplotlib).
+--scenario best.toml``), ``trials.csv``, ``report.md``, ``report.html`` (the same, one page with the
+plot embedded) and ``convergence.png`` (with matplotlib).  :mod:`ftauv.fair` tunes several schemes
+with one budget and compares them on held-out draws.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import hashlib
 import json
@@ -52,10 +55,13 @@ import sys
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple
 
 from . import _native
+from ._html import to_html
 from ._objects import Scenario, Vehicle
+from ._run import RunError
+from ._run import run as _run_once
 from ._run import schemes as _schemes
 from ._sweep import sweep as _sweep
 
@@ -215,8 +221,15 @@ class TuneSpec:
 
     @staticmethod
     def load(path: Any) -> "TuneSpec":
+        """The spec in the file ``path``, checked."""
         p = Path(path)
-        d = _toml_load(p)
+        return TuneSpec.from_dict(p, _toml_load(p), p.read_bytes())
+
+    @staticmethod
+    def from_dict(p: Path, d: Dict[str, Any], identity: bytes) -> "TuneSpec":
+        """The spec of the fields ``d`` (read from ``p``, whose folder paths are relative to),
+        checked; ``identity``: the bytes that, with the base sweep's, name this tuning run
+        (its SHA-256)."""
         known = {"name", "sweep", "scheme", "trials", "optimizer", "seed", "draws", "objective", "constraint", "gains", "fixed", "theorems"}
         for k in d:
             if k not in known:
@@ -300,7 +313,7 @@ class TuneSpec:
             train_seed=train_seed,
             heldout_draws=int(counts["draws.heldout"]),
             heldout_seed=heldout_seed,
-            sha256=hashlib.sha256(p.read_bytes() + sweep.read_bytes()).hexdigest(),
+            sha256=hashlib.sha256(identity + sweep.read_bytes()).hexdigest(),
             theorems=theorems,
         )
 
@@ -309,10 +322,30 @@ class TuneSpec:
         """The base sweep spec's fields, read once."""
         return _toml_load(self.sweep)
 
+    @cached_property
+    def _base_toml(self) -> str:
+        return str(_native.sweep_info(str(self.sweep))["base_scenario"])
+
     def base_scenario(self) -> Scenario:
-        """The base sweep's scenario (a preset or a file relative to the sweep spec)."""
-        s = str(self.base_sweep["scenario"])
-        return Scenario.from_file(self.sweep.parent / s) if s.endswith(".toml") else Scenario.preset(s)
+        """The scenario every draw of the base sweep starts from: its scenario (a preset or a file
+        relative to the sweep spec) with its ``[base]`` changes (duration, step, control rate
+        and law, limits), as ``ftauv sweep`` sets it up; a fresh copy each call."""
+        return Scenario.from_toml(self._base_toml)
+
+    def rerun(self, scenario: Path) -> Tuple[List[str], Dict[str, Any]]:
+        """``ftauv run``'s arguments, and :func:`ftauv.run`'s keywords, that fly ``scenario``
+        with this scheme on the base sweep's plant (and model, coupling)."""
+        d = self.base_sweep
+        plant = str(d.get("plant", "analytic"))
+        argv = ["run", "--scenario", str(scenario), "--scheme", self.scheme, "--plant", plant]
+        kw: Dict[str, Any] = {"plant": plant, "scheme": self.scheme}
+        if "model" in d:
+            kw["model"] = str((self.sweep.parent / d["model"]).resolve())
+            argv += ["--model", kw["model"]]
+        if "coupling" in d:
+            kw["coupling"] = str(d["coupling"])
+            argv += ["--coupling", kw["coupling"]]
+        return argv, kw
 
     def scenario_with(self, values: Dict[str, float]) -> Scenario:
         """The base scenario with the fixed gains and ``values`` (a vector gain takes the value in
@@ -357,13 +390,17 @@ class TuneSpec:
         rows = _native.theorem_shortfalls(scenario._native, self.vehicle, THEOREM_SCHEMES[self.scheme])
         return [{"gain": g, "value": v, "bound": b, "theorem": t} for g, v, b, t in rows]
 
-    def sweep_spec(self, scenario: Path, draws: int, seed: int, name: str) -> Dict[str, Any]:
-        """The base sweep on ``scenario`` for this scheme alone, ``draws`` draws of ``seed``."""
+    def sweep_spec(self, draws: int, seed: int, name: str, schemes: Optional[Sequence[str]] = None, analysis: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
+        """The base sweep for this scheme alone (or ``schemes``), ``draws`` draws of ``seed``,
+        without the base's ``[analysis]`` (the claims compare two schemes; a trial runs one)
+        unless ``analysis`` is given; its scenario is set where it is run (``_run_sweep``)."""
         d = dict(self.base_sweep)
-        d.update(name=name, scenario=str(scenario), schemes=[self.scheme], draws=draws, seed=seed)
+        d.update(name=name, schemes=list(schemes or [self.scheme]), draws=draws, seed=seed)
         if "model" in d:
             d["model"] = str((self.sweep.parent / d["model"]).resolve())
-        d.pop("analysis", None)  # the claims compare two schemes; a trial runs one
+        d.pop("analysis", None)
+        if analysis:
+            d["analysis"] = dict(analysis)
         return d
 
 
@@ -399,7 +436,31 @@ def _write_atomic(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def _run_sweep(spec: TuneSpec, where: Path, scenario: Scenario, draws: int, seed: int, threads: Optional[int]) -> List[Dict[str, str]]:
+@dataclass
+class Engine:
+    """Where a trial's sweep runs: on ``threads`` Rust threads here (default one per core), or,
+    with ``executor`` (any ``concurrent.futures.Executor``: a Dask
+    ``distributed.Client(...).get_executor()``, a ``ProcessPoolExecutor``), in ``shards`` parts
+    (default ``min(draws, 16)``) on ``worker_threads`` threads each, merged here
+    (:func:`ftauv.sweep`); either way the sweep's directory holds the same bytes."""
+
+    threads: Optional[int] = None
+    executor: Optional[Any] = None
+    shards: Optional[int] = None
+    worker_threads: Optional[int] = 1
+
+    def sweep(self, spec: Path, out: Path, resume: bool) -> None:
+        if self.executor is None:
+            _sweep(spec, out=out, threads=self.threads, resume=resume)
+            return
+        if out.exists():  # rows of an interrupted local sweep: a sharded sweep runs them all again
+            shutil.rmtree(out)
+        _sweep(spec, out=out, executor=self.executor, shards=self.shards, worker_threads=self.worker_threads)
+
+
+def _run_sweep(where: Path, scenario: Scenario, fields: Dict[str, Any], engine: Engine) -> List[Dict[str, str]]:
+    """The sweep of ``fields`` (``TuneSpec.sweep_spec``) on ``scenario``, in ``where``: its
+    rows, run by ``engine`` (or resumed, or read back when it finished) there."""
     where.mkdir(parents=True, exist_ok=True)
     out = where / "sweep"
     text = scenario.to_toml()
@@ -408,13 +469,10 @@ def _run_sweep(spec: TuneSpec, where: Path, scenario: Scenario, draws: int, seed
         # another scenario's sweep (a run stopped between trials): not this one's rows
         shutil.rmtree(out)
     saved.write_text(text, encoding="utf-8")
-    (where / "sweep.toml").write_text(
-        _toml_dump(spec.sweep_spec((where / "scenario.toml").resolve(), draws, seed, f"{spec.name}-{where.name}")), encoding="utf-8"
-    )
-    resume = (out / "sweep.json").exists() and not (out / "manifest.json").exists()
+    (where / "sweep.toml").write_text(_toml_dump({**fields, "scenario": str(saved.resolve())}), encoding="utf-8")
     if (out / "manifest.json").exists():
         return _sweep_rows(out)
-    _sweep(where / "sweep.toml", out=out, threads=threads, resume=resume)
+    engine.sweep(where / "sweep.toml", out, resume=(out / "sweep.json").exists())
     return _sweep_rows(out)
 
 
@@ -433,13 +491,17 @@ def _paired(a: Sequence[float], b: Sequence[float], seed: int, n_boot: int = 200
     return {"mean": sum(d) / len(d), "lo": means[int(0.025 * n_boot)], "hi": means[int(0.975 * n_boot) - 1], "draws": len(d)}
 
 
-def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] = None) -> Dict[str, Any]:
-    """Run the tuning of ``spec_path`` into ``out`` (module text) and return ``tune.json``'s
-    content.  ``resume=True`` continues the study in ``out`` (same spec), else ``out`` must not
+def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] = None, engine: Optional[Engine] = None) -> Dict[str, Any]:
+    """Run the tuning of ``spec_path`` (a spec file, or a :class:`TuneSpec`) into ``out`` (module
+    text) and return ``tune.json``'s content.  The trials' sweeps run on ``threads`` Rust
+    threads, or as ``engine`` says (:class:`Engine`: sharded on an executor such as Dask's); the
+    trials run one after another (CMA-ES's next trial depends on the last), each trial's draws
+    in parallel.  ``resume=True`` continues the study in ``out`` (same spec), else ``out`` must not
     hold a tuning run."""
     import optuna
 
-    spec = TuneSpec.load(spec_path)
+    spec = spec_path if isinstance(spec_path, TuneSpec) else TuneSpec.load(spec_path)
+    engine = engine or Engine(threads=threads)
     out = Path(out)
     db = out / "optuna.db"
     stamp = out / "spec.sha256"
@@ -488,7 +550,8 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
             value = spec.objective.penalty * (1.0 + sum((x["bound"] - x["value"]) / x["bound"] for x in short))
             trial.set_user_attr("skipped", "below the theorems' bounds")
             return (value, math.inf) if spec.objective.pareto else value
-        rows = _run_sweep(spec, trials_dir / f"{trial.number:04d}", scenario, spec.train_draws, spec.train_seed, threads)
+        where = trials_dir / f"{trial.number:04d}"
+        rows = _run_sweep(where, scenario, spec.sweep_spec(spec.train_draws, spec.train_seed, f"{spec.name}-{where.name}"), engine)
         ev = spec.objective.evaluate(rows)
         for k, v in ev.items():
             trial.set_user_attr(k, v)
@@ -506,9 +569,11 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
     best_gains = dict(best.user_attrs.get("gains", best.params))
     best_scenario = spec.scenario_with(best_gains)
     best_scenario.save(out / "best.toml")
+    nominal = _nominal(spec, out / "best.toml")
     # held out: the tuned gains and the base scenario's own, on draws no trial saw
-    tuned_rows = _run_sweep(spec, out / "heldout" / "tuned", best_scenario, spec.heldout_draws, spec.heldout_seed, threads)
-    base_rows = _run_sweep(spec, out / "heldout" / "base", spec.base_scenario(), spec.heldout_draws, spec.heldout_seed, threads)
+    held = {k: spec.sweep_spec(spec.heldout_draws, spec.heldout_seed, f"{spec.name}-{k}") for k in ("tuned", "base")}
+    tuned_rows = _run_sweep(out / "heldout" / "tuned", best_scenario, held["tuned"], engine)
+    base_rows = _run_sweep(out / "heldout" / "base", spec.base_scenario(), held["base"], engine)
 
     heldout = {
         "draws": spec.heldout_draws,
@@ -547,6 +612,8 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
             "gains": best_gains,
             "objective": best.values[0],
             "theorem_shortfalls": spec.shortfalls(best_scenario),
+            # best.toml itself, flown once (no draw): what `rerun` prints, to the bit
+            "nominal": nominal,
         },
         "heldout": heldout,
         "pareto": [
@@ -556,9 +623,24 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
     }
     _write_atomic(out / "tune.json", json.dumps(record, indent=2, sort_keys=False) + "\n")
     _write_trials_csv(out / "trials.csv", spec, study.trials)
-    _convergence_plot(out / "convergence.png", [(t.number, float(t.values[0])) for t in complete if t.values is not None])
-    _write_atomic(out / "report.md", _report(record))
+    _convergence_plot(out / "convergence.png", {spec.scheme: [(t.number, float(t.values[0])) for t in complete if t.values is not None]})
+    report = _report(record)
+    _write_atomic(out / "report.md", report)
+    _write_atomic(out / "report.html", to_html(report, f"Tuning {spec.scheme}: {spec.name}", [("Objective per trial on the training draws", out / "convergence.png")]))
     return record
+
+
+def _nominal(spec: TuneSpec, best: Path) -> Dict[str, Any]:
+    """``best`` flown once as ``ftauv run`` flies it (the command, in ``rerun``): its summary
+    without the provenance (which names the command), or the failure."""
+    argv, kw = spec.rerun(best)
+    rec: Dict[str, Any] = {"rerun": "ftauv " + " ".join(argv) + " --out DIR"}
+    try:
+        summary = dict(_run_once(Scenario.from_file(best), **kw).summary or {})
+    except RunError as e:
+        return {**rec, "failed": str(e)}
+    summary.pop("provenance", None)
+    return {**rec, "summary": summary}
 
 
 def _write_trials_csv(path: Path, spec: TuneSpec, trials: Sequence[Any]) -> None:
@@ -572,23 +654,31 @@ def _write_trials_csv(path: Path, spec: TuneSpec, trials: Sequence[Any]) -> None
     os.replace(tmp, path)
 
 
-def _convergence_plot(path: Path, points: Sequence[Tuple[int, float]]) -> None:
+def _convergence_plot(path: Path, series: Dict[str, Sequence[Tuple[int, float]]]) -> None:
+    """Objective per trial (one series: its trials and the best so far; several: each one's best
+    so far), into ``path``; nothing without matplotlib (the reports say the plot is optional)."""
     try:
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-    except ImportError:  # the plot is optional: report.md says so
+    except ImportError:
         return
-    xs = [n for n, _ in points]
-    ys = [v for _, v in points]
-    best = [min(ys[: i + 1]) for i in range(len(ys))]
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot(xs, ys, "o", ms=3, label="trial")
-    ax.plot(xs, best, "-", label="best so far")
+    low = math.inf
+    for label, points in series.items():
+        xs = [n for n, _ in points]
+        ys = [v for _, v in points]
+        best = [min(ys[: i + 1]) for i in range(len(ys))]
+        low = min(low, *ys)
+        if len(series) == 1:
+            ax.plot(xs, ys, "o", ms=3, label="trial")
+            ax.plot(xs, best, "-", label="best so far")
+        else:
+            ax.plot(xs, best, "-", label=f"{label}: best so far")
     ax.set_xlabel("trial")
     ax.set_ylabel("objective (training draws)")
-    ax.set_yscale("log" if min(ys) > 0 else "linear")
+    ax.set_yscale("log" if low > 0 else "linear")
     ax.legend()
     fig.tight_layout()
     fig.savefig(path, dpi=120, metadata={"Software": None})
@@ -630,13 +720,21 @@ def _report(r: Dict[str, Any]) -> str:
         f"Paired per draw, `{r['objective']['metric']}` tuned minus base: mean {pd['mean']:.4g}, bootstrap 95 % interval "
         f"[{pd['lo']:.4g}, {pd['hi']:.4g}] over {pd['draws']} draws.",
         "",
-        "Convergence: `convergence.png` (with matplotlib); every number above is in `tune.json` and `trials.csv`; "
-        "`best.toml` runs with `ftauv run --scenario best.toml`.",
+        _nominal_line(r["best"]["nominal"]),
+        "",
+        "Convergence: `convergence.png` (with matplotlib); every number above is in `tune.json` and `trials.csv`.",
         "",
         f"Produced by ftauv {r['provenance']['ftauv_git']}, optuna {r['provenance']['optuna']}, from `{r['spec']}` (SHA-256 {r['spec_sha256']}).",
         "",
     ]
     return "\n".join(lines)
+
+
+def _nominal_line(n: Dict[str, Any]) -> str:
+    if "failed" in n:
+        return f"`best.toml` flown once, without a draw (`{n['rerun']}`): failed: {n['failed']}."
+    tail = n["summary"].get("tail20_mean", {}).get("e_r")
+    return f"`best.toml` flown once, without a draw (`{n['rerun']}`, which writes the same summary): tail mean e_r {tail:.6g} m."
 
 
 def _pareto_lines(r: Dict[str, Any]) -> List[str]:
@@ -661,26 +759,74 @@ def _theorems_line(r: Dict[str, Any]) -> str:
     return f"Theorems 1, 2 and 4 (gains {mode} their bounds): the tuned gains do not satisfy them: {below}."
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m ftauv.tune", description="Tune a scheme's gains over Monte Carlo draws (module text).")
-    ap.add_argument("--spec", required=True, help="the tuning spec (TOML)")
-    ap.add_argument("--out", required=True, help="the output directory (must be empty unless --resume)")
-    ap.add_argument("--resume", action="store_true", help="continue the tuning run in --out (same spec)")
+def engine_arguments(ap: argparse.ArgumentParser) -> None:
+    """The command lines' options of where the sweeps run (:func:`engine_of`)."""
     ap.add_argument("--threads", type=int, default=None, help="Rust threads per sweep (default: one per core)")
+    ap.add_argument(
+        "--dask",
+        metavar="ADDRESS",
+        default=None,
+        help="shard every sweep on a Dask cluster: a scheduler's address (tcp://host:8786), or 'local' for a local cluster of one single-threaded worker per core",
+    )
+    ap.add_argument("--shards", type=int, default=None, help="with --dask: parts per sweep (default: min(draws, 16))")
+
+
+@contextlib.contextmanager
+def engine_of(a: argparse.Namespace) -> Iterator[Engine]:
+    """The :class:`Engine` of the parsed options (a Dask client closed on leaving)."""
+    if a.dask is None:
+        if a.shards is not None:
+            raise TuneError("--shards goes with --dask (a local sweep runs on threads)")
+        yield Engine(threads=a.threads)
+        return
+    try:
+        import importlib
+
+        distributed: Any = importlib.import_module("distributed")  # untyped: held as Any
+    except ImportError:
+        raise TuneError("--dask needs dask's distributed: pip install 'dask[distributed]'") from None
+    if a.dask == "local":
+        cluster = distributed.LocalCluster(n_workers=os.cpu_count() or 1, threads_per_worker=1, processes=True)
+        client = distributed.Client(cluster)
+    else:
+        cluster, client = None, distributed.Client(a.dask)
+    try:
+        yield Engine(executor=client.get_executor(), shards=a.shards, worker_threads=a.threads or 1)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def command(
+    ap: argparse.ArgumentParser, argv: Optional[Sequence[str]], go: Callable[[argparse.Namespace, Engine], Dict[str, Any]], interrupted: str
+) -> Tuple[int, Optional[Dict[str, Any]], argparse.Namespace]:
+    """A command line's run: ``--spec``, ``--out``, ``--resume`` and the engine's options added
+    to ``ap``, ``go(args, engine)`` called; the exit code (0; 2 for a spec, a directory or a
+    sweep the toolkit refuses, naming the cause; 130 for Ctrl-C, with ``interrupted``), the
+    result and the arguments."""
+    ap.add_argument("--spec", required=True, help="the spec (TOML)")
+    ap.add_argument("--out", required=True, help="the output directory (must be empty unless --resume)")
+    ap.add_argument("--resume", action="store_true", help="continue the run in --out (same spec)")
+    engine_arguments(ap)
     a = ap.parse_args(argv)
     try:
-        r = tune(a.spec, a.out, resume=a.resume, threads=a.threads)
-    except TuneError as e:
+        with engine_of(a) as engine:
+            return 0, go(a, engine), a
+    except (TuneError, ValueError) as e:  # ValueError: a sweep or a scenario refused by the toolkit
         print(f"error: {e}", file=sys.stderr)
-        return 2
+        return 2, None, a
     except KeyboardInterrupt:
-        print("interrupted: the finished trials are kept; continue with --resume", file=sys.stderr)
-        return 130
-    except ValueError as e:  # a sweep or a scenario refused by the toolkit
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    print(f"best trial {r['best']['number']}: objective {r['best']['objective']:.6g}; wrote {a.out}/tune.json, best.toml, report.md")
-    return 0
+        print(f"interrupted: {interrupted}; continue with --resume", file=sys.stderr)
+        return 130, None, a
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m ftauv.tune", description="Tune a scheme's gains over Monte Carlo draws (module text).")
+    code, r, a = command(ap, argv, lambda a, e: tune(a.spec, a.out, resume=a.resume, engine=e), "the finished trials are kept")
+    if r is not None:
+        print(f"best trial {r['best']['number']}: objective {r['best']['objective']:.6g}; wrote {a.out}/tune.json, best.toml, report.md, report.html")
+    return code
 
 
 if __name__ == "__main__":

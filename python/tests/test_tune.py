@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import ftauv
+from conftest import cli
 from ftauv import tune as ft
 
 SWEEP = """name = "tiny"
@@ -103,9 +104,15 @@ def test_trials_are_sweeps_and_the_best_is_judged_on_held_out_draws(tmp_path):
     for f in ("tune.json", "best.toml", "trials.csv", "report.md", "convergence.png"):
         assert (out / f).exists(), f
     assert json.loads((out / "tune.json").read_text()) == json.loads(json.dumps(r))
-    # best.toml runs as any scenario
-    b.duration_s = 2.0
-    assert ftauv.run(b, scheme="ft-output").summary["scheme"] == "ft-output"
+    # best.toml is the scenario the trials started from (the sweep's [base] applied: 8 s, 1000 N),
+    # and `ftauv run` flies it to the very summary tune.json records
+    assert (b.duration_s, b["limits.force_n"]) == (8.0, 1000.0)
+    nominal = r["best"]["nominal"]
+    assert nominal["rerun"].startswith(f"ftauv run --scenario {out / 'best.toml'} --scheme ft-output --plant analytic")
+    cli(*nominal["rerun"].split()[1:-1], str(tmp_path / "rerun"))
+    written = json.loads((tmp_path / "rerun" / "summary.json").read_text())
+    written.pop("provenance")
+    assert written == nominal["summary"]
 
 
 def test_the_same_spec_gives_the_same_trials(tmp_path):
@@ -170,12 +177,13 @@ def test_a_trial_directory_never_gives_another_scenarios_rows(tmp_path):
     # again, not read
     s = ft.TuneSpec.load(spec(tmp_path))
     where = tmp_path / "t"
-    a = ft._run_sweep(s, where, s.scenario_with({"scheme.finite-time.k2": 100.0}), 2, 1, 1)
-    b = ft._run_sweep(s, where, s.scenario_with({"scheme.finite-time.k2": 300.0}), 2, 1, 1)
+    fields = s.sweep_spec(2, 1, "t")
+    a = ft._run_sweep(where, s.scenario_with({"scheme.finite-time.k2": 100.0}), fields, ft.Engine(threads=1))
+    b = ft._run_sweep(where, s.scenario_with({"scheme.finite-time.k2": 300.0}), fields, ft.Engine(threads=1))
     assert [r["tail20_mean.e_r"] for r in a] != [r["tail20_mean.e_r"] for r in b]
     assert ftauv.Scenario.from_file(where / "scenario.toml")["scheme.finite-time.k2"] == 300.0
     # the same scenario again reads the finished sweep
-    c = ft._run_sweep(s, where, s.scenario_with({"scheme.finite-time.k2": 300.0}), 2, 1, 1)
+    c = ft._run_sweep(where, s.scenario_with({"scheme.finite-time.k2": 300.0}), fields, ft.Engine(threads=1))
     assert c == b
 
 
@@ -236,3 +244,66 @@ def test_nsga2_reports_the_pareto_front_of_two_objectives(tmp_path):
     # nsga2 needs the second objective, and the second objective needs nsga2
     with pytest.raises(ft.TuneError, match="go together"):
         ft.TuneSpec.load(spec(tmp_path, text=text.replace('optimizer = "nsga2"', 'optimizer = "tpe"')))
+
+
+def test_trials_sharded_on_an_executor_are_the_local_trials(tmp_path):
+    # each trial's draws split in shards on worker processes (as on a Dask cluster) give the
+    # same rows, so the same trials, the same best and the same held-out numbers
+    from concurrent.futures import ProcessPoolExecutor
+
+    local = ft.tune(spec(tmp_path, trials=3), tmp_path / "a")
+    with ProcessPoolExecutor(2) as ex:
+        sharded = ft.tune(spec(tmp_path, trials=3), tmp_path / "b", engine=ft.Engine(executor=ex, shards=3))
+    key = lambda r: (  # noqa: E731
+        [(t["gains"], t["objective"]) for t in r["trials"]],
+        {k: v for k, v in r["best"].items() if k != "nominal"},
+        r["best"]["nominal"]["summary"],
+        r["heldout"],
+    )
+    assert key(local) == key(sharded)
+    for t in ("0000", "0002"):
+        a = (tmp_path / "a" / "trials" / t / "sweep" / "runs.csv").read_bytes()
+        assert a == (tmp_path / "b" / "trials" / t / "sweep" / "runs.csv").read_bytes()
+
+
+def test_the_command_shards_on_a_local_dask_cluster(tmp_path):
+    pytest.importorskip("distributed")
+    p = spec(tmp_path, trials=2)
+    bad = subprocess.run([sys.executable, "-m", "ftauv.tune", "--spec", str(p), "--out", str(tmp_path / "x"), "--shards", "2"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--shards goes with --dask" in bad.stderr
+    run = subprocess.run(
+        [sys.executable, "-m", "ftauv.tune", "--spec", str(p), "--out", str(tmp_path / "d"), "--dask", "local", "--shards", "2"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert run.returncode == 0, run.stderr
+    local = ft.tune(p, tmp_path / "l")
+    dask = json.loads((tmp_path / "d" / "tune.json").read_text())
+    assert [t["objective"] for t in dask["trials"]] == [t["objective"] for t in local["trials"]]
+
+
+def test_the_optimizer_improves_on_a_deliberately_bad_start(tmp_path):
+    # a base scenario with feedback far too weak (k1 = 0.1, k2 = 2 against Table I's 7.9 and 240:
+    # a tail error of 1.6 m): trial 0 is that start; twelve CMA-ES trials in a wide box find gains
+    # with a tenth of its objective (the mean tail error), and the gain holds on held-out draws
+    bad = ftauv.Scenario.preset("paper")
+    bad["scheme.finite-time.k1"] = 0.1
+    bad["scheme.finite-time.k2"] = 2.0
+    bad.save(tmp_path / "bad.toml")
+    # 30 s runs: the tail (the last 20 s) is past the transient
+    (tmp_path / "sweep.toml").write_text(SWEEP.replace('scenario = "paper"', 'scenario = "bad.toml"').replace("duration_s = 8.0", "duration_s = 30.0"))
+    text = TUNE.format(trials=12).split("[objective]")[0] + """[objective]
+metric = "tail20_mean.e_r"
+statistic = "mean"
+[gains]
+"finite-time.k1" = { low = 0.05, high = 30.0, log = true }
+"finite-time.k2" = { low = 1.0, high = 600.0, log = true }
+"""
+    (tmp_path / "tune.toml").write_text(text)
+    r = ft.tune(tmp_path / "tune.toml", tmp_path / "out")
+    start = r["trials"][0]
+    assert start["gains"] == {"scheme.finite-time.k1": 0.1, "scheme.finite-time.k2": 2.0}
+    assert start["objective"] > 1.0
+    assert r["best"]["objective"] < 0.1 * start["objective"]
+    assert r["heldout"]["tuned"]["objective"] < 0.1 * r["heldout"]["base"]["objective"]
