@@ -19,7 +19,7 @@ held-out draws and a seed (field by field: ``docs/src/guides/tuning.md``).
   ``statistic`` one of ``mean``, ``pNN`` (the NN-th percentile) or ``cvarNN`` (the mean of the
   worst ``100 - NN`` %, Rockafellar and Uryasev 2000); with ``optimizer = "nsga2"`` (optuna's
   NSGA-II, Deb et al. 2002) a second objective, the mean of ``objective.pareto``'s column, and the
-  report gives the Pareto front; an empty cell (a run that did not settle,
+  report gives the Pareto front, each member also held out; an empty cell (a run that did not settle,
   or failed) counts as ``penalty``.  An optional constraint "``column <= max`` in at least
   ``share`` of the draws" adds ``constraint_weight * (share - achieved)`` where it is not met.
 - **Theorems** (``theorems = "keep"``, for ``ft-output`` and ``ft-state``): a free ``k1 .. k4``
@@ -574,6 +574,18 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
     held = {k: spec.sweep_spec(spec.heldout_draws, spec.heldout_seed, f"{spec.name}-{k}") for k in ("tuned", "base")}
     tuned_rows = _run_sweep(out / "heldout" / "tuned", best_scenario, held["tuned"], engine)
     base_rows = _run_sweep(out / "heldout" / "base", spec.base_scenario(), held["base"], engine)
+    # every member of the front held out too (the best, the front's lowest first objective, is
+    # the tuned sweep above): which trade-offs survive draws no trial saw
+    front_heldout = {}
+    for t in front:
+        if t.number == best.number:
+            rows = tuned_rows
+        else:
+            name = f"front-{t.number:04d}"
+            member = dict(t.user_attrs.get("gains", t.params))
+            rows = _run_sweep(out / "heldout" / name, spec.scenario_with(member), spec.sweep_spec(spec.heldout_draws, spec.heldout_seed, f"{spec.name}-{name}"), engine)
+        ev = spec.objective.evaluate(rows)
+        front_heldout[t.number] = {"objective": ev["objective"], "second": ev["second"]}
 
     heldout = {
         "draws": spec.heldout_draws,
@@ -617,7 +629,14 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
         },
         "heldout": heldout,
         "pareto": [
-            {"number": t.number, "gains": dict(t.user_attrs.get("gains", t.params)), "objective": t.values[0], "second": t.values[1]} for t in front
+            {
+                "number": t.number,
+                "gains": dict(t.user_attrs.get("gains", t.params)),
+                "objective": t.values[0],
+                "second": t.values[1],
+                "heldout": front_heldout[t.number],
+            }
+            for t in front
         ],
         "provenance": {"ftauv_git": _native.GIT, "optuna": optuna.__version__, "python": sys.version.split()[0]},
     }
@@ -741,10 +760,21 @@ def _pareto_lines(r: Dict[str, Any]) -> List[str]:
     if not r["pareto"]:
         return []
     second = r["objective"]["pareto"]
-    lines = [f"## Pareto front (training draws): the objective against the mean `{second}`", "", "| trial | objective | " + second + " | gains |", "|---|---|---|---|"]
+    lines = [
+        f"## Pareto front: the objective against the mean `{second}`, on the training draws and held out",
+        "",
+        f"The trials no other trial beats in both on the training draws; each one also run on the {r['heldout']['draws']} held-out draws "
+        "(**dominated** where another member beats it in both there).",
+        "",
+        f"| trial | objective | {second} | held out: objective | held out: {second} | gains |",
+        "|---|---|---|---|---|---|",
+    ]
+    held = {t["number"]: (t["heldout"]["objective"], t["heldout"]["second"]) for t in r["pareto"]}
     for t in r["pareto"]:
+        a, b = held[t["number"]]
+        beaten = any(c <= a and d <= b and (c, d) != (a, b) for c, d in held.values())
         gains = ", ".join(f"{k.rsplit('.', 1)[1]} {v:.4g}" for k, v in t["gains"].items())
-        lines.append(f"| {t['number']} | {t['objective']:.4g} | {t['second']:.4g} | {gains} |")
+        lines.append(f"| {t['number']} | {t['objective']:.4g} | {t['second']:.4g} | {a:.4g} | {b:.4g}{' **dominated**' if beaten else ''} | {gains} |")
     return lines + [""]
 
 

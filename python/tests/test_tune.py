@@ -240,6 +240,14 @@ def test_nsga2_reports_the_pareto_front_of_two_objectives(tmp_path):
     pts = {t["number"]: (t["objective"], t["second"]) for t in done}
     dominated = {n for n, (a, b) in pts.items() if any(c <= a and d <= b and (c, d) != (a, b) for c, d in pts.values())}
     assert {p["number"] for p in r["pareto"]} == set(pts) - dominated
+    # every member held out, on the held-out draws (the best's are the tuned sweep's)
+    for p in r["pareto"]:
+        where = "tuned" if p["number"] == r["best"]["number"] else f"front-{p['number']:04d}"
+        rs = rows(out / "heldout" / where / "sweep" / "runs.csv")
+        assert len(rs) == 5
+        assert p["heldout"]["second"] == pytest.approx(np.mean([float(x["roughness.force.tv_per_s_tail"]) for x in rs]), rel=1e-12)
+        if p["number"] == r["best"]["number"]:
+            assert p["heldout"]["objective"] == r["heldout"]["tuned"]["objective"]
     assert "Pareto front" in (out / "report.md").read_text()
     # nsga2 needs the second objective, and the second objective needs nsga2
     with pytest.raises(ft.TuneError, match="go together"):
