@@ -46,6 +46,8 @@ from ._html import to_html
 from ._sweep import load as _load_sweep
 from .tune import (
     SECTIONS,
+    SETTLE,
+    SUMMARY,
     Engine,
     TuneError,
     TuneSpec,
@@ -55,6 +57,7 @@ from .tune import (
     _toml_load,
     _write_atomic,
     command,
+    metrics_of,
     tune,
 )
 
@@ -71,15 +74,7 @@ READS = {
 }
 #: A ``[schemes.NAME]`` table's fields.
 SCHEME_FIELDS = ("gains", "fixed", "theorems")
-#: The held-out summary's columns: (``runs.csv`` column, label, unit).
-SUMMARY = (
-    ("tail20_mean.e_r", "mean tail e_r", "m"),
-    ("saturated_fraction.force", "force saturated", ""),
-    ("saturated_fraction.moment", "moment saturated", ""),
-    ("roughness.force.tv_per_s_tail", "tail TV force", "N/s"),
-)
 TAIL = "tail20_mean.e_r"
-SETTLE = "settle_s.e_r<0.05"
 
 
 @dataclass
@@ -175,20 +170,13 @@ def _rows_of(rows: Sequence[Dict[str, str]], scheme: str) -> List[Dict[str, str]
     return [r for r in rows if r["scheme"] == scheme]
 
 
-def _mean(rows: Sequence[Dict[str, str]], col: str) -> Optional[float]:
-    if not rows or col not in rows[0]:
-        return None
-    x = [float(r[col]) for r in rows if r[col] not in ("", None) and math.isfinite(float(r[col]))]
-    return sum(x) / len(x) if x else None
-
-
 def _summary(spec: TuneSpec, rows: Sequence[Dict[str, str]], agg: Dict[str, Any]) -> Dict[str, Any]:
     """One scheme's held-out rows: its objective (and terms), the means of ``SUMMARY``'s columns
     over the draws that have them, and its settled share from the sweep's aggregate."""
     s = next(x for x in agg["schemes"] if x["scheme"] == spec.scheme)
     return {
         "objective": spec.objective.evaluate(rows),
-        "means": {c: _mean(rows, c) for c, _, _ in SUMMARY},
+        "means": metrics_of(rows)["means"],
         "settled": s["settled"],
         "failed": s["failed"],
     }

@@ -167,6 +167,34 @@ class Objective:
         return out
 
 
+#: The columns every trial's and every held-out sweep's summary gives (``metrics_of``):
+#: (``runs.csv`` column, label, unit).
+SUMMARY = (
+    ("tail20_mean.e_r", "mean tail e_r", "m"),
+    ("saturated_fraction.force", "force saturated", ""),
+    ("saturated_fraction.moment", "moment saturated", ""),
+    ("roughness.force.tv_per_s_tail", "tail TV force", "N/s"),
+)
+#: The settle time's column (empty where a run does not settle).
+SETTLE = "settle_s.e_r<0.05"
+
+
+def metrics_of(rows: Sequence[Dict[str, str]]) -> Dict[str, Any]:
+    """Rows' summary: how many runs, failed and settled (a non-empty settle time), and the
+    mean of each ``SUMMARY`` column over the rows that have it (``None`` where none has)."""
+
+    def mean(col: str) -> Optional[float]:
+        x = [float(r[col]) for r in rows if r.get(col) not in ("", None) and math.isfinite(float(r[col]))]
+        return sum(x) / len(x) if x else None
+
+    return {
+        "runs": len(rows),
+        "failed": sum(1 for r in rows if r.get("status") != "ok"),
+        "settled": sum(1 for r in rows if r.get(SETTLE) not in ("", None)),
+        "means": {c: mean(c) for c, _, _ in SUMMARY},
+    }
+
+
 def statistic(x: Sequence[float], name: str) -> float:
     """``mean``, ``pNN`` (NN-th percentile, linear interpolation) or ``cvarNN`` (mean of the
     values at or above the NN-th percentile's rank: the worst ``100 - NN`` %) of ``x``."""
@@ -555,6 +583,7 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
         ev = spec.objective.evaluate(rows)
         for k, v in ev.items():
             trial.set_user_attr(k, v)
+        trial.set_user_attr("metrics", metrics_of(rows))
         if spec.objective.pareto:
             return float(ev["objective"]), float(ev["second"])
         return float(ev["objective"])
@@ -590,8 +619,8 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
     heldout = {
         "draws": spec.heldout_draws,
         "seed": spec.heldout_seed,
-        "tuned": spec.objective.evaluate(tuned_rows),
-        "base": spec.objective.evaluate(base_rows),
+        "tuned": {**spec.objective.evaluate(tuned_rows), "metrics": metrics_of(tuned_rows)},
+        "base": {**spec.objective.evaluate(base_rows), "metrics": metrics_of(base_rows)},
         "paired_difference": _paired(
             spec.objective.column(tuned_rows, spec.objective.metric), spec.objective.column(base_rows, spec.objective.metric), spec.seed
         ),
@@ -666,10 +695,15 @@ def _write_trials_csv(path: Path, spec: TuneSpec, trials: Sequence[Any]) -> None
     tmp = path.with_name(path.name + ".partial")
     with open(tmp, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
-        w.writerow(["number", "state", "objective", *[g.path for g in spec.gains]])
+        w.writerow(["number", "state", "objective", *[g.path for g in spec.gains], "settled", *[c for c, _, _ in SUMMARY]])
         for t in trials:
             gains = t.user_attrs.get("gains", t.params)
-            w.writerow([t.number, t.state.name, "" if t.values is None else repr(t.values[0]), *[repr(gains.get(g.path, "")) for g in spec.gains]])
+            m = t.user_attrs.get("metrics", {})
+            means = m.get("means", {})
+            w.writerow(
+                [t.number, t.state.name, "" if t.values is None else repr(t.values[0]), *[repr(gains.get(g.path, "")) for g in spec.gains]]
+                + [m.get("settled", ""), *["" if means.get(c) is None else repr(means[c]) for c, _, _ in SUMMARY]]
+            )
     os.replace(tmp, path)
 
 
@@ -731,10 +765,14 @@ def _report(r: Dict[str, Any]) -> str:
         *_pareto_lines(r),
         f"## Held out: {h['draws']} draws (seed {h['seed']}), none of them a training draw",
         "",
-        "| gains | objective | statistic |",
-        "|---|---|---|",
-        f"| tuned | {h['tuned']['objective']:.6g} | {h['tuned']['statistic']:.6g} |",
-        f"| base scenario's | {h['base']['objective']:.6g} | {h['base']['statistic']:.6g} |",
+        "| gains | objective | statistic | settled | " + " | ".join(f"{lab}{f' ({u})' if u else ''}" for _, lab, u in SUMMARY) + " |",
+        "|---|---|---|---|" + "---|" * len(SUMMARY),
+        *[
+            f"| {label} | {h[k]['objective']:.6g} | {h[k]['statistic']:.6g} | {h[k]['metrics']['settled']} of {h[k]['metrics']['runs']} | "
+            + " | ".join("-" if h[k]["metrics"]["means"][c] is None else f"{h[k]['metrics']['means'][c]:.4g}" for c, _, _ in SUMMARY)
+            + " |"
+            for k, label in (("tuned", "tuned"), ("base", "base scenario's"))
+        ],
         "",
         f"Paired per draw, `{r['objective']['metric']}` tuned minus base: mean {pd['mean']:.4g}, bootstrap 95 % interval "
         f"[{pd['lo']:.4g}, {pd['hi']:.4g}] over {pd['draws']} draws.",

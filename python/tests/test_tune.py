@@ -78,6 +78,11 @@ def test_trials_are_sweeps_and_the_best_is_judged_on_held_out_draws(tmp_path):
         e = np.sort([float(x["tail20_mean.e_r"]) for x in rs])
         sat = np.mean([float(x["saturated_fraction.force"]) for x in rs])
         assert t["objective"] == pytest.approx(e[3:].mean() + 0.5 * sat, rel=1e-12)
+        # and its metrics: the runs, the settled ones, the means of the summary's columns
+        m = t["metrics"]
+        assert (m["runs"], m["failed"], m["settled"]) == (4, 0, sum(x["settle_s.e_r<0.05"] != "" for x in rs))
+        assert m["means"]["tail20_mean.e_r"] == pytest.approx(e.mean(), rel=1e-12)
+        assert m["means"]["saturated_fraction.force"] == pytest.approx(sat, rel=1e-12)
         # the trial's scenario holds its gains and the fixed one
         s = ftauv.Scenario.from_file(out / "trials" / f"{t['number']:04d}" / "scenario.toml")
         assert s["scheme.finite-time.k2"] == t["gains"]["scheme.finite-time.k2"]
@@ -101,9 +106,14 @@ def test_trials_are_sweeps_and_the_best_is_judged_on_held_out_draws(tmp_path):
     assert h["paired_difference"]["mean"] == pytest.approx(d.mean(), rel=1e-12)
     assert h["paired_difference"]["lo"] <= d.mean() <= h["paired_difference"]["hi"]
     # every output is there; tune.json is what was returned
-    for f in ("tune.json", "best.toml", "trials.csv", "report.md", "convergence.png"):
+    for f in ("tune.json", "best.toml", "trials.csv", "report.md", "report.html", "convergence.png"):
         assert (out / f).exists(), f
     assert json.loads((out / "tune.json").read_text()) == json.loads(json.dumps(r))
+    # trials.csv: a row per trial, its gains and metrics as tune.json has them
+    table = rows(out / "trials.csv")
+    assert [int(x["number"]) for x in table] == [t["number"] for t in r["trials"]]
+    for x, t in zip(table, r["trials"]):
+        assert float(x["objective"]) == t["objective"] and float(x["tail20_mean.e_r"]) == t["metrics"]["means"]["tail20_mean.e_r"]
     # best.toml is the scenario the trials started from (the sweep's [base] applied: 8 s, 1000 N),
     # and `ftauv run` flies it to the very summary tune.json records
     assert (b.duration_s, b["limits.force_n"]) == (8.0, 1000.0)
