@@ -222,6 +222,8 @@ impl<T: Real> Desired<T> {
 /// evaluation and hands it to the scheme and the log.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Target<T: nalgebra::Scalar = f64> {
+    /// The instant `t` (s) it is evaluated at.
+    pub t: f64,
     /// The reference at `t`.
     pub rs: RefSample,
     /// Derived with the measured `q`, `omega` and the nominal `M1`.
@@ -233,7 +235,7 @@ impl<T: Real> Target<T> {
     #[inline(always)]
     pub fn new(reference: &dyn Reference, t: f64, m1: &Vector3<T>, q: &Quat<T>, w: &Vector3<T>) -> Self {
         let rs = reference.at(t);
-        Target { rs, des: Desired::new(&rs, m1, q, w) }
+        Target { t, rs, des: Desired::new(&rs, m1, q, w) }
     }
 }
 

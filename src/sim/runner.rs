@@ -83,6 +83,15 @@ pub enum RunError {
         /// Stages announced.
         want: usize,
     },
+    /// The scheme could not command (a controller written outside the crate that raised or
+    /// returned no wrench: [`Scheme::failure`]); the log holds the steps before.
+    #[error("the scheme's controller failed at t = {} s: {why}", crate::io::input::num(*.t))]
+    Scheme {
+        /// When.
+        t: f64,
+        /// Its reason (for a Python controller, the exception and its traceback, on one line).
+        why: String,
+    },
     /// No scheme of that name is registered.
     #[error(transparent)]
     UnknownScheme(crate::gnc::scheme::UnknownScheme),
@@ -340,6 +349,9 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 };
                 let stepped = plant.step(&mut input);
                 let CoIntegrated { first, comb, first_target, .. } = input;
+                if let Some(why) = scheme.failure() {
+                    return Err(RunError::Scheme { t, why });
+                }
                 // the first stage's target, if it was evaluated at this record's time and state
                 let target = first_target.filter(|(t1, x1, _)| *t1 == t && *x1 == x).map(|f| f.2);
                 if let Some((_, _, u)) = &first {
@@ -384,6 +396,9 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
                 let mut target = None;
                 if k % every == 0 {
                     let e = cfg.evaluate(t, &seen, |y, target| scheme.command_sampled(y, &xc, target, ts, discretization));
+                    if let Some(why) = scheme.failure() {
+                        return Err(RunError::Scheme { t, why });
+                    }
                     if keep_target {
                         target = Some(e.target);
                     }
@@ -419,6 +434,9 @@ pub(crate) fn run_loop_into<P: Plant + ?Sized, S: Scheme, R: Recorder + ?Sized>(
         None => scheme.command(y, &xc, target),
         Some((h, d)) => scheme.command_sampled(y, &xc, target, h, d),
     });
+    if let Some(why) = scheme.failure() {
+        return Err(RunError::Scheme { t, why });
+    }
     record_thrust(log, &bank, &e.u);
     record(log, scheme, t, &x, (&seen, &raw), &xc, e.cmd, e.app, keep_target.then_some(&e.target));
     if let Some(n) = &nav {

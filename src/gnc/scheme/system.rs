@@ -42,6 +42,16 @@ pub trait Scheme: Send {
 
     /// Observer estimates, if the scheme has an observer.
     fn estimate(&self, y: &Self::Meas, xc: &Self::State) -> Option<Estimate>;
+
+    /// Why the scheme cannot command any more, if it cannot: a controller outside the crate
+    /// (one written in Python) that raised or returned no wrench. The loop asks after every
+    /// evaluation and ends the run as a failure naming this reason; the wrench it
+    /// returned then is never applied to a later step. A scheme written in Rust never fails (the
+    /// default, which costs nothing).
+    #[inline(always)]
+    fn failure(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A scheme's own gains table that it cannot use.

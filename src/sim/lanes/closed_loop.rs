@@ -635,7 +635,7 @@ fn disturbance<L: LaneType>(dist: &[crate::model::disturbance::Disturbance], cac
 #[inline(always)]
 fn record<L: LaneType>(online: &mut MetricsAcc<L>, reference: &dyn Reference, m1: &V3<L>, rec: Rec<'_, L>) {
     let own;
-    let Target { rs, des } = match rec.target {
+    let Target { rs, des, .. } = match rec.target {
         Some(target) => target,
         None => {
             own = Target::<L>::new(reference, rec.t, m1, &rec.x.q, &rec.x.w);
