@@ -44,7 +44,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut scenario = Scenario::paper();
         scenario.limits.force_n = Some(1000.0);
         let outcome = run(&RunSpec::analytic(SchemeName::new(name)?, scenario))?;
-        println!("{name:>10}: tail mean |e_r| {:.2e} m", outcome.metrics.tail20_mean.e_r);
+        // every digit (`{:e}` round-trips): the same PD written in Python
+        // (python/tests/test_controller.py) reproduces it
+        println!("{name:>10}: tail mean |e_r| {:e} m", outcome.metrics.tail20_mean.e_r);
     }
     Ok(())
 }

@@ -15,6 +15,7 @@ Units are SI, frames as in the paper: inertial North-East-Down, body x forward, 
 """
 
 from . import _native
+from ._controller import Measurement, Target, register_controller
 from ._document import Section
 from ._objects import Scenario, Vehicle
 from ._run import RunError, RunResult, run, schemes
@@ -40,6 +41,9 @@ __all__ = [
     "RunResult",
     "RunError",
     "schemes",
+    "register_controller",
+    "Measurement",
+    "Target",
     "presets",
     "sweep",
     "sweep_info",

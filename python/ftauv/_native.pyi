@@ -8,6 +8,7 @@ __all__ = [
     "Scenario",
     "Vehicle",
     "__version__",
+    "register_controller",
     "run",
     "schemes",
     "sweep_info",
@@ -63,6 +64,7 @@ def run(
     vehicle: Optional[Vehicle] = None,
 ) -> Dict[str, Any]: ...
 def schemes() -> List[str]: ...
+def register_controller(name: str, about: str, factory: Any) -> None: ...
 def theorem_bounds(
     scenario: Scenario, vehicle: Optional[Vehicle] = None, output_feedback: bool = True
 ) -> List[Tuple[str, float]]: ...

@@ -4,12 +4,14 @@
 //! - [`objects`]: `Scenario` and `Vehicle` (edited by field path, [`doc`]);
 //! - [`run`]: one run, its summary and time series;
 //! - [`sweep`]: Monte Carlo sweeps, locally or shard by shard for any executor;
-//! - [`gains`]: the theorems' lower bounds on the finite-time gains.
+//! - [`gains`]: the theorems' lower bounds on the finite-time gains;
+//! - [`controller`]: a controller written in Python, registered and run as a scheme.
 //!
 //! Every call that simulates releases the GIL. No Rust panic or MuJoCo error reaches Python as
 //! anything but an exception (`ValueError` for bad input, `OSError` for the output directory).
 #![deny(unsafe_code)]
 
+mod controller;
 mod doc;
 mod gains;
 mod objects;
@@ -28,6 +30,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<objects::Vehicle>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::schemes, m)?)?;
+    m.add_function(wrap_pyfunction!(controller::register_controller, m)?)?;
     m.add_function(wrap_pyfunction!(gains::theorem_shortfalls, m)?)?;
     m.add_function(wrap_pyfunction!(gains::theorem_bounds, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_info, m)?)?;
