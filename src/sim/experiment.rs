@@ -272,6 +272,16 @@ impl RunSpec {
                 return Err(ExperimentError::UnreadTable(crate::io::input::shown(key)));
             }
         }
+        RunSpec::on(plant, scheme, scenario)
+    }
+
+    /// A run of a scheme driven from outside the crate ([`run_driven`]: not built by the
+    /// registry), named `name` in the run's outputs, in `scenario` on `plant`.
+    pub fn driven(plant: PlantSetup, name: &str, scenario: Scenario) -> Result<Self, ExperimentError> {
+        RunSpec::on(plant, SchemeName::owned(name), scenario)
+    }
+
+    fn on(plant: PlantSetup, scheme: SchemeName, scenario: Scenario) -> Result<Self, ExperimentError> {
         if plant.kind == PlantKind::Mujoco
             && plant.coupling == Coupling::Xfrc
             && scenario.control == crate::sim::scenario::ControlTiming::Continuous
@@ -428,6 +438,22 @@ pub fn run_into(
     reference: &Arc<dyn Reference>,
     rec: &mut dyn crate::sim::log::Recorder,
 ) -> Result<(), RunError> {
+    let mut scheme = registry::find(spec.scheme.name())
+        .map_err(RunError::UnknownScheme)?
+        .build(&spec.scenario, &spec.nominal)
+        .map_err(|e| RunError::SchemeGains(Box::new(e)))?;
+    run_with(plant, spec, reference, scheme.as_mut(), rec)
+}
+
+/// Run `scheme` itself (not the one `spec` names) on `plant` (in its initial state), with the
+/// scenario, limits, sensors, thrusters and current of `spec`, handing every record to `rec`.
+fn run_with(
+    plant: &mut dyn Plant,
+    spec: &RunSpec,
+    reference: &Arc<dyn Reference>,
+    scheme: &mut dyn crate::sim::runner::Runnable,
+    rec: &mut dyn crate::sim::log::Recorder,
+) -> Result<(), RunError> {
     let sc = &spec.scenario;
     // the water the run happens in (set on the plant, so both plants see the same flow)
     let current = sc.current_from(plant.time()).map_err(|e| PlantError::Setup(e.to_string()))?;
@@ -444,11 +470,79 @@ pub fn run_into(
         thrusters: spec.thrusters.as_ref(),
         navigation: &sc.navigation,
     };
-    let mut scheme = registry::find(spec.scheme.name())
-        .map_err(RunError::UnknownScheme)?
-        .build(&spec.scenario, &spec.nominal)
-        .map_err(|e| RunError::SchemeGains(Box::new(e)))?;
     scheme.run_into(plant, &cfg, rec)
+}
+
+/// A plant whose steps are watched: `watch(t, x)` is told the time and state after every step
+/// that succeeds (the rest is the plant's own).
+struct Watched<'a> {
+    inner: &'a mut dyn Plant,
+    watch: &'a mut dyn FnMut(f64, &PlantState),
+}
+
+impl Plant for Watched<'_> {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+    fn state(&self) -> PlantState {
+        self.inner.state()
+    }
+    fn params(&self) -> &VehicleParams {
+        self.inner.params()
+    }
+    fn set_state(&mut self, t: f64, x: &PlantState) -> Result<(), PlantError> {
+        self.inner.set_state(t, x)
+    }
+    fn stage_tableau(&self) -> Option<&'static crate::base::integrate::Tableau> {
+        self.inner.stage_tableau()
+    }
+    fn set_current(&mut self, current: Option<crate::model::current::Current>) -> Result<(), PlantError> {
+        self.inner.set_current(current)
+    }
+    fn current(&self) -> Option<&crate::model::current::Current> {
+        self.inner.current()
+    }
+    fn step(&mut self, input: &mut dyn crate::model::plant::StageInput) -> Result<(), PlantError> {
+        self.inner.step(input)?;
+        (self.watch)(self.inner.time(), &self.inner.state());
+        Ok(())
+    }
+    fn step_with_acceleration(&mut self, input: &mut dyn crate::model::plant::StageInput) -> Result<crate::model::plant::Acceleration, PlantError> {
+        let a = self.inner.step_with_acceleration(input)?;
+        (self.watch)(self.inner.time(), &self.inner.state());
+        Ok(a)
+    }
+}
+
+/// Run `spec` end to end as [`run`] does (its whole log kept), with `scheme` itself in place of
+/// the scheme `spec` names (one driven from outside the crate, which the registry does not
+/// build: the Python step API's), `watch` told the plant's time and state at the start and after
+/// every step (the true state a driver reports beside what its scheme measured).
+pub fn run_driven(
+    spec: &RunSpec,
+    scheme: &mut dyn crate::sim::runner::Runnable,
+    watch: &mut dyn FnMut(f64, &PlantState),
+) -> Result<Outcome, ExperimentError> {
+    let sc = &spec.scenario;
+    let true_params = sc.uncertainty.apply(&spec.nominal)?;
+    let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
+    let (log, result) = spec.plant.with(&true_params, sc.dt_s, 0.0, &sc.initial_state(), |p| {
+        watch(p.time(), &p.state());
+        let mut log = Log::new(sc.steps() + 1, reference.clone(), sc.disturbance);
+        let r = run_with(&mut Watched { inner: p, watch: &mut *watch }, spec, &reference, scheme, &mut log);
+        (log, r)
+    })?;
+    if let Err(source) = result {
+        return Err(run_failed(spec, source, Some(Box::new(log))));
+    }
+    let metrics = Metrics::from_log(&log, &sc.limits, sc.steps_per_sample());
+    Ok(outcome(spec, true_params, log, metrics))
 }
 
 /// Run a specification keeping only its metrics, computed as it runs
