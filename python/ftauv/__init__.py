@@ -19,6 +19,7 @@ from ._controller import Measurement, Target, register_controller
 from ._document import Section
 from ._objects import Scenario, Vehicle
 from ._run import RunError, RunResult, run, schemes
+from ._sim import Sim
 from ._sweep import SweepResult, load, sweep, sweep_info
 
 __version__: str = _native.__version__
@@ -42,6 +43,7 @@ __all__ = [
     "RunError",
     "schemes",
     "register_controller",
+    "Sim",
     "Measurement",
     "Target",
     "presets",

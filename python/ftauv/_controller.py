@@ -94,6 +94,33 @@ _FIELDS = (
 )
 
 
+def _unpack(values: Sequence[float]) -> Tuple[float, Measurement, Target]:
+    """``t``, the measurement and the desired motion of the flat values the native side hands
+    over (``python/src/controller.rs``)."""
+    v = np.asarray(values, dtype=float)
+    y = Measurement(r=v[1:4], q=v[4:8], v=v[8:11], w=v[11:14])
+    parts: Dict[str, Any] = {}
+    i = 14
+    for name, n in _FIELDS:
+        parts[name] = v[i : i + n].reshape(3, 3) if name == "rot" else v[i : i + n]
+        i += n
+    return float(v[0]), y, Target(t=float(v[0]), **parts)
+
+
+def _wrench(value: Any, what: str) -> np.ndarray:
+    """``value`` as a wrench (6 finite floats: force N, moment N m, body frame), or a
+    ``ValueError`` saying what ``what`` is instead."""
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} is {type(value).__name__}, not 6 numbers (force N, moment N m, body frame)") from None
+    if a.shape != (6,):
+        raise ValueError(f"{what} has shape {a.shape}, not (6,) (force N, moment N m, body frame)")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{what} is not finite: {a.tolist()}")
+    return a
+
+
 class _Adapter:
     """One run's controller, between the native scheme (flat tuples of floats) and the user's
     object (numpy arrays, checked wrench)."""
@@ -110,23 +137,7 @@ class _Adapter:
             reset(n)
 
     def command(self, values: Sequence[float]) -> Tuple[float, ...]:
-        v = np.asarray(values, dtype=float)
-        y = Measurement(r=v[1:4], q=v[4:8], v=v[8:11], w=v[11:14])
-        parts: Dict[str, Any] = {}
-        i = 14
-        for name, n in _FIELDS:
-            parts[name] = v[i : i + n].reshape(3, 3) if name == "rot" else v[i : i + n]
-            i += n
-        out = self.controller.command(float(v[0]), y, Target(t=float(v[0]), **parts))
-        try:
-            a = np.asarray(out, dtype=float)
-        except (TypeError, ValueError):
-            raise TypeError(f"command returned {type(out).__name__}, not 6 numbers (force N, moment N m, body frame)") from None
-        if a.shape != (6,):
-            raise ValueError(f"command returned an array of shape {a.shape}, not (6,) (force N, moment N m, body frame)")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"command returned a wrench that is not finite: {a.tolist()}")
-        return tuple(a.tolist())
+        return tuple(_wrench(self.controller.command(*_unpack(values)), "the wrench command returned").tolist())
 
 
 def register_controller(name: str, factory: Callable[[], Any], about: str = "") -> None:

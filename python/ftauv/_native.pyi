@@ -6,11 +6,13 @@ __all__ = [
     "GIT",
     "MUJOCO",
     "Scenario",
+    "Sim",
     "Vehicle",
     "__version__",
     "register_controller",
     "run",
     "schemes",
+    "sweep_draw",
     "sweep_info",
     "sweep_local",
     "sweep_merge",
@@ -38,6 +40,29 @@ class Scenario:
     def update(self, changes_: Dict[str, Any]) -> None: ...
     def validate(self) -> None: ...
     def copy(self) -> Scenario: ...
+
+@final
+class Sim:
+    def __new__(
+        cls,
+        scenario: Scenario,
+        plant: str = "analytic",
+        model: Optional[str] = None,
+        coupling: Optional[str] = None,
+        vehicle: Optional[Vehicle] = None,
+    ) -> Sim: ...
+    def reset(self, scenario: Optional[Scenario] = None) -> Dict[str, Any]: ...
+    def step(self, action: List[float]) -> Dict[str, Any]: ...
+    def close(self) -> None: ...
+    @property
+    def periods(self) -> Tuple[float, float]: ...
+    @property
+    def limits(self) -> Tuple[Optional[float], Optional[float]]: ...
+    @property
+    def nominal(self) -> Dict[str, Any]: ...
+    @property
+    def summary(self) -> Optional[Dict[str, Any]]: ...
+    def write(self, out: str) -> None: ...
 
 @final
 class Vehicle:
@@ -72,6 +97,7 @@ def theorem_shortfalls(
     scenario: Scenario, vehicle: Optional[Vehicle] = None, output_feedback: bool = True
 ) -> List[Tuple[str, float, float, str]]: ...
 def sweep_info(spec: str) -> Dict[str, Any]: ...
+def sweep_draw(spec: str, i: int) -> Tuple[Scenario, List[Tuple[str, str]]]: ...
 def sweep_local(
     spec: str,
     out: str,

@@ -88,8 +88,8 @@ fn push3(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
 }
 
-/// `values` of the module text.
-fn values(y: &FullMeasurement, t: &Target) -> Vec<f64> {
+/// `values` of the module text (also the stepped simulation's, `crate::sim`).
+pub(crate) fn values(y: &FullMeasurement, t: &Target) -> Vec<f64> {
     let mut out = Vec::with_capacity(VALUES);
     out.push(t.t);
     push3(&mut out, &y.r);

@@ -5,7 +5,8 @@
 //! - [`run`]: one run, its summary and time series;
 //! - [`sweep`]: Monte Carlo sweeps, locally or shard by shard for any executor;
 //! - [`gains`]: the theorems' lower bounds on the finite-time gains;
-//! - [`controller`]: a controller written in Python, registered and run as a scheme.
+//! - [`controller`]: a controller written in Python, registered and run as a scheme;
+//! - [`sim`]: the co-simulation stepped from Python, one control period at a time.
 //!
 //! Every call that simulates releases the GIL. No Rust panic or MuJoCo error reaches Python as
 //! anything but an exception (`ValueError` for bad input, `OSError` for the output directory).
@@ -16,6 +17,7 @@ mod doc;
 mod gains;
 mod objects;
 mod run;
+mod sim;
 mod sweep;
 
 use pyo3::prelude::*;
@@ -28,12 +30,14 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MUJOCO", cfg!(feature = "mujoco"))?;
     m.add_class::<objects::Scenario>()?;
     m.add_class::<objects::Vehicle>()?;
+    m.add_class::<sim::Sim>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::schemes, m)?)?;
     m.add_function(wrap_pyfunction!(controller::register_controller, m)?)?;
     m.add_function(wrap_pyfunction!(gains::theorem_shortfalls, m)?)?;
     m.add_function(wrap_pyfunction!(gains::theorem_bounds, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_info, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_draw, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_local, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_shard, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_merge, m)?)?;

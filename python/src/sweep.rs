@@ -62,6 +62,17 @@ pub fn sweep_info<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
+/// Draw `i` of the sweep of the spec file `spec`: its complete scenario (what a run of that
+/// draw flies) and the drawn values (`runs.csv`'s columns and cells).
+#[pyfunction]
+pub fn sweep_draw(py: Python<'_>, spec: PathBuf, i: usize) -> PyResult<(crate::objects::Scenario, Vec<(String, String)>)> {
+    let sw = py.detach(|| open(&spec))?;
+    if i >= sw.spec.draws {
+        return Err(value_error(format!("draw {i}: the sweep `{}` has draws 0 to {}", sw.spec.name, sw.spec.draws - 1)));
+    }
+    Ok((crate::objects::Scenario { inner: sw.scenario(i) }, sw.draw(i).values()))
+}
+
 /// The whole sweep into `out`; returns `aggregate.json`'s content (`None` for a shard).
 #[pyfunction]
 #[pyo3(signature = (spec, out, threads = None, resume = false, shard = None, log_draws = vec![], progress = None))]

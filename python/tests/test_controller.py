@@ -159,8 +159,8 @@ def test_a_sweep_pairs_it_with_the_built_in_schemes(tmp_path):
     "scheme, message",
     [
         ("py-raises", r"at t = 0\.5 s: command raised: Traceback .*test_controller\.py.* in command .*ZeroDivisionError: division by zero"),
-        ("py-short", r"command raised: .*ValueError: command returned an array of shape \(5,\), not \(6,\)"),
-        ("py-nan", r"ValueError: command returned a wrench that is not finite"),
+        ("py-short", r"command raised: .*ValueError: the wrench command returned has shape \(5,\), not \(6,\)"),
+        ("py-nan", r"ValueError: the wrench command returned is not finite"),
         ("py-nocommand", r"at t = 0 s: making and resetting it raised: .*TypeError: the factory made 'NoCommand', which has no command"),
         ("py-broken", r"making and resetting it raised: .*RuntimeError: no controller today"),
     ],
