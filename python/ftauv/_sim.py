@@ -13,7 +13,8 @@
 - ``obs``: what a scheme sees at the sample: ``t``, ``y`` (:class:`ftauv.Measurement`: the
   sensors' values or the filter's estimate) and ``target`` (:class:`ftauv.Target`: the desired
   motion). ``info``: ``t``, ``state`` (the plant's true state, a :class:`ftauv.Measurement`),
-  ``e_r`` (the true position error, m), ``terminated`` (the run failed: diverged, or the plant
+  the reference's ``r_d`` and ``q_d`` at ``t``, ``e_r`` (the true position error, m),
+  ``terminated`` (the run failed: diverged, or the plant
   failed; ``error`` says why), ``truncated`` (the scenario's duration is reached: the last
   observation is the final instant's), ``error``.
 - :meth:`Sim.from_sweep` makes a simulation of a sweep's base scenario and plant, and
@@ -147,10 +148,10 @@ class Sim:
         if self._draw is not None:
             info["draw"] = dict(self._draw)
         if ev["values"] is None:
-            return {}, {**info, "t": None, "state": None, "e_r": None}
+            return {}, {**info, "t": None, "state": None, "r_d": None, "q_d": None, "e_r": None}
         t, y, target = _unpack(ev["values"])
         state = _state(np.asarray(ev["truth"], dtype=float))
-        info.update(t=t, state=state, e_r=float(np.linalg.norm(state.r - target.r_d)))
+        info.update(t=t, state=state, r_d=target.r_d, q_d=target.q_d, e_r=float(np.linalg.norm(state.r - target.r_d)))
         return {"t": t, "y": y, "target": target}, info
 
     def __enter__(self) -> "Sim":
