@@ -210,6 +210,8 @@ impl Sim {
                 "a stepped simulation needs sampled control, the action being held for one control period: set [control] mode = \"sampled\" and rate_hz",
             ));
         }
+        // the plant, model, vehicle and scenario checked as for a run (of any registered
+        // scheme: `pid` reads no table of its own), then the run named for what drives it
         let base = crate::run::spec(scenario, plant, "pid", model, coupling, vehicle)?;
         let mut spec = RunSpec::driven(base.plant.clone(), "python-step", base.scenario.clone()).map_err(value_error)?;
         spec.nominal = base.nominal;
