@@ -10,6 +10,10 @@ Output Feedback Tracking Control for Autonomous Underwater Vehicles*, on Kambara
 >>> r.summary["settle_s"]["e_r<0.05"]        # what summary.json holds
 >>> r["e_r_norm"]                               # numpy arrays; r.to_pandas() a DataFrame
 >>> res = ftauv.sweep("sweeps/paper-robustness.toml", executor=client.get_executor())
+>>> ftauv.register_controller("my-pd", MyPd)     # a Python controller as a scheme
+>>> sim = ftauv.Sim(sampled_scenario)            # the loop stepped from Python
+>>> obs, info = sim.reset(); obs, info = sim.step(wrench)
+>>> import ftauv.gym                             # gymnasium.make("ftauv/Tracking-v0")
 
 Units are SI, frames as in the paper: inertial North-East-Down, body x forward, z down.
 """
