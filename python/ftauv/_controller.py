@@ -107,6 +107,12 @@ def _unpack(values: Sequence[float]) -> Tuple[float, Measurement, Target]:
     return float(v[0]), y, Target(t=float(v[0]), **parts)
 
 
+def _nominal(d: Dict[str, Any]) -> Dict[str, Any]:
+    """The nominal vehicle as the native side gives it (a dict of lists and floats), its vectors
+    as numpy arrays."""
+    return {k: np.asarray(v, dtype=float) if isinstance(v, list) else v for k, v in d.items()}
+
+
 def _wrench(value: Any, what: str) -> np.ndarray:
     """``value`` as a wrench (6 finite floats: force N, moment N m, body frame), or a
     ``ValueError`` saying what ``what`` is instead."""
@@ -131,10 +137,9 @@ class _Adapter:
         self.controller = controller
 
     def reset(self, nominal: Dict[str, Any]) -> None:
-        n = {k: np.asarray(v, dtype=float) if isinstance(v, list) else v for k, v in nominal.items()}
         reset = getattr(self.controller, "reset", None)
         if reset is not None:
-            reset(n)
+            reset(_nominal(nominal))
 
     def command(self, values: Sequence[float]) -> Tuple[float, ...]:
         return tuple(_wrench(self.controller.command(*_unpack(values)), "the wrench command returned").tolist())

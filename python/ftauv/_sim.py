@@ -32,7 +32,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _native
-from ._controller import Measurement, _unpack, _wrench
+from ._controller import Measurement, _nominal, _unpack, _wrench
 from ._objects import PathLike, Scenario, Vehicle
 
 
@@ -97,7 +97,7 @@ class Sim:
     @property
     def nominal(self) -> Dict[str, Any]:
         """The nominal vehicle (the model the schemes use)."""
-        return {k: np.asarray(v, dtype=float) if isinstance(v, list) else v for k, v in dict(self._native.nominal).items()}
+        return _nominal(dict(self._native.nominal))
 
     def reset(self, seed: Optional[int] = None, draw: Optional[int] = None) -> Tuple[Dict[str, Any], Dict[str, Any]]:
         """Start a run (ending one in progress): the scenario, or with ``draw`` draw ``draw`` of

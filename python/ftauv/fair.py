@@ -42,7 +42,6 @@ from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence
 
 from . import _native
-from ._html import to_html
 from ._sweep import load as _load_sweep
 from .tune import (
     SECTIONS,
@@ -56,8 +55,10 @@ from .tune import (
     _run_sweep,
     _toml_load,
     _write_atomic,
+    claim,
     command,
     metrics_of,
+    report_html,
     tune,
 )
 
@@ -198,14 +199,7 @@ def fair(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
     spec = spec_path if isinstance(spec_path, FairSpec) else FairSpec.load(spec_path)
     engine = engine or Engine(threads=threads)
     out = Path(out)
-    stamp = out / "fair.sha256"
-    if out.exists() and any(out.iterdir()):
-        if not resume:
-            raise TuneError(f"{out} is not empty: give another --out, or --resume to continue the comparison in it")
-        if not stamp.exists() or stamp.read_text().strip() != spec.sha256:
-            raise TuneError(f"{out}: not a comparison of this spec (its fair.sha256 differs or is missing): nothing resumed")
-    out.mkdir(parents=True, exist_ok=True)
-    stamp.write_text(spec.sha256 + "\n")
+    claim(out, "fair.sha256", spec.sha256, resume, "comparison")
     (out / "fair.json").unlink(missing_ok=True)  # written again at the end
     tunings: Dict[str, Dict[str, Any]] = {}
     for key, ts in spec.specs.items():
@@ -285,7 +279,7 @@ def fair(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
     )
     report = _report(record)
     _write_atomic(out / "report.md", report)
-    _write_atomic(out / "report.html", to_html(report, f"Fair comparison: {spec.name}", [("Best objective so far per scheme (training draws)", out / "convergence.png")]))
+    _write_atomic(out / "report.html", report_html(report, f"Fair comparison: {spec.name}", [("Best objective so far per scheme (training draws)", out / "convergence.png")]))
     _write_atomic(out / "fair.json", json.dumps(record, indent=2) + "\n")
     return record
 

@@ -41,6 +41,7 @@ except ImportError as e:  # pragma: no cover - depends on the environment
 
 from ._objects import PathLike, Scenario
 from ._sim import Sim
+from ._sweep import sweep_info
 
 #: The observation's length.
 OBS = 24
@@ -85,7 +86,7 @@ class TrackingEnv(gymnasium.Env):
             if scenario is not None:
                 raise ValueError("give a scenario or a sweep (whose base scenario the draws start from), not both")
             self.sim = Sim.from_sweep(sweep)
-            self._draws: Optional[int] = int(__import__("ftauv").sweep_info(sweep)["draws"])
+            self._draws: Optional[int] = int(sweep_info(sweep)["draws"])
         else:
             self.sim = Sim(scenario if scenario is not None else default_scenario(), plant=plant, model=model)
             self._draws = None

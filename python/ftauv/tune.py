@@ -37,7 +37,7 @@ held-out draws and a seed (field by field: ``docs/src/guides/tuning.md``).
 Outputs: ``tune.json`` (every trial: gains, objective, its terms, state; the best; the held-out
 comparison; what produced it), ``best.toml`` (the scenario with the tuned gains: ``ftauv run
 --scenario best.toml``), ``trials.csv``, ``report.md``, ``report.html`` (the same, one page with the
-plot embedded) and ``convergence.png`` (with matplotlib).  :mod:`ftauv.fair` tunes several schemes
+plot embedded: the crate's report page, :func:`report_html`) and ``convergence.png`` (with matplotlib).  :mod:`ftauv.fair` tunes several schemes
 with one budget and compares them on held-out draws.
 """
 
@@ -58,7 +58,6 @@ from pathlib import Path
 from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple
 
 from . import _native
-from ._html import to_html
 from ._objects import Scenario, Vehicle
 from ._run import RunError
 from ._run import run as _run_once
@@ -486,6 +485,20 @@ class Engine:
         _sweep(spec, out=out, executor=self.executor, shards=self.shards, worker_threads=self.worker_threads)
 
 
+def claim(out: Path, stamp: str, sha256: str, resume: bool, what: str) -> None:
+    """Take ``out`` for a run (a ``what``) of the spec whose SHA-256 is ``sha256``: an empty or
+    new directory, or with ``resume`` one that holds such a run of this very spec (its ``stamp``
+    file says so); else ``TuneError``. The stamp is written."""
+    path = out / stamp
+    if out.exists() and any(out.iterdir()):
+        if not resume:
+            raise TuneError(f"{out} is not empty: give another --out, or --resume to continue the {what} in it")
+        if not path.exists() or path.read_text().strip() != sha256:
+            raise TuneError(f"{out}: not a {what} of this spec (its {stamp} differs or is missing): nothing resumed")
+    out.mkdir(parents=True, exist_ok=True)
+    path.write_text(sha256 + "\n")
+
+
 def _run_sweep(where: Path, scenario: Scenario, fields: Dict[str, Any], engine: Engine) -> List[Dict[str, str]]:
     """The sweep of ``fields`` (``TuneSpec.sweep_spec``) on ``scenario``, in ``where``: its
     rows, run by ``engine`` (or resumed, or read back when it finished) there."""
@@ -532,14 +545,7 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
     engine = engine or Engine(threads=threads)
     out = Path(out)
     db = out / "optuna.db"
-    stamp = out / "spec.sha256"
-    if out.exists() and any(out.iterdir()):
-        if not resume:
-            raise TuneError(f"{out} is not empty: give another --out, or --resume to continue the tuning run in it")
-        if not stamp.exists() or stamp.read_text().strip() != spec.sha256:
-            raise TuneError(f"{out}: not a tuning run of this spec (its spec.sha256 differs or is missing): nothing resumed")
-    out.mkdir(parents=True, exist_ok=True)
-    stamp.write_text(spec.sha256 + "\n")
+    claim(out, "spec.sha256", spec.sha256, resume, "tuning run")
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(
         study_name=spec.name,
@@ -674,7 +680,7 @@ def tune(spec_path: Any, out: Any, resume: bool = False, threads: Optional[int] 
     _convergence_plot(out / "convergence.png", {spec.scheme: [(t.number, float(t.values[0])) for t in complete if t.values is not None]})
     report = _report(record)
     _write_atomic(out / "report.md", report)
-    _write_atomic(out / "report.html", to_html(report, f"Tuning {spec.scheme}: {spec.name}", [("Objective per trial on the training draws", out / "convergence.png")]))
+    _write_atomic(out / "report.html", report_html(report, f"Tuning {spec.scheme}: {spec.name}", [("Objective per trial on the training draws", out / "convergence.png")]))
     return record
 
 
@@ -689,6 +695,16 @@ def _nominal(spec: TuneSpec, best: Path) -> Dict[str, Any]:
         return {**rec, "failed": str(e)}
     summary.pop("provenance", None)
     return {**rec, "summary": summary}
+
+
+def report_html(markdown: str, title: str, figures: Sequence[Tuple[str, Path]]) -> str:
+    """``report.html``: the page the crate writes beside its reports (``_native.report_page``:
+    the markdown as HTML), ``figures`` (caption, PNG file; a missing file is left out) embedded
+    after the text as ``data:`` URIs, so the page stands alone."""
+    import base64
+
+    shown = [f"![{c}](data:image/png;base64,{base64.b64encode(p.read_bytes()).decode('ascii')})\n\n*{c}*" for c, p in figures if p.exists()]
+    return str(_native.report_page(title, "\n\n".join([markdown, *shown]) + "\n", f"ftauv {_native.GIT}"))
 
 
 def _write_trials_csv(path: Path, spec: TuneSpec, trials: Sequence[Any]) -> None:

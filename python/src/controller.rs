@@ -88,15 +88,21 @@ fn push3(out: &mut Vec<f64>, v: &Vector3<f64>) {
     out.extend_from_slice(v.as_slice());
 }
 
+/// `r`, `q` (`eta`, `eps`), `v`, `omega` of `y`: 13 floats (also the stepped simulation's true
+/// state, `crate::sim`).
+pub(crate) fn push_measurement(out: &mut Vec<f64>, y: &FullMeasurement) {
+    push3(out, &y.r);
+    out.push(y.q.eta);
+    push3(out, &y.q.eps);
+    push3(out, &y.v);
+    push3(out, &y.w);
+}
+
 /// `values` of the module text (also the stepped simulation's, `crate::sim`).
 pub(crate) fn values(y: &FullMeasurement, t: &Target) -> Vec<f64> {
     let mut out = Vec::with_capacity(VALUES);
     out.push(t.t);
-    push3(&mut out, &y.r);
-    out.push(y.q.eta);
-    push3(&mut out, &y.q.eps);
-    push3(&mut out, &y.v);
-    push3(&mut out, &y.w);
+    push_measurement(&mut out, y);
     for v in [&t.rs.r_d, &t.rs.r_d_dot, &t.rs.r_d_ddot] {
         push3(&mut out, v);
     }

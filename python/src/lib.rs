@@ -6,7 +6,8 @@
 //! - [`sweep`]: Monte Carlo sweeps, locally or shard by shard for any executor;
 //! - [`gains`]: the theorems' lower bounds on the finite-time gains;
 //! - [`controller`]: a controller written in Python, registered and run as a scheme;
-//! - [`sim`]: the co-simulation stepped from Python, one control period at a time.
+//! - [`sim`]: the co-simulation stepped from Python, one control period at a time;
+//! - [`report`]: the `report.html` page of the Python studies.
 //!
 //! Every call that simulates releases the GIL. No Rust panic or MuJoCo error reaches Python as
 //! anything but an exception (`ValueError` for bad input, `OSError` for the output directory).
@@ -16,6 +17,7 @@ mod controller;
 mod doc;
 mod gains;
 mod objects;
+mod report;
 mod run;
 mod sim;
 mod sweep;
@@ -32,6 +34,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<objects::Vehicle>()?;
     m.add_class::<sim::Sim>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(report::report_page, m)?)?;
     m.add_function(wrap_pyfunction!(run::schemes, m)?)?;
     m.add_function(wrap_pyfunction!(controller::register_controller, m)?)?;
     m.add_function(wrap_pyfunction!(gains::theorem_shortfalls, m)?)?;

@@ -25,7 +25,7 @@ use ftauv::base::wrench::Wrench;
 use ftauv::gnc::observer::{Estimate, ObserverInit};
 use ftauv::gnc::reference::Target;
 use ftauv::gnc::scheme::Scheme;
-use ftauv::gnc::sensing::FullMeasurement;
+use ftauv::gnc::sensing::{FullMeasurement, Measurement};
 use ftauv::sim::experiment::{ExperimentError, Outcome, RunSpec};
 use ftauv::sim::scenario::ControlTiming;
 use nalgebra::Vector3;
@@ -57,13 +57,10 @@ struct Driven {
     failure: Option<String>,
 }
 
+/// The plant's true state `x` as the 13 floats of a measurement.
 fn state_values(x: &PlantState) -> Vec<f64> {
     let mut v = Vec::with_capacity(13);
-    v.extend_from_slice(x.r.as_slice());
-    v.push(x.q.eta);
-    v.extend_from_slice(x.q.eps.as_slice());
-    v.extend_from_slice(x.v.as_slice());
-    v.extend_from_slice(x.w.as_slice());
+    crate::controller::push_measurement(&mut v, &FullMeasurement::sense(x));
     v
 }
 
@@ -116,31 +113,23 @@ impl Scheme for Driven {
     }
 }
 
-/// A run in progress.
+/// A run in progress, waiting for the caller's action (it ends, and is dropped, with the run).
 struct Session {
-    actions: Option<SyncSender<Wrench>>,
+    actions: SyncSender<Wrench>,
     /// (In a mutex only so that `Sim` is `Sync`, as a Python class must be.)
     events: Mutex<Receiver<Event>>,
-    thread: Option<JoinHandle<()>>,
-    /// Whether the last event was the final instant or the end (no action is awaited).
-    waiting: bool,
+    thread: JoinHandle<()>,
 }
 
 impl Session {
     /// End the run: close the action channel (the scheme fails the run if it was waiting), read
-    /// what is left and join the thread. Returns the run's end.
-    fn close(&mut self) -> Option<Box<Result<Outcome, ExperimentError>>> {
-        self.actions = None;
-        let mut end = None;
-        let events = self.events.get_mut().unwrap_or_else(|e| e.into_inner());
-        while let Ok(e) = events.recv() {
-            if let Event::End(r) = e {
-                end = Some(r);
-            }
-        }
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
+    /// what is left and join the thread. Returns the run's end, unless it was read before.
+    fn close(self) -> Option<Box<Result<Outcome, ExperimentError>>> {
+        let Session { actions, events, thread } = self;
+        drop(actions);
+        let events = events.into_inner().unwrap_or_else(|e| e.into_inner());
+        let end = events.iter().fold(None, |end, e| if let Event::End(r) = e { Some(r) } else { end });
+        let _ = thread.join();
         end
     }
 }
@@ -157,37 +146,39 @@ pub struct Sim {
 }
 
 impl Sim {
+    /// End the session (a run still waiting fails as closed) and keep how its run ended, or
+    /// `read`, the end the caller already read from it.
+    fn end_session(&mut self, py: Python<'_>, read: Option<Box<Result<Outcome, ExperimentError>>>) {
+        if let Some(s) = self.session.take() {
+            self.ended = py.detach(|| s.close()).or(read);
+        }
+    }
+
     /// Wait for the next event (the GIL released) and turn it into the dict the wrapper reads.
     fn next<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.session.as_mut().ok_or_else(|| PyRuntimeError::new_err("no run in progress: call reset() first"))?;
+        let s = self.session.as_ref().ok_or_else(|| PyRuntimeError::new_err("no run in progress: call reset() first"))?;
         let ev = py.detach(|| s.events.lock().unwrap_or_else(|e| e.into_inner()).recv());
         let d = PyDict::new(py);
         match ev {
             Ok(Event::Sample { values, truth, last }) => {
-                s.waiting = !last;
                 d.set_item("values", values)?;
                 d.set_item("truth", truth)?;
                 d.set_item("truncated", last)?;
                 d.set_item("terminated", false)?;
                 if last {
                     // the final instant: the run ends now; keep its outcome for `write`
-                    let end = py.detach(|| s.close());
-                    self.session = None;
-                    self.ended = end;
+                    self.end_session(py, None);
                     if let Some(Err(e)) = self.ended.as_deref() {
                         d.set_item("error", ftauv::io::error_chain::chain(e))?;
                     }
                 }
             }
             Ok(Event::End(r)) => {
-                s.waiting = false;
-                let end = py.detach(|| s.close()).or(Some(r));
-                self.session = None;
-                let why = match end.as_deref() {
+                self.end_session(py, Some(r));
+                let why = match self.ended.as_deref() {
                     Some(Err(e)) => ftauv::io::error_chain::chain(e),
                     _ => "the run ended".into(),
                 };
-                self.ended = end;
                 d.set_item("values", py.None())?;
                 d.set_item("truth", py.None())?;
                 d.set_item("truncated", false)?;
@@ -231,7 +222,6 @@ impl Sim {
             }
             spec.scenario = s.inner.clone();
         }
-        let ControlTiming::Sampled { .. } = spec.scenario.control else { unreachable!("checked above and in new") };
         let end = spec.scenario.steps() as f64 * spec.scenario.dt_s - 0.5 * spec.scenario.dt_s;
         self.run_spec = Some(spec.clone());
         let (ev_tx, ev_rx) = sync_channel::<Event>(1);
@@ -249,7 +239,7 @@ impl Sim {
                 let _ = ev_tx.send(Event::End(Box::new(r)));
             })
             .map_err(|e| PyRuntimeError::new_err(format!("cannot start the simulation's thread: {e}")))?;
-        self.session = Some(Session { actions: Some(act_tx), events: Mutex::new(ev_rx), thread: Some(thread), waiting: false });
+        self.session = Some(Session { actions: act_tx, events: Mutex::new(ev_rx), thread });
         self.ended = None;
         self.next(py)
     }
@@ -257,27 +247,20 @@ impl Sim {
     /// Hold `action` (force N, moment N m, body frame, before saturation) for one control period
     /// and return the next sample's event (or the end's).
     fn step<'py>(&mut self, py: Python<'py>, action: [f64; 6]) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.session.as_mut().ok_or_else(|| PyRuntimeError::new_err("the run has ended (or not started): call reset() first"))?;
-        if !s.waiting {
-            return Err(PyRuntimeError::new_err("the run has ended: call reset() first"));
-        }
+        let s = self.session.as_ref().ok_or_else(|| PyRuntimeError::new_err("the run has ended (or not started): call reset() first"))?;
         if !action.iter().all(|x| x.is_finite()) {
             return Err(value_error(format!("the action must be 6 finite numbers, got {action:?}")));
         }
         let w = Wrench::new(Vector3::new(action[0], action[1], action[2]), Vector3::new(action[3], action[4], action[5]));
-        let sent = s.actions.as_ref().map(|a| a.send(w));
-        if !matches!(sent, Some(Ok(()))) {
+        if s.actions.send(w).is_err() {
             return Err(PyRuntimeError::new_err("the simulation's run is no longer running: call reset()"));
         }
-        s.waiting = false;
         self.next(py)
     }
 
     /// End a run in progress (its scheme fails it as closed); nothing when none is.
     fn close(&mut self, py: Python<'_>) {
-        if let Some(mut s) = self.session.take() {
-            self.ended = py.detach(|| s.close());
-        }
+        self.end_session(py, None);
     }
 
     /// The plant step (s) and the control period (s).
@@ -345,7 +328,7 @@ impl Sim {
 
 impl Drop for Sim {
     fn drop(&mut self) {
-        if let Some(mut s) = self.session.take() {
+        if let Some(s) = self.session.take() {
             s.close();
         }
     }

@@ -9,6 +9,7 @@ import subprocess
 from pathlib import Path
 from typing import Dict, List
 
+import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
@@ -56,6 +57,33 @@ claims_scheme = "ft-output"
 claims_baseline = "backstepping"
 bootstrap = 200
 """
+
+
+def small_sweep(name: str, schemes: str, draws: int, seed: int, duration_s: float, control: "float | None" = None, position_m: float = 0.5) -> str:
+    """A short sweep spec of the paper's scenario at 1000 N: ``draws`` draws of ``seed``, the
+    initial position drawn within ``position_m`` of the scenario's (``schemes``: the TOML list's
+    items, e.g. ``'"pid", "backstepping"'``)."""
+    rate = "" if control is None else f"control = {control!r}\n"
+    return (
+        f'name = "{name}"\nscenario = "paper"\nschemes = [{schemes}]\ndraws = {draws}\nseed = {seed}\n'
+        f"[base]\nduration_s = {duration_s!r}\n{rate}limit_force_n = 1000.0\n"
+        f"[initial]\nposition_m = [{position_m!r}, {position_m!r}, {position_m!r}]\n"
+    )
+
+
+class Pd:
+    """`examples/own_scheme.rs`'s `MyPd`, line for line, as a Python controller
+    (`ftauv.register_controller`): a PD on position and attitude of the measured state with the
+    reference's velocity fed forward."""
+
+    def reset(self, nominal):
+        self.m1, self.m2 = nominal["m1"], nominal["m2"]
+
+    def command(self, t, y, target):
+        kp, kd = 3.0, 3.0
+        a = -(y.r - target.r_d) * kp - (target.rot @ y.v - target.r_d_dot) * kd
+        s = -1.0 if target.e_q[0] < 0.0 else 1.0
+        return np.concatenate([self.m1 * (target.rot.T @ a), -self.m2 * (target.e_q[1:] * (8.0 * s) + y.w * 4.0)])
 
 
 def write_spec(dir: Path, draws: int = 12, text: str = SPEC) -> Path:

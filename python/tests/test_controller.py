@@ -7,27 +7,12 @@ from __future__ import annotations
 import csv
 import re
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import ftauv
-from conftest import REPO
-
-
-class Pd:
-    """`examples/own_scheme.rs`'s `MyPd`, line for line: a PD on position and attitude of the
-    measured state with the reference's velocity fed forward."""
-
-    def reset(self, nominal):
-        self.m1, self.m2 = nominal["m1"], nominal["m2"]
-
-    def command(self, t, y, target):
-        kp, kd = 3.0, 3.0
-        a = -(y.r - target.r_d) * kp - (target.rot @ y.v - target.r_d_dot) * kd
-        s = -1.0 if target.e_q[0] < 0.0 else 1.0
-        return np.concatenate([self.m1 * (target.rot.T @ a), -self.m2 * (target.e_q[1:] * (8.0 * s) + y.w * 4.0)])
+from conftest import REPO, Pd, small_sweep
 
 
 class Calls(Pd):
@@ -126,18 +111,7 @@ def test_both_plants_fly_it_alike():
     assert m == pytest.approx(a, rel=1e-5)
 
 
-SWEEP = """name = "py-sweep"
-scenario = "paper"
-schemes = [{schemes}]
-draws = 4
-seed = 3
-[base]
-duration_s = 5.0
-control = 200.0
-limit_force_n = 1000.0
-[initial]
-position_m = [0.5, 0.5, 0.5]
-"""
+SWEEP = small_sweep("py-sweep", "{schemes}", draws=4, seed=3, duration_s=5.0, control=200.0)
 
 
 def test_a_sweep_pairs_it_with_the_built_in_schemes(tmp_path):

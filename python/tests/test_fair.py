@@ -12,20 +12,11 @@ from pathlib import Path
 import pytest
 
 import ftauv
+from conftest import small_sweep
 from ftauv import fair as ff
 from ftauv import tune as ft
 
-SWEEP = """name = "tiny"
-scenario = "paper"
-schemes = ["ft-output"]
-draws = 4
-seed = 1
-[base]
-duration_s = 8.0
-limit_force_n = 1000.0
-[initial]
-position_m = [0.5, 0.5, 0.5]
-"""
+SWEEP = small_sweep("tiny", '"ft-output"', draws=4, seed=1, duration_s=8.0)
 
 FAIR = """name = "tiny-fair"
 sweep = "sweep.toml"
@@ -212,18 +203,12 @@ def test_every_pair_and_the_box_edges_are_reported(done):
         assert r["per_scheme"][k]["at_box_edge"] == ff._at_edge(ff.FairSpec.load(spec(tmp)).specs[k], r["per_scheme"][k]["tuned_params"])
 
 
-def test_report_html_shows_the_markdown_escaped(tmp_path):
-    from ftauv._html import to_html
-
+def test_report_html_is_the_crates_page_with_the_figure_embedded(tmp_path):
     png = tmp_path / "f.png"
     png.write_bytes(b"\x89PNG fake")
-    page = to_html(
-        "# Title <b>\n\nText with `a<b` and **bold**\nnext line.\n\n| x | y |\n|---|---|\n| 1 & 2 | `k` |\n\n- one\n  more\n- two\n",
-        "T & t",
-        [("a figure", png), ("missing", tmp_path / "none.png")],
-    )
-    assert "<h1>Title &lt;b&gt;</h1>" in page and "<title>T &amp; t</title>" in page
-    assert "<p>Text with <code>a&lt;b</code> and <strong>bold</strong> next line.</p>" in page
-    assert "<thead><tr><th>x</th><th>y</th></tr></thead><tbody>\n<tr><td>1 &amp; 2</td><td><code>k</code></td></tr>\n</tbody>" in page
-    assert "<ul><li>one more</li><li>two</li></ul>" in page
+    page = ft.report_html("# Title\n\nText with `a<b`.\n\n| x | y |\n|---|---|\n| 1 & 2 | `k` |\n", "T & t", [("a figure", png), ("missing", tmp_path / "none.png")])
+    # the page every report.md of the crate has beside it, without a plots section
+    assert page.startswith("<!DOCTYPE html>") and '<meta name="generator" content="ftauv' in page
+    assert "<title>T &amp; t</title>" in page and "Interactive plots" not in page
+    assert "<code>a&lt;b</code>" in page and "<td>1 &amp; 2</td>" in page and "<code>k</code>" in page
     assert page.count("<img") == 1 and "data:image/png;base64,iVBORyBmYWtl" in page

@@ -10,6 +10,7 @@ import pytest
 gymnasium = pytest.importorskip("gymnasium")
 
 import ftauv  # noqa: E402
+from conftest import small_sweep  # noqa: E402
 import ftauv.gym as fg  # noqa: E402
 
 
@@ -67,18 +68,7 @@ def test_the_same_seed_gives_the_same_episode():
     assert not np.array_equal(episode(7), episode(8))  # the sensors' noise differs
 
 
-SWEEP = """name = "gym-sweep"
-scenario = "paper"
-schemes = ["pid"]
-draws = 16
-seed = 2
-[base]
-duration_s = 0.5
-control = 100.0
-limit_force_n = 1000.0
-[initial]
-position_m = [1.0, 1.0, 1.0]
-"""
+SWEEP = small_sweep("gym-sweep", '"pid"', draws=16, seed=2, duration_s=0.5, control=100.0, position_m=1.0)
 
 
 def test_a_sweep_randomises_the_episodes_reproducibly(tmp_path):

@@ -10,19 +10,7 @@ import numpy as np
 import pytest
 
 import ftauv
-from conftest import REPO, cli
-
-
-class Pd:
-    """A PD on the measured state (as `examples/own_scheme.rs`'s)."""
-
-    def reset(self, nominal):
-        self.m1, self.m2 = nominal["m1"], nominal["m2"]
-
-    def command(self, t, y, target):
-        a = -3.0 * (y.r - target.r_d) - 3.0 * (target.rot @ y.v - target.r_d_dot)
-        s = -1.0 if target.e_q[0] < 0.0 else 1.0
-        return np.concatenate([self.m1 * (target.rot.T @ a), -self.m2 * (8.0 * s * target.e_q[1:] + 4.0 * y.w)])
+from conftest import REPO, Pd, cli, small_sweep
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -100,18 +88,7 @@ def test_the_sensors_are_read_and_the_truth_is_in_info():
     assert not np.array_equal(other[50][0]["y"].r, seen[50][0]["y"].r)
 
 
-SWEEP = """name = "sim-sweep"
-scenario = "paper"
-schemes = ["pid"]
-draws = 8
-seed = 4
-[base]
-duration_s = 1.0
-control = 100.0
-limit_force_n = 1000.0
-[initial]
-position_m = [0.5, 0.5, 0.5]
-"""
+SWEEP = small_sweep("sim-sweep", '"pid"', draws=8, seed=4, duration_s=1.0, control=100.0)
 
 
 def test_a_sweep_draw_is_flown_with_its_values_in_info(tmp_path):

@@ -13,20 +13,10 @@ import numpy as np
 import pytest
 
 import ftauv
-from conftest import cli
+from conftest import cli, small_sweep
 from ftauv import tune as ft
 
-SWEEP = """name = "tiny"
-scenario = "paper"
-schemes = ["ft-output"]
-draws = 4
-seed = 1
-[base]
-duration_s = 8.0
-limit_force_n = 1000.0
-[initial]
-position_m = [0.5, 0.5, 0.5]
-"""
+SWEEP = small_sweep("tiny", '"ft-output"', draws=4, seed=1, duration_s=8.0)
 
 TUNE = """name = "tiny-ft-output"
 sweep = "sweep.toml"

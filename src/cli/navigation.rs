@@ -64,5 +64,5 @@ pub fn navigation(a: &NavigationArgs) -> Result<(), Failure> {
         );
     }
     let total = rows.len();
-    study.finish(&a.out, "navigation.csv, navigation.json", failures, total, t0)
+    study.finish("navigation.csv, navigation.json", failures, total, t0)
 }

@@ -72,5 +72,5 @@ pub fn noise(a: &NoiseArgs) -> Result<(), Failure> {
         );
     }
     let total = rows.len();
-    study.finish(&a.out, "noise.csv, noise.json, noise.png (and SVG)", failures, total, t0)
+    study.finish("noise.csv, noise.json, noise.png (and SVG)", failures, total, t0)
 }

@@ -55,9 +55,7 @@ impl SensorStudy {
         let dir = OutDir::open(out).map_err(output_failure)?;
         Ok(SensorStudy { base, schemes, plant, dir })
     }
-}
 
-impl SensorStudy {
     /// Say what is about to run (`per` sensings of each scheme, `what` names them) and start the
     /// clock.
     pub(crate) fn announce(&self, per: usize, what: &str) -> std::time::Instant {
@@ -73,12 +71,12 @@ impl SensorStudy {
 
     /// Say what was written (`files` after `report.md`) and close the directory: a manifest when
     /// every run finished, else the failures ([`super::shared::finish_study`]).
-    pub(crate) fn finish(self, out: &Path, files: &str, failures: Vec<(String, String)>, total: usize, t0: std::time::Instant) -> Result<(), Failure> {
+    pub(crate) fn finish(self, files: &str, failures: Vec<(String, String)>, total: usize, t0: std::time::Instant) -> Result<(), Failure> {
         let failed = failures.len();
         ftauv::outln!(
             "{total} runs in {:.1} s ({failed} failed); wrote {}/report.md, {files}{}",
             t0.elapsed().as_secs_f64(),
-            out.display(),
+            self.dir.root().display(),
             if failed == 0 { ", manifest.json" } else { ", failure.json" }
         );
         super::shared::finish_study(self.dir, failures, total)

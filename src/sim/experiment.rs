@@ -419,16 +419,9 @@ impl From<crate::sim::scenario::ScenarioError> for ExperimentError {
 /// Run the scheme of `spec` (looked up by name in [`crate::sim::registry`]) on `plant`
 /// (already in its initial state) for the scenario of `spec`.
 pub fn run_on(plant: &mut dyn Plant, spec: &RunSpec) -> Result<Log, RunError> {
-    let (log, r) = run_on_keeping_log(plant, spec);
-    r.map(|()| log)
-}
-
-/// As [`run_on`], returning the log up to a failure too.
-pub(crate) fn run_on_keeping_log(plant: &mut dyn Plant, spec: &RunSpec) -> (Log, Result<(), RunError>) {
     let reference: Arc<dyn Reference> = Arc::new(spec.scenario.reference.clone());
     let mut log = Log::new(spec.scenario.steps() + 1, reference.clone(), spec.scenario.disturbance);
-    let r = run_into(plant, spec, &reference, &mut log);
-    (log, r)
+    run_into(plant, spec, &reference, &mut log).map(|()| log)
 }
 
 /// Run the scheme of `spec` on `plant` (in its initial state), handing every record to `rec`.
@@ -529,20 +522,10 @@ pub fn run_driven(
     scheme: &mut dyn crate::sim::runner::Runnable,
     watch: &mut dyn FnMut(f64, &PlantState),
 ) -> Result<Outcome, ExperimentError> {
-    let sc = &spec.scenario;
-    let true_params = sc.uncertainty.apply(&spec.nominal)?;
-    let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
-    let (log, result) = spec.plant.with(&true_params, sc.dt_s, 0.0, &sc.initial_state(), |p| {
+    run_whole(spec, |p, reference, log| {
         watch(p.time(), &p.state());
-        let mut log = Log::new(sc.steps() + 1, reference.clone(), sc.disturbance);
-        let r = run_with(&mut Watched { inner: p, watch: &mut *watch }, spec, &reference, scheme, &mut log);
-        (log, r)
-    })?;
-    if let Err(source) = result {
-        return Err(run_failed(spec, source, Some(Box::new(log))));
-    }
-    let metrics = Metrics::from_log(&log, &sc.limits, sc.steps_per_sample());
-    Ok(outcome(spec, true_params, log, metrics))
+        run_with(&mut Watched { inner: p, watch: &mut *watch }, spec, reference, scheme, log)
+    })
 }
 
 /// Run a specification keeping only its metrics, computed as it runs
@@ -599,9 +582,23 @@ fn run_failed(spec: &RunSpec, source: RunError, log: Option<Box<Log>>) -> Experi
 
 /// Run a specification end to end, keeping its whole log (one record a plant step).
 pub fn run(spec: &RunSpec) -> Result<Outcome, ExperimentError> {
+    run_whole(spec, |p, reference, log| run_into(p, spec, reference, log))
+}
+
+/// `spec` end to end on its plant (its true parameters, in its initial state), `go` running the
+/// loop of the reference into the whole log: the outcome, or the failure with the log up to it.
+fn run_whole(
+    spec: &RunSpec,
+    go: impl FnOnce(&mut dyn Plant, &Arc<dyn Reference>, &mut Log) -> Result<(), RunError>,
+) -> Result<Outcome, ExperimentError> {
     let sc = &spec.scenario;
     let true_params = sc.uncertainty.apply(&spec.nominal)?;
-    let (log, result) = spec.plant.with(&true_params, sc.dt_s, 0.0, &sc.initial_state(), |p| run_on_keeping_log(p, spec))?;
+    let reference: Arc<dyn Reference> = Arc::new(sc.reference.clone());
+    let (log, result) = spec.plant.with(&true_params, sc.dt_s, 0.0, &sc.initial_state(), |p| {
+        let mut log = Log::new(sc.steps() + 1, reference.clone(), sc.disturbance);
+        let r = go(p, &reference, &mut log);
+        (log, r)
+    })?;
     if let Err(source) = result {
         return Err(run_failed(spec, source, Some(Box::new(log))));
     }

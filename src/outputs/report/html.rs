@@ -163,8 +163,8 @@ const SCRIPT: &str = r#"
 })();
 "#;
 
-/// The page: `title`, the markdown `markdown` as HTML, and `plots` (grouped by section), with
-/// `footer` (what produced it) at the end.
+/// The page: `title`, the markdown `markdown` as HTML, and `plots` (grouped by section; none:
+/// no plots section), with `footer` (what produced it) at the end.
 pub fn page(title: &str, markdown: &str, plots: &[Plot], footer: &str) -> Result<String, crate::outputs::error::WriteError> {
     let mut body = String::new();
     let opts = pulldown_cmark::Options::ENABLE_TABLES;
@@ -181,6 +181,14 @@ pub fn page(title: &str, markdown: &str, plots: &[Plot], footer: &str) -> Result
             r#"<div class="plot"><div class="legend" id="legend-{k}"></div><div class="graph" id="plot-{k}"></div></div>"#
         );
     }
+    // a page without plots (the Python studies' reports) has no plots section
+    let plots_section = if plots.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "<h2 id=\"plots\">Interactive plots</h2>\n<p>Drag across a plot to zoom in (hold shift to pan), double-click to zoom out; the legend above each plot names the values under the cursor.</p>\n{plots_html}"
+        )
+    };
     // JSON inside <script>: no "</" may end the element early
     let data = serde_json::to_string(plots)?.replace("</", "<\\/");
     Ok(format!(
@@ -209,9 +217,7 @@ code {{ background: #f4f4f4; padding: 0 2px; }}
 <h1>{title}</h1>
 <p id="ftauv-status" data-plots="{n}" data-rendered="0" data-errors="0" data-done="0">{n} plots: the page's script did not run.</p>
 {body}
-<h2 id="plots">Interactive plots</h2>
-<p>Drag across a plot to zoom in (hold shift to pan), double-click to zoom out; the legend above each plot names the values under the cursor.</p>
-{plots_html}
+{plots_section}
 <hr>
 <p><small>{footer}</small></p>
 <script type="application/json" id="ftauv-data">{data}</script>
